@@ -12,6 +12,20 @@ pub enum CloudError {
     /// Ghost and real particles were not given as left ghosts, real, right ghosts.
     #[error("ghosts must lie outside the real particles: {0}")]
     GhostInside(String),
+    /// The ghost images do not match the ghosts.
+    #[error("ghost images: {0}")]
+    Images(String),
+}
+
+/// How a ghost particle is made from the real particle it copies: what pairing rules
+/// (corrected weights, §A of BEYOND.md) need to identify a ghost pair with its partner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GhostImage {
+    /// Cloud index of the real particle the ghost copies.
+    pub source: usize,
+    /// Mirror image (x_g = 2a − x_k: walls, inflow, outflow, transmissive) or a shifted
+    /// copy (x_g = x_k ± (b − a): periodic).
+    pub mirrored: bool,
 }
 
 /// The particles an operator acts on: the real particles with, on each side, the ghost
@@ -25,6 +39,8 @@ pub struct Cloud<T> {
     positions: Vec<T>,
     volumes: Vec<T>,
     real: Range<usize>,
+    /// One per ghost (left ghosts, then right ghosts), or empty if not given.
+    images: Vec<GhostImage>,
 }
 
 impl<T: Real> Cloud<T> {
@@ -34,6 +50,7 @@ impl<T: Real> Cloud<T> {
             positions: particles.positions().to_vec(),
             volumes: particles.volumes().to_vec(),
             real: 0..particles.len(),
+            images: Vec::new(),
         }
     }
 
@@ -73,7 +90,56 @@ impl<T: Real> Cloud<T> {
             positions,
             volumes,
             real,
+            images: Vec::new(),
         })
+    }
+
+    /// Records which real particle each ghost copies, one [`GhostImage`] per ghost in cloud
+    /// order (left ghosts, then right ghosts). The source must be real and have the ghost's
+    /// volume.
+    pub fn with_images(mut self, images: Vec<GhostImage>) -> Result<Self, CloudError> {
+        let ghosts: Vec<usize> = (0..self.len()).filter(|&i| !self.is_real(i)).collect();
+        if images.len() != ghosts.len() {
+            return Err(CloudError::Images(format!(
+                "{} images for {} ghosts",
+                images.len(),
+                ghosts.len()
+            )));
+        }
+        for (&g, image) in ghosts.iter().zip(&images) {
+            if !self.is_real(image.source) {
+                return Err(CloudError::Images(format!(
+                    "ghost {g} copies particle {}, which is not real",
+                    image.source
+                )));
+            }
+            if self.volumes[g] != self.volumes[image.source] {
+                return Err(CloudError::Images(format!(
+                    "ghost {g} has volume {} but its source {} has {}",
+                    self.volumes[g], image.source, self.volumes[image.source]
+                )));
+            }
+        }
+        self.images = images;
+        Ok(self)
+    }
+
+    /// The image record of cloud index `i`, if `i` is a ghost and images were given.
+    pub fn image(&self, i: usize) -> Option<&GhostImage> {
+        if self.is_real(i) || self.images.is_empty() {
+            return None;
+        }
+        let ghost = if i < self.real.start {
+            i
+        } else {
+            i - self.real.len()
+        };
+        self.images.get(ghost)
+    }
+
+    /// Whether every ghost has an image record.
+    pub fn has_images(&self) -> bool {
+        self.images.len() == self.len() - self.real.len()
     }
 
     /// All positions, ghosts included, increasing.

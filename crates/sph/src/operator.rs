@@ -1,3 +1,4 @@
+use crate::graph::PairGraph;
 use crate::{build_pairs, Cloud, Pair, Rates, SpatialOperator};
 use rayon::prelude::*;
 use thiserror::Error;
@@ -59,17 +60,11 @@ pub enum OperatorError {
 /// ```
 #[derive(Debug, Clone)]
 pub struct HybridSph<T, F> {
-    cloud: Cloud<T>,
-    pairs: Vec<Pair<T>>,
-    /// For every cloud index i, its pairs (index, i is the pair's left particle) in
-    /// increasing pair order: `incident[incident_start[i]..incident_start[i + 1]]`.
-    incident: Vec<(usize, bool)>,
-    incident_start: Vec<usize>,
+    graph: PairGraph<T>,
     /// Evaluate on rayon's current pool once there are at least this many pairs.
     parallel_from: Option<usize>,
     flux: F,
     gravity: T,
-    cfl_length: T,
 }
 
 /// Per-particle sums of one evaluation, each Σ_j over the particle's pairs with the signed
@@ -262,13 +257,13 @@ impl<T: Real, F: NumericalFlux> SpatialOperator<T> for HybridSph<T, F> {
         "sph"
     }
     fn cloud(&self) -> &Cloud<T> {
-        &self.cloud
+        &self.graph.cloud
     }
     fn gravity(&self) -> &T {
         &self.gravity
     }
     fn cfl_length(&self) -> &T {
-        &self.cfl_length
+        &self.graph.cfl_length
     }
     fn workspace(&self) -> Evaluation<T> {
         self.evaluation()
@@ -295,63 +290,41 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             return Err(OperatorError::Gravity(gravity.to_string()));
         }
         let pairs = build_pairs(&cloud, kernel, ell);
-        let mut reach_sum = vec![T::zero(); cloud.len()];
-        for pair in &pairs {
-            reach_sum[pair.left] += &pair.weight;
-            reach_sum[pair.right] += &pair.weight;
-        }
-        let mut cfl_length: Option<T> = None;
-        for i in cloud.real() {
-            if reach_sum[i] == T::zero() {
-                return Err(OperatorError::Isolated {
-                    index: i,
-                    x: cloud.positions()[i].to_string(),
-                    reach: (kernel.support::<T>() * ell).to_string(),
-                });
-            }
-            let length = cloud.volumes()[i].clone() * T::from_int(2) / &reach_sum[i];
-            cfl_length = Some(match cfl_length {
-                Some(current) => current.min(length),
-                None => length,
-            });
-        }
-        let mut count = vec![0usize; cloud.len() + 1];
-        for p in &pairs {
-            count[p.left + 1] += 1;
-            count[p.right + 1] += 1;
-        }
-        let mut incident_start = count;
-        for i in 1..incident_start.len() {
-            incident_start[i] += incident_start[i - 1];
-        }
-        let mut fill = incident_start.clone();
-        let mut incident = vec![(0, false); 2 * pairs.len()];
-        for (k, p) in pairs.iter().enumerate() {
-            for (i, left) in [(p.left, true), (p.right, false)] {
-                incident[fill[i]] = (k, left);
-                fill[i] += 1;
-            }
-        }
+        let reach = kernel.support::<T>() * ell;
+        Self::with_pairs(cloud, pairs, flux, gravity).map_err(|e| match e {
+            OperatorError::Isolated { index, x, .. } => OperatorError::Isolated {
+                index,
+                x,
+                reach: reach.to_string(),
+            },
+            other => other,
+        })
+    }
+
+    /// The operator on given `pairs` of `cloud` (each with its weight a_LR, e.g. from
+    /// [`build_pairs`] then [`correct_weights`](crate::correct_weights)).
+    pub fn with_pairs(
+        cloud: Cloud<T>,
+        pairs: Vec<Pair<T>>,
+        flux: F,
+        gravity: T,
+    ) -> Result<Self, OperatorError> {
         Ok(Self {
-            cloud,
-            pairs,
-            incident,
-            incident_start,
+            graph: checked_graph(cloud, pairs, &gravity)?,
             parallel_from: None,
             flux,
             gravity,
-            cfl_length: cfl_length.expect("a cloud has real particles"),
         })
     }
 
     /// The particles, ghosts included.
     pub fn cloud(&self) -> &Cloud<T> {
-        &self.cloud
+        &self.graph.cloud
     }
 
     /// The interacting pairs, built once.
     pub fn pairs(&self) -> &[Pair<T>] {
-        &self.pairs
+        &self.graph.pairs
     }
 
     /// The flux.
@@ -368,17 +341,17 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
     /// with ℓ = Δx and the cubic spline, where the scheme is a finite-volume scheme): a step
     /// Δt = CFL · δ / max λ keeps the explicit update within the CFL condition.
     pub fn cfl_length(&self) -> &T {
-        &self.cfl_length
+        &self.graph.cfl_length
     }
 
     /// Storage for [`evaluate`](Self::evaluate), sized for this cloud.
     pub fn evaluation(&self) -> Evaluation<T> {
         let per_pair = if self.parallel_from.is_some() {
-            self.pairs.len()
+            self.graph.pairs.len()
         } else {
             0
         };
-        Evaluation::new(self.cloud.len(), per_pair)
+        Evaluation::new(self.graph.cloud.len(), per_pair)
     }
 
     /// Evaluates on rayon's current thread pool once there are at least `min_pairs` pairs
@@ -398,7 +371,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
     /// # Panics
     /// If a slice length differs from the cloud's, or `eval` was made for another cloud.
     pub fn evaluate(&self, h: &[T], q: &[T], z: &[T], eval: &mut Evaluation<T>) {
-        let n = self.cloud.len();
+        let n = self.graph.cloud.len();
         assert!(
             h.len() == n && q.len() == n && z.len() == n,
             "state length != cloud length"
@@ -414,7 +387,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         };
         let parallel = self
             .parallel_from
-            .is_some_and(|min| self.pairs.len() >= min)
+            .is_some_and(|min| self.graph.pairs.len() >= min)
             && rayon::current_num_threads() > 1;
 
         let prepare = |(i, node): (usize, &mut Node<T>)| {
@@ -434,9 +407,10 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             eval.nodes.iter_mut().enumerate().for_each(prepare);
         }
 
-        if parallel && eval.terms.len() != self.pairs.len() {
+        if parallel && eval.terms.len() != self.graph.pairs.len() {
             // Per-pair storage only for parallel evaluation, made on first use.
-            eval.terms.resize(self.pairs.len(), eval.scratch.clone());
+            eval.terms
+                .resize(self.graph.pairs.len(), eval.scratch.clone());
         }
         let nodes = &eval.nodes;
         if parallel {
@@ -450,7 +424,8 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
                     terms,
                 )
             };
-            self.pairs
+            self.graph
+                .pairs
                 .par_iter()
                 .zip(eval.terms.par_iter_mut())
                 .for_each(pair_terms);
@@ -465,8 +440,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
                 .zip(eval.x_bar.par_iter_mut());
             outputs.enumerate().for_each(|(i, ((dh, dq), x_bar))| {
                 let mut sums = Sums::zero_like(&constants.zero);
-                for &(k, left) in &self.incident[self.incident_start[i]..self.incident_start[i + 1]]
-                {
+                for &(k, left) in self.graph.incident(i) {
                     sums.add(&terms[k], left);
                 }
                 self.finish(i, &sums, nodes, &constants, dh, dq, x_bar);
@@ -478,15 +452,15 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             }
             let scratch = &mut eval.scratch;
             let mut speed = zero.clone();
-            for pair in &self.pairs {
+            for pair in &self.graph.pairs {
                 self.pair_terms(pair, &nodes[pair.left], &nodes[pair.right], &zero, scratch);
                 if scratch.max_speed > speed {
                     speed = scratch.max_speed.clone();
                 }
-                if self.cloud.is_real(pair.left) {
+                if self.graph.cloud.is_real(pair.left) {
                     eval.sums[pair.left].add(scratch, true);
                 }
-                if self.cloud.is_real(pair.right) {
+                if self.graph.cloud.is_real(pair.right) {
                     eval.sums[pair.right].add(scratch, false);
                 }
             }
@@ -542,7 +516,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         dq: &mut T,
         x_bar_out: &mut T,
     ) {
-        if !self.cloud.is_real(i) {
+        if !self.graph.cloud.is_real(i) {
             *dh = c.zero.clone();
             *dq = c.zero.clone();
             *x_bar_out = c.zero.clone();
@@ -559,9 +533,26 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         // (8) as g/2 Σ a X H Z − g H̄ X̄ Σ a (Z_ij − Z_i): see the type's documentation.
         let source = c.half_g.clone() * &s.source_upwind
             - self.gravity.clone() * h_bar * &x_bar * &s.bottom_excess;
-        let volume = &self.cloud.volumes()[i];
+        let volume = &self.graph.cloud.volumes()[i];
         *dh = -(s.mass_flux.clone() / volume);
         *dq = (source - &s.momentum_flux) / volume;
         *x_bar_out = x_bar;
     }
+}
+
+/// Checks g and builds the pair graph, naming an isolated particle.
+pub(crate) fn checked_graph<T: Real>(
+    cloud: Cloud<T>,
+    pairs: Vec<Pair<T>>,
+    gravity: &T,
+) -> Result<PairGraph<T>, OperatorError> {
+    if !(gravity.is_finite() && *gravity > T::zero()) {
+        return Err(OperatorError::Gravity(gravity.to_string()));
+    }
+    let positions = cloud.positions().to_vec();
+    PairGraph::new(cloud, pairs).map_err(|index| OperatorError::Isolated {
+        index,
+        x: positions[index].to_string(),
+        reach: "the pairs given".to_owned(),
+    })
 }

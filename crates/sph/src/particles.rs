@@ -36,6 +36,12 @@ pub enum ParticleError {
         /// The value, as text.
         value: String,
     },
+    /// A jitter amplitude outside [0, ½).
+    #[error("jitter = {value} must lie in [0, 0.5) (a fraction of the mean spacing)")]
+    Jitter {
+        /// The value, as text.
+        value: String,
+    },
     /// Positions are not strictly increasing (unsorted or coincident).
     #[error("positions must increase strictly: position[{index}] = {left} but position[{}] = {right}", index + 1)]
     NotIncreasing {
