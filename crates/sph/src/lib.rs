@@ -44,18 +44,27 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod cloud;
+mod graph;
+mod jitter;
 mod operator;
 mod pairs;
 mod particles;
+mod reconstruction;
 mod scale;
 mod spatial;
+mod upwind_source;
+mod weights;
 
-pub use cloud::{Cloud, CloudError};
+pub use cloud::{Cloud, CloudError, GhostImage};
+pub use jitter::VolumeKind;
 pub use operator::{Evaluation, HybridSph, OperatorError};
 pub use pairs::{build_pairs, Pair};
 pub use particles::{ParticleError, Particles};
+pub use reconstruction::{FwbParameters, ReconstructedPair, ReconstructionEvaluation, SphFwb};
 pub use scale::RoundoffScale;
 pub use spatial::{Rates, SpatialOperator};
+pub use upwind_source::{SphHu, UpwindEvaluation};
+pub use weights::{correct_weights, residuals, row_sums, Correction, WeightError, WeightKind};
 
 #[cfg(test)]
 mod tests;
