@@ -1,5 +1,5 @@
 use thiserror::Error;
-use wbsph_sph::{CloudError, OperatorError, ParticleError};
+use wbsph_sph::{CloudError, OperatorError, ParticleError, WeightError};
 
 /// A model or initial state that cannot be simulated. Values are printed at full precision.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
@@ -13,6 +13,12 @@ pub enum ModelError {
     /// Invalid operator parameters.
     #[error("operator: {0}")]
     Operator(#[from] OperatorError),
+    /// The corrected pair weights could not be computed.
+    #[error("weights: {0}")]
+    Weights(#[from] WeightError),
+    /// Jitter asked of particles that are given explicitly.
+    #[error("jitter applies to uniform particle counts, not to given particle sets")]
+    JitterGiven,
     /// Another space discretization rejected the cloud (see its own error type).
     #[error("scheme: {0}")]
     Scheme(String),

@@ -3,13 +3,24 @@ use crate::{Boundary, ModelError, Side, Topography};
 use wbsph_kernels::Kernel;
 use wbsph_real::Real;
 use wbsph_riemann::NumericalFlux;
-use wbsph_sph::{Cloud, HybridSph, Particles, SpatialOperator};
+use wbsph_sph::{
+    build_pairs, correct_weights, Cloud, GhostImage, HybridSph, Pair, Particles, SpatialOperator,
+    VolumeKind, WeightKind,
+};
 
 /// How the real particles are laid out.
 #[derive(Debug, Clone, PartialEq)]
 enum Layout<T> {
     Uniform(usize),
     Given(Particles<T>),
+    Jittered {
+        count: usize,
+        amplitude: T,
+        seed: u64,
+        volumes: VolumeKind,
+    },
+    /// Jitter asked of a given particle set: an error at build time.
+    JitteredGiven,
 }
 
 /// Everything that defines a model except the kernel, the flux and the bottom: domain,
@@ -24,6 +35,7 @@ pub struct ModelSpec<T> {
     right: Boundary<T>,
     smoothing_ratio: T,
     gravity: T,
+    weights: WeightKind,
 }
 
 impl<T: Real> ModelSpec<T> {
@@ -38,6 +50,7 @@ impl<T: Real> ModelSpec<T> {
             right: Boundary::Wall,
             smoothing_ratio: T::one(),
             gravity: T::from_ratio(981, 100),
+            weights: WeightKind::Kernel,
         }
     }
 
@@ -60,6 +73,63 @@ impl<T: Real> ModelSpec<T> {
     pub fn with_smoothing_ratio(mut self, ratio: T) -> Self {
         self.smoothing_ratio = ratio;
         self
+    }
+
+    /// Perturbs the uniform particles: x_i = a + (i + ½ + F r_i) Δx with r_i uniform in
+    /// [−1, 1) from `seed` and volumes of `volumes` (see [`Particles::jittered`]). Applies to
+    /// a uniform layout; given particle sets are rejected at build time.
+    pub fn with_jitter(mut self, amplitude: T, seed: u64, volumes: VolumeKind) -> Self {
+        self.layout = match self.layout {
+            Layout::Uniform(count) | Layout::Jittered { count, .. } => Layout::Jittered {
+                count,
+                amplitude,
+                seed,
+                volumes,
+            },
+            Layout::Given(_) | Layout::JitteredGiven => Layout::JitteredGiven,
+        };
+        self
+    }
+
+    /// Chooses the pair weights of the SPH operators: the paper's (default) or the corrected
+    /// zero-row-sum weights ([`correct_weights`]).
+    pub fn with_weights(mut self, weights: WeightKind) -> Self {
+        self.weights = weights;
+        self
+    }
+
+    /// The pair weights chosen.
+    pub fn weights(&self) -> WeightKind {
+        self.weights
+    }
+
+    /// The pairs of `cloud` for `kernel` and ℓ = `ell`, with the chosen weights.
+    pub fn pairs<K: Kernel>(
+        &self,
+        cloud: &Cloud<T>,
+        kernel: &K,
+        ell: &T,
+    ) -> Result<Vec<Pair<T>>, ModelError> {
+        let mut pairs = build_pairs(cloud, kernel, ell);
+        if self.weights == WeightKind::Corrected {
+            correct_weights(cloud, &mut pairs)?;
+        }
+        Ok(pairs)
+    }
+
+    /// Builds a model on an SPH pair operator: ghosts fill κℓ, the pairs are built with the
+    /// chosen weights, and `make` turns the cloud, the pairs and g into the operator.
+    pub fn build_pairwise<K: Kernel, O: SpatialOperator<T>>(
+        &self,
+        bottom: Vec<T>,
+        kernel: &K,
+        make: impl FnOnce(Cloud<T>, Vec<Pair<T>>, T) -> Result<O, ModelError>,
+    ) -> Result<ShallowWater<T, O>, ModelError> {
+        let support = kernel.support::<T>();
+        self.build_operator(bottom, &support, |cloud, ell, g| {
+            let pairs = self.pairs(&cloud, kernel, ell)?;
+            make(cloud, pairs, g)
+        })
     }
 
     /// Sets g.
@@ -91,9 +161,8 @@ impl<T: Real> ModelSpec<T> {
         kernel: &K,
         flux: F,
     ) -> Result<ShallowWater<T, HybridSph<T, F>>, ModelError> {
-        let reach = kernel.support::<T>();
-        self.build_operator(bottom, &reach, |cloud, ell, g| {
-            HybridSph::new(cloud, kernel, ell, flux, g).map_err(ModelError::from)
+        self.build_pairwise(bottom, kernel, |cloud, pairs, g| {
+            HybridSph::with_pairs(cloud, pairs, flux, g).map_err(ModelError::from)
         })
     }
 
@@ -130,6 +199,13 @@ impl<T: Real> ModelSpec<T> {
         Ok(match &self.layout {
             Layout::Uniform(count) => Particles::uniform(&self.a, &self.b, *count)?,
             Layout::Given(particles) => particles.clone(),
+            Layout::JitteredGiven => return Err(ModelError::JitterGiven),
+            Layout::Jittered {
+                count,
+                amplitude,
+                seed,
+                volumes,
+            } => Particles::jittered(&self.a, &self.b, *count, amplitude, *seed, *volumes)?,
         })
     }
 
@@ -243,8 +319,18 @@ impl<T: Real> ModelSpec<T> {
                 .map(|&k| (k, (self.b.clone() * &two - &x[k], w[k].clone())))
                 .unzip()
         };
-        let cloud = Cloud::with_ghosts(&particles, left_ghosts, right_ghosts)?;
         let offset = left_sources.len();
+        let images = left_sources
+            .iter()
+            .map(|&k| (k, !periodic(&self.left)))
+            .chain(right_sources.iter().map(|&k| (k, !periodic(&self.right))))
+            .map(|(k, mirrored)| GhostImage {
+                source: k + offset,
+                mirrored,
+            })
+            .collect();
+        let cloud =
+            Cloud::with_ghosts(&particles, left_ghosts, right_ghosts)?.with_images(images)?;
         let mut ghosts = Vec::with_capacity(left_sources.len() + right_sources.len());
         for (index, &k) in left_sources.iter().enumerate() {
             ghosts.push(Ghost {
