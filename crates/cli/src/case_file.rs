@@ -6,13 +6,16 @@
 //! the line and the value. CSV tables (`x,volume`, `x,z`, `x,h,u`) are read the same way.
 //!
 //! ```toml
-//! name = "g3"                 # optional; also: precision, scheme, kernel, smoothing_ratio,
-//! t_end = 600                 # flux, integrator, cfl, gravity (command-line options win)
+//! name = "g3"                 # optional; also: precision, scheme, kernel, weights,
+//! t_end = 600                 # smoothing_ratio, flux, integrator, cfl, gravity (the
+//!                             # command-line options win)
 //! [domain]
 //! a = 0
 //! b = 25
 //! [particles]
 //! count = 200                 # uniform; or file = "particles.csv" (x,volume)
+//! jitter = 0.3                # optional, with count: positions moved by up to 0.3 Δx;
+//! seed = 7                    # with seed and volumes = "voronoi" or "random"
 //! [topography]
 //! profile = "bump"            # flat (level), sine-exponential (amplitude), bump (height,
 //!                             # curvature, centre), step (position, left, right), table (file: x,z)
@@ -74,6 +77,7 @@ struct FileDoc {
     precision: Option<Spanned<String>>,
     scheme: Option<Spanned<String>>,
     kernel: Option<Spanned<String>>,
+    weights: Option<Spanned<String>>,
     smoothing_ratio: Option<Raw>,
     flux: Option<Spanned<String>>,
     integrator: Option<Spanned<String>>,
@@ -101,6 +105,9 @@ struct DomainDoc {
 struct ParticlesDoc {
     count: Option<Spanned<i64>>,
     file: Option<Spanned<String>>,
+    jitter: Option<Raw>,
+    seed: Option<Spanned<i64>>,
+    volumes: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -429,6 +436,8 @@ pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
         ("precision", &doc.precision),
         ("scheme", &doc.scheme),
         ("kernel", &doc.kernel),
+        ("weights", &doc.weights),
+        ("volumes", &doc.particles.volumes),
         ("flux", &doc.flux),
         ("integrator", &doc.integrator),
     ] {
@@ -440,10 +449,21 @@ pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
         ("smoothing-ratio", &doc.smoothing_ratio),
         ("cfl", &doc.cfl),
         ("t-end", &doc.t_end),
+        ("jitter", &doc.particles.jitter),
     ] {
         if let Some(v) = value {
             options.push((key, r.decimal(v, &key.replace('-', "_"))?.text));
         }
+    }
+    if let Some(seed) = &doc.particles.seed {
+        if *seed.get_ref() < 0 {
+            return Err(r.error(
+                Some(seed.span()),
+                "particles.seed",
+                "must not be negative".to_owned(),
+            ));
+        }
+        options.push(("seed", seed.get_ref().to_string()));
     }
     let gravity = match &doc.gravity {
         Some(g) => r.decimal(g, "gravity")?,

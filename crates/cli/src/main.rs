@@ -57,7 +57,8 @@ struct RunArgs {
     /// dam-break) or a case file (`*.toml`, see data/cases/).
     case: String,
     /// Space discretization: sph (the paper's), hr (hydrostatic reconstruction), hu
-    /// (hydrostatic upwind) [default: sph].
+    /// (hydrostatic upwind), sph-hu (SPH with a division-free pairwise source), sph-fwb
+    /// (SPH with a pairwise hydrodynamic reconstruction: moving steady states) [default: sph].
     #[arg(long)]
     scheme: Option<scheme::Scheme>,
     /// Float type: f32, f64 or mpN (MPFR, N bits, 24 ≤ N ≤ 4096) [default: f64].
@@ -72,6 +73,20 @@ struct RunArgs {
     /// Kernel: cubic, wendland-c2, wendland-c4, quintic [default: cubic].
     #[arg(long)]
     kernel: Option<KernelKind>,
+    /// Pair weights of the particle schemes: kernel (the paper's 2 ω_i ω_j W'_ij) or
+    /// corrected (zero row sums, same signs; computed once by a Newton solve) [default: kernel].
+    #[arg(long)]
+    weights: Option<wbsph::sph::WeightKind>,
+    /// Perturb the particle positions by up to F·Δx, F in [0, 0.5) (uniform random).
+    #[arg(long, value_name = "F", allow_negative_numbers = true)]
+    jitter: Option<String>,
+    /// Seed of the jitter (the same seed gives the same particles at every precision).
+    #[arg(long, requires = "jitter")]
+    seed: Option<u64>,
+    /// Volumes of jittered particles: voronoi (the cells of the positions) or random
+    /// (Δx (1 ± F), independent of the positions) [default: voronoi].
+    #[arg(long, requires = "jitter")]
+    volumes: Option<wbsph::sph::VolumeKind>,
     /// Smoothing length over mean spacing, ℓ/Δx [default: 1].
     #[arg(long, allow_negative_numbers = true)]
     smoothing_ratio: Option<String>,
@@ -278,6 +293,24 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
             .integrator
             .or(parse("integrator", from_file("integrator"))?)
             .unwrap_or(defaults.integrator),
+        weights: args
+            .weights
+            .or(parse("weights", from_file("weights"))?)
+            .unwrap_or(defaults.weights),
+        disorder: match args.jitter.clone().or(from_file("jitter")) {
+            Some(jitter) => Some(simulate::Disorder {
+                jitter,
+                seed: match args.seed {
+                    Some(seed) => seed,
+                    None => parse("seed", from_file("seed"))?.unwrap_or(1),
+                },
+                volumes: args
+                    .volumes
+                    .or(parse("volumes", from_file("volumes"))?)
+                    .unwrap_or_default(),
+            }),
+            None => None,
+        },
         initial_exact: args.initial == "exact",
         steady_tolerance: args.until_steady,
         threads: args.threads,
@@ -355,6 +388,19 @@ fn resume_command(args: ResumeArgs) -> Result<(), error::CliError> {
     }
     if record.initial_exact {
         words.extend(["--initial".to_owned(), "exact".to_owned()]);
+    }
+    if let Some(weights) = &record.weights {
+        words.extend(["--weights".to_owned(), weights.clone()]);
+    }
+    if let Some(d) = &record.disorder {
+        words.extend([
+            "--jitter".to_owned(),
+            d.jitter.clone(),
+            "--seed".to_owned(),
+            d.seed.to_string(),
+            "--volumes".to_owned(),
+            d.volumes.to_string(),
+        ]);
     }
     let run = RunCommand::try_parse_from(words)
         .map_err(|e| error::CliError::Case(format!("{}: run record: {e}", checkpoint.display())))?;

@@ -12,11 +12,27 @@ pub enum Scheme {
     Hr,
     /// Hydrostatic upwind (after Berthon & Foucher 2012), finite volumes.
     Hu,
+    /// Hybrid SPH with the division-free pairwise source (BEYOND.md §A).
+    SphHu,
+    /// Hybrid SPH with the pairwise hydrodynamic reconstruction (BEYOND.md §B): moving
+    /// steady states to round-off.
+    SphFwb,
 }
 
 impl Scheme {
     /// Every scheme.
-    pub const ALL: [Scheme; 3] = [Scheme::Sph, Scheme::Hr, Scheme::Hu];
+    pub const ALL: [Scheme; 5] = [
+        Scheme::Sph,
+        Scheme::Hr,
+        Scheme::Hu,
+        Scheme::SphHu,
+        Scheme::SphFwb,
+    ];
+
+    /// Whether the scheme is a particle (SPH) scheme: kernels, weights and jitter apply.
+    pub fn is_particle(&self) -> bool {
+        !matches!(self, Scheme::Hr | Scheme::Hu)
+    }
 
     /// Name on the command line.
     pub fn name(&self) -> &'static str {
@@ -24,6 +40,8 @@ impl Scheme {
             Scheme::Sph => "sph",
             Scheme::Hr => "hr",
             Scheme::Hu => "hu",
+            Scheme::SphHu => "sph-hu",
+            Scheme::SphFwb => "sph-fwb",
         }
     }
 }
@@ -40,6 +58,8 @@ impl FromStr for Scheme {
         Scheme::ALL
             .into_iter()
             .find(|s| s.name() == text)
-            .ok_or_else(|| format!("unknown scheme `{text}` (expected one of: sph, hr, hu)"))
+            .ok_or_else(|| {
+                format!("unknown scheme `{text}` (expected one of: sph, hr, hu, sph-hu, sph-fwb)")
+            })
     }
 }

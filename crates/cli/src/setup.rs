@@ -7,7 +7,7 @@ use crate::case_file::{
 use crate::error::CliError;
 use std::sync::Arc;
 use wbsph::real::Real;
-use wbsph::sph::Particles;
+use wbsph::sph::{Particles, VolumeKind};
 use wbsph::swe::{ExactCase, ModelSpec, PaperCase};
 
 /// A built-in case or a case file.
@@ -51,14 +51,20 @@ fn case_error(file: &CaseFile, message: String) -> CliError {
 
 /// Prepares `source` with `particles` uniform particles (built-in cases, or a case file
 /// with `count`), `initial_exact` selecting the exact steady state as initial state.
+/// `disorder` = (F, seed, volumes) jitters the uniform particles.
 pub fn prepare<T: Real>(
     source: &CaseSource,
     particles: Option<usize>,
     initial_exact: bool,
+    disorder: Option<(T, u64, VolumeKind)>,
 ) -> Result<Prepared<T>, CliError> {
+    let jitter = |spec: ModelSpec<T>| match &disorder {
+        Some((amplitude, seed, volumes)) => spec.with_jitter(amplitude.clone(), *seed, *volumes),
+        None => spec,
+    };
     match source {
         CaseSource::Paper(case) => {
-            let spec = case.spec::<T>(particles.unwrap_or(200));
+            let spec = jitter(case.spec::<T>(particles.unwrap_or(200)));
             let bottom = spec.bottom_at_particles(&case.topography())?;
             let x = spec.particles()?;
             let exact = case.exact::<T>(spec.gravity());
@@ -80,13 +86,14 @@ pub fn prepare<T: Real>(
                 t_end: Some(case.end_time()),
             })
         }
-        CaseSource::File(file) => prepare_file(file, particles),
+        CaseSource::File(file) => prepare_file(file, particles, jitter),
     }
 }
 
 fn prepare_file<T: Real>(
     file: &CaseFile,
     particles: Option<usize>,
+    jitter: impl Fn(ModelSpec<T>) -> ModelSpec<T>,
 ) -> Result<Prepared<T>, CliError> {
     let fail = |m: String| case_error(file, m);
     let a: T = at(&file.domain.0).map_err(fail)?;
@@ -119,7 +126,7 @@ fn prepare_file<T: Real>(
     };
     let left = file.boundaries.0.at::<T>().map_err(fail)?;
     let right = file.boundaries.1.at::<T>().map_err(fail)?;
-    let spec = spec
+    let spec = jitter(spec)
         .with_boundaries(left, right)
         .with_gravity(at(&file.gravity).map_err(fail)?);
     let set = spec.particles()?;

@@ -13,7 +13,9 @@ use wbsph::fv::{HydrostaticReconstruction, HydrostaticUpwind};
 use wbsph::kernels::KernelKind;
 use wbsph::real::Real;
 use wbsph::riemann::{FluxKind, NumericalFlux};
-use wbsph::sph::SpatialOperator;
+use wbsph::sph::{
+    FwbParameters, HybridSph, SpatialOperator, SphFwb, SphHu, VolumeKind, WeightKind,
+};
 use wbsph::swe::{Integrator, ModelError, PaperCase, ShallowWater, Simulation};
 
 /// The options of one run, parsed once; decimal values are kept as text and parsed at the
@@ -32,6 +34,10 @@ pub struct RunOptions {
     pub t_end: Option<String>,
     /// Kernel (SPH only).
     pub kernel: KernelKind,
+    /// Pair weights (SPH schemes only).
+    pub weights: WeightKind,
+    /// Jittered particles instead of uniform ones (SPH schemes only).
+    pub disorder: Option<Disorder>,
     /// ℓ/Δx (decimal text, SPH only).
     pub smoothing_ratio: String,
     /// Flux.
@@ -56,6 +62,38 @@ pub struct RunOptions {
     pub resume: Option<SavedState>,
 }
 
+/// Jittered particles: `--jitter F --seed S --volumes voronoi|random`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Disorder {
+    /// F: positions perturbed by up to F·Δx (decimal text, parsed at the run's precision).
+    pub jitter: String,
+    /// Seed of the perturbations.
+    pub seed: u64,
+    /// Volumes: Voronoi cells or independent random ones.
+    #[serde(with = "as_text")]
+    pub volumes: VolumeKind,
+}
+
+/// (De)serializes a value through its `Display` and `FromStr` (its command-line name).
+mod as_text {
+    use serde::{de::Error, Deserialize, Deserializer, Serializer};
+    use std::fmt::Display;
+    use std::str::FromStr;
+
+    pub fn serialize<V: Display, S: Serializer>(value: &V, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(value)
+    }
+
+    pub fn deserialize<'de, V, D>(d: D) -> Result<V, D::Error>
+    where
+        V: FromStr,
+        V::Err: Display,
+        D: Deserializer<'de>,
+    {
+        String::deserialize(d)?.parse().map_err(D::Error::custom)
+    }
+}
+
 /// The options of a run as stored in a checkpoint, to resume it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunRecord {
@@ -71,6 +109,12 @@ pub struct RunRecord {
     pub t_end: Option<String>,
     /// Kernel name.
     pub kernel: String,
+    /// Weights name.
+    #[serde(default)]
+    pub weights: Option<String>,
+    /// Jitter, if any.
+    #[serde(default)]
+    pub disorder: Option<Disorder>,
     /// ℓ/Δx.
     pub smoothing_ratio: String,
     /// Flux name.
@@ -103,6 +147,8 @@ impl RunOptions {
             particles: self.particles,
             t_end: self.t_end.clone(),
             kernel: self.kernel.to_string(),
+            weights: Some(self.weights.to_string()),
+            disorder: self.disorder.clone(),
             smoothing_ratio: self.smoothing_ratio.clone(),
             flux: self.flux.to_string(),
             cfl: self.cfl.clone(),
@@ -125,6 +171,8 @@ impl RunOptions {
             particles: None,
             t_end: None,
             kernel: KernelKind::Cubic,
+            weights: WeightKind::Kernel,
+            disorder: None,
             smoothing_ratio: "1".to_owned(),
             flux: FluxKind::Hll,
             cfl: "0.5".to_owned(),
@@ -166,6 +214,30 @@ impl RunOptions {
             |v| v > 0.0,
             "must be positive",
         )?;
+        if let Some(d) = &self.disorder {
+            check(
+                "jitter",
+                &d.jitter,
+                |v| (0.0..0.5).contains(&v),
+                "must lie in [0, 0.5)",
+            )?;
+        }
+        if !self.scheme.is_particle() {
+            if self.weights != WeightKind::Kernel {
+                return Err(CliError::option(
+                    "weights",
+                    self.weights.name(),
+                    &format!("applies to the particle schemes, not to {}", self.scheme),
+                ));
+            }
+            if let Some(d) = &self.disorder {
+                return Err(CliError::option(
+                    "jitter",
+                    &d.jitter,
+                    &format!("applies to the particle schemes, not to {}", self.scheme),
+                ));
+            }
+        }
         if let Some(tol) = self.steady_tolerance {
             if !(tol.is_finite() && tol > 0.0) {
                 return Err(CliError::option(
@@ -329,19 +401,50 @@ fn build_model<T: Real, F: NumericalFlux, J: ModelJob<T>>(
     job: J,
 ) -> Result<J::Output, CliError> {
     let ratio: T = parse_at("smoothing-ratio", &options.smoothing_ratio)?;
-    let prepared = prepare::<T>(&options.case, options.particles, options.initial_exact)?;
-    let spec = prepared.spec.clone().with_smoothing_ratio(ratio);
+    let disorder = match &options.disorder {
+        Some(d) => Some((parse_at::<T>("jitter", &d.jitter)?, d.seed, d.volumes)),
+        None => None,
+    };
+    let prepared = prepare::<T>(
+        &options.case,
+        options.particles,
+        options.initial_exact,
+        disorder,
+    )?;
+    let spec = prepared
+        .spec
+        .clone()
+        .with_smoothing_ratio(ratio)
+        .with_weights(options.weights);
     let bottom = prepared.bottom.clone();
+    let kernel = &options.kernel;
     match options.scheme {
         Scheme::Sph => {
-            let support = wbsph::kernels::Kernel::support::<T>(&options.kernel);
-            let model = spec.build_operator(bottom, &support, |cloud, ell, g| {
-                let op = wbsph::sph::HybridSph::new(cloud, &options.kernel, ell, flux, g)?;
+            let model = spec.build_pairwise(bottom, kernel, |cloud, pairs, g| {
+                let op = HybridSph::with_pairs(cloud, pairs, flux, g)?;
                 Ok(if options.threads > 1 {
                     op.parallel_above(options.parallel_min_pairs)
                 } else {
                     op
                 })
+            })?;
+            job.with(options, model, prepared)
+        }
+        Scheme::SphHu => {
+            let model = spec.build_pairwise(bottom, kernel, |cloud, pairs, g| {
+                Ok(SphHu::with_pairs(cloud, pairs, flux, g)?)
+            })?;
+            job.with(options, model, prepared)
+        }
+        Scheme::SphFwb => {
+            let model = spec.build_pairwise(bottom, kernel, |cloud, pairs, g| {
+                Ok(SphFwb::with_pairs(
+                    cloud,
+                    pairs,
+                    flux,
+                    g,
+                    FwbParameters::default(),
+                )?)
             })?;
             job.with(options, model, prepared)
         }

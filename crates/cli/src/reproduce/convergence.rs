@@ -9,6 +9,9 @@ use crate::simulate::{simulate, RunOptions};
 use std::path::Path;
 use wbsph::swe::PaperCase;
 
+/// The paper's scheme and the two finite-volume baselines.
+const BASE_SCHEMES: [Scheme; 3] = [Scheme::Sph, Scheme::Hr, Scheme::Hu];
+
 /// Particle counts of the study.
 pub const COUNTS: [usize; 7] = [50, 100, 200, 400, 800, 1600, 3200];
 
@@ -45,7 +48,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
     let cases = [PaperCase::G3, PaperCase::DamBreak];
     let jobs: Vec<RunOptions> = cases
         .iter()
-        .flat_map(|case| Scheme::ALL.map(|scheme| (*case, scheme)))
+        .flat_map(|case| BASE_SCHEMES.map(|scheme| (*case, scheme)))
         .flat_map(|(case, scheme)| COUNTS.map(|n| options(case, scheme, n)))
         .collect();
     let mut outcomes = super::par_map(&jobs, simulate).into_iter();
@@ -59,7 +62,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             series: vec![],
         };
         let mut rows = Vec::new();
-        for scheme in Scheme::ALL {
+        for scheme in BASE_SCHEMES {
             let mut errors = Vec::new();
             for n in COUNTS {
                 let s = outcomes.next().expect("one outcome per job")?.summary;
