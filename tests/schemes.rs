@@ -1,0 +1,75 @@
+//! The particle schemes against the finite-volume ones where they coincide: on uniform
+//! particles with ℓ = Δx the cubic spline reaches the nearest neighbours only, with
+//! a_{i,i±1} = 2 Δx² |W'(Δx)| = 1 = ω_i/Δx, and sph-hu is then the hydrostatic-upwind
+//! finite-volume scheme. They round differently (a is 1 only up to an ulp), so they agree to
+//! round-off: 8 ε times the size of the largest term, g H²/2 / Δx.
+
+use wbsph::fv::HydrostaticUpwind;
+use wbsph::prelude::*;
+use wbsph::sph::{SpatialOperator, SphHu};
+use wbsph::swe::PaperCase;
+
+fn rates<T: Real, O: SpatialOperator<T>>(
+    model: &ShallowWater<T, O>,
+    h: &[T],
+    q: &[T],
+) -> (Vec<T>, Vec<T>) {
+    let cloud = model.operator().cloud();
+    let real = cloud.real();
+    let mut hc = vec![T::zero(); cloud.len()];
+    let mut qc = vec![T::zero(); cloud.len()];
+    for (k, i) in real.clone().enumerate() {
+        hc[i] = h[k].clone();
+        qc[i] = q[k].clone();
+    }
+    model.fill_ghosts(&mut hc, &mut qc);
+    let mut ws = model.operator().workspace();
+    model
+        .operator()
+        .evaluate(&hc, &qc, model.cloud_bottom(), &mut ws);
+    use wbsph::sph::Rates;
+    (ws.dh()[real.clone()].to_vec(), ws.dq()[real].to_vec())
+}
+
+#[test]
+fn sph_hu_is_the_finite_volume_hu_scheme_on_uniform_particles() {
+    for case in [PaperCase::LakeAtRest, PaperCase::G1, PaperCase::G3] {
+        let spec = case.spec::<f64>(100);
+        let bottom = spec.bottom_at_particles(&case.topography()).unwrap();
+        let x = spec.particles().unwrap().positions().to_vec();
+        // A moving state: a bump on the free surface and a varying discharge.
+        let h: Vec<f64> = x
+            .iter()
+            .zip(&bottom)
+            .map(|(x, z)| 2.0 + 0.2 * (-(x - 7.0) * (x - 7.0)).exp() - z)
+            .collect();
+        let q: Vec<f64> = x.iter().map(|x| 1.0 + 0.3 * (0.4 * x).sin()).collect();
+        let sph = spec
+            .build_pairwise(bottom.clone(), &CubicSpline, |c, p, g| {
+                Ok(SphHu::with_pairs(c, p, HllDavis, g)?)
+            })
+            .unwrap();
+        let fv = spec
+            .build_operator(bottom, &1.0, |c, _, g| {
+                HydrostaticUpwind::new(c, HllDavis, g)
+                    .map_err(|e| wbsph::swe::ModelError::Scheme(e.to_string()))
+            })
+            .unwrap();
+        let (dh_s, dq_s) = rates(&sph, &h, &q);
+        let (dh_f, dq_f) = rates(&fv, &h, &q);
+        let dx = 25.0 / 100.0;
+        let scale = 9.81 * 2.2 * 2.2 / 2.0 / dx;
+        for i in 0..h.len() {
+            assert!(
+                (dh_s[i] - dh_f[i]).abs() <= 8.0 * f64::EPSILON * scale,
+                "{case} dh[{i}]"
+            );
+            assert!(
+                (dq_s[i] - dq_f[i]).abs() <= 8.0 * f64::EPSILON * scale,
+                "{case} dq[{i}]: {} {}",
+                dq_s[i],
+                dq_f[i]
+            );
+        }
+    }
+}
