@@ -2,7 +2,8 @@
 //! particles with ℓ = Δx the cubic spline reaches the nearest neighbours only, with
 //! a_{i,i±1} = 2 Δx² |W'(Δx)| = 1 = ω_i/Δx, and sph-hu is then the hydrostatic-upwind
 //! finite-volume scheme. They round differently (a is 1 only up to an ulp), so they agree to
-//! round-off: 8 ε times the size of the largest term, g H²/2 / Δx.
+//! round-off: 2 ε times the size of the largest term, g H²/2 / Δx (measured 0.34 ε; the
+//! paper’s scheme differs from HU by up to 1e12 ε there).
 
 use wbsph::fv::HydrostaticUpwind;
 use wbsph::prelude::*;
@@ -59,13 +60,20 @@ fn sph_hu_is_the_finite_volume_hu_scheme_on_uniform_particles() {
         let (dh_f, dq_f) = rates(&fv, &h, &q);
         let dx = 25.0 / 100.0;
         let scale = 9.81 * 2.2 * 2.2 / 2.0 / dx;
+        let worst = (0..h.len())
+            .map(|i| (dh_s[i] - dh_f[i]).abs().max((dq_s[i] - dq_f[i]).abs()))
+            .fold(0.0, f64::max);
+        eprintln!(
+            "{case}: max difference {:.2} ε × g H²/(2Δx)",
+            worst / f64::EPSILON / scale
+        );
         for i in 0..h.len() {
             assert!(
-                (dh_s[i] - dh_f[i]).abs() <= 8.0 * f64::EPSILON * scale,
+                (dh_s[i] - dh_f[i]).abs() <= 2.0 * f64::EPSILON * scale,
                 "{case} dh[{i}]"
             );
             assert!(
-                (dq_s[i] - dq_f[i]).abs() <= 8.0 * f64::EPSILON * scale,
+                (dq_s[i] - dq_f[i]).abs() <= 2.0 * f64::EPSILON * scale,
                 "{case} dq[{i}]: {} {}",
                 dq_s[i],
                 dq_f[i]
