@@ -165,7 +165,7 @@ struct ExactArgs {
 
 #[derive(clap::Args)]
 struct ReproduceArgs {
-    /// What: table1, fig1, fig2, precision, convergence, all.
+    /// What: table1, fig1, fig2, precision, convergence, disorder, moving, all.
     what: reproduce::Target,
     /// Output directory.
     #[arg(long, default_value = "results")]

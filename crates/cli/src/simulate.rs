@@ -349,6 +349,8 @@ pub struct Outcome {
     pub profile: Profile,
     /// Summary.
     pub summary: Summary,
+    /// Rows of the diagnostics series (`--series-every`), as in `series.csv`.
+    pub series: Vec<Vec<String>>,
 }
 
 /// Per-particle values rounded to f64.
@@ -579,7 +581,7 @@ fn finish<T: Real, O: SpatialOperator<T>>(
     );
     let header = serde_json::to_value(options.record()).expect("serializable");
     let clock = Instant::now();
-    drive(
+    let report = drive(
         &mut sim,
         &t_end,
         options.steady_tolerance,
@@ -671,6 +673,7 @@ fn finish<T: Real, O: SpatialOperator<T>>(
         rows,
         profile,
         summary,
+        series: report.series,
     })
 }
 

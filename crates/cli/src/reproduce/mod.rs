@@ -1,10 +1,12 @@
-//! `wbsph reproduce`: the paper's Table 1 and Figures 1–2, and two studies past it (a
-//! precision sweep and convergence orders). Each target writes CSV data, a Markdown summary
+//! `wbsph reproduce`: the paper's Table 1 and Figures 1–2, and four studies past it (a
+//! precision sweep, convergence orders, disordered particles, moving steady states). Each target writes CSV data, a Markdown summary
 //! and plots (SVG and PNG) into its own directory under the output directory.
 
 mod convergence;
+mod disorder;
 mod figures;
 mod markdown;
+mod moving;
 mod paper;
 pub mod plot;
 mod precision_sweep;
@@ -68,17 +70,23 @@ pub enum Target {
     Precision,
     /// Errors against exact solutions for N = 50 … 3200, observed orders.
     Convergence,
+    /// The lake at rest and G3 on jittered particles, paper's against corrected weights.
+    Disorder,
+    /// G1 and G3 discharge errors against N for sph, sph-hu, sph-fwb and HR.
+    Moving,
     /// Everything above.
     All,
 }
 
 impl Target {
-    const EACH: [Target; 5] = [
+    const EACH: [Target; 7] = [
         Target::Table1,
         Target::Fig1,
         Target::Fig2,
         Target::Precision,
         Target::Convergence,
+        Target::Disorder,
+        Target::Moving,
     ];
 
     fn name(&self) -> &'static str {
@@ -88,6 +96,8 @@ impl Target {
             Target::Fig2 => "fig2",
             Target::Precision => "precision",
             Target::Convergence => "convergence",
+            Target::Disorder => "disorder",
+            Target::Moving => "moving",
             Target::All => "all",
         }
     }
@@ -100,7 +110,7 @@ impl FromStr for Target {
             .into_iter()
             .chain([Target::All])
             .find(|t| t.name() == text)
-            .ok_or_else(|| format!("unknown target `{text}` (expected one of: table1, fig1, fig2, precision, convergence, all)"))
+            .ok_or_else(|| format!("unknown target `{text}` (expected one of: table1, fig1, fig2, precision, convergence, disorder, moving, all)"))
     }
 }
 
@@ -114,6 +124,8 @@ fn run_one(target: Target, out: &Path) -> Result<String, CliError> {
         Target::Fig2 => figures::figure2(&dir)?,
         Target::Precision => precision_sweep::reproduce(&dir)?,
         Target::Convergence => convergence::reproduce(&dir)?,
+        Target::Disorder => disorder::reproduce(&dir)?,
+        Target::Moving => moving::reproduce(&dir)?,
         Target::All => unreachable!("expanded by the caller"),
     };
     let markdown = format!(

@@ -1,4 +1,5 @@
-//! Table 1: discharge errors on G1–G3 for SPH, HR and HU at 200 particles/cells.
+//! Table 1: discharge errors on G1–G3 for SPH, HR and HU at 200 particles/cells, and the
+//! two schemes past the paper (sph-hu, sph-fwb) in the same setting.
 
 use super::markdown::{sci, table};
 use super::paper::TABLE1;
@@ -11,6 +12,13 @@ use std::path::Path;
 use wbsph::riemann::{FluxKind, NumericalFlux};
 
 const SCHEMES: [Scheme; 3] = [Scheme::Hr, Scheme::Hu, Scheme::Sph];
+
+/// The schemes past the paper (BEYOND.md), run in the same setting.
+const BEYOND: [Scheme; 2] = [Scheme::SphHu, Scheme::SphFwb];
+
+/// Clawpack's f-wave solver on G1 and G3, as BEYOND.md quotes it (q error ≈ 3e-13; not
+/// run here, and no figure is given for G2).
+const CLAWPACK_FWAVE: &str = "≈ 3e-13 (quoted)";
 
 /// Runs the table, its flux alternatives for HR and HU, and the discharge-error plot.
 pub fn reproduce(dir: &Path) -> Result<String, CliError> {
@@ -27,8 +35,42 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             })
         })
         .collect();
+    let beyond_jobs: Vec<RunOptions> = TABLE1
+        .iter()
+        .flat_map(|(case, _)| {
+            BEYOND.map(|scheme| RunOptions {
+                scheme,
+                ..RunOptions::paper(*case)
+            })
+        })
+        .collect();
     let mut outcomes = super::par_map(&jobs, simulate).into_iter();
+    let mut beyond = super::par_map(&beyond_jobs, simulate).into_iter();
+    let mut beyond_rows = Vec::new();
+    let mut beyond_csv = Vec::new();
     for (case, paper) in TABLE1 {
+        let mut beyond_row = vec![case.to_string()];
+        for scheme in BEYOND {
+            let s = beyond.next().expect("one outcome per job")?.summary;
+            let (l2, linf) = (
+                super::measured(s.discharge_l2),
+                super::measured(s.discharge_linf),
+            );
+            beyond_row.push(sci(l2));
+            beyond_row.push(sci(linf));
+            beyond_csv.push(vec![
+                case.to_string(),
+                scheme.to_string(),
+                "hll".into(),
+                l2.to_string(),
+                linf.to_string(),
+            ]);
+        }
+        beyond_row.push(match case {
+            wbsph::swe::PaperCase::G2 => "—".to_owned(),
+            _ => CLAWPACK_FWAVE.to_owned(),
+        });
+        beyond_rows.push(beyond_row);
         let mut panel = Panel {
             title: format!("{case}: q − q_exact at t = 600 s"),
             x_label: "x".into(),
@@ -92,6 +134,13 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         "ratio_linf",
     ];
     write_atomically(&dir.join("table1.csv"), &csv_bytes(&header, &csv))?;
+    write_atomically(
+        &dir.join("table1_beyond.csv"),
+        &csv_bytes(
+            &["case", "scheme", "flux", "discharge_l2", "discharge_linf"],
+            &beyond_csv,
+        ),
+    )?;
     draw(&dir.join("discharge_errors"), &panels)?;
 
     // The paper leaves the baselines' flux open: every flux for HR and HU.
@@ -185,6 +234,19 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         ],
         &paper_rows,
     ));
+    md.push_str("\n### Past the paper: sph-hu and sph-fwb in the same setting\n\n");
+    md.push_str("Same particles, kernel, flux and time stepping. sph-hu: the division-free pairwise source; sph-fwb: the pairwise hydrodynamic reconstruction, exact at moving steady states (BEYOND.md). The last column is not ours: it is Clawpack's f-wave solver as BEYOND.md quotes it, for reference.\n\n");
+    md.push_str(&table(
+        &[
+            "case",
+            "sph-hu L2",
+            "sph-hu L∞",
+            "sph-fwb L2",
+            "sph-fwb L∞",
+            "Clawpack f-wave (quoted, BEYOND.md)",
+        ],
+        &beyond_rows,
+    ));
     md.push_str("\n### Gaps above 10 %\n\n");
     if gaps.is_empty() {
         md.push_str("None.\n");
@@ -210,7 +272,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
     let mut header = vec!["case", "scheme"];
     header.extend(FluxKind::ALL.iter().map(|f| f.name()));
     md.push_str(&table(&header, &alternatives));
-    md.push_str("\nFiles: `table1.csv`, `table1_fluxes.csv`, `discharge_errors.svg`/`.png` (q − q_exact along the channel).\n");
+    md.push_str("\nFiles: `table1.csv`, `table1_beyond.csv`, `table1_fluxes.csv`, `discharge_errors.svg`/`.png` (q − q_exact along the channel).\n");
     Ok(md)
 }
 
