@@ -47,7 +47,9 @@ pub mod prelude {
     pub use wbsph_riemann::{
         FluxKind, Godunov, HllDavis, HllEinfeldt, NumericalFlux, Roe, Rusanov, State,
     };
-    pub use wbsph_sph::{Cloud, HybridSph, Particles};
+    pub use wbsph_sph::{
+        Cloud, FwbParameters, HybridSph, Particles, SphFwb, SphHu, VolumeKind, WeightKind,
+    };
     pub use wbsph_swe::{
         Boundary, Diagnostics, Integrator, ModelSpec, ShallowWater, Simulation, Topography,
     };

@@ -60,17 +60,30 @@ fn corrected_weights_body<T: Real>() {
                 let (kernel, corrected) = (model(WeightKind::Kernel), model(WeightKind::Corrected));
                 let (base, pairs) = (kernel.operator().pairs(), corrected.operator().pairs());
                 let cloud = corrected.operator().cloud();
-                let label = format!("{case} {volumes} ℓ/Δx = {ratio} seed {seed} periodic {periodic}");
+                let label =
+                    format!("{case} {volumes} ℓ/Δx = {ratio} seed {seed} periodic {periodic}");
                 let (rows, moment) = residuals(cloud, pairs);
-                assert!(rows <= eps.clone() * T::from_int(16), "{label}: rows {rows}");
-                assert!(moment <= eps.clone() * T::from_int(64), "{label}: moment {moment}");
+                assert!(
+                    rows <= eps.clone() * T::from_int(16),
+                    "{label}: rows {rows}"
+                );
+                assert!(
+                    moment <= eps.clone() * T::from_int(64),
+                    "{label}: moment {moment}"
+                );
                 // The paper's weights are far from it: what the correction is for.
                 let (base_rows, _) = residuals(kernel.operator().cloud(), base);
-                assert!(base_rows > T::from_ratio(1, 100), "{label}: kernel rows {base_rows}");
+                assert!(
+                    base_rows > T::from_ratio(1, 100),
+                    "{label}: kernel rows {base_rows}"
+                );
                 assert_eq!(base.len(), pairs.len());
                 for (b, c) in base.iter().zip(pairs) {
                     assert_eq!((b.left, b.right), (c.left, c.right));
-                    assert!(b.weight > T::zero() && c.weight > T::zero(), "{label}: sign");
+                    assert!(
+                        b.weight > T::zero() && c.weight > T::zero(),
+                        "{label}: sign"
+                    );
                 }
             }
         }
@@ -143,7 +156,10 @@ fn kernel_weights_lose_the_lake_at_rest_on_jittered_particles() {
                 WeightKind::Kernel,
             );
             let label = format!("{scheme:?} {volumes} ℓ/Δx = {ratio} seed {seed}");
-            eprintln!("{label}: kernel weights max|u| {:e} {:?}", run.max_u, run.failure);
+            eprintln!(
+                "{label}: kernel weights max|u| {:e} {:?}",
+                run.max_u, run.failure
+            );
             assert!(
                 run.failure.is_some() || run.max_u > 1e-3,
                 "{label}: max|u| = {:e}",
@@ -165,9 +181,16 @@ fn lake_at_rest_600_s_on_jittered_particles_at_113_bits() {
             Quad::one(),
             WeightKind::Corrected,
         );
-        eprintln!("{scheme:?} 113 bits: max|u| {} steps {}", run.max_u, run.steps);
+        eprintln!(
+            "{scheme:?} 113 bits: max|u| {} steps {}",
+            run.max_u, run.steps
+        );
         assert!(run.failure.is_none());
-        assert!(run.max_u < Quad::parse_decimal("1e-30").unwrap(), "{}", run.max_u);
+        assert!(
+            run.max_u < Quad::parse_decimal("1e-30").unwrap(),
+            "{}",
+            run.max_u
+        );
     }
 }
 
@@ -200,10 +223,18 @@ fn constant_state_on_a_flat_bottom_is_kept() {
             // Round-off: each step adds a few ε of |F| ≈ g h²/2 ≈ 5 to dq·Δt/Δx ≈ 1; over
             // ~300 steps the drift stays below 1e-12 (measured ≤ 1e-14).
             assert!(run.failure.is_none(), "{label}");
-            assert!(run.max_surface_change() <= 1e-12, "{label}: h {:e}", run.max_surface_change());
-            assert!(run.max_discharge_change() <= 1e-12, "{label}: q {:e}", run.max_discharge_change());
+            assert!(
+                run.max_surface_change() <= 1e-12,
+                "{label}: h {:e}",
+                run.max_surface_change()
+            );
+            assert!(
+                run.max_discharge_change() <= 1e-12,
+                "{label}: q {:e}",
+                run.max_discharge_change()
+            );
             assert!(run.relative_mass_change() <= 1e-13, "{label}");
-            let momentum = (run.momentum.clone() - run.momentum0).abs() / run.momentum0;
+            let momentum = (run.momentum - run.momentum0).abs() / run.momentum0;
             assert!(momentum <= 1e-12, "{label}: momentum {momentum:e}");
         }
     }
@@ -229,7 +260,9 @@ fn g3_on_jittered_particles_matches_uniform_accuracy() {
                     WeightKind::Corrected,
                 );
                 let error = discharge_l2(&run, &q);
-                eprintln!("G3 {scheme:?} ℓ/Δx = {ratio} {volumes}: {error:e} (uniform {reference:e})");
+                eprintln!(
+                    "G3 {scheme:?} ℓ/Δx = {ratio} {volumes}: {error:e} (uniform {reference:e})"
+                );
                 assert!(run.failure.is_none());
                 assert!(
                     (error - reference).abs() <= 0.1 * reference,

@@ -38,9 +38,8 @@ pub fn with_model<T: Real, F: NumericalFlux, J: Job<T>>(
         Scheme::Paper => job.run(spec.build_pairwise(bottom, k, |c, p, g| {
             Ok(HybridSph::with_pairs(c, p, flux, g)?)
         })?),
-        Scheme::Hu => job.run(
-            spec.build_pairwise(bottom, k, |c, p, g| Ok(SphHu::with_pairs(c, p, flux, g)?))?,
-        ),
+        Scheme::Hu => job
+            .run(spec.build_pairwise(bottom, k, |c, p, g| Ok(SphHu::with_pairs(c, p, flux, g)?))?),
         Scheme::Fwb => job.run(spec.build_pairwise(bottom, k, |c, p, g| {
             Ok(SphFwb::with_pairs(c, p, flux, g, FwbParameters::default())?)
         })?),

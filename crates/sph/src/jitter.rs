@@ -70,8 +70,9 @@ impl SplitMix64 {
 impl<T: Real> Particles<T> {
     /// `count` particles on [a, b] at x_i = a + (i + ½ + F r_i) Δx, Δx = (b − a)/count, with
     /// r_i uniform in [−1, 1) drawn from `seed`, and volumes of `kind` (random volumes use
-    /// the next `count` draws). The same seed gives the same set at every precision (the
-    /// draws are dyadic, exact at ≥ 53 bits). F must lie in [0, ½): each particle then stays
+    /// the next `count` draws). A seed gives the same draws r_i at every precision (they are
+    /// dyadic, exact at ≥ 53 bits), so two precisions get the same positions up to their
+    /// rounding of the formula. F must lie in [0, ½): each particle then stays
     /// in its own cell, so the set is sorted, has no coincident particles and lies strictly
     /// inside (a, b).
     pub fn jittered(

@@ -38,6 +38,28 @@
 //!
 //! On particles jittered far from uniform, the denominator of (9) gets close to zero and
 //! X̄_i large: the scheme stays balanced for one step but is unstable (NOTES.md §6).
+//!
+//! # Past the paper (`shared/paper/BEYOND.md`)
+//!
+//! Everything hinges on S_i = Σ_j ω_j W'_ij: where it is not zero, (9) must absorb an
+//! X̃_i S_i term, its denominator nearly vanishes and X̄_i blows up.
+//!
+//! - [`correct_weights`] replaces a_ij by 2 C_ij, the antisymmetric weights closest to
+//!   ω_i ω_j W'_ij (Kullback–Leibler) with Σ_j C_ij = 0 at every particle and one global
+//!   first-moment condition; every weight keeps the sign of W'. Computed once per particle
+//!   set by Newton's method on a convex dual, in the float type (it converges at 113 bits).
+//!   With them the paper's scheme and the two below keep the lake at rest on disordered
+//!   particles ([`Particles::jittered`]). Caveat: prescribed volumes that do not match the
+//!   positions cannot be made *locally* first-order consistent with sign-preserving weights;
+//!   only the global moment is imposed.
+//! - [`SphHu`]: the same mass flux with a division-free pairwise source
+//!   g Σ_j A_ij (Z_i h_ij − Z_ij h_i): lake at rest exact wherever S_i = 0, no X̄_i; on
+//!   uniform particles with ℓ = Δx it is the finite-volume hydrostatic-upwind scheme.
+//! - [`SphFwb`]: a pairwise hydrodynamic reconstruction exact at every steady state, moving
+//!   or at rest, where S_i = 0; clip and cut-offs in [`FwbParameters`]. Caveats: no entropy
+//!   proof, the discharge error alone cannot see a state on the wrong branch (check the
+//!   Bernoulli head and the depth too), and G1's discrete state differs from the sampled
+//!   exact one near the crest.
 
 #![warn(missing_docs)]
 // `!(x > y)` is deliberate throughout: unlike `x <= y` it is true when x is NaN.

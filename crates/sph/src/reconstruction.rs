@@ -13,15 +13,15 @@ use wbsph_riemann::{NumericalFlux, State};
 /// too wide let Rusanov settle on a steady state on the wrong branch (q exact, h off by 0.1).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FwbParameters<T> {
-    /// w = `clip_width` · (|ΔZ| + |h_L − h_R|) widens the interval [m − w, M + w] that D is
+    /// w = `clip_width` · (|ΔZ| + |h_L − h_R|) widens the interval \[m − w, M + w\] that D is
     /// clipped to (m, M: min and max of ΔZ and h_L − h_R). Default ½.
     pub clip_width: T,
     /// Reconstructed depths are at least `depth_floor` · min(h_L, h_R). Default ¼.
     pub depth_floor: T,
-    /// For expansive pairs (q̄ [h] ≤ 0), [h] in the pair source is clipped to
+    /// For expansive pairs (q̄ \[h\] ≤ 0), \[h\] in the pair source is clipped to
     /// ± `expansive_limit` · max(|ΔZ|, √(|ΔZ| h̄)). Default 2.
     pub expansive_limit: T,
-    /// For compressive, shock-like pairs (q̄ [h] > 0), to ± `compressive_limit` · |ΔZ|.
+    /// For compressive, shock-like pairs (q̄ \[h\] > 0), to ± `compressive_limit` · |ΔZ|.
     /// Default 2.
     pub compressive_limit: T,
 }
@@ -40,17 +40,17 @@ impl<T: Real> Default for FwbParameters<T> {
 
 /// The hybrid SPH scheme with a pairwise hydrodynamic reconstruction: "fully well-balanced"
 /// pairs that are exact at every steady state, moving or at rest, where S_i = Σ_j C_ij = 0.
-/// For a pair (L, R) (L at smaller x), [a] = a_R − a_L, ΔZ = [Z]:
+/// For a pair (L, R) (L at smaller x), \[a\] = a_R − a_L, ΔZ = \[Z\]:
 ///
 /// 1. q̄ = (q_L + q_R)/2, Φ = q̄² (h_L + h_R) / (2 g h_L² h_R²); when q_L = q_R, exactly,
-///    [q²/(2gh²) + h + Z] = [h] (1 − Φ) + ΔZ, so a Bernoulli steady pair has
+///    \[q²/(2gh²) + h + Z\] = \[h\] (1 − Φ) + ΔZ, so a Bernoulli steady pair has
 ///    h_L − h_R = ΔZ/(1 − Φ), with no Bernoulli solve.
-/// 2. D = ΔZ/(1 − Φ), clipped to [m − w, M + w] ([`FwbParameters::clip_width`]); D = 0 on a
+/// 2. D = ΔZ/(1 − Φ), clipped to \[m − w, M + w\] ([`FwbParameters::clip_width`]); D = 0 on a
 ///    flat pair. At a steady state D = h_L − h_R, strictly inside.
 /// 3. h_L* = h_L − max(D, 0), h_R* = h_R + min(D, 0), each ≥ [`FwbParameters::depth_floor`]
 ///    · min(h_L, h_R); q* = q on both sides; F = f(U_L*, U_R*), any numerical flux on (h, q).
-/// 4. S̄ = (−2g ΔZ h_L h_R + (g/2) [h]_c³)/(h_L + h_R), equal to [q²/h + gh²/2] at every
-///    steady state; [h]_c is [h] clipped (expansive/compressive limits). The pair source
+/// 4. S̄ = (−2g ΔZ h_L h_R + (g/2) \[h\]_c³)/(h_L + h_R), equal to \[q²/h + gh²/2\] at every
+///    steady state; \[h\]_c is \[h\] clipped (expansive/compressive limits). The pair source
 ///    goes to the side that was cut: c_L = −S̄ if D > 0, c_R = +S̄ if D < 0.
 /// 5. dh_i/dt = −Σ_j A_ij F1_ij, dq_i/dt = −Σ_j A_ij (F2_ij + c_i,ij), with
 ///    A_ij = a_ij/ω_i = 2 ω_j W'_ij (or 2 C_ij/ω_i with corrected weights).

@@ -316,7 +316,7 @@ pub fn correct_weights<T: Real>(
                 accepted = true;
                 break;
             }
-            t = t * &half;
+            t *= &half;
         }
         if !accepted {
             // No decrease representable along the Newton direction: at the round-off floor.
@@ -421,10 +421,6 @@ impl<T: Real> Profile<T> {
         &mut self.rows[i][j - self.first[i]]
     }
 
-    fn get(&self, i: usize, j: usize) -> Option<&T> {
-        (j >= self.first[i]).then(|| &self.rows[i][j - self.first[i]])
-    }
-
     /// Replaces row and column `k` by the identity's (a pinned unknown).
     fn pin(&mut self, k: usize) {
         for i in 0..self.rows.len() {
@@ -468,11 +464,12 @@ impl<T: Real> Profile<T> {
     fn solve(&self, b: &mut [T]) {
         let n = self.rows.len();
         for i in 0..n {
+            let first = self.first[i];
             let mut sum = b[i].clone();
-            for k in self.first[i]..i {
-                sum -= &(self.get(i, k).expect("in profile").clone() * &b[k]);
+            for (l, x) in self.rows[i][..i - first].iter().zip(&b[first..i]) {
+                sum -= &(l.clone() * x);
             }
-            b[i] = sum / &self.rows[i][i - self.first[i]];
+            b[i] = sum / &self.rows[i][i - first];
         }
         for i in (0..n).rev() {
             b[i] = b[i].clone() / &self.rows[i][i - self.first[i]];
