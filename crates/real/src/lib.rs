@@ -168,6 +168,21 @@ pub trait Real:
     fn square(&self) -> Self {
         self.clone() * self
     }
+
+    /// x ← √x in place (no allocation for [`Mp`]); the same value as [`sqrt`](Real::sqrt).
+    fn sqrt_assign(&mut self) {
+        *self = self.sqrt();
+    }
+
+    /// x ← |x| in place (no allocation for [`Mp`]).
+    fn abs_assign(&mut self) {
+        *self = self.abs();
+    }
+
+    /// x ← −x in place (no allocation for [`Mp`]; exact).
+    fn negate(&mut self) {
+        *self = -self.clone();
+    }
 }
 
 #[cfg(test)]

@@ -363,6 +363,15 @@ impl<const BITS: u32> Real for Mp<BITS> {
     fn sqrt(&self) -> Self {
         Self(self.0.clone().sqrt())
     }
+    fn sqrt_assign(&mut self) {
+        self.0.sqrt_mut();
+    }
+    fn abs_assign(&mut self) {
+        self.0.abs_mut();
+    }
+    fn negate(&mut self) {
+        rug::ops::NegAssign::neg_assign(&mut self.0);
+    }
     fn cbrt(&self) -> Self {
         Self(self.0.clone().cbrt())
     }
