@@ -86,6 +86,16 @@ impl NumericalFlux for HllDavis {
     fn flux<T: Real>(&self, left: &State<T>, right: &State<T>, g: &T) -> Flux<T> {
         flux_hll_davis(left, right, g)
     }
+    fn flux_into<T: Real>(
+        &self,
+        left: &State<T>,
+        right: &State<T>,
+        g: &T,
+        scratch: &mut crate::FluxScratch<T>,
+        out: &mut Flux<T>,
+    ) {
+        crate::flux_hll_davis_into(left, right, g, scratch, out)
+    }
 }
 
 /// [`flux_hll_einfeldt`] as a [`NumericalFlux`].

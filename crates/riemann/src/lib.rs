@@ -32,12 +32,14 @@
 
 mod exact;
 mod hll;
+mod inplace;
 mod kind;
 mod roe;
 mod rusanov;
 
 pub use exact::{flux_godunov, solve_exact, ExactSolution, Godunov, Wave};
 pub use hll::{flux_hll_davis, flux_hll_einfeldt, HllDavis, HllEinfeldt};
+pub use inplace::{flux_hll_davis_into, flux_rusanov_into, FluxScratch};
 pub use kind::{FluxKind, UnknownFlux};
 pub use roe::{flux_roe, Roe};
 pub use rusanov::{flux_rusanov, Rusanov};
@@ -146,6 +148,21 @@ pub trait NumericalFlux: Copy + Debug + Send + Sync {
 
     /// The interface flux between `left` and `right` (left at smaller x), gravity `g`.
     fn flux<T: Real>(&self, left: &State<T>, right: &State<T>, g: &T) -> Flux<T>;
+
+    /// The same flux written into `out`, using `scratch` for temporaries: the hot-loop
+    /// form. Must give the same bits as [`flux`](Self::flux). The default calls `flux`
+    /// (allocating for MPFR types); HLL (Davis) and Rusanov compute in place.
+    fn flux_into<T: Real>(
+        &self,
+        left: &State<T>,
+        right: &State<T>,
+        g: &T,
+        scratch: &mut FluxScratch<T>,
+        out: &mut Flux<T>,
+    ) {
+        let _ = scratch;
+        *out = self.flux(left, right, g);
+    }
 }
 
 /// ½(F_L + F_R) − ½ D, the central form every symmetric flux here is written in: it returns

@@ -34,4 +34,14 @@ impl NumericalFlux for Rusanov {
     fn flux<T: Real>(&self, left: &State<T>, right: &State<T>, g: &T) -> Flux<T> {
         flux_rusanov(left, right, g)
     }
+    fn flux_into<T: Real>(
+        &self,
+        left: &State<T>,
+        right: &State<T>,
+        g: &T,
+        scratch: &mut crate::FluxScratch<T>,
+        out: &mut Flux<T>,
+    ) {
+        crate::flux_rusanov_into(left, right, g, scratch, out)
+    }
 }

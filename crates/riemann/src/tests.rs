@@ -93,6 +93,33 @@ fn positivity<T: Real>(states: [(f64, f64); 3]) {
     }
 }
 
+/// `flux_into` (in place, reused storage) gives the bits of `flux`, for every flux, with
+/// the storage reused across calls (a stale value must not leak into the next pair).
+fn in_place_matches<T: Real>(states: [(f64, f64); 3]) {
+    let states = states.map(|(h, u)| state::<T>(h, u));
+    let g = g::<T>();
+    with_flux_kinds(|kind| {
+        wbsph_riemann_with_flux(kind, &states, &g);
+    });
+}
+
+fn with_flux_kinds(mut body: impl FnMut(FluxKind)) {
+    for kind in fluxes() {
+        body(kind);
+    }
+}
+
+fn wbsph_riemann_with_flux<T: Real>(kind: FluxKind, states: &[State<T>; 3], g: &T) {
+    with_flux!(kind, f => {
+        let mut scratch = FluxScratch::new();
+        let mut out = Flux::zero();
+        for (l, r) in [(0, 1), (1, 2), (2, 0), (1, 1)] {
+            f.flux_into(&states[l], &states[r], g, &mut scratch, &mut out);
+            assert_eq!(out, f.flux(&states[l], &states[r], g), "{kind} {l} {r}");
+        }
+    })
+}
+
 fn depth() -> impl Strategy<Value = f64> {
     prop_oneof![1e-3f64..10.0, 1e-8f64..1e-3]
 }
@@ -120,6 +147,15 @@ macro_rules! generic_flux_tests {
                 runner(128)
                     .run(&(depth(), -8.0f64..8.0, depth(), -8.0f64..8.0), |(a, b, c, d)| {
                         run(|| { mirror_symmetry::<T>(a, b, c, d); Ok(()) })
+                    })
+                    .unwrap();
+            }
+            #[test]
+            fn in_place_is_bitwise_the_same() {
+                let s = (prop_oneof![Just(0.0f64), depth()], -8.0f64..8.0);
+                runner(256)
+                    .run(&[s.clone(), s.clone(), s], |states| {
+                        run(|| { in_place_matches::<T>(states); Ok(()) })
                     })
                     .unwrap();
             }
