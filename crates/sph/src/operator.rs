@@ -4,7 +4,7 @@ use rayon::prelude::*;
 use thiserror::Error;
 use wbsph_kernels::Kernel;
 use wbsph_real::Real;
-use wbsph_riemann::{NumericalFlux, State};
+use wbsph_riemann::{Flux, FluxScratch, NumericalFlux, State};
 
 /// Why a [`HybridSph`] operator could not be built.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
@@ -100,6 +100,20 @@ impl<T: Real> Sums<T> {
 }
 
 impl<T: Real> Sums<T> {
+    /// Sets every sum to zero in place.
+    fn reset(&mut self, zero: &T) {
+        for v in [
+            &mut self.mass_flux,
+            &mut self.momentum_flux,
+            &mut self.fraction_squared,
+            &mut self.fraction_excess,
+            &mut self.source_upwind,
+            &mut self.bottom_excess,
+        ] {
+            v.clone_from(zero);
+        }
+    }
+
     /// Adds one pair's terms, seen from its left (`+a`) or right (`−a`) particle.
     fn add(&mut self, t: &PairTerms<T>, left: bool) {
         if left {
@@ -152,7 +166,8 @@ fn max_speed<'a, T: Real>(terms: impl Iterator<Item = &'a PairTerms<T>>, zero: &
     })
 }
 
-/// Constants of an evaluation, made once on the calling thread.
+/// Constants of an evaluation, made once on the thread that made the workspace.
+#[derive(Debug, Clone)]
 struct Constants<T> {
     half_g: T,
     two: T,
@@ -180,6 +195,12 @@ pub struct Evaluation<T> {
     sums: Vec<Sums<T>>,
     /// One pair's terms in the serial loop.
     scratch: PairTerms<T>,
+    /// The serial loop's flux, its temporaries and two for the finish: reused, so that an
+    /// MPFR evaluation allocates nothing.
+    flux: Flux<T>,
+    flux_scratch: FluxScratch<T>,
+    temporaries: [T; 2],
+    constants: Constants<T>,
     dh: Vec<T>,
     dq: Vec<T>,
     x_bar: Vec<T>,
@@ -188,7 +209,7 @@ pub struct Evaluation<T> {
 
 impl<T: Real> Evaluation<T> {
     /// Storage for `len` particles and `pairs` per-pair records (0 for serial evaluation).
-    fn new(len: usize, pairs: usize) -> Self {
+    fn new(len: usize, pairs: usize, gravity: &T) -> Self {
         let node = Node {
             surface: State::from_depth_velocity(T::zero(), T::zero()),
             fraction: T::zero(),
@@ -215,6 +236,14 @@ impl<T: Real> Evaluation<T> {
             dq: vec![T::zero(); len],
             x_bar: vec![T::zero(); len],
             max_speed: T::zero(),
+            flux: Flux::zero(),
+            flux_scratch: FluxScratch::new(),
+            temporaries: [T::zero(), T::zero()],
+            constants: Constants {
+                half_g: gravity.clone() / T::from_int(2),
+                two: T::from_int(2),
+                zero: T::zero(),
+            },
         }
     }
 
@@ -351,7 +380,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         } else {
             0
         };
-        Evaluation::new(self.graph.cloud.len(), per_pair)
+        Evaluation::new(self.graph.cloud.len(), per_pair, &self.gravity)
     }
 
     /// Evaluates on rayon's current thread pool once there are at least `min_pairs` pairs
@@ -377,134 +406,156 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             "state length != cloud length"
         );
         assert!(eval.nodes.len() == n, "evaluation made for another cloud");
-        // Constants are made here, on the calling thread: an `MpDyn` worker thread may have
-        // no precision of its own.
-        let zero = T::zero();
-        let constants = Constants {
-            half_g: self.gravity.clone() / T::from_int(2),
-            two: T::from_int(2),
-            zero: zero.clone(),
-        };
         let parallel = self
             .parallel_from
             .is_some_and(|min| self.graph.pairs.len() >= min)
             && rayon::current_num_threads() > 1;
-
-        let prepare = |(i, node): (usize, &mut Node<T>)| {
-            let free_surface = h[i].clone() + &z[i];
-            node.fraction = h[i].clone() / &free_surface;
-            let velocity = if h[i] > constants.zero {
-                q[i].clone() / &h[i]
-            } else {
-                constants.zero.clone()
-            };
-            node.surface = State::from_depth_velocity(free_surface, velocity);
-            node.bottom.clone_from(&z[i]);
-        };
-        if parallel {
-            eval.nodes.par_iter_mut().enumerate().for_each(prepare);
-        } else {
-            eval.nodes.iter_mut().enumerate().for_each(prepare);
-        }
-
         if parallel && eval.terms.len() != self.graph.pairs.len() {
             // Per-pair storage only for parallel evaluation, made on first use.
             eval.terms
                 .resize(self.graph.pairs.len(), eval.scratch.clone());
         }
-        let nodes = &eval.nodes;
+        // Constants were made with the workspace, on a thread with a precision (an `MpDyn`
+        // worker thread may have none of its own). All storage is reused: a serial MPFR
+        // evaluation allocates nothing.
+        let Evaluation {
+            nodes,
+            terms,
+            sums,
+            scratch,
+            flux,
+            flux_scratch,
+            temporaries,
+            constants,
+            dh,
+            dq,
+            x_bar,
+            max_speed,
+        } = eval;
+        let constants = &*constants;
+        let zero = &constants.zero;
+
+        // V_i = (H_i, u_i, H_i u_i), X̃_i = h_i/H_i, Z_i, computed in place.
+        let prepare = |(i, node): (usize, &mut Node<T>)| {
+            let surface = &mut node.surface;
+            surface.h.clone_from(&h[i]);
+            surface.h += &z[i];
+            node.fraction.clone_from(&h[i]);
+            node.fraction /= &surface.h;
+            if h[i] > *zero {
+                surface.u.clone_from(&q[i]);
+                surface.u /= &h[i];
+            } else {
+                surface.u.clone_from(zero);
+            }
+            surface.q.clone_from(&surface.h);
+            surface.q *= &surface.u;
+            node.bottom.clone_from(&z[i]);
+        };
+        if parallel {
+            nodes.par_iter_mut().enumerate().for_each(prepare);
+        } else {
+            nodes.iter_mut().enumerate().for_each(prepare);
+        }
+        let nodes = &*nodes;
+
         if parallel {
             // Pass 1: every pair's flux and terms, once, in parallel.
             let pair_terms = |(pair, terms): (&Pair<T>, &mut PairTerms<T>)| {
-                self.pair_terms(
-                    pair,
-                    &nodes[pair.left],
-                    &nodes[pair.right],
-                    &constants.zero,
-                    terms,
-                )
+                let (l, r) = (&nodes[pair.left], &nodes[pair.right]);
+                let flux = self.flux.flux(&l.surface, &r.surface, &self.gravity);
+                self.pair_terms(pair, l, r, &flux, zero, terms)
             };
             self.graph
                 .pairs
                 .par_iter()
-                .zip(eval.terms.par_iter_mut())
+                .zip(terms.par_iter_mut())
                 .for_each(pair_terms);
-            eval.max_speed = max_speed(eval.terms.iter(), &zero);
+            *max_speed = self::max_speed(terms.iter(), zero);
             // Pass 2: each real particle gathers its pairs in increasing pair order, the
             // order in which the serial loop below adds them: the same bits either way.
-            let terms = &eval.terms;
-            let outputs = eval
-                .dh
+            let terms = &*terms;
+            let outputs = dh
                 .par_iter_mut()
-                .zip(eval.dq.par_iter_mut())
-                .zip(eval.x_bar.par_iter_mut());
+                .zip(dq.par_iter_mut())
+                .zip(x_bar.par_iter_mut());
             outputs.enumerate().for_each(|(i, ((dh, dq), x_bar))| {
-                let mut sums = Sums::zero_like(&constants.zero);
+                let mut sums = Sums::zero_like(zero);
                 for &(k, left) in self.graph.incident(i) {
                     sums.add(&terms[k], left);
                 }
-                self.finish(i, &sums, nodes, &constants, dh, dq, x_bar);
+                let mut temporaries = [zero.clone(), zero.clone()];
+                self.finish(i, &sums, nodes, constants, &mut temporaries, dh, dq, x_bar);
             });
         } else {
             // One pass: each pair's terms are added to its real particles as they come.
-            for s in eval.sums.iter_mut() {
-                *s = Sums::zero_like(&zero);
+            for s in sums.iter_mut() {
+                s.reset(zero);
             }
-            let scratch = &mut eval.scratch;
-            let mut speed = zero.clone();
+            max_speed.clone_from(zero);
             for pair in &self.graph.pairs {
-                self.pair_terms(pair, &nodes[pair.left], &nodes[pair.right], &zero, scratch);
-                if scratch.max_speed > speed {
-                    speed = scratch.max_speed.clone();
+                let (l, r) = (&nodes[pair.left], &nodes[pair.right]);
+                self.flux
+                    .flux_into(&l.surface, &r.surface, &self.gravity, flux_scratch, flux);
+                self.pair_terms(pair, l, r, flux, zero, scratch);
+                if scratch.max_speed > *max_speed {
+                    max_speed.clone_from(&scratch.max_speed);
                 }
                 if self.graph.cloud.is_real(pair.left) {
-                    eval.sums[pair.left].add(scratch, true);
+                    sums[pair.left].add(scratch, true);
                 }
                 if self.graph.cloud.is_real(pair.right) {
-                    eval.sums[pair.right].add(scratch, false);
+                    sums[pair.right].add(scratch, false);
                 }
             }
-            eval.max_speed = speed;
-            let outputs = eval
-                .dh
-                .iter_mut()
-                .zip(eval.dq.iter_mut())
-                .zip(eval.x_bar.iter_mut());
+            let outputs = dh.iter_mut().zip(dq.iter_mut()).zip(x_bar.iter_mut());
             for (i, ((dh, dq), x_bar)) in outputs.enumerate() {
-                self.finish(i, &eval.sums[i], nodes, &constants, dh, dq, x_bar);
+                self.finish(i, &sums[i], nodes, constants, temporaries, dh, dq, x_bar);
             }
         }
     }
 
-    /// The flux of one pair and what it adds to its two particles (pass 1).
+    /// What one pair adds to its two particles, from its flux (in place).
     fn pair_terms(
         &self,
         pair: &Pair<T>,
         node_l: &Node<T>,
         node_r: &Node<T>,
+        flux: &Flux<T>,
         zero: &T,
         out: &mut PairTerms<T>,
     ) {
-        let flux = self
-            .flux
-            .flux(&node_l.surface, &node_r.surface, &self.gravity);
         // Upwind particle for the pair's mass flux; a tie (lake at rest) goes left.
         let up = if flux.mass >= *zero { node_l } else { node_r };
         let (x_up, z_up) = (&up.fraction, &up.bottom);
         let a = &pair.weight;
-        let ax = a.clone() * x_up;
-        out.mass = ax.clone() * &flux.mass;
-        out.momentum = ax.clone() * &flux.momentum;
-        out.fraction_squared = ax.clone() * x_up;
-        out.source_upwind = ax * &up.surface.h * z_up;
-        out.excess_left = a.clone() * (x_up.clone() - &node_l.fraction);
-        out.excess_right = a.clone() * (x_up.clone() - &node_r.fraction);
-        out.bottom_left = a.clone() * (z_up.clone() - &node_l.bottom);
-        out.bottom_right = a.clone() * (z_up.clone() - &node_r.bottom);
-        out.max_speed = flux.max_speed;
+        // a X_ij, held in `fraction_squared` until the last use.
+        let ax = &mut out.fraction_squared;
+        ax.clone_from(a);
+        *ax *= x_up;
+        out.mass.clone_from(ax);
+        out.mass *= &flux.mass;
+        out.momentum.clone_from(ax);
+        out.momentum *= &flux.momentum;
+        out.source_upwind.clone_from(ax);
+        out.source_upwind *= &up.surface.h;
+        out.source_upwind *= z_up;
+        *ax *= x_up;
+        for (target, value, own) in [
+            (&mut out.excess_left, x_up, &node_l.fraction),
+            (&mut out.excess_right, x_up, &node_r.fraction),
+            (&mut out.bottom_left, z_up, &node_l.bottom),
+            (&mut out.bottom_right, z_up, &node_r.bottom),
+        ] {
+            // a (v_ij − v_own)
+            target.clone_from(value);
+            *target -= own;
+            *target *= a;
+        }
+        out.max_speed.clone_from(&flux.max_speed);
     }
 
-    /// Turns particle `i`'s sums into dh_i/dt, dq_i/dt and X̄_i (0 at ghosts).
+    /// Turns particle `i`'s sums into dh_i/dt, dq_i/dt and X̄_i (0 at ghosts), in place.
     #[allow(clippy::too_many_arguments)]
     fn finish(
         &self,
@@ -512,31 +563,42 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         s: &Sums<T>,
         nodes: &[Node<T>],
         c: &Constants<T>,
+        [source, centred]: &mut [T; 2],
         dh: &mut T,
         dq: &mut T,
-        x_bar_out: &mut T,
+        x_bar: &mut T,
     ) {
         if !self.graph.cloud.is_real(i) {
-            *dh = c.zero.clone();
-            *dq = c.zero.clone();
-            *x_bar_out = c.zero.clone();
+            dh.clone_from(&c.zero);
+            dq.clone_from(&c.zero);
+            x_bar.clone_from(&c.zero);
             return;
         }
         let x_tilde = &nodes[i].fraction;
         let h_bar = &nodes[i].surface.h;
         // Corrected (9); a zero denominator leaves X̄ free (NOTES.md §2): take X̃_i.
-        let x_bar = if s.fraction_excess == c.zero {
-            x_tilde.clone()
+        if s.fraction_excess == c.zero {
+            x_bar.clone_from(x_tilde);
         } else {
-            s.fraction_squared.clone() / &s.fraction_excess / &c.two
-        };
+            x_bar.clone_from(&s.fraction_squared);
+            *x_bar /= &s.fraction_excess;
+            *x_bar /= &c.two;
+        }
         // (8) as g/2 Σ a X H Z − g H̄ X̄ Σ a (Z_ij − Z_i): see the type's documentation.
-        let source = c.half_g.clone() * &s.source_upwind
-            - self.gravity.clone() * h_bar * &x_bar * &s.bottom_excess;
+        source.clone_from(&c.half_g);
+        *source *= &s.source_upwind;
+        centred.clone_from(&self.gravity);
+        *centred *= h_bar;
+        *centred *= &*x_bar;
+        *centred *= &s.bottom_excess;
+        *source -= &*centred;
         let volume = &self.graph.cloud.volumes()[i];
-        *dh = -(s.mass_flux.clone() / volume);
-        *dq = (source - &s.momentum_flux) / volume;
-        *x_bar_out = x_bar;
+        dh.clone_from(&s.mass_flux);
+        *dh /= volume;
+        dh.negate();
+        *source -= &s.momentum_flux;
+        *source /= volume;
+        dq.clone_from(source);
     }
 }
 

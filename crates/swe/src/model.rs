@@ -486,19 +486,33 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
                 Side::Left => (&self.left, &left_state),
                 Side::Right => (&self.right, &right_state),
             };
-            let (gh, gq) = match (boundary, state) {
-                (_, Some((bh, bq))) => (bh.clone(), bq.clone()),
-                (Boundary::Wall, None) => (h[ghost.source].clone(), -q[ghost.source].clone()),
-                _ => (h[ghost.source].clone(), q[ghost.source].clone()),
-            };
-            h[ghost.index] = gh;
-            q[ghost.index] = gq;
+            match state {
+                Some((bh, bq)) => {
+                    h[ghost.index].clone_from(bh);
+                    q[ghost.index].clone_from(bq);
+                }
+                None => {
+                    // Copied in place (no allocation for MPFR types): a ghost is never its
+                    // own source.
+                    copy_within(h, ghost.source, ghost.index);
+                    copy_within(q, ghost.source, ghost.index);
+                    if matches!(boundary, Boundary::Wall) {
+                        q[ghost.index].negate();
+                    }
+                }
+            }
         }
     }
 
     /// The imposed (h_b, q_b) of an inflow or subcritical outflow side, from the state of
     /// the nearest real particle `n`; `None` where ghosts copy their source.
     fn boundary_state(&self, side: Side, n: usize, h: &[T], q: &[T]) -> Option<(T, T)> {
+        if !matches!(
+            self.boundary(side),
+            Boundary::Inflow { .. } | Boundary::Outflow { .. }
+        ) {
+            return None;
+        }
         let g = self.gravity();
         let zero = T::zero();
         if h[n] <= zero {
@@ -521,5 +535,16 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
             }
             _ => None,
         }
+    }
+}
+
+/// `values[to] ← values[from]` by `clone_from` (reusing `values[to]`'s storage).
+fn copy_within<T: Clone>(values: &mut [T], from: usize, to: usize) {
+    if from < to {
+        let (head, tail) = values.split_at_mut(to);
+        tail[0].clone_from(&head[from]);
+    } else {
+        let (head, tail) = values.split_at_mut(from);
+        head[to].clone_from(&tail[0]);
     }
 }

@@ -36,6 +36,13 @@ pub struct Simulation<T: Real, O: SpatialOperator<T>> {
     last_dt: T,
     cfl: T,
     integrator: Integrator,
+    /// The stage weights (a, b) of the integrator at the type's precision, −Z_i at the real
+    /// particles (for the H > 0 check without a sum) and step temporaries: a step of an MPFR
+    /// simulation allocates nothing.
+    stage_weights: Vec<(T, T)>,
+    negated_bottom: Vec<T>,
+    temporaries: [T; 3],
+    zero: T,
 }
 
 impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
@@ -67,7 +74,22 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             .map(|(h, z)| h.clone() + z)
             .collect();
         let eval = model.operator().workspace();
+        let stage_weights = integrator
+            .stages()
+            .iter()
+            .map(|&(keep, fresh, denominator)| {
+                (
+                    T::from_ratio(keep, denominator),
+                    T::from_ratio(fresh, denominator),
+                )
+            })
+            .collect();
+        let negated_bottom = model.bottom().iter().map(|z| -z.clone()).collect();
         Ok(Self {
+            stage_weights,
+            negated_bottom,
+            temporaries: [T::zero(), T::zero(), T::zero()],
+            zero: T::zero(),
             h_start: h_cloud.clone(),
             q_start: q_cloud.clone(),
             h: h_cloud,
@@ -210,6 +232,13 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
 
     /// One time step, shortened to land exactly on `t_end`. Returns Δt.
     pub fn step(&mut self, t_end: &T) -> Result<T, SimulationError> {
+        self.advance(t_end)?;
+        Ok(self.last_dt.clone())
+    }
+
+    /// [`step`](Self::step) without returning Δt (which would be a copy, an allocation for
+    /// MPFR types): [`last_dt`](Self::last_dt) has it.
+    pub fn advance(&mut self, t_end: &T) -> Result<(), SimulationError> {
         if !(t_end.is_finite() && *t_end > self.time) {
             return Err(SimulationError::EndTime {
                 end: t_end.to_string(),
@@ -221,9 +250,11 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             self.h_start[i].clone_from(&self.h[i]);
             self.q_start[i].clone_from(&self.q[i]);
         }
-        let remaining = t_end.clone() - &self.time;
-        let mut dt = T::zero();
-        for (stage, &(keep, fresh, denominator)) in self.integrator.stages().iter().enumerate() {
+        let [remaining, dt, update] = &mut self.temporaries;
+        remaining.clone_from(t_end);
+        *remaining -= &self.time;
+        let stages = self.integrator.stages();
+        for (stage, &(keep, ..)) in stages.iter().enumerate() {
             self.model.fill_ghosts(&mut self.h, &mut self.q);
             self.model.operator().evaluate(
                 &self.h,
@@ -233,60 +264,76 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             );
             if stage == 0 {
                 let speed = self.eval.max_speed();
-                if !(*speed > T::zero()) {
+                if !(*speed > self.zero) {
                     return Err(SimulationError::NoWaveSpeed {
                         time: self.time.to_string(),
                     });
                 }
-                let cfl_dt = self.cfl.clone() * self.model.operator().cfl_length() / speed;
-                dt = cfl_dt.min(remaining.clone());
+                // Δt = min(CFL δ / λ, t_end − t)
+                dt.clone_from(&self.cfl);
+                *dt *= self.model.operator().cfl_length();
+                *dt /= speed;
+                if *remaining < *dt {
+                    dt.clone_from(remaining);
+                }
             }
             // U ← a U⁰ + b (U + Δt L(U)), a = keep/denominator, b = fresh/denominator.
-            let a = T::from_ratio(keep, denominator);
-            let b = T::from_ratio(fresh, denominator);
-            for i in real.clone() {
-                let h_new = self.h[i].clone() + dt.clone() * &self.eval.dh()[i];
-                let q_new = self.q[i].clone() + dt.clone() * &self.eval.dq()[i];
-                if keep == 0 {
-                    self.h[i] = h_new;
-                    self.q[i] = q_new;
-                } else {
-                    self.h[i] = a.clone() * &self.h_start[i] + b.clone() * h_new;
-                    self.q[i] = a.clone() * &self.q_start[i] + b.clone() * q_new;
+            let (a, b) = &self.stage_weights[stage];
+            let rates = (self.eval.dh(), self.eval.dq());
+            for (values, (start, rate)) in [
+                (&mut self.h, (&self.h_start, rates.0)),
+                (&mut self.q, (&self.q_start, rates.1)),
+            ] {
+                for i in real.clone() {
+                    update.clone_from(dt);
+                    *update *= &rate[i];
+                    values[i] += &*update;
+                    if keep != 0 {
+                        values[i] *= b;
+                        update.clone_from(a);
+                        *update *= &start[i];
+                        values[i] += &*update;
+                    }
                 }
             }
         }
-        let next_time = if dt == remaining {
-            t_end.clone()
-        } else {
-            self.time.clone() + &dt
-        };
-        if let Some(error) = self.check_state(&next_time) {
+        let reached_end = *dt == *remaining;
+        if let Some(error) = self.check_state(reached_end.then_some(t_end)) {
             for i in real {
                 self.h[i].clone_from(&self.h_start[i]);
                 self.q[i].clone_from(&self.q_start[i]);
             }
             return Err(error);
         }
-        self.time = next_time;
+        let [_, dt, _] = &self.temporaries;
+        if reached_end {
+            self.time.clone_from(t_end);
+        } else {
+            self.time += dt;
+        }
         self.steps += 1;
-        self.last_dt = dt.clone();
-        Ok(dt)
+        self.last_dt.clone_from(dt);
+        Ok(())
     }
 
-    /// The first invalid particle of the new state, as a blow-up error.
-    fn check_state(&self, time: &T) -> Option<SimulationError> {
-        let z = self.model.bottom();
+    /// The first invalid particle of the new state, as a blow-up error; `end` is the time
+    /// reached if it is the end time (else t + Δt, formed only for the message).
+    fn check_state(&self, end: Option<&T>) -> Option<SimulationError> {
         let x = self.model.particles().positions();
         for (i, (h, q)) in self.depth().iter().zip(self.discharge()).enumerate() {
+            // h + z ≤ 0 ⇔ h ≤ −z: a non-zero exact sum never rounds to 0.
             let reason = if !h.is_finite() || !q.is_finite() {
                 "not finite"
-            } else if *h < T::zero() {
+            } else if *h < self.zero {
                 "negative depth"
-            } else if h.clone() + &z[i] <= T::zero() {
+            } else if *h <= self.negated_bottom[i] {
                 "free surface H = h + z not positive"
             } else {
                 continue;
+            };
+            let time = match end {
+                Some(t) => t.clone(),
+                None => self.time.clone() + &self.temporaries[1],
             };
             return Some(SimulationError::Blowup {
                 step: self.steps + 1,
@@ -315,7 +362,7 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             });
         }
         while self.time < *t_end {
-            self.step(t_end)?;
+            self.advance(t_end)?;
             observer(self).map_err(|reason| SimulationError::Stopped {
                 time: self.time.to_string(),
                 reason,
