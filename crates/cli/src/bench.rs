@@ -47,11 +47,11 @@ fn measure<T: Real>(
     let (h, q) = case.initial_state(model.particles().positions(), model.bottom());
     let mut sim = Simulation::new(model, h, Some(q), T::from_ratio(1, 2), Integrator::Euler)?;
     let end = T::from_int(1_000_000_000); // never reached: the budget stops the loop
-    sim.step(&end)?; // warm-up
+    sim.advance(&end)?; // warm-up
     let clock = Instant::now();
     let mut steps = 0u64;
     while steps < 3 || clock.elapsed() < budget {
-        sim.step(&end)?;
+        sim.advance(&end)?;
         steps += 1;
     }
     let seconds = clock.elapsed().as_secs_f64();

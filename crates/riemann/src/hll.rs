@@ -96,6 +96,17 @@ impl NumericalFlux for HllDavis {
     ) {
         crate::flux_hll_davis_into(left, right, g, scratch, out)
     }
+    fn flux_into_with_celerities<T: Real>(
+        &self,
+        left: &State<T>,
+        right: &State<T>,
+        celerities: (&T, &T),
+        g: &T,
+        scratch: &mut crate::FluxScratch<T>,
+        out: &mut Flux<T>,
+    ) {
+        crate::flux_hll_davis_with_celerities(left, right, celerities, g, scratch, out)
+    }
 }
 
 /// [`flux_hll_einfeldt`] as a [`NumericalFlux`].

@@ -10,6 +10,9 @@ use wbsph_real::Real;
 #[derive(Debug, Clone)]
 pub struct FluxScratch<T> {
     pub(crate) t: [T; 12],
+    /// The two celerities, when the caller does not give them.
+    pub(crate) cl: T,
+    pub(crate) cr: T,
     pub(crate) two: T,
     pub(crate) half: T,
     pub(crate) zero: T,
@@ -26,6 +29,8 @@ impl<T: Real> FluxScratch<T> {
     pub fn new() -> Self {
         Self {
             t: core::array::from_fn(|_| T::zero()),
+            cl: T::zero(),
+            cr: T::zero(),
             two: T::from_int(2),
             half: T::from_ratio(1, 2),
             zero: T::zero(),
@@ -51,11 +56,12 @@ pub(crate) fn celerity_into<T: Real>(state: &State<T>, g: &T, c: &mut T) {
     c.sqrt_assign();
 }
 
-/// (mass, momentum) ← F(U) = (q, q u + g h²/2), `tmp` a temporary.
+/// (mass, momentum) ← F(U) = (q, q u + g h²/2), `tmp` a temporary. Halving is a
+/// multiplication by ½: the same correctly rounded value as a division by 2, and cheaper.
 pub(crate) fn physical_flux_into<T: Real>(
     state: &State<T>,
     g: &T,
-    two: &T,
+    half: &T,
     mass: &mut T,
     momentum: &mut T,
     tmp: &mut T,
@@ -64,7 +70,7 @@ pub(crate) fn physical_flux_into<T: Real>(
     tmp.clone_from(g);
     *tmp *= &state.h;
     *tmp *= &state.h;
-    *tmp /= two;
+    *tmp *= half;
     momentum.clone_from(&state.q);
     *momentum *= &state.u;
     *momentum += &*tmp;
@@ -76,19 +82,20 @@ pub(crate) fn central_minus_dissipation_into<T: Real>(
     left: &State<T>,
     right: &State<T>,
     g: &T,
-    scratch: &mut FluxScratch<T>,
+    t: &mut [T; 12],
+    half: &T,
     out: &mut Flux<T>,
 ) {
-    let [ml, pl, mr, pr, tmp, ..] = &mut scratch.t;
-    physical_flux_into(left, g, &scratch.two, ml, pl, tmp);
-    physical_flux_into(right, g, &scratch.two, mr, pr, tmp);
+    let [ml, pl, mr, pr, tmp, ..] = t;
+    physical_flux_into(left, g, half, ml, pl, tmp);
+    physical_flux_into(right, g, half, mr, pr, tmp);
     // (ml + mr − d) · ½, as the value form computes it.
     *ml += &*mr;
     *ml -= &out.mass;
-    *ml *= &scratch.half;
+    *ml *= half;
     *pl += &*pr;
     *pl -= &out.momentum;
-    *pl *= &scratch.half;
+    *pl *= half;
     core::mem::swap(&mut out.mass, ml);
     core::mem::swap(&mut out.momentum, pl);
 }
@@ -112,55 +119,86 @@ pub fn flux_hll_davis_into<T: Real>(
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let [cl, cr, sl, sr, a, b, ml, pl, mr, pr, tmp, ..] = &mut scratch.t;
-    celerity_into(left, g, cl);
-    celerity_into(right, g, cr);
+    celerity_into(left, g, &mut scratch.cl);
+    celerity_into(right, g, &mut scratch.cr);
+    let FluxScratch {
+        t,
+        cl,
+        cr,
+        two,
+        half,
+        zero,
+    } = scratch;
+    hll_davis_core(left, right, cl, cr, g, t, [two, half, zero], out);
+}
+
+/// [`flux_hll_davis_into`] with the celerities c_L = √(g h_L), c_R = √(g h_R) given (a
+/// caller that has them per particle saves two square roots per pair): the same bits.
+pub fn flux_hll_davis_with_celerities<T: Real>(
+    left: &State<T>,
+    right: &State<T>,
+    (cl, cr): (&T, &T),
+    g: &T,
+    scratch: &mut FluxScratch<T>,
+    out: &mut Flux<T>,
+) {
+    let FluxScratch {
+        t, two, half, zero, ..
+    } = scratch;
+    hll_davis_core(left, right, cl, cr, g, t, [two, half, zero], out);
+}
+
+#[allow(clippy::too_many_arguments)]
+fn hll_davis_core<T: Real>(
+    left: &State<T>,
+    right: &State<T>,
+    cl: &T,
+    cr: &T,
+    g: &T,
+    t: &mut [T; 12],
+    [two, half, zero]: [&T; 3],
+    out: &mut Flux<T>,
+) {
+    let [width, upwinding, sl, sr, a, b, ml, pl, mr, pr, tmp, _] = t;
     a.clone_from(&left.u);
-    *a -= &*cl;
+    *a -= cl;
     b.clone_from(&right.u);
-    *b -= &*cr;
+    *b -= cr;
     min_into(a, b, sl);
     a.clone_from(&left.u);
-    *a += &*cl;
+    *a += cl;
     b.clone_from(&right.u);
-    *b += &*cr;
+    *b += cr;
     max_into(a, b, sr);
     a.clone_from(sl);
     a.abs_assign();
     b.clone_from(sr);
     b.abs_assign();
     max_into(a, b, &mut out.max_speed);
-    if *sl >= scratch.zero {
-        physical_flux_into(left, g, &scratch.two, &mut out.mass, &mut out.momentum, tmp);
+    if *sl >= *zero {
+        physical_flux_into(left, g, half, &mut out.mass, &mut out.momentum, tmp);
         return;
     }
-    if *sr <= scratch.zero {
-        physical_flux_into(
-            right,
-            g,
-            &scratch.two,
-            &mut out.mass,
-            &mut out.momentum,
-            tmp,
-        );
+    if *sr <= *zero {
+        physical_flux_into(right, g, half, &mut out.mass, &mut out.momentum, tmp);
         return;
     }
-    // width (cl), upwinding (cr), jump weight (a), as `flux_hll_with_speeds`.
-    cl.clone_from(sr);
-    *cl -= &*sl;
-    cr.clone_from(sr);
-    *cr += &*sl;
-    *cr /= &*cl;
+    // width, upwinding, jump weight (a), as `flux_hll_with_speeds`.
+    width.clone_from(sr);
+    *width -= &*sl;
+    upwinding.clone_from(sr);
+    *upwinding += &*sl;
+    *upwinding /= &*width;
     a.clone_from(sl);
     *a *= &*sr;
-    *a /= &*cl;
-    *a *= &scratch.two;
-    physical_flux_into(left, g, &scratch.two, ml, pl, tmp);
-    physical_flux_into(right, g, &scratch.two, mr, pr, tmp);
+    *a /= &*width;
+    *a *= two;
+    physical_flux_into(left, g, half, ml, pl, tmp);
+    physical_flux_into(right, g, half, mr, pr, tmp);
     // D_mass = upwinding (m_R − m_L) − jump (h_R − h_L), D_momentum alike with q.
     b.clone_from(mr);
     *b -= &*ml;
-    *b *= &*cr;
+    *b *= &*upwinding;
     tmp.clone_from(&right.h);
     *tmp -= &left.h;
     *tmp *= &*a;
@@ -168,17 +206,17 @@ pub fn flux_hll_davis_into<T: Real>(
     // ½(m_L + m_R − D_mass)
     *ml += &*mr;
     *ml -= &*b;
-    *ml *= &scratch.half;
+    *ml *= half;
     b.clone_from(pr);
     *b -= &*pl;
-    *b *= &*cr;
+    *b *= &*upwinding;
     tmp.clone_from(&right.q);
     *tmp -= &left.q;
     *tmp *= &*a;
     *b -= &*tmp;
     *pl += &*pr;
     *pl -= &*b;
-    *pl *= &scratch.half;
+    *pl *= half;
     out.mass.clone_from(ml);
     out.momentum.clone_from(pl);
 }
@@ -191,16 +229,44 @@ pub fn flux_rusanov_into<T: Real>(
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
+    celerity_into(left, g, &mut scratch.cl);
+    celerity_into(right, g, &mut scratch.cr);
+    let FluxScratch {
+        t, cl, cr, half, ..
+    } = scratch;
+    rusanov_core(left, right, (cl, cr), g, t, half, out);
+}
+
+/// [`flux_rusanov_into`] with the celerities given: the same bits.
+pub fn flux_rusanov_with_celerities<T: Real>(
+    left: &State<T>,
+    right: &State<T>,
+    celerities: (&T, &T),
+    g: &T,
+    scratch: &mut FluxScratch<T>,
+    out: &mut Flux<T>,
+) {
+    let FluxScratch { t, half, .. } = scratch;
+    rusanov_core(left, right, celerities, g, t, half, out);
+}
+
+fn rusanov_core<T: Real>(
+    left: &State<T>,
+    right: &State<T>,
+    (cl, cr): (&T, &T),
+    g: &T,
+    t: &mut [T; 12],
+    half: &T,
+    out: &mut Flux<T>,
+) {
     {
-        let [a, b, c, ..] = &mut scratch.t;
+        let [a, b, ..] = &mut *t;
         a.clone_from(&left.u);
         a.abs_assign();
-        celerity_into(left, g, c);
-        *a += &*c;
+        *a += cl;
         b.clone_from(&right.u);
         b.abs_assign();
-        celerity_into(right, g, c);
-        *b += &*c;
+        *b += cr;
         max_into(a, b, &mut out.max_speed);
     }
     out.mass.clone_from(&right.h);
@@ -209,5 +275,5 @@ pub fn flux_rusanov_into<T: Real>(
     out.momentum.clone_from(&right.q);
     out.momentum -= &left.q;
     out.momentum *= &out.max_speed;
-    central_minus_dissipation_into(left, right, g, scratch, out);
+    central_minus_dissipation_into(left, right, g, t, half, out);
 }

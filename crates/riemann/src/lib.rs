@@ -39,7 +39,10 @@ mod rusanov;
 
 pub use exact::{flux_godunov, solve_exact, ExactSolution, Godunov, Wave};
 pub use hll::{flux_hll_davis, flux_hll_einfeldt, HllDavis, HllEinfeldt};
-pub use inplace::{flux_hll_davis_into, flux_rusanov_into, FluxScratch};
+pub use inplace::{
+    flux_hll_davis_into, flux_hll_davis_with_celerities, flux_rusanov_into,
+    flux_rusanov_with_celerities, FluxScratch,
+};
 pub use kind::{FluxKind, UnknownFlux};
 pub use roe::{flux_roe, Roe};
 pub use rusanov::{flux_rusanov, Rusanov};
@@ -162,6 +165,23 @@ pub trait NumericalFlux: Copy + Debug + Send + Sync {
     ) {
         let _ = scratch;
         *out = self.flux(left, right, g);
+    }
+
+    /// [`flux_into`](Self::flux_into) with the celerities c = √(g h) of both states given,
+    /// for callers that compute them once per particle rather than twice per pair. Must give
+    /// the same bits as [`flux`](Self::flux) when `celerities` are √(g h_L), √(g h_R)
+    /// computed as `(g · h).sqrt()`. The default ignores them.
+    fn flux_into_with_celerities<T: Real>(
+        &self,
+        left: &State<T>,
+        right: &State<T>,
+        celerities: (&T, &T),
+        g: &T,
+        scratch: &mut FluxScratch<T>,
+        out: &mut Flux<T>,
+    ) {
+        let _ = celerities;
+        self.flux_into(left, right, g, scratch, out);
     }
 }
 

@@ -44,4 +44,15 @@ impl NumericalFlux for Rusanov {
     ) {
         crate::flux_rusanov_into(left, right, g, scratch, out)
     }
+    fn flux_into_with_celerities<T: Real>(
+        &self,
+        left: &State<T>,
+        right: &State<T>,
+        celerities: (&T, &T),
+        g: &T,
+        scratch: &mut crate::FluxScratch<T>,
+        out: &mut Flux<T>,
+    ) {
+        crate::flux_rusanov_with_celerities(left, right, celerities, g, scratch, out)
+    }
 }

@@ -113,9 +113,14 @@ fn wbsph_riemann_with_flux<T: Real>(kind: FluxKind, states: &[State<T>; 3], g: &
     with_flux!(kind, f => {
         let mut scratch = FluxScratch::new();
         let mut out = Flux::zero();
+        let celerity: Vec<T> = states.iter().map(|s| s.celerity(g)).collect();
         for (l, r) in [(0, 1), (1, 2), (2, 0), (1, 1)] {
+            let value = f.flux(&states[l], &states[r], g);
             f.flux_into(&states[l], &states[r], g, &mut scratch, &mut out);
-            assert_eq!(out, f.flux(&states[l], &states[r], g), "{kind} {l} {r}");
+            assert_eq!(out, value, "{kind} {l} {r}");
+            let c = (&celerity[l], &celerity[r]);
+            f.flux_into_with_celerities(&states[l], &states[r], c, g, &mut scratch, &mut out);
+            assert_eq!(out, value, "{kind} {l} {r}, celerities given");
         }
     })
 }

@@ -170,7 +170,7 @@ fn max_speed<'a, T: Real>(terms: impl Iterator<Item = &'a PairTerms<T>>, zero: &
 #[derive(Debug, Clone)]
 struct Constants<T> {
     half_g: T,
-    two: T,
+    half: T,
     zero: T,
 }
 
@@ -181,6 +181,8 @@ struct Node<T> {
     surface: State<T>,
     /// X̃_i = h_i/H_i.
     fraction: T,
+    /// √(g H_i): the flux's celerity, once per particle rather than twice per pair.
+    celerity: T,
     /// Z_i.
     bottom: T,
 }
@@ -213,6 +215,7 @@ impl<T: Real> Evaluation<T> {
         let node = Node {
             surface: State::from_depth_velocity(T::zero(), T::zero()),
             fraction: T::zero(),
+            celerity: T::zero(),
             bottom: T::zero(),
         };
         let z = T::zero();
@@ -241,7 +244,7 @@ impl<T: Real> Evaluation<T> {
             temporaries: [T::zero(), T::zero()],
             constants: Constants {
                 half_g: gravity.clone() / T::from_int(2),
-                two: T::from_int(2),
+                half: T::from_ratio(1, 2),
                 zero: T::zero(),
             },
         }
@@ -450,6 +453,9 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             }
             surface.q.clone_from(&surface.h);
             surface.q *= &surface.u;
+            node.celerity.clone_from(&self.gravity);
+            node.celerity *= &surface.h;
+            node.celerity.sqrt_assign();
             node.bottom.clone_from(&z[i]);
         };
         if parallel {
@@ -495,8 +501,14 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             max_speed.clone_from(zero);
             for pair in &self.graph.pairs {
                 let (l, r) = (&nodes[pair.left], &nodes[pair.right]);
-                self.flux
-                    .flux_into(&l.surface, &r.surface, &self.gravity, flux_scratch, flux);
+                self.flux.flux_into_with_celerities(
+                    &l.surface,
+                    &r.surface,
+                    (&l.celerity, &r.celerity),
+                    &self.gravity,
+                    flux_scratch,
+                    flux,
+                );
                 self.pair_terms(pair, l, r, flux, zero, scratch);
                 if scratch.max_speed > *max_speed {
                     max_speed.clone_from(&scratch.max_speed);
@@ -508,9 +520,15 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
                     sums[pair.right].add(scratch, false);
                 }
             }
-            let outputs = dh.iter_mut().zip(dq.iter_mut()).zip(x_bar.iter_mut());
-            for (i, ((dh, dq), x_bar)) in outputs.enumerate() {
-                self.finish(i, &sums[i], nodes, constants, temporaries, dh, dq, x_bar);
+            // Ghost entries stay 0 from the workspace's creation: only real ones are written.
+            let real = self.graph.cloud.real();
+            let outputs = dh[real.clone()]
+                .iter_mut()
+                .zip(&mut dq[real.clone()])
+                .zip(&mut x_bar[real.clone()])
+                .zip(&sums[real.clone()]);
+            for (i, (((dh, dq), x_bar), sums)) in real.zip(outputs) {
+                self.finish(i, sums, nodes, constants, temporaries, dh, dq, x_bar);
             }
         }
     }
@@ -582,7 +600,8 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         } else {
             x_bar.clone_from(&s.fraction_squared);
             *x_bar /= &s.fraction_excess;
-            *x_bar /= &c.two;
+            // ½ by a multiplication: the value of a division by 2, cheaper.
+            *x_bar *= &c.half;
         }
         // (8) as g/2 Σ a X H Z − g H̄ X̄ Σ a (Z_ij − Z_i): see the type's documentation.
         source.clone_from(&c.half_g);

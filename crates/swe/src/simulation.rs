@@ -284,15 +284,20 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                 (&mut self.h, (&self.h_start, rates.0)),
                 (&mut self.q, (&self.q_start, rates.1)),
             ] {
-                for i in real.clone() {
+                let range = real.clone();
+                let triples = values[range.clone()]
+                    .iter_mut()
+                    .zip(&start[range.clone()])
+                    .zip(&rate[range]);
+                for ((value, start), rate) in triples {
                     update.clone_from(dt);
-                    *update *= &rate[i];
-                    values[i] += &*update;
+                    *update *= rate;
+                    *value += &*update;
                     if keep != 0 {
-                        values[i] *= b;
+                        *value *= b;
                         update.clone_from(a);
-                        *update *= &start[i];
-                        values[i] += &*update;
+                        *update *= start;
+                        *value += &*update;
                     }
                 }
             }
