@@ -53,7 +53,8 @@ fn step<T: Real>(c: &mut Criterion, name: &str, counts: &[usize]) {
             group.sample_size(10);
         }
         let mut sim = g3::<T>(n, 10);
-        let end = T::from_int(600);
+        // Far away: criterion takes as many steps as it likes.
+        let end = T::from_int(1_000_000_000);
         group.throughput(Throughput::Elements(n as u64));
         group.bench_function(BenchmarkId::from_parameter(n), |b| {
             b.iter(|| sim.advance(black_box(&end)).unwrap())

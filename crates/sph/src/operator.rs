@@ -467,16 +467,27 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
 
         if parallel {
             // Pass 1: every pair's flux and terms, once, in parallel.
-            let pair_terms = |(pair, terms): (&Pair<T>, &mut PairTerms<T>)| {
-                let (l, r) = (&nodes[pair.left], &nodes[pair.right]);
-                let flux = self.flux.flux(&l.surface, &r.surface, &self.gravity);
-                self.pair_terms(pair, l, r, &flux, zero, terms)
-            };
+            // Each worker reuses its own flux storage (made on the worker: an `MpDyn` pool
+            // needs `set_thread_precision` in its start handler, as documented above).
+            let pair_terms =
+                |(scratch, flux): &mut (FluxScratch<T>, Flux<T>),
+                 (pair, terms): (&Pair<T>, &mut PairTerms<T>)| {
+                    let (l, r) = (&nodes[pair.left], &nodes[pair.right]);
+                    self.flux.flux_into_with_celerities(
+                        &l.surface,
+                        &r.surface,
+                        (&l.celerity, &r.celerity),
+                        &self.gravity,
+                        scratch,
+                        flux,
+                    );
+                    self.pair_terms(pair, l, r, flux, zero, terms)
+                };
             self.graph
                 .pairs
                 .par_iter()
                 .zip(terms.par_iter_mut())
-                .for_each(pair_terms);
+                .for_each_init(|| (FluxScratch::new(), Flux::zero()), pair_terms);
             *max_speed = self::max_speed(terms.iter(), zero);
             // Pass 2: each real particle gathers its pairs in increasing pair order, the
             // order in which the serial loop below adds them: the same bits either way.
