@@ -330,3 +330,38 @@ fn g3_on_jittered_particles_with_corrected_weights() {
     assert!(run.failure.is_none());
     assert!(l2 <= 1e-12 && max - min <= 1e-12);
 }
+
+/// sph-fwb works with every flux (and both weight kinds on jittered particles): the lake at
+/// rest is kept to round-off for 50 s, and G3 from rest reaches the exact discharge with a
+/// constant Bernoulli head and the exact depth by t = 600 s (N = 100).
+#[test]
+fn every_flux_works_in_sph_fwb() {
+    use wbsph::sph::VolumeKind;
+    for kind in FluxKind::ALL {
+        wbsph::riemann::with_flux!(kind, flux => {
+            for (jitter, weights) in [
+                (None, WeightKind::Kernel),
+                (Some((7, VolumeKind::Voronoi)), WeightKind::Corrected),
+            ] {
+                let (spec, bottom, h, q) =
+                    case_setup::<f64>(PaperCase::LakeAtRest, 100, jitter, 1.0, weights);
+                let lake = with_model(Scheme::Fwb, &spec, bottom, flux, RunTo { h, q, t_end: 50.0 })
+                    .unwrap();
+                assert!(lake.failure.is_none() && lake.max_u <= 1e-13, "{kind} {weights}: {:e}", lake.max_u);
+            }
+            let (spec, bottom, h, q) =
+                case_setup::<f64>(PaperCase::G3, 100, None, 1.0, WeightKind::Kernel);
+            let g3 = with_model(Scheme::Fwb, &spec, bottom, flux, RunTo { h, q, t_end: 600.0 })
+                .unwrap();
+            let l2 = discharge_l2(&g3, &4.42);
+            let (min, max) = head(&g3, &9.81);
+            let depth = depth_error(PaperCase::G3, &g3);
+            eprintln!(
+                "G3 sph-fwb {kind}, N = 100: discharge L2 {l2:e}, head spread {:e}, depth error {depth:e}",
+                max - min
+            );
+            assert!(g3.failure.is_none(), "{kind}");
+            assert!(l2 <= 1e-12 && max - min <= 1e-12 && depth <= 1e-12, "{kind}");
+        });
+    }
+}
