@@ -221,7 +221,12 @@ fn constant_state_on_a_flat_bottom_is_kept() {
             .unwrap();
             let label = format!("{scheme:?} {volumes} ℓ/Δx = {ratio} seed {seed}");
             // Round-off: each step adds a few ε of |F| ≈ g h²/2 ≈ 5 to dq·Δt/Δx ≈ 1; over
-            // ~300 steps the drift stays below 1e-12 (measured ≤ 1e-14).
+            // ~300 steps the drift stays below 1e-12 (measured: h 2.1e-15, q 1.5e-14).
+            eprintln!(
+                "{label}: constant state max|Δh| {:e} max|Δq| {:e}",
+                run.max_surface_change(),
+                run.max_discharge_change()
+            );
             assert!(run.failure.is_none(), "{label}");
             assert!(
                 run.max_surface_change() <= 1e-12,
