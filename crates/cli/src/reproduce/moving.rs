@@ -74,6 +74,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
                     l2.to_string(),
                     super::measured(s.discharge_linf).to_string(),
                     super::measured(s.depth_linf).to_string(),
+                    s.steady_residual.to_string(),
                     s.steps.to_string(),
                     s.wall_seconds.to_string(),
                 ]);
@@ -109,6 +110,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
                 "discharge_l2",
                 "discharge_linf",
                 "depth_linf",
+                "steady_residual",
                 "steps",
                 "wall_seconds",
             ],
@@ -116,6 +118,6 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         ),
     )?;
     draw(&dir.join("moving"), &panels)?;
-    md.push_str("sph-fwb's round-off floor grows with N: more particles and more steps, each adding a few ε. Files: `moving.csv`, `moving.svg`/`.png`.\n");
+    md.push_str("sph-fwb's round-off floor grows with N: more particles and more steps, each adding a few ε. Where a G1 sph-fwb value stands well above its neighbours the run is still relaxing at t = 600 s (transcritical flow relaxes slowly near the crest; e.g. N = 50: 6.4e-9 at 600 s, 2.7e-9 at 1200 s, `wbsph run g1 --scheme sph-fwb --particles 50 --t-end 1200`): `moving.csv` has each run's steady residual. Files: `moving.csv`, `moving.svg`/`.png`.\n");
     Ok(md)
 }
