@@ -1,6 +1,6 @@
 //! Criterion benchmarks of whole time steps and whole runs: a step per particle in f64 and
 //! at 113 bits, the N-scaling sweep 10² … 10⁶, G3 to t = 600 s, and the lake at rest at 113
-//! bits; plus every flux in both its forms. Run: `cargo bench --bench steps`.
+//! bits; every flux in both its forms; the pair build. Run: `cargo bench --bench steps`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
@@ -94,6 +94,22 @@ fn whole_runs(c: &mut Criterion) {
     group.finish();
 }
 
+/// The neighbour-pair build: one sweep over sorted positions, O(N · neighbours).
+fn pair_build(c: &mut Criterion) {
+    let mut group = c.benchmark_group("build_pairs/f64");
+    group.sample_size(10);
+    for n in [1_000usize, 10_000, 100_000, 1_000_000] {
+        let particles = Particles::<f64>::uniform(&0.0, &25.0, n).unwrap();
+        let cloud = Cloud::without_ghosts(&particles);
+        let ell = 25.0 / n as f64;
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_function(BenchmarkId::from_parameter(n), |b| {
+            b.iter(|| wbsph::sph::build_pairs(black_box(&cloud), &CubicSpline, &ell).len())
+        });
+    }
+    group.finish();
+}
+
 fn benches(c: &mut Criterion) {
     fluxes::<f64>(c, "f64");
     fluxes::<Quad>(c, "quad");
@@ -104,6 +120,7 @@ fn benches(c: &mut Criterion) {
     );
     step::<Quad>(c, "quad", &[200]);
     whole_runs(c);
+    pair_build(c);
 }
 
 criterion_group!(steps, benches);
