@@ -315,21 +315,11 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         flux: F,
         gravity: T,
     ) -> Result<Self, OperatorError> {
-        if !(ell.is_finite() && *ell > T::zero()) {
-            return Err(OperatorError::SmoothingLength(ell.to_string()));
-        }
-        if !(gravity.is_finite() && gravity > T::zero()) {
-            return Err(OperatorError::Gravity(gravity.to_string()));
-        }
-        let pairs = build_pairs(&cloud, kernel, ell);
-        let reach = kernel.support::<T>() * ell;
-        Self::with_pairs(cloud, pairs, flux, gravity).map_err(|e| match e {
-            OperatorError::Isolated { index, x, .. } => OperatorError::Isolated {
-                index,
-                x,
-                reach: reach.to_string(),
-            },
-            other => other,
+        Ok(Self {
+            graph: kernel_graph(cloud, kernel, ell, &gravity)?,
+            parallel_from: None,
+            flux,
+            gravity,
         })
     }
 
@@ -342,7 +332,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         gravity: T,
     ) -> Result<Self, OperatorError> {
         Ok(Self {
-            graph: checked_graph(cloud, pairs, &gravity)?,
+            graph: checked_graph(cloud, pairs, &gravity, "the pairs given".to_owned())?,
             parallel_from: None,
             flux,
             gravity,
@@ -632,11 +622,29 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
     }
 }
 
-/// Checks g and builds the pair graph, naming an isolated particle.
+/// The pairs of `cloud` with the paper's weights for `kernel` and ℓ = `ell`, checked as
+/// [`checked_graph`] does: what every pair operator's `new` builds.
+pub(crate) fn kernel_graph<T: Real, K: Kernel>(
+    cloud: Cloud<T>,
+    kernel: &K,
+    ell: &T,
+    gravity: &T,
+) -> Result<PairGraph<T>, OperatorError> {
+    if !(ell.is_finite() && *ell > T::zero()) {
+        return Err(OperatorError::SmoothingLength(ell.to_string()));
+    }
+    let pairs = build_pairs(&cloud, kernel, ell);
+    let reach = (kernel.support::<T>() * ell).to_string();
+    checked_graph(cloud, pairs, gravity, reach)
+}
+
+/// Checks g and builds the pair graph; an isolated particle's error names `reach`, the
+/// neighbourhood the pairs came from.
 pub(crate) fn checked_graph<T: Real>(
     cloud: Cloud<T>,
     pairs: Vec<Pair<T>>,
     gravity: &T,
+    reach: String,
 ) -> Result<PairGraph<T>, OperatorError> {
     if !(gravity.is_finite() && *gravity > T::zero()) {
         return Err(OperatorError::Gravity(gravity.to_string()));
@@ -645,6 +653,6 @@ pub(crate) fn checked_graph<T: Real>(
     PairGraph::new(cloud, pairs).map_err(|index| OperatorError::Isolated {
         index,
         x: positions[index].to_string(),
-        reach: "the pairs given".to_owned(),
+        reach,
     })
 }

@@ -2,8 +2,8 @@
 //! (BEYOND.md §B, after Berthon & Michel-Dansac, arXiv 2501.03975, re-derived per pair).
 
 use crate::graph::PairGraph;
-use crate::operator::checked_graph;
-use crate::{build_pairs, Cloud, OperatorError, Pair, Rates, SpatialOperator};
+use crate::operator::{checked_graph, kernel_graph};
+use crate::{Cloud, OperatorError, Pair, Rates, SpatialOperator};
 use wbsph_kernels::Kernel;
 use wbsph_real::Real;
 use wbsph_riemann::{NumericalFlux, State};
@@ -196,11 +196,12 @@ impl<T: Real, F: NumericalFlux> SphFwb<T, F> {
         gravity: T,
         parameters: FwbParameters<T>,
     ) -> Result<Self, OperatorError> {
-        if !(ell.is_finite() && *ell > T::zero()) {
-            return Err(OperatorError::SmoothingLength(ell.to_string()));
-        }
-        let pairs = build_pairs(&cloud, kernel, ell);
-        Self::with_pairs(cloud, pairs, flux, gravity, parameters)
+        Ok(Self {
+            graph: kernel_graph(cloud, kernel, ell, &gravity)?,
+            flux,
+            gravity,
+            parameters,
+        })
     }
 
     /// The operator on given pairs (e.g. with [`correct_weights`](crate::correct_weights)).
@@ -212,7 +213,7 @@ impl<T: Real, F: NumericalFlux> SphFwb<T, F> {
         parameters: FwbParameters<T>,
     ) -> Result<Self, OperatorError> {
         Ok(Self {
-            graph: checked_graph(cloud, pairs, &gravity)?,
+            graph: checked_graph(cloud, pairs, &gravity, "the pairs given".to_owned())?,
             flux,
             gravity,
             parameters,

@@ -1,8 +1,8 @@
 //! `sph-hu`: the hybrid SPH flux with a division-free pairwise source (BEYOND.md §A).
 
 use crate::graph::PairGraph;
-use crate::operator::checked_graph;
-use crate::{build_pairs, Cloud, OperatorError, Pair, Rates, SpatialOperator};
+use crate::operator::{checked_graph, kernel_graph};
+use crate::{Cloud, OperatorError, Pair, Rates, SpatialOperator};
 use wbsph_kernels::Kernel;
 use wbsph_real::Real;
 use wbsph_riemann::{NumericalFlux, State};
@@ -82,11 +82,11 @@ impl<T: Real, F: NumericalFlux> SphHu<T, F> {
         flux: F,
         gravity: T,
     ) -> Result<Self, OperatorError> {
-        if !(ell.is_finite() && *ell > T::zero()) {
-            return Err(OperatorError::SmoothingLength(ell.to_string()));
-        }
-        let pairs = build_pairs(&cloud, kernel, ell);
-        Self::with_pairs(cloud, pairs, flux, gravity)
+        Ok(Self {
+            graph: kernel_graph(cloud, kernel, ell, &gravity)?,
+            flux,
+            gravity,
+        })
     }
 
     /// The operator on given pairs (e.g. with [`correct_weights`](crate::correct_weights)).
@@ -97,7 +97,7 @@ impl<T: Real, F: NumericalFlux> SphHu<T, F> {
         gravity: T,
     ) -> Result<Self, OperatorError> {
         Ok(Self {
-            graph: checked_graph(cloud, pairs, &gravity)?,
+            graph: checked_graph(cloud, pairs, &gravity, "the pairs given".to_owned())?,
             flux,
             gravity,
         })
