@@ -15,6 +15,17 @@ pub struct Diagnostics<T> {
     pub max_free_surface_deviation: T,
 }
 
+/// The values a step computes, kept between steps so that they are not reallocated.
+#[derive(Debug, Clone)]
+struct StepScratch<T> {
+    /// t_end − t.
+    remaining: T,
+    /// Δt of the step being taken.
+    dt: T,
+    /// Δt · L(U)_i, then a · U⁰_i.
+    update: T,
+}
+
 /// Time integration of a [`ShallowWater`] model: h and q at every cloud index (ghosts set
 /// before each evaluation), explicit steps Δt = CFL · δ / max λ (δ: the operator's
 /// [`cfl_length`](wbsph_sph::SpatialOperator::cfl_length); λ: the fluxes' wave speeds on
@@ -41,7 +52,7 @@ pub struct Simulation<T: Real, O: SpatialOperator<T>> {
     /// simulation allocates nothing.
     stage_weights: Vec<(T, T)>,
     negated_bottom: Vec<T>,
-    temporaries: [T; 3],
+    step: StepScratch<T>,
     zero: T,
 }
 
@@ -88,7 +99,11 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
         Ok(Self {
             stage_weights,
             negated_bottom,
-            temporaries: [T::zero(), T::zero(), T::zero()],
+            step: StepScratch {
+                remaining: T::zero(),
+                dt: T::zero(),
+                update: T::zero(),
+            },
             zero: T::zero(),
             h_start: h_cloud.clone(),
             q_start: q_cloud.clone(),
@@ -250,7 +265,11 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             self.h_start[i].clone_from(&self.h[i]);
             self.q_start[i].clone_from(&self.q[i]);
         }
-        let [remaining, dt, update] = &mut self.temporaries;
+        let StepScratch {
+            remaining,
+            dt,
+            update,
+        } = &mut self.step;
         remaining.clone_from(t_end);
         *remaining -= &self.time;
         let stages = self.integrator.stages();
@@ -310,7 +329,7 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             }
             return Err(error);
         }
-        let [_, dt, _] = &self.temporaries;
+        let dt = &self.step.dt;
         if reached_end {
             self.time.clone_from(t_end);
         } else {
@@ -338,7 +357,7 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             };
             let time = match end {
                 Some(t) => t.clone(),
-                None => self.time.clone() + &self.temporaries[1],
+                None => self.time.clone() + &self.step.dt,
             };
             return Some(SimulationError::Blowup {
                 step: self.steps + 1,
