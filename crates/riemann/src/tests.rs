@@ -98,31 +98,21 @@ fn positivity<T: Real>(states: [(f64, f64); 3]) {
 fn in_place_matches<T: Real>(states: [(f64, f64); 3]) {
     let states = states.map(|(h, u)| state::<T>(h, u));
     let g = g::<T>();
-    with_flux_kinds(|kind| {
-        wbsph_riemann_with_flux(kind, &states, &g);
-    });
-}
-
-fn with_flux_kinds(mut body: impl FnMut(FluxKind)) {
+    let celerity: Vec<T> = states.iter().map(|s| s.celerity(&g)).collect();
     for kind in fluxes() {
-        body(kind);
+        with_flux!(kind, f => {
+            let mut scratch = FluxScratch::new();
+            let mut out = Flux::zero();
+            for (l, r) in [(0, 1), (1, 2), (2, 0), (1, 1)] {
+                let value = f.flux(&states[l], &states[r], &g);
+                f.flux_into(&states[l], &states[r], &g, &mut scratch, &mut out);
+                assert_eq!(out, value, "{kind} {l} {r}");
+                let c = (&celerity[l], &celerity[r]);
+                f.flux_into_with_celerities(&states[l], &states[r], c, &g, &mut scratch, &mut out);
+                assert_eq!(out, value, "{kind} {l} {r}, celerities given");
+            }
+        })
     }
-}
-
-fn wbsph_riemann_with_flux<T: Real>(kind: FluxKind, states: &[State<T>; 3], g: &T) {
-    with_flux!(kind, f => {
-        let mut scratch = FluxScratch::new();
-        let mut out = Flux::zero();
-        let celerity: Vec<T> = states.iter().map(|s| s.celerity(g)).collect();
-        for (l, r) in [(0, 1), (1, 2), (2, 0), (1, 1)] {
-            let value = f.flux(&states[l], &states[r], g);
-            f.flux_into(&states[l], &states[r], g, &mut scratch, &mut out);
-            assert_eq!(out, value, "{kind} {l} {r}");
-            let c = (&celerity[l], &celerity[r]);
-            f.flux_into_with_celerities(&states[l], &states[r], c, g, &mut scratch, &mut out);
-            assert_eq!(out, value, "{kind} {l} {r}, celerities given");
-        }
-    })
 }
 
 fn depth() -> impl Strategy<Value = f64> {
