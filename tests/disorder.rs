@@ -141,8 +141,9 @@ fn lake_at_rest_600_s_on_jittered_particles_f64() {
 }
 
 /// The paper's scheme, with its own weights, on the same particles: it does not keep the
-/// lake at rest (measured: max|u| of order 1–10 m/s after 600 s, or a blow-up), and neither
-/// do the other schemes with the paper's weights (S_i ≠ 0).
+/// lake at rest (measured: max|u| 5.4–26 m/s after 600 s, no blow-up: the garbage stays
+/// finite), and neither do sph-hu and sph-fwb with the paper's weights (S_i ≠ 0; measured
+/// 0.35–11 m/s). The bound 1e-3 is ten orders of magnitude above the corrected weights' figure.
 #[test]
 fn kernel_weights_lose_the_lake_at_rest_on_jittered_particles() {
     for (volumes, ratio, seed) in configurations::<f64>() {
