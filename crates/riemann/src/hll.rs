@@ -86,6 +86,7 @@ impl NumericalFlux for HllDavis {
     fn flux<T: Real>(&self, left: &State<T>, right: &State<T>, g: &T) -> Flux<T> {
         flux_hll_davis(left, right, g)
     }
+    #[inline]
     fn flux_into<T: Real>(
         &self,
         left: &State<T>,
@@ -96,6 +97,7 @@ impl NumericalFlux for HllDavis {
     ) {
         crate::flux_hll_davis_into(left, right, g, scratch, out)
     }
+    #[inline]
     fn flux_into_with_celerities<T: Real>(
         &self,
         left: &State<T>,

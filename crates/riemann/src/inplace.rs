@@ -50,6 +50,7 @@ impl<T: Real> Flux<T> {
 }
 
 /// c ← √(g h).
+#[inline]
 pub(crate) fn celerity_into<T: Real>(state: &State<T>, g: &T, c: &mut T) {
     c.clone_from(g);
     *c *= &state.h;
@@ -58,6 +59,7 @@ pub(crate) fn celerity_into<T: Real>(state: &State<T>, g: &T, c: &mut T) {
 
 /// (mass, momentum) ← F(U) = (q, q u + g h²/2), `tmp` a temporary. Halving is a
 /// multiplication by ½: the same correctly rounded value as a division by 2, and cheaper.
+#[inline]
 pub(crate) fn physical_flux_into<T: Real>(
     state: &State<T>,
     g: &T,
@@ -78,6 +80,7 @@ pub(crate) fn physical_flux_into<T: Real>(
 
 /// out ← ½(F_L + F_R − D) with D = (d_mass, d_momentum) given in `out.mass`, `out.momentum`
 /// on entry: the in-place form of `central_minus_dissipation`.
+#[inline]
 pub(crate) fn central_minus_dissipation_into<T: Real>(
     left: &State<T>,
     right: &State<T>,
@@ -112,6 +115,7 @@ fn max_into<T: Real>(a: &T, b: &T, target: &mut T) {
 
 /// [`flux_hll_davis`](crate::flux_hll_davis), in place: the same operations in the same
 /// order, hence the same bits.
+#[inline]
 pub fn flux_hll_davis_into<T: Real>(
     left: &State<T>,
     right: &State<T>,
@@ -134,6 +138,7 @@ pub fn flux_hll_davis_into<T: Real>(
 
 /// [`flux_hll_davis_into`] with the celerities c_L = √(g h_L), c_R = √(g h_R) given (a
 /// caller that has them per particle saves two square roots per pair): the same bits.
+#[inline]
 pub fn flux_hll_davis_with_celerities<T: Real>(
     left: &State<T>,
     right: &State<T>,
@@ -149,6 +154,7 @@ pub fn flux_hll_davis_with_celerities<T: Real>(
 }
 
 #[allow(clippy::too_many_arguments)]
+#[inline]
 fn hll_davis_core<T: Real>(
     left: &State<T>,
     right: &State<T>,
@@ -222,6 +228,7 @@ fn hll_davis_core<T: Real>(
 }
 
 /// [`flux_rusanov`](crate::flux_rusanov), in place: the same bits.
+#[inline]
 pub fn flux_rusanov_into<T: Real>(
     left: &State<T>,
     right: &State<T>,
@@ -238,6 +245,7 @@ pub fn flux_rusanov_into<T: Real>(
 }
 
 /// [`flux_rusanov_into`] with the celerities given: the same bits.
+#[inline]
 pub fn flux_rusanov_with_celerities<T: Real>(
     left: &State<T>,
     right: &State<T>,
@@ -250,6 +258,7 @@ pub fn flux_rusanov_with_celerities<T: Real>(
     rusanov_core(left, right, celerities, g, t, half, out);
 }
 
+#[inline]
 fn rusanov_core<T: Real>(
     left: &State<T>,
     right: &State<T>,

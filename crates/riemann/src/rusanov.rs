@@ -34,6 +34,7 @@ impl NumericalFlux for Rusanov {
     fn flux<T: Real>(&self, left: &State<T>, right: &State<T>, g: &T) -> Flux<T> {
         flux_rusanov(left, right, g)
     }
+    #[inline]
     fn flux_into<T: Real>(
         &self,
         left: &State<T>,
@@ -44,6 +45,7 @@ impl NumericalFlux for Rusanov {
     ) {
         crate::flux_rusanov_into(left, right, g, scratch, out)
     }
+    #[inline]
     fn flux_into_with_celerities<T: Real>(
         &self,
         left: &State<T>,

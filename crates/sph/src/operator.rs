@@ -155,6 +155,23 @@ struct PairTerms<T> {
     max_speed: T,
 }
 
+impl<T: Real> PairTerms<T> {
+    /// All zero, built from a zero made on the calling thread.
+    fn zero_like(zero: &T) -> Self {
+        Self {
+            mass: zero.clone(),
+            momentum: zero.clone(),
+            fraction_squared: zero.clone(),
+            source_upwind: zero.clone(),
+            excess_left: zero.clone(),
+            excess_right: zero.clone(),
+            bottom_left: zero.clone(),
+            bottom_right: zero.clone(),
+            max_speed: zero.clone(),
+        }
+    }
+}
+
 /// The largest wave speed of the pairs' fluxes (max is exact: any order gives the same).
 fn max_speed<'a, T: Real>(terms: impl Iterator<Item = &'a PairTerms<T>>, zero: &T) -> T {
     terms.fold(zero.clone(), |m, t| {
@@ -187,6 +204,14 @@ struct Node<T> {
     bottom: T,
 }
 
+/// What the serial pair loop computes one pair at a time.
+#[derive(Debug, Clone)]
+struct PairScratch<T> {
+    terms: PairTerms<T>,
+    flux: Flux<T>,
+    flux_scratch: FluxScratch<T>,
+}
+
 /// Reusable storage for [`HybridSph::evaluate`] and its results, sized for one cloud.
 #[derive(Debug, Clone)]
 pub struct Evaluation<T> {
@@ -195,12 +220,12 @@ pub struct Evaluation<T> {
     /// Per-pair terms (parallel evaluation only, else empty) and per-particle sums (serial).
     terms: Vec<PairTerms<T>>,
     sums: Vec<Sums<T>>,
-    /// One pair's terms in the serial loop.
-    scratch: PairTerms<T>,
-    /// The serial loop's flux, its temporaries and two for the finish: reused, so that an
-    /// MPFR evaluation allocates nothing.
-    flux: Flux<T>,
-    flux_scratch: FluxScratch<T>,
+    /// The serial loop's pair terms, flux and flux temporaries, reused so that an MPFR
+    /// evaluation allocates nothing. The loop borrows them as a local (moved out and back,
+    /// no allocation), so that in f64 they stay in registers: as fields of the workspace
+    /// every temporary was stored to memory, and reloaded across failed store forwarding.
+    pair_scratch: Option<PairScratch<T>>,
+    /// Two temporaries for the finish.
     temporaries: [T; 2],
     constants: Constants<T>,
     dh: Vec<T>,
@@ -218,29 +243,20 @@ impl<T: Real> Evaluation<T> {
             celerity: T::zero(),
             bottom: T::zero(),
         };
-        let z = T::zero();
-        let terms = PairTerms {
-            mass: z.clone(),
-            momentum: z.clone(),
-            fraction_squared: z.clone(),
-            source_upwind: z.clone(),
-            excess_left: z.clone(),
-            excess_right: z.clone(),
-            bottom_left: z.clone(),
-            bottom_right: z.clone(),
-            max_speed: z,
-        };
+        let terms = PairTerms::zero_like(&T::zero());
         Self {
             nodes: vec![node; len],
             sums: vec![Sums::zero_like(&terms.mass); len],
-            scratch: terms.clone(),
-            terms: vec![terms; pairs],
+            terms: vec![terms.clone(); pairs],
+            pair_scratch: Some(PairScratch {
+                terms,
+                flux: Flux::zero(),
+                flux_scratch: FluxScratch::new(),
+            }),
             dh: vec![T::zero(); len],
             dq: vec![T::zero(); len],
             x_bar: vec![T::zero(); len],
             max_speed: T::zero(),
-            flux: Flux::zero(),
-            flux_scratch: FluxScratch::new(),
             temporaries: [T::zero(), T::zero()],
             constants: Constants {
                 half_g: gravity.clone() / T::from_int(2),
@@ -405,8 +421,10 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             && rayon::current_num_threads() > 1;
         if parallel && eval.terms.len() != self.graph.pairs.len() {
             // Per-pair storage only for parallel evaluation, made on first use.
-            eval.terms
-                .resize(self.graph.pairs.len(), eval.scratch.clone());
+            eval.terms.resize(
+                self.graph.pairs.len(),
+                PairTerms::zero_like(&eval.constants.zero),
+            );
         }
         // Constants were made with the workspace, on a thread with a precision (an `MpDyn`
         // worker thread may have none of its own). All storage is reused: a serial MPFR
@@ -415,9 +433,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             nodes,
             terms,
             sums,
-            scratch,
-            flux,
-            flux_scratch,
+            pair_scratch,
             temporaries,
             constants,
             dh,
@@ -500,6 +516,14 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
                 s.reset(zero);
             }
             max_speed.clone_from(zero);
+            let mut local = pair_scratch
+                .take()
+                .expect("the pair scratch is always returned");
+            let PairScratch {
+                terms: pair_terms,
+                flux,
+                flux_scratch,
+            } = &mut local;
             for pair in &self.graph.pairs {
                 let (l, r) = (&nodes[pair.left], &nodes[pair.right]);
                 self.flux.flux_into_with_celerities(
@@ -510,17 +534,16 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
                     flux_scratch,
                     flux,
                 );
-                self.pair_terms(pair, l, r, flux, zero, scratch);
-                if scratch.max_speed > *max_speed {
-                    max_speed.clone_from(&scratch.max_speed);
+                if flux.max_speed > *max_speed {
+                    max_speed.clone_from(&flux.max_speed);
                 }
-                if self.graph.cloud.is_real(pair.left) {
-                    sums[pair.left].add(scratch, true);
-                }
-                if self.graph.cloud.is_real(pair.right) {
-                    sums[pair.right].add(scratch, false);
-                }
+                self.pair_terms(pair, l, r, flux, zero, pair_terms);
+                // Ghosts' sums are added to as well (cheaper than a test per pair) and
+                // never read.
+                sums[pair.left].add(pair_terms, true);
+                sums[pair.right].add(pair_terms, false);
             }
+            *pair_scratch = Some(local);
             // Ghost entries stay 0 from the workspace's creation: only real ones are written.
             let real = self.graph.cloud.real();
             let outputs = dh[real.clone()]
