@@ -38,8 +38,10 @@ pub struct Simulation<T: Real, O: SpatialOperator<T>> {
     model: ShallowWater<T, O>,
     h: Vec<T>,
     q: Vec<T>,
-    h_start: Vec<T>,
-    q_start: Vec<T>,
+    /// The state a step builds (all its stages), swapped with (h, q) when it is valid:
+    /// the step neither copies U⁰ first nor restores it after a blow-up.
+    h_next: Vec<T>,
+    q_next: Vec<T>,
     eval: O::Workspace,
     initial_free_surface: Vec<T>,
     time: T,
@@ -105,8 +107,8 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                 update: T::zero(),
             },
             zero: T::zero(),
-            h_start: h_cloud.clone(),
-            q_start: q_cloud.clone(),
+            h_next: h_cloud.clone(),
+            q_next: q_cloud.clone(),
             h: h_cloud,
             q: q_cloud,
             eval,
@@ -261,10 +263,6 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             });
         }
         let real = self.model.operator().cloud().real();
-        for i in real.clone() {
-            self.h_start[i].clone_from(&self.h[i]);
-            self.q_start[i].clone_from(&self.q[i]);
-        }
         let StepScratch {
             remaining,
             dt,
@@ -273,14 +271,18 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
         remaining.clone_from(t_end);
         *remaining -= &self.time;
         let stages = self.integrator.stages();
+        let mut valid = true;
         for (stage, &(keep, ..)) in stages.iter().enumerate() {
-            self.model.fill_ghosts(&mut self.h, &mut self.q);
-            self.model.operator().evaluate(
-                &self.h,
-                &self.q,
-                self.model.cloud_bottom(),
-                &mut self.eval,
-            );
+            // Stage 0 evaluates U⁰ = (h, q), later stages the state being built.
+            let (h, q) = if stage == 0 {
+                (&mut self.h, &mut self.q)
+            } else {
+                (&mut self.h_next, &mut self.q_next)
+            };
+            self.model.fill_ghosts(h, q);
+            self.model
+                .operator()
+                .evaluate(h, q, self.model.cloud_bottom(), &mut self.eval);
             if stage == 0 {
                 let speed = self.eval.max_speed();
                 if !(*speed > self.zero) {
@@ -296,39 +298,55 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                     dt.clone_from(remaining);
                 }
             }
-            // U ← a U⁰ + b (U + Δt L(U)), a = keep/denominator, b = fresh/denominator.
+            // U ← a U⁰ + b (U + Δt L(U)), a = keep/denominator, b = fresh/denominator,
+            // with U = U⁰ at stage 0.
             let (a, b) = &self.stage_weights[stage];
             let rates = (self.eval.dh(), self.eval.dq());
-            for (values, (start, rate)) in [
-                (&mut self.h, (&self.h_start, rates.0)),
-                (&mut self.q, (&self.q_start, rates.1)),
+            let last = stage + 1 == stages.len();
+            for (next, (start, rate), is_depth) in [
+                (&mut self.h_next, (&self.h, rates.0), true),
+                (&mut self.q_next, (&self.q, rates.1), false),
             ] {
                 let range = real.clone();
-                let triples = values[range.clone()]
-                    .iter_mut()
-                    .zip(&start[range.clone()])
-                    .zip(&rate[range]);
-                for ((value, start), rate) in triples {
+                let next = &mut next[range.clone()];
+                let (start, rate) = (&start[range.clone()], &rate[range]);
+                for (i, value) in next.iter_mut().enumerate() {
+                    if stage == 0 {
+                        value.clone_from(&start[i]);
+                    }
                     update.clone_from(dt);
-                    *update *= rate;
+                    *update *= &rate[i];
                     *value += &*update;
                     if keep != 0 {
                         *value *= b;
                         update.clone_from(a);
-                        *update *= start;
+                        *update *= &start[i];
                         *value += &*update;
                     }
+                }
+                if last {
+                    // The whole new state is checked here, in one pass without branches;
+                    // `check_state` finds the particle only if something failed.
+                    valid &= if is_depth {
+                        let floor = &self.negated_bottom[..];
+                        next.iter().zip(floor).fold(true, |ok, (h, floor)| {
+                            ok & h.is_finite() & (*h >= self.zero) & (*h > *floor)
+                        })
+                    } else {
+                        next.iter().fold(true, |ok, q| ok & q.is_finite())
+                    };
                 }
             }
         }
         let reached_end = *dt == *remaining;
-        if let Some(error) = self.check_state(reached_end.then_some(t_end)) {
-            for i in real {
-                self.h[i].clone_from(&self.h_start[i]);
-                self.q[i].clone_from(&self.q_start[i]);
+        if !valid {
+            // (h, q) still hold U⁰: nothing to undo.
+            if let Some(error) = self.check_state(reached_end.then_some(t_end)) {
+                return Err(error);
             }
-            return Err(error);
         }
+        std::mem::swap(&mut self.h, &mut self.h_next);
+        std::mem::swap(&mut self.q, &mut self.q_next);
         let dt = &self.step.dt;
         if reached_end {
             self.time.clone_from(t_end);
@@ -340,11 +358,14 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
         Ok(())
     }
 
-    /// The first invalid particle of the new state, as a blow-up error; `end` is the time
-    /// reached if it is the end time (else t + Δt, formed only for the message).
+    /// The first invalid particle of the new state (h_next, q_next), as a blow-up error;
+    /// `end` is the time reached if it is the end time (else t + Δt, formed only for the
+    /// message).
     fn check_state(&self, end: Option<&T>) -> Option<SimulationError> {
         let x = self.model.particles().positions();
-        for (i, (h, q)) in self.depth().iter().zip(self.discharge()).enumerate() {
+        let real = self.model.operator().cloud().real();
+        let new_state = self.h_next[real.clone()].iter().zip(&self.q_next[real]);
+        for (i, (h, q)) in new_state.enumerate() {
             // h + z ≤ 0 ⇔ h ≤ −z: a non-zero exact sum never rounds to 0.
             let reason = if !h.is_finite() || !q.is_finite() {
                 "not finite"
