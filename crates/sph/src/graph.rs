@@ -1,18 +1,38 @@
 use crate::{Cloud, Pair};
+use std::ops::Range;
 use wbsph_real::Real;
 
+/// Real particles per [`Block`] unless chosen: a block's nodes and sums (about 100 bytes a
+/// particle in f64) stay in the core's L2 cache while its passes run.
+pub(crate) const BLOCK_PARTICLES: usize = 2048;
+
+/// A run of consecutive real particles evaluated together (serially, or as one task of a
+/// parallel evaluation), with what their evaluation reads.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct Block {
+    /// Its real particles: the graph's `block_size` of them, from the first (the last block
+    /// may have fewer).
+    pub(crate) particles: Range<usize>,
+    /// The pair indices from the first to the last pair incident to one of its particles.
+    pub(crate) pairs: Range<usize>,
+    /// The cloud indices of its particles and of both ends of those pairs.
+    pub(crate) span: Range<usize>,
+}
+
 /// The pairs of a fixed cloud with what every pair-loop operator derives from them once:
-/// the pairs incident to each particle and the CFL length.
+/// the CFL length and the blocks the paper's operator is evaluated in.
 #[derive(Debug, Clone)]
 pub(crate) struct PairGraph<T> {
     pub(crate) cloud: Cloud<T>,
     pub(crate) pairs: Vec<Pair<T>>,
-    /// For every cloud index i, its pairs (index, i is the pair's left particle) in
-    /// increasing pair order: `incident[incident_start[i]..incident_start[i + 1]]`.
-    pub(crate) incident: Vec<(usize, bool)>,
-    pub(crate) incident_start: Vec<usize>,
     /// δ = min_i 2ω_i / Σ_j |a_ij| over real particles.
     pub(crate) cfl_length: T,
+    /// The real particles in blocks of `block_size`, in order.
+    pub(crate) blocks: Vec<Block>,
+    pub(crate) block_size: usize,
+    /// The first and last pair of every cloud index (0 and `usize::MAX` if it has none).
+    first_pair: Vec<usize>,
+    last_pair: Vec<usize>,
 }
 
 impl<T: Real> PairGraph<T> {
@@ -35,34 +55,55 @@ impl<T: Real> PairGraph<T> {
                 None => length,
             });
         }
-        let mut count = vec![0usize; cloud.len() + 1];
-        for p in &pairs {
-            count[p.left + 1] += 1;
-            count[p.right + 1] += 1;
-        }
-        let mut incident_start = count;
-        for i in 1..incident_start.len() {
-            incident_start[i] += incident_start[i - 1];
-        }
-        let mut fill = incident_start.clone();
-        let mut incident = vec![(0, false); 2 * pairs.len()];
+        // The first and last pair of every cloud index (every real one has a pair).
+        let mut first_pair = vec![usize::MAX; cloud.len()];
+        let mut last_pair = vec![0; cloud.len()];
         for (k, p) in pairs.iter().enumerate() {
-            for (i, left) in [(p.left, true), (p.right, false)] {
-                incident[fill[i]] = (k, left);
-                fill[i] += 1;
+            for i in [p.left, p.right] {
+                first_pair[i] = first_pair[i].min(k);
+                last_pair[i] = last_pair[i].max(k);
             }
         }
-        Ok(Self {
+        let mut graph = Self {
+            blocks: Vec::new(),
+            block_size: BLOCK_PARTICLES,
+            first_pair,
+            last_pair,
             cloud,
             pairs,
-            incident,
-            incident_start,
             cfl_length: cfl_length.expect("a cloud has real particles"),
-        })
+        };
+        graph.set_block_size(BLOCK_PARTICLES);
+        Ok(graph)
     }
 
-    /// The pairs of particle `i`: (pair index, whether i is its left particle).
-    pub(crate) fn incident(&self, i: usize) -> &[(usize, bool)] {
-        &self.incident[self.incident_start[i]..self.incident_start[i + 1]]
+    /// Splits the real particles into blocks of `size` (at least 1).
+    pub(crate) fn set_block_size(&mut self, size: usize) {
+        self.block_size = size.max(1);
+        self.blocks = blocks(self, self.block_size);
     }
+}
+
+/// The blocks of `size` real particles of `graph` (each real particle has a pair).
+fn blocks<T: Real>(graph: &PairGraph<T>, size: usize) -> Vec<Block> {
+    let (pairs, first_pair, last_pair) = (&graph.pairs, &graph.first_pair, &graph.last_pair);
+    let real = graph.cloud.real();
+    real.clone()
+        .step_by(size)
+        .map(|start| {
+            let particles = start..start.saturating_add(size).min(real.end);
+            let first = particles.clone().map(|i| first_pair[i]).min().unwrap_or(0);
+            let last = particles.clone().map(|i| last_pair[i]).max().unwrap_or(0);
+            let touched = &pairs[first..=last];
+            let low = touched.iter().map(|p| p.left.min(p.right)).min();
+            let high = touched.iter().map(|p| p.left.max(p.right)).max();
+            let span_start = low.map_or(particles.start, |l| l.min(particles.start));
+            let span_end = high.map_or(particles.end, |h| (h + 1).max(particles.end));
+            Block {
+                pairs: first..last + 1,
+                span: span_start..span_end,
+                particles,
+            }
+        })
+        .collect()
 }

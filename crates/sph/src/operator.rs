@@ -1,4 +1,4 @@
-use crate::graph::PairGraph;
+use crate::graph::{Block, PairGraph};
 use crate::{build_pairs, Cloud, Pair, Rates, SpatialOperator};
 use rayon::prelude::*;
 use thiserror::Error;
@@ -151,8 +151,6 @@ struct PairTerms<T> {
     /// a (Z_ij − Z_L), a (Z_ij − Z_R).
     bottom_left: T,
     bottom_right: T,
-    /// The flux's wave speed.
-    max_speed: T,
 }
 
 impl<T: Real> PairTerms<T> {
@@ -167,20 +165,8 @@ impl<T: Real> PairTerms<T> {
             excess_right: zero.clone(),
             bottom_left: zero.clone(),
             bottom_right: zero.clone(),
-            max_speed: zero.clone(),
         }
     }
-}
-
-/// The largest wave speed of the pairs' fluxes (max is exact: any order gives the same).
-fn max_speed<'a, T: Real>(terms: impl Iterator<Item = &'a PairTerms<T>>, zero: &T) -> T {
-    terms.fold(zero.clone(), |m, t| {
-        if t.max_speed > m {
-            t.max_speed.clone()
-        } else {
-            m
-        }
-    })
 }
 
 /// Constants of an evaluation, made once on the thread that made the workspace.
@@ -204,7 +190,29 @@ struct Node<T> {
     bottom: T,
 }
 
-/// What the serial pair loop computes one pair at a time.
+/// Fills `node` from h_i, q_i and Z_i: V_i = (H_i, u_i, H_i u_i) with H_i = h_i + Z_i and
+/// u_i = q_i/h_i (0 where h_i = 0), X̃_i = h_i/H_i, √(g H_i).
+fn prepare_node<T: Real>(node: &mut Node<T>, h: &T, q: &T, z: &T, g: &T, zero: &T) {
+    let surface = &mut node.surface;
+    surface.h.clone_from(h);
+    surface.h += z;
+    node.fraction.clone_from(h);
+    node.fraction /= &surface.h;
+    if *h > *zero {
+        surface.u.clone_from(q);
+        surface.u /= h;
+    } else {
+        surface.u.clone_from(zero);
+    }
+    surface.q.clone_from(&surface.h);
+    surface.q *= &surface.u;
+    node.celerity.clone_from(g);
+    node.celerity *= &surface.h;
+    node.celerity.sqrt_assign();
+    node.bottom.clone_from(z);
+}
+
+/// What the pair loop computes one pair at a time.
 #[derive(Debug, Clone)]
 struct PairScratch<T> {
     terms: PairTerms<T>,
@@ -212,21 +220,53 @@ struct PairScratch<T> {
     flux_scratch: FluxScratch<T>,
 }
 
-/// Reusable storage for [`HybridSph::evaluate`] and its results, sized for one cloud.
+/// The storage one [`Block`] is evaluated in: its nodes and sums (indexed from the block's
+/// span start), its pair loop's temporaries and the largest wave speed of its pairs.
 #[derive(Debug, Clone)]
-pub struct Evaluation<T> {
-    /// Per-particle inputs of the pair loop, packed so a pair reads two records.
+struct BlockStore<T> {
     nodes: Vec<Node<T>>,
-    /// Per-pair terms (parallel evaluation only, else empty) and per-particle sums (serial).
-    terms: Vec<PairTerms<T>>,
     sums: Vec<Sums<T>>,
-    /// The serial loop's pair terms, flux and flux temporaries, reused so that an MPFR
-    /// evaluation allocates nothing. The loop borrows them as a local (moved out and back,
-    /// no allocation), so that in f64 they stay in registers: as fields of the workspace
-    /// every temporary was stored to memory, and reloaded across failed store forwarding.
+    /// Reused so that an MPFR evaluation allocates nothing. The pair loop borrows them as
+    /// a local (moved out and back, no allocation), so that in f64 they stay in registers:
+    /// as fields of the workspace every temporary was stored to memory and reloaded across
+    /// failed store forwarding.
     pair_scratch: Option<PairScratch<T>>,
     /// Two temporaries for the finish.
     temporaries: [T; 2],
+    max_speed: T,
+}
+
+impl<T: Real> BlockStore<T> {
+    fn new(block: &Block) -> Self {
+        let len = block.span.len();
+        let node = Node {
+            surface: State::from_depth_velocity(T::zero(), T::zero()),
+            fraction: T::zero(),
+            celerity: T::zero(),
+            bottom: T::zero(),
+        };
+        let zero = T::zero();
+        Self {
+            nodes: vec![node; len],
+            sums: vec![Sums::zero_like(&zero); len],
+            pair_scratch: Some(PairScratch {
+                terms: PairTerms::zero_like(&zero),
+                flux: Flux::zero(),
+                flux_scratch: FluxScratch::new(),
+            }),
+            temporaries: [zero.clone(), zero.clone()],
+            max_speed: zero,
+        }
+    }
+}
+
+/// Reusable storage for [`HybridSph::evaluate`] and its results, sized for one cloud. All of
+/// it is made with the workspace, on the calling thread (so with its precision, for
+/// `MpDyn`): an evaluation, serial or parallel, creates no value.
+#[derive(Debug, Clone)]
+pub struct Evaluation<T> {
+    /// One per block of the operator's graph.
+    blocks: Vec<BlockStore<T>>,
     constants: Constants<T>,
     dh: Vec<T>,
     dq: Vec<T>,
@@ -235,29 +275,14 @@ pub struct Evaluation<T> {
 }
 
 impl<T: Real> Evaluation<T> {
-    /// Storage for `len` particles and `pairs` per-pair records (0 for serial evaluation).
-    fn new(len: usize, pairs: usize, gravity: &T) -> Self {
-        let node = Node {
-            surface: State::from_depth_velocity(T::zero(), T::zero()),
-            fraction: T::zero(),
-            celerity: T::zero(),
-            bottom: T::zero(),
-        };
-        let terms = PairTerms::zero_like(&T::zero());
+    /// Storage for a cloud of `len` particles evaluated in `blocks`.
+    fn new(len: usize, blocks: &[Block], gravity: &T) -> Self {
         Self {
-            nodes: vec![node; len],
-            sums: vec![Sums::zero_like(&terms.mass); len],
-            terms: vec![terms.clone(); pairs],
-            pair_scratch: Some(PairScratch {
-                terms,
-                flux: Flux::zero(),
-                flux_scratch: FluxScratch::new(),
-            }),
+            blocks: blocks.iter().map(BlockStore::new).collect(),
             dh: vec![T::zero(); len],
             dq: vec![T::zero(); len],
             x_bar: vec![T::zero(); len],
             max_speed: T::zero(),
-            temporaries: [T::zero(), T::zero()],
             constants: Constants {
                 half_g: gravity.clone() / T::from_int(2),
                 half: T::from_ratio(1, 2),
@@ -384,22 +409,27 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
 
     /// Storage for [`evaluate`](Self::evaluate), sized for this cloud.
     pub fn evaluation(&self) -> Evaluation<T> {
-        let per_pair = if self.parallel_from.is_some() {
-            self.graph.pairs.len()
-        } else {
-            0
-        };
-        Evaluation::new(self.graph.cloud.len(), per_pair, &self.gravity)
+        Evaluation::new(self.graph.cloud.len(), &self.graph.blocks, &self.gravity)
     }
 
     /// Evaluates on rayon's current thread pool once there are at least `min_pairs` pairs
-    /// (run inside `pool.install(..)` to choose the threads). The results are the same bits
-    /// with any number of threads: each pair is solved once, and each particle adds its
-    /// pairs in increasing pair order either way. For [`MpDyn`](wbsph_real::MpDyn), give the
-    /// pool's threads their precision with
-    /// [`set_thread_precision`](wbsph_real::set_thread_precision) in its start handler.
+    /// (run inside `pool.install(..)` to choose the threads), one task per block of
+    /// consecutive particles. The results are the same bits with any number of threads: a
+    /// block recomputes the few pairs and nodes it shares with its neighbours, so that every
+    /// particle adds its pairs in increasing pair order, as the serial loop does.
     pub fn parallel_above(mut self, min_pairs: usize) -> Self {
         self.parallel_from = Some(min_pairs);
+        self
+    }
+
+    /// Evaluates in blocks of `particles` consecutive real particles (at least 1; 2048 by
+    /// default): the unit of cache locality, and the task of a parallel evaluation. The
+    /// results are the same bits for any block size: a block recomputes the pairs and nodes
+    /// it shares with its neighbours, and every particle adds its pairs in increasing pair
+    /// order. (Pairs sorted by their left particle, as [`build_pairs`] makes them, keep a
+    /// block's pair range and halo small; any order is right.)
+    pub fn with_block_size(mut self, particles: usize) -> Self {
+        self.graph.set_block_size(particles);
         self
     }
 
@@ -414,27 +444,16 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             h.len() == n && q.len() == n && z.len() == n,
             "state length != cloud length"
         );
-        assert!(eval.nodes.len() == n, "evaluation made for another cloud");
+        assert!(
+            eval.dh.len() == n && eval.blocks.len() == self.graph.blocks.len(),
+            "evaluation made for another cloud"
+        );
         let parallel = self
             .parallel_from
             .is_some_and(|min| self.graph.pairs.len() >= min)
             && rayon::current_num_threads() > 1;
-        if parallel && eval.terms.len() != self.graph.pairs.len() {
-            // Per-pair storage only for parallel evaluation, made on first use.
-            eval.terms.resize(
-                self.graph.pairs.len(),
-                PairTerms::zero_like(&eval.constants.zero),
-            );
-        }
-        // Constants were made with the workspace, on a thread with a precision (an `MpDyn`
-        // worker thread may have none of its own). All storage is reused: a serial MPFR
-        // evaluation allocates nothing.
         let Evaluation {
-            nodes,
-            terms,
-            sums,
-            pair_scratch,
-            temporaries,
+            blocks,
             constants,
             dh,
             dq,
@@ -442,118 +461,109 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             max_speed,
         } = eval;
         let constants = &*constants;
-        let zero = &constants.zero;
-
-        // V_i = (H_i, u_i, H_i u_i), X̃_i = h_i/H_i, Z_i, computed in place.
-        let prepare = |(i, node): (usize, &mut Node<T>)| {
-            let surface = &mut node.surface;
-            surface.h.clone_from(&h[i]);
-            surface.h += &z[i];
-            node.fraction.clone_from(&h[i]);
-            node.fraction /= &surface.h;
-            if h[i] > *zero {
-                surface.u.clone_from(&q[i]);
-                surface.u /= &h[i];
-            } else {
-                surface.u.clone_from(zero);
-            }
-            surface.q.clone_from(&surface.h);
-            surface.q *= &surface.u;
-            node.celerity.clone_from(&self.gravity);
-            node.celerity *= &surface.h;
-            node.celerity.sqrt_assign();
-            node.bottom.clone_from(&z[i]);
+        // Ghost entries of the outputs stay 0 from the workspace's creation: blocks cover
+        // the real particles, in order.
+        let real = self.graph.cloud.real();
+        let size = self.graph.block_size;
+        let run = |(((block, store), dh), (dq, x_bar)): (((&Block, &mut BlockStore<T>), _), _)| {
+            self.evaluate_block(block, store, (h, q, z), constants, (dh, dq, x_bar))
         };
         if parallel {
-            nodes.par_iter_mut().enumerate().for_each(prepare);
-        } else {
-            nodes.iter_mut().enumerate().for_each(prepare);
-        }
-        let nodes = &*nodes;
-
-        if parallel {
-            // Pass 1: every pair's flux and terms, once, in parallel.
-            // Each worker reuses its own flux storage (made on the worker: an `MpDyn` pool
-            // needs `set_thread_precision` in its start handler, as documented above).
-            let pair_terms =
-                |(scratch, flux): &mut (FluxScratch<T>, Flux<T>),
-                 (pair, terms): (&Pair<T>, &mut PairTerms<T>)| {
-                    let (l, r) = (&nodes[pair.left], &nodes[pair.right]);
-                    self.flux.flux_into_with_celerities(
-                        &l.surface,
-                        &r.surface,
-                        (&l.celerity, &r.celerity),
-                        &self.gravity,
-                        scratch,
-                        flux,
-                    );
-                    self.pair_terms(pair, l, r, flux, zero, terms)
-                };
+            let outputs = dq[real.clone()]
+                .par_chunks_mut(size)
+                .zip(x_bar[real.clone()].par_chunks_mut(size));
             self.graph
-                .pairs
+                .blocks
                 .par_iter()
-                .zip(terms.par_iter_mut())
-                .for_each_init(|| (FluxScratch::new(), Flux::zero()), pair_terms);
-            *max_speed = self::max_speed(terms.iter(), zero);
-            // Pass 2: each real particle gathers its pairs in increasing pair order, the
-            // order in which the serial loop below adds them: the same bits either way.
-            let terms = &*terms;
-            let outputs = dh
-                .par_iter_mut()
-                .zip(dq.par_iter_mut())
-                .zip(x_bar.par_iter_mut());
-            outputs.enumerate().for_each(|(i, ((dh, dq), x_bar))| {
-                let mut sums = Sums::zero_like(zero);
-                for &(k, left) in self.graph.incident(i) {
-                    sums.add(&terms[k], left);
-                }
-                let mut temporaries = [zero.clone(), zero.clone()];
-                self.finish(i, &sums, nodes, constants, &mut temporaries, dh, dq, x_bar);
-            });
+                .zip(blocks.par_iter_mut())
+                .zip(dh[real].par_chunks_mut(size))
+                .zip(outputs)
+                .for_each(run);
         } else {
-            // One pass: each pair's terms are added to its real particles as they come.
-            for s in sums.iter_mut() {
-                s.reset(zero);
+            let outputs = dq[real.clone()]
+                .chunks_mut(size)
+                .zip(x_bar[real.clone()].chunks_mut(size));
+            self.graph
+                .blocks
+                .iter()
+                .zip(blocks.iter_mut())
+                .zip(dh[real].chunks_mut(size))
+                .zip(outputs)
+                .for_each(run);
+        }
+        // max is exact: the blocks' maxima in any order give the serial loop's.
+        max_speed.clone_from(&constants.zero);
+        for store in blocks.iter() {
+            if store.max_speed > *max_speed {
+                max_speed.clone_from(&store.max_speed);
             }
-            max_speed.clone_from(zero);
-            let mut local = pair_scratch
-                .take()
-                .expect("the pair scratch is always returned");
-            let PairScratch {
-                terms: pair_terms,
-                flux,
+        }
+    }
+
+    /// One block: its nodes, then its pairs in increasing order (each added to the sums of
+    /// both its particles), then its particles' rates. A pair or node shared with another
+    /// block is computed by both, with the same operations on the same inputs.
+    fn evaluate_block(
+        &self,
+        block: &Block,
+        store: &mut BlockStore<T>,
+        (h, q, z): (&[T], &[T], &[T]),
+        constants: &Constants<T>,
+        (dh, dq, x_bar): (&mut [T], &mut [T], &mut [T]),
+    ) {
+        let zero = &constants.zero;
+        let base = block.span.start;
+        let BlockStore {
+            nodes,
+            sums,
+            pair_scratch,
+            temporaries,
+            max_speed,
+        } = store;
+        let span = block.span.clone();
+        let inputs = h[span.clone()].iter().zip(&q[span.clone()]).zip(&z[span]);
+        for (node, ((h, q), z)) in nodes.iter_mut().zip(inputs) {
+            prepare_node(node, h, q, z, &self.gravity, zero);
+        }
+        for s in sums.iter_mut() {
+            s.reset(zero);
+        }
+        max_speed.clone_from(zero);
+        let mut local = pair_scratch
+            .take()
+            .expect("the pair scratch is always returned");
+        let PairScratch {
+            terms,
+            flux,
+            flux_scratch,
+        } = &mut local;
+        for pair in &self.graph.pairs[block.pairs.clone()] {
+            let (left, right) = (pair.left - base, pair.right - base);
+            let (l, r) = (&nodes[left], &nodes[right]);
+            self.flux.flux_into_with_celerities(
+                &l.surface,
+                &r.surface,
+                (&l.celerity, &r.celerity),
+                &self.gravity,
                 flux_scratch,
-            } = &mut local;
-            for pair in &self.graph.pairs {
-                let (l, r) = (&nodes[pair.left], &nodes[pair.right]);
-                self.flux.flux_into_with_celerities(
-                    &l.surface,
-                    &r.surface,
-                    (&l.celerity, &r.celerity),
-                    &self.gravity,
-                    flux_scratch,
-                    flux,
-                );
-                if flux.max_speed > *max_speed {
-                    max_speed.clone_from(&flux.max_speed);
-                }
-                self.pair_terms(pair, l, r, flux, zero, pair_terms);
-                // Ghosts' sums are added to as well (cheaper than a test per pair) and
-                // never read.
-                sums[pair.left].add(pair_terms, true);
-                sums[pair.right].add(pair_terms, false);
+                flux,
+            );
+            if flux.max_speed > *max_speed {
+                max_speed.clone_from(&flux.max_speed);
             }
-            *pair_scratch = Some(local);
-            // Ghost entries stay 0 from the workspace's creation: only real ones are written.
-            let real = self.graph.cloud.real();
-            let outputs = dh[real.clone()]
-                .iter_mut()
-                .zip(&mut dq[real.clone()])
-                .zip(&mut x_bar[real.clone()])
-                .zip(&sums[real.clone()]);
-            for (i, (((dh, dq), x_bar), sums)) in real.zip(outputs) {
-                self.finish(i, sums, nodes, constants, temporaries, dh, dq, x_bar);
-            }
+            self.pair_terms(pair, l, r, flux, zero, terms);
+            // Particles outside the block (and ghosts) are added to as well, cheaper than a
+            // test per pair; their sums are never read.
+            sums[left].add(terms, true);
+            sums[right].add(terms, false);
+        }
+        *pair_scratch = Some(local);
+        let volumes = &self.graph.cloud.volumes()[block.particles.clone()];
+        let first = block.particles.start - base;
+        let particles = nodes[first..].iter().zip(&sums[first..]).zip(volumes);
+        let outputs = dh.iter_mut().zip(dq.iter_mut()).zip(x_bar.iter_mut());
+        for (((node, sums), volume), ((dh, dq), x_bar)) in particles.zip(outputs) {
+            self.finish(node, sums, volume, constants, temporaries, (dh, dq, x_bar));
         }
     }
 
@@ -594,30 +604,20 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             *target -= own;
             *target *= a;
         }
-        out.max_speed.clone_from(&flux.max_speed);
     }
 
-    /// Turns particle `i`'s sums into dh_i/dt, dq_i/dt and X̄_i (0 at ghosts), in place.
-    #[allow(clippy::too_many_arguments)]
+    /// Turns a real particle's sums into dh_i/dt, dq_i/dt and X̄_i, in place.
     fn finish(
         &self,
-        i: usize,
+        node: &Node<T>,
         s: &Sums<T>,
-        nodes: &[Node<T>],
+        volume: &T,
         c: &Constants<T>,
         [source, centred]: &mut [T; 2],
-        dh: &mut T,
-        dq: &mut T,
-        x_bar: &mut T,
+        (dh, dq, x_bar): (&mut T, &mut T, &mut T),
     ) {
-        if !self.graph.cloud.is_real(i) {
-            dh.clone_from(&c.zero);
-            dq.clone_from(&c.zero);
-            x_bar.clone_from(&c.zero);
-            return;
-        }
-        let x_tilde = &nodes[i].fraction;
-        let h_bar = &nodes[i].surface.h;
+        let x_tilde = &node.fraction;
+        let h_bar = &node.surface.h;
         // Corrected (9); a zero denominator leaves X̄ free (NOTES.md §2): take X̃_i.
         if s.fraction_excess == c.zero {
             x_bar.clone_from(x_tilde);
@@ -635,7 +635,6 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         *centred *= &*x_bar;
         *centred *= &s.bottom_excess;
         *source -= &*centred;
-        let volume = &self.graph.cloud.volumes()[i];
         dh.clone_from(&s.mass_flux);
         *dh /= volume;
         dh.negate();

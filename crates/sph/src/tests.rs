@@ -5,7 +5,7 @@
 use crate::*;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
-use wbsph_kernels::{CubicSpline, Kernel, KernelKind};
+use wbsph_kernels::{CubicSpline, Kernel, KernelKind, WendlandC4};
 use wbsph_real::Real;
 use wbsph_riemann::{FluxKind, HllDavis, NumericalFlux, State};
 
@@ -302,33 +302,36 @@ fn bad_operator_parameters_are_errors() {
     assert!(matches!(e, OperatorError::Gravity(_)), "{e}");
 }
 
-/// The parallel evaluation gives the same bits as the serial one with 1, 2 and 3 threads,
-/// in f64 and at 113 bits: each pair is solved once and each particle adds its pairs in
-/// increasing pair order either way.
+/// Blocks and threads do not change the bits: evaluating in blocks of 1, 7 or 64 particles
+/// (every block boundary a halo of recomputed pairs and nodes), serially or on 1, 2 and 3
+/// threads, gives exactly what one block (one pass over all pairs, in order) gives, in f64,
+/// at 113 bits and with a run-time precision. Jittered positions, a wide kernel (ℓ = 1.3Δx,
+/// Wendland C4: 5 neighbours a side) and ghosts at both ends, so that halos reach ghosts.
 #[test]
-fn parallel_evaluation_is_bitwise_the_serial_one() {
+fn blocks_and_threads_do_not_change_the_bits() {
     fn check<T: Real>(threads: usize, bits: u32) {
         let n = 300;
+        let spacing = |i: f64| T::from_f64_rounded(i / n as f64);
         let x: Vec<T> = (0..n)
-            .map(|i| {
-                T::from_f64_rounded(
-                    (i as f64 + 0.5 + 0.3 * ((i * 7919 % 13) as f64 / 13.0 - 0.5)) / n as f64,
-                )
-            })
+            .map(|i| spacing(i as f64 + 0.5 + 0.3 * ((i * 7919 % 13) as f64 / 13.0 - 0.5)))
             .collect();
         let w = vec![T::from_ratio(1, n as i64); n];
-        let particles = Particles::new(x, w).unwrap();
+        let particles = Particles::new(x, w.clone()).unwrap();
+        let ghosts = |offsets: [f64; 3]| -> Vec<(T, T)> {
+            offsets
+                .iter()
+                .map(|&o| (spacing(o), w[0].clone()))
+                .collect()
+        };
+        let left = ghosts([-2.5, -1.5, -0.5]);
+        let right = ghosts([n as f64 + 0.5, n as f64 + 1.5, n as f64 + 2.5]);
+        let cloud = Cloud::with_ghosts(&particles, left, right).unwrap();
         let ell = T::from_ratio(13, 10 * n as i64);
-        let serial = HybridSph::new(
-            Cloud::without_ghosts(&particles),
-            &wbsph_kernels::WendlandC4,
-            &ell,
-            HllDavis,
-            T::from_ratio(981, 100),
-        )
-        .unwrap();
-        let parallel = serial.clone().parallel_above(1);
-        let p = particles.positions();
+        let gravity = T::from_ratio(981, 100);
+        let one_block = HybridSph::new(cloud.clone(), &WendlandC4, &ell, HllDavis, gravity)
+            .unwrap()
+            .with_block_size(usize::MAX);
+        let p = cloud.positions();
         let z: Vec<T> = p
             .iter()
             .map(|x| {
@@ -344,26 +347,39 @@ fn parallel_evaluation_is_bitwise_the_serial_one() {
             .iter()
             .map(|x| (x.clone() * T::from_int(3)).sin())
             .collect();
-        let mut a = serial.evaluation();
-        serial.evaluate(&h, &q, &z, &mut a);
+        let mut reference = one_block.evaluation();
+        one_block.evaluate(&h, &q, &z, &mut reference);
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .start_handler(move |_| {
+                // Not needed by the evaluation (it makes no value on a worker); kept so that
+                // a value made there by mistake would have the right precision and fail
+                // the comparison by its bits, not by a missing precision.
                 #[cfg(feature = "mpfr")]
                 wbsph_real::set_thread_precision(bits).unwrap();
                 let _ = bits;
             })
             .build()
             .unwrap();
-        let mut b = parallel.evaluation();
-        pool.install(|| parallel.evaluate(&h, &q, &z, &mut b));
-        for i in 0..n {
-            assert!(
-                a.dh()[i] == b.dh()[i] && a.dq()[i] == b.dq()[i],
-                "{threads} threads, particle {i}"
-            );
+        for size in [1, 7, 64] {
+            let blocks = one_block.clone().with_block_size(size);
+            for (label, op) in [
+                ("serial", blocks.clone()),
+                ("parallel", blocks.parallel_above(1)),
+            ] {
+                let mut eval = op.evaluation();
+                pool.install(|| op.evaluate(&h, &q, &z, &mut eval));
+                for i in 0..cloud.len() {
+                    assert!(
+                        reference.dh()[i] == eval.dh()[i]
+                            && reference.dq()[i] == eval.dq()[i]
+                            && reference.x_bar()[i] == eval.x_bar()[i],
+                        "{label}, blocks of {size}, {threads} threads, particle {i}"
+                    );
+                }
+                assert!(reference.max_speed() == eval.max_speed());
+            }
         }
-        assert!(a.max_speed() == b.max_speed());
     }
     for threads in [1, 2, 3] {
         check::<f64>(threads, 53);
