@@ -183,6 +183,45 @@ pub trait Real:
     fn negate(&mut self) {
         *self = -self.clone();
     }
+
+    /// x ← x/2, exact (barring underflow): the value of `x * ½` (for [`Mp`] an exponent
+    /// change, no multiplication).
+    fn halve(&mut self) {
+        *self *= Self::from_ratio(1, 2);
+    }
+
+    /// x ← 2x, exact (barring overflow): the value of `x * 2` (see [`halve`](Real::halve)).
+    fn double(&mut self) {
+        *self *= Self::from_int(2);
+    }
+
+    /// x ← a + b, rounded once: the value of `a.clone() + b`, written into `self` (for
+    /// [`Mp`], one MPFR call into `self`'s limbs, no copy of `a` first).
+    fn assign_add(&mut self, a: &Self, b: &Self) {
+        self.clone_from(a);
+        *self += b;
+    }
+
+    /// x ← a − b, rounded once: the value of `a.clone() - b` (see
+    /// [`assign_add`](Real::assign_add)).
+    fn assign_sub(&mut self, a: &Self, b: &Self) {
+        self.clone_from(a);
+        *self -= b;
+    }
+
+    /// x ← a · b, rounded once: the value of `a.clone() * b` (see
+    /// [`assign_add`](Real::assign_add)).
+    fn assign_mul(&mut self, a: &Self, b: &Self) {
+        self.clone_from(a);
+        *self *= b;
+    }
+
+    /// x ← a / b, rounded once: the value of `a.clone() / b` (see
+    /// [`assign_add`](Real::assign_add)).
+    fn assign_div(&mut self, a: &Self, b: &Self) {
+        self.clone_from(a);
+        *self /= b;
+    }
 }
 
 #[cfg(test)]

@@ -146,6 +146,17 @@ impl<const BITS: u32> Mp<BITS> {
     pub fn assign_from(&mut self, other: &Self) {
         self.0.assign(&other.0);
     }
+
+    /// `self ← a ∘ b` by `op` (one MPFR call rounding into `self`) when `self` has `a`'s
+    /// precision; otherwise as `clone_from(a)` then `∘= b` would do it (at `a`'s precision),
+    /// so that the value is the trait default's in every case.
+    #[inline]
+    fn assign_binary(&mut self, a: &Self, b: &Self, op: impl FnOnce(&mut Float, &Float, &Float)) {
+        if self.0.prec() != a.0.prec() {
+            self.0.set_prec(a.0.prec());
+        }
+        op(&mut self.0, &a.0, &b.0);
+    }
 }
 
 impl<const BITS: u32> Clone for Mp<BITS> {
@@ -371,6 +382,26 @@ impl<const BITS: u32> Real for Mp<BITS> {
     }
     fn negate(&mut self) {
         rug::ops::NegAssign::neg_assign(&mut self.0);
+    }
+    fn halve(&mut self) {
+        // mpfr_div_2ui: exact, the value of a multiplication by ½ (MPFR rounds overflow
+        // and underflow alike in both).
+        self.0 >>= 1u32;
+    }
+    fn double(&mut self) {
+        self.0 <<= 1u32;
+    }
+    fn assign_add(&mut self, a: &Self, b: &Self) {
+        self.assign_binary(a, b, |x, a, b| x.assign(a + b));
+    }
+    fn assign_sub(&mut self, a: &Self, b: &Self) {
+        self.assign_binary(a, b, |x, a, b| x.assign(a - b));
+    }
+    fn assign_mul(&mut self, a: &Self, b: &Self) {
+        self.assign_binary(a, b, |x, a, b| x.assign(a * b));
+    }
+    fn assign_div(&mut self, a: &Self, b: &Self) {
+        self.assign_binary(a, b, |x, a, b| x.assign(a / b));
     }
     fn cbrt(&self) -> Self {
         Self(self.0.clone().cbrt())

@@ -14,6 +14,14 @@ macro_rules! impl_real_for_primitive {
             fn from_int(v: i64) -> Self {
                 v as $t
             }
+            #[inline]
+            fn halve(&mut self) {
+                *self *= 0.5;
+            }
+            #[inline]
+            fn double(&mut self) {
+                *self *= 2.0;
+            }
             fn from_ratio(num: i64, den: i64) -> Self {
                 assert!(den != 0, "from_ratio: zero denominator");
                 // For f64 with |num|, |den| < 2^53 this is one correctly rounded division.

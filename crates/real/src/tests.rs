@@ -81,6 +81,37 @@ fn elementary_functions_agree_with_f64<T: Real>() {
     assert!(x.is_finite());
 }
 
+/// The in-place forms compute the value forms' values, whatever the target held.
+fn in_place_forms_equal_value_forms<T: Real>() {
+    let values = [(1, 3), (-7, 11), (22, 7), (0, 1), (-1, 1000), (123_456, 1)];
+    for &(an, ad) in &values {
+        for &(bn, bd) in &values {
+            let (a, b) = (T::from_ratio(an, ad), T::from_ratio(bn, bd));
+            let mut target = T::from_ratio(5, 9);
+            target.assign_add(&a, &b);
+            assert!(target == a.clone() + &b);
+            target.assign_sub(&a, &b);
+            assert!(target == a.clone() - &b);
+            target.assign_mul(&a, &b);
+            assert!(target == a.clone() * &b);
+            if b != T::zero() {
+                target.assign_div(&a, &b);
+                assert!(target == a.clone() / &b);
+            }
+        }
+        let a = T::from_ratio(an, ad);
+        let mut x = a.abs();
+        x.sqrt_assign();
+        assert!(x == a.abs().sqrt());
+        let mut x = a.clone();
+        x.abs_assign();
+        assert!(x == a.abs());
+        let mut x = a.clone();
+        x.negate();
+        assert!(x == -a.clone());
+    }
+}
+
 macro_rules! generic_tests {
     ($($module:ident: $t:ty,)*) => {$(
         mod $module {
@@ -92,6 +123,8 @@ macro_rules! generic_tests {
             fn parse() { run(rejects_bad_text::<T>); }
             #[test]
             fn functions() { run(elementary_functions_agree_with_f64::<T>); }
+            #[test]
+            fn in_place_forms() { run(in_place_forms_equal_value_forms::<T>); }
             #[test]
             fn round_trip_and_rounding() {
                 let mut runner = runner(256);
@@ -135,6 +168,20 @@ generic_tests! {
 mod mpfr {
     use super::*;
     use crate::{with_precision, Mp, MpDyn, Quad};
+
+    /// An in-place result written into a value of another precision is what
+    /// `clone_from(a)` then `∘= b` gives: `a`'s precision, so the trait default's value.
+    #[test]
+    fn in_place_forms_follow_the_left_operand_precision() {
+        let (a, b) =
+            with_precision(113, || (MpDyn::from_ratio(1, 3), MpDyn::from_ratio(2, 7))).unwrap();
+        let mut target = with_precision(53, || MpDyn::from_ratio(5, 9)).unwrap();
+        target.assign_mul(&a, &b);
+        let mut expected = with_precision(53, || MpDyn::from_ratio(5, 9)).unwrap();
+        expected.clone_from(&a);
+        expected *= &b;
+        assert!(target == expected && target.clone().into_float().prec() == 113);
+    }
 
     /// With the same operations in the same order, Mp<53> and f64 give the same bits:
     /// both round +, −, ×, ÷, √ correctly to nearest at 53 bits.
