@@ -13,8 +13,6 @@ pub struct FluxScratch<T> {
     /// The two celerities, when the caller does not give them.
     pub(crate) cl: T,
     pub(crate) cr: T,
-    pub(crate) two: T,
-    pub(crate) half: T,
     pub(crate) zero: T,
 }
 
@@ -31,8 +29,6 @@ impl<T: Real> FluxScratch<T> {
             t: core::array::from_fn(|_| T::zero()),
             cl: T::zero(),
             cr: T::zero(),
-            two: T::from_int(2),
-            half: T::from_ratio(1, 2),
             zero: T::zero(),
         }
     }
@@ -52,30 +48,33 @@ impl<T: Real> Flux<T> {
 /// c ← √(g h).
 #[inline]
 pub(crate) fn celerity_into<T: Real>(state: &State<T>, g: &T, c: &mut T) {
-    c.clone_from(g);
-    *c *= &state.h;
+    c.assign_mul(g, &state.h);
     c.sqrt_assign();
 }
 
-/// (mass, momentum) ← F(U) = (q, q u + g h²/2), `tmp` a temporary. Halving is a
-/// multiplication by ½: the same correctly rounded value as a division by 2, and cheaper.
+/// momentum ← q u + g h²/2, the momentum component of F(U) (its mass component is q
+/// itself), `tmp` a temporary. Halving is a multiplication by ½: the same correctly rounded
+/// value as a division by 2, and cheaper.
+#[inline]
+pub(crate) fn momentum_flux_into<T: Real>(state: &State<T>, g: &T, momentum: &mut T, tmp: &mut T) {
+    tmp.assign_mul(g, &state.h);
+    *tmp *= &state.h;
+    tmp.halve();
+    momentum.assign_mul(&state.q, &state.u);
+    *momentum += &*tmp;
+}
+
+/// (mass, momentum) ← F(U) = (q, q u + g h²/2), `tmp` a temporary.
 #[inline]
 pub(crate) fn physical_flux_into<T: Real>(
     state: &State<T>,
     g: &T,
-    half: &T,
     mass: &mut T,
     momentum: &mut T,
     tmp: &mut T,
 ) {
     mass.clone_from(&state.q);
-    tmp.clone_from(g);
-    *tmp *= &state.h;
-    *tmp *= &state.h;
-    *tmp *= half;
-    momentum.clone_from(&state.q);
-    *momentum *= &state.u;
-    *momentum += &*tmp;
+    momentum_flux_into(state, g, momentum, tmp);
 }
 
 /// out ← ½(F_L + F_R − D) with D = (d_mass, d_momentum) given in `out.mass`, `out.momentum`
@@ -86,19 +85,18 @@ pub(crate) fn central_minus_dissipation_into<T: Real>(
     right: &State<T>,
     g: &T,
     t: &mut [T; 12],
-    half: &T,
     out: &mut Flux<T>,
 ) {
-    let [ml, pl, mr, pr, tmp, ..] = t;
-    physical_flux_into(left, g, half, ml, pl, tmp);
-    physical_flux_into(right, g, half, mr, pr, tmp);
-    // (ml + mr − d) · ½, as the value form computes it.
-    *ml += &*mr;
+    let [ml, pl, pr, tmp, ..] = t;
+    momentum_flux_into(left, g, pl, tmp);
+    momentum_flux_into(right, g, pr, tmp);
+    // (ml + mr − d) · ½, as the value form computes it; the mass fluxes are q_L, q_R.
+    ml.assign_add(&left.q, &right.q);
     *ml -= &out.mass;
-    *ml *= half;
+    ml.halve();
     *pl += &*pr;
     *pl -= &out.momentum;
-    *pl *= half;
+    pl.halve();
     core::mem::swap(&mut out.mass, ml);
     core::mem::swap(&mut out.momentum, pl);
 }
@@ -125,15 +123,8 @@ pub fn flux_hll_davis_into<T: Real>(
 ) {
     celerity_into(left, g, &mut scratch.cl);
     celerity_into(right, g, &mut scratch.cr);
-    let FluxScratch {
-        t,
-        cl,
-        cr,
-        two,
-        half,
-        zero,
-    } = scratch;
-    hll_davis_core(left, right, cl, cr, g, t, [two, half, zero], out);
+    let FluxScratch { t, cl, cr, zero } = scratch;
+    hll_davis_core(left, right, cl, cr, g, t, zero, out);
 }
 
 /// [`flux_hll_davis_into`] with the celerities c_L = √(g h_L), c_R = √(g h_R) given (a
@@ -147,10 +138,8 @@ pub fn flux_hll_davis_with_celerities<T: Real>(
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let FluxScratch {
-        t, two, half, zero, ..
-    } = scratch;
-    hll_davis_core(left, right, cl, cr, g, t, [two, half, zero], out);
+    let FluxScratch { t, zero, .. } = scratch;
+    hll_davis_core(left, right, cl, cr, g, t, zero, out);
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -162,19 +151,15 @@ fn hll_davis_core<T: Real>(
     cr: &T,
     g: &T,
     t: &mut [T; 12],
-    [two, half, zero]: [&T; 3],
+    zero: &T,
     out: &mut Flux<T>,
 ) {
-    let [width, upwinding, sl, sr, a, b, ml, pl, mr, pr, tmp, _] = t;
-    a.clone_from(&left.u);
-    *a -= cl;
-    b.clone_from(&right.u);
-    *b -= cr;
+    let [width, upwinding, sl, sr, a, b, pl, pr, tmp, jump_q, ..] = t;
+    a.assign_sub(&left.u, cl);
+    b.assign_sub(&right.u, cr);
     min_into(a, b, sl);
-    a.clone_from(&left.u);
-    *a += cl;
-    b.clone_from(&right.u);
-    *b += cr;
+    a.assign_add(&left.u, cl);
+    b.assign_add(&right.u, cr);
     max_into(a, b, sr);
     a.clone_from(sl);
     a.abs_assign();
@@ -182,49 +167,40 @@ fn hll_davis_core<T: Real>(
     b.abs_assign();
     max_into(a, b, &mut out.max_speed);
     if *sl >= *zero {
-        physical_flux_into(left, g, half, &mut out.mass, &mut out.momentum, tmp);
+        physical_flux_into(left, g, &mut out.mass, &mut out.momentum, tmp);
         return;
     }
     if *sr <= *zero {
-        physical_flux_into(right, g, half, &mut out.mass, &mut out.momentum, tmp);
+        physical_flux_into(right, g, &mut out.mass, &mut out.momentum, tmp);
         return;
     }
     // width, upwinding, jump weight (a), as `flux_hll_with_speeds`.
-    width.clone_from(sr);
-    *width -= &*sl;
-    upwinding.clone_from(sr);
-    *upwinding += &*sl;
+    width.assign_sub(sr, sl);
+    upwinding.assign_add(sr, sl);
     *upwinding /= &*width;
-    a.clone_from(sl);
-    *a *= &*sr;
+    a.assign_mul(sl, sr);
     *a /= &*width;
-    *a *= two;
-    physical_flux_into(left, g, half, ml, pl, tmp);
-    physical_flux_into(right, g, half, mr, pr, tmp);
-    // D_mass = upwinding (m_R − m_L) − jump (h_R − h_L), D_momentum alike with q.
-    b.clone_from(mr);
-    *b -= &*ml;
-    *b *= &*upwinding;
-    tmp.clone_from(&right.h);
-    *tmp -= &left.h;
+    a.double();
+    momentum_flux_into(left, g, pl, tmp);
+    momentum_flux_into(right, g, pr, tmp);
+    // D_mass = upwinding (m_R − m_L) − jump (h_R − h_L), D_momentum alike with q; the mass
+    // fluxes m are q, so q_R − q_L serves both.
+    jump_q.assign_sub(&right.q, &left.q);
+    b.assign_mul(jump_q, upwinding);
+    tmp.assign_sub(&right.h, &left.h);
     *tmp *= &*a;
     *b -= &*tmp;
     // ½(m_L + m_R − D_mass)
-    *ml += &*mr;
-    *ml -= &*b;
-    *ml *= half;
-    b.clone_from(pr);
-    *b -= &*pl;
+    out.mass.assign_add(&left.q, &right.q);
+    out.mass -= &*b;
+    out.mass.halve();
+    b.assign_sub(pr, pl);
     *b *= &*upwinding;
-    tmp.clone_from(&right.q);
-    *tmp -= &left.q;
-    *tmp *= &*a;
+    tmp.assign_mul(jump_q, a);
     *b -= &*tmp;
-    *pl += &*pr;
-    *pl -= &*b;
-    *pl *= half;
-    out.mass.clone_from(ml);
-    out.momentum.clone_from(pl);
+    out.momentum.assign_add(pl, pr);
+    out.momentum -= &*b;
+    out.momentum.halve();
 }
 
 /// [`flux_rusanov`](crate::flux_rusanov), in place: the same bits.
@@ -238,10 +214,8 @@ pub fn flux_rusanov_into<T: Real>(
 ) {
     celerity_into(left, g, &mut scratch.cl);
     celerity_into(right, g, &mut scratch.cr);
-    let FluxScratch {
-        t, cl, cr, half, ..
-    } = scratch;
-    rusanov_core(left, right, (cl, cr), g, t, half, out);
+    let FluxScratch { t, cl, cr, .. } = scratch;
+    rusanov_core(left, right, (cl, cr), g, t, out);
 }
 
 /// [`flux_rusanov_into`] with the celerities given: the same bits.
@@ -254,8 +228,8 @@ pub fn flux_rusanov_with_celerities<T: Real>(
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let FluxScratch { t, half, .. } = scratch;
-    rusanov_core(left, right, celerities, g, t, half, out);
+    let FluxScratch { t, .. } = scratch;
+    rusanov_core(left, right, celerities, g, t, out);
 }
 
 #[inline]
@@ -265,7 +239,6 @@ fn rusanov_core<T: Real>(
     (cl, cr): (&T, &T),
     g: &T,
     t: &mut [T; 12],
-    half: &T,
     out: &mut Flux<T>,
 ) {
     {
@@ -278,11 +251,9 @@ fn rusanov_core<T: Real>(
         *b += cr;
         max_into(a, b, &mut out.max_speed);
     }
-    out.mass.clone_from(&right.h);
-    out.mass -= &left.h;
+    out.mass.assign_sub(&right.h, &left.h);
     out.mass *= &out.max_speed;
-    out.momentum.clone_from(&right.q);
-    out.momentum -= &left.q;
+    out.momentum.assign_sub(&right.q, &left.q);
     out.momentum *= &out.max_speed;
-    central_minus_dissipation_into(left, right, g, t, half, out);
+    central_minus_dissipation_into(left, right, g, t, out);
 }

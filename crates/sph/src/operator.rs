@@ -173,7 +173,6 @@ impl<T: Real> PairTerms<T> {
 #[derive(Debug, Clone)]
 struct Constants<T> {
     half_g: T,
-    half: T,
     zero: T,
 }
 
@@ -190,24 +189,30 @@ struct Node<T> {
     bottom: T,
 }
 
+/// Fills `nodes` from h, q and Z (slices of one length). A function of its own: its slice
+/// arguments are known not to overlap, which f64 code needs to vectorize the loop (inlined
+/// in the block's evaluation it was vectorized or not by the accidents of inlining).
+fn prepare_nodes<T: Real>(nodes: &mut [Node<T>], (h, q, z): (&[T], &[T], &[T]), g: &T, zero: &T) {
+    for (node, ((h, q), z)) in nodes.iter_mut().zip(h.iter().zip(q).zip(z)) {
+        prepare_node(node, h, q, z, g, zero);
+    }
+}
+
 /// Fills `node` from h_i, q_i and Z_i: V_i = (H_i, u_i, H_i u_i) with H_i = h_i + Z_i and
 /// u_i = q_i/h_i (0 where h_i = 0), X̃_i = h_i/H_i, √(g H_i).
+#[inline(always)]
 fn prepare_node<T: Real>(node: &mut Node<T>, h: &T, q: &T, z: &T, g: &T, zero: &T) {
     let surface = &mut node.surface;
-    surface.h.clone_from(h);
-    surface.h += z;
-    node.fraction.clone_from(h);
-    node.fraction /= &surface.h;
-    if *h > *zero {
-        surface.u.clone_from(q);
-        surface.u /= h;
-    } else {
+    surface.h.assign_add(h, z);
+    node.fraction.assign_div(h, &surface.h);
+    // Divide, then overwrite where dry: f64 code then vectorizes the loop over the nodes (a
+    // division under a condition does not), and an MPFR 0/0 at a dry particle is discarded.
+    surface.u.assign_div(q, h);
+    if !(*h > *zero) {
         surface.u.clone_from(zero);
     }
-    surface.q.clone_from(&surface.h);
-    surface.q *= &surface.u;
-    node.celerity.clone_from(g);
-    node.celerity *= &surface.h;
+    surface.q.assign_mul(&surface.h, &surface.u);
+    node.celerity.assign_mul(g, &surface.h);
     node.celerity.sqrt_assign();
     node.bottom.clone_from(z);
 }
@@ -285,7 +290,6 @@ impl<T: Real> Evaluation<T> {
             max_speed: T::zero(),
             constants: Constants {
                 half_g: gravity.clone() / T::from_int(2),
-                half: T::from_ratio(1, 2),
                 zero: T::zero(),
             },
         }
@@ -521,10 +525,8 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             max_speed,
         } = store;
         let span = block.span.clone();
-        let inputs = h[span.clone()].iter().zip(&q[span.clone()]).zip(&z[span]);
-        for (node, ((h, q), z)) in nodes.iter_mut().zip(inputs) {
-            prepare_node(node, h, q, z, &self.gravity, zero);
-        }
+        let inputs = (&h[span.clone()], &q[span.clone()], &z[span]);
+        prepare_nodes(nodes, inputs, &self.gravity, zero);
         for s in sums.iter_mut() {
             s.reset(zero);
         }
@@ -583,14 +585,10 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         let a = &pair.weight;
         // a X_ij, held in `fraction_squared` until the last use.
         let ax = &mut out.fraction_squared;
-        ax.clone_from(a);
-        *ax *= x_up;
-        out.mass.clone_from(ax);
-        out.mass *= &flux.mass;
-        out.momentum.clone_from(ax);
-        out.momentum *= &flux.momentum;
-        out.source_upwind.clone_from(ax);
-        out.source_upwind *= &up.surface.h;
+        ax.assign_mul(a, x_up);
+        out.mass.assign_mul(ax, &flux.mass);
+        out.momentum.assign_mul(ax, &flux.momentum);
+        out.source_upwind.assign_mul(ax, &up.surface.h);
         out.source_upwind *= z_up;
         *ax *= x_up;
         for (target, value, own) in [
@@ -600,8 +598,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             (&mut out.bottom_right, z_up, &node_r.bottom),
         ] {
             // a (v_ij − v_own)
-            target.clone_from(value);
-            *target -= own;
+            target.assign_sub(value, own);
             *target *= a;
         }
     }
@@ -622,25 +619,21 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         if s.fraction_excess == c.zero {
             x_bar.clone_from(x_tilde);
         } else {
-            x_bar.clone_from(&s.fraction_squared);
-            *x_bar /= &s.fraction_excess;
-            // ½ by a multiplication: the value of a division by 2, cheaper.
-            *x_bar *= &c.half;
+            x_bar.assign_div(&s.fraction_squared, &s.fraction_excess);
+            // The value of a division by 2, cheaper.
+            x_bar.halve();
         }
         // (8) as g/2 Σ a X H Z − g H̄ X̄ Σ a (Z_ij − Z_i): see the type's documentation.
-        source.clone_from(&c.half_g);
-        *source *= &s.source_upwind;
-        centred.clone_from(&self.gravity);
-        *centred *= h_bar;
+        source.assign_mul(&c.half_g, &s.source_upwind);
+        centred.assign_mul(&self.gravity, h_bar);
         *centred *= &*x_bar;
         *centred *= &s.bottom_excess;
         *source -= &*centred;
-        dh.clone_from(&s.mass_flux);
-        *dh /= volume;
-        dh.negate();
         *source -= &s.momentum_flux;
-        *source /= volume;
-        dq.clone_from(source);
+        // Two divisions by ω_i side by side: f64 code does them as one vector division.
+        dh.assign_div(&s.mass_flux, volume);
+        dq.assign_div(source, volume);
+        dh.negate();
     }
 }
 

@@ -311,16 +311,15 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                 let next = &mut next[range.clone()];
                 let (start, rate) = (&start[range.clone()], &rate[range]);
                 for (i, value) in next.iter_mut().enumerate() {
+                    update.assign_mul(dt, &rate[i]);
                     if stage == 0 {
-                        value.clone_from(&start[i]);
+                        value.assign_add(&start[i], update);
+                    } else {
+                        *value += &*update;
                     }
-                    update.clone_from(dt);
-                    *update *= &rate[i];
-                    *value += &*update;
                     if keep != 0 {
                         *value *= b;
-                        update.clone_from(a);
-                        *update *= &start[i];
+                        update.assign_mul(a, &start[i]);
                         *value += &*update;
                     }
                 }
