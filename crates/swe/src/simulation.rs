@@ -1,4 +1,5 @@
 use crate::{Integrator, ModelError, ShallowWater, SimulationError};
+use rayon::prelude::*;
 use wbsph_real::Real;
 use wbsph_sph::{Rates, SpatialOperator};
 
@@ -24,6 +25,60 @@ struct StepScratch<T> {
     dt: T,
     /// Δt · L(U)_i, then a · U⁰_i.
     update: T,
+}
+
+/// Real particles from which a step's update runs on rayon's current pool (when it has more
+/// than one thread), in chunks of `PARALLEL_UPDATE_CHUNK`.
+const PARALLEL_UPDATE_FROM: usize = 1 << 15;
+const PARALLEL_UPDATE_CHUNK: usize = 8192;
+
+/// One stage's update U ← a U⁰ + b (U + Δt L(U)) (U = U⁰ at the first stage).
+struct Stage<'a, T> {
+    dt: &'a T,
+    /// (a, b) = (keep, fresh)/denominator.
+    weights: (&'a T, &'a T),
+    /// a ≠ 0.
+    keep: bool,
+    first: bool,
+    zero: &'a T,
+}
+
+impl<T: Real> Stage<'_, T> {
+    /// Updates `next` from U⁰ = `start` and the rates, `update` a temporary. With `check`,
+    /// returns whether every new value is finite and, for depths (`check` = Some(floor),
+    /// floor = −Z), h ≥ 0 and h > −Z; else true.
+    fn apply(
+        &self,
+        next: &mut [T],
+        start: &[T],
+        rate: &[T],
+        check: Option<Option<&[T]>>,
+        update: &mut T,
+    ) -> bool {
+        let (a, b) = self.weights;
+        let n = next.len();
+        let (start, rate) = (&start[..n], &rate[..n]);
+        for (i, value) in next.iter_mut().enumerate() {
+            update.assign_mul(self.dt, &rate[i]);
+            if self.first {
+                value.assign_add(&start[i], update);
+            } else {
+                *value += &*update;
+            }
+            if self.keep {
+                *value *= b;
+                update.assign_mul(a, &start[i]);
+                *value += &*update;
+            }
+        }
+        match check {
+            None => true,
+            Some(Some(floor)) => next.iter().zip(floor).fold(true, |ok, (h, floor)| {
+                ok & h.is_finite() & (*h >= *self.zero) & (*h > *floor)
+            }),
+            Some(None) => next.iter().fold(true, |ok, q| ok & q.is_finite()),
+        }
+    }
 }
 
 /// Time integration of a [`ShallowWater`] model: h and q at every cloud index (ghosts set
@@ -303,38 +358,44 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             let (a, b) = &self.stage_weights[stage];
             let rates = (self.eval.dh(), self.eval.dq());
             let last = stage + 1 == stages.len();
-            for (next, (start, rate), is_depth) in [
-                (&mut self.h_next, (&self.h, rates.0), true),
-                (&mut self.q_next, (&self.q, rates.1), false),
+            let stage = Stage {
+                dt,
+                weights: (a, b),
+                keep: keep != 0,
+                first: stage == 0,
+                zero: &self.zero,
+            };
+            let parallel = real.len() >= PARALLEL_UPDATE_FROM && rayon::current_num_threads() > 1;
+            for (next, (start, rate), floor) in [
+                (
+                    &mut self.h_next,
+                    (&self.h, rates.0),
+                    Some(&self.negated_bottom[..]),
+                ),
+                (&mut self.q_next, (&self.q, rates.1), None),
             ] {
                 let range = real.clone();
                 let next = &mut next[range.clone()];
                 let (start, rate) = (&start[range.clone()], &rate[range]);
-                for (i, value) in next.iter_mut().enumerate() {
-                    update.assign_mul(dt, &rate[i]);
-                    if stage == 0 {
-                        value.assign_add(&start[i], update);
-                    } else {
-                        *value += &*update;
-                    }
-                    if keep != 0 {
-                        *value *= b;
-                        update.assign_mul(a, &start[i]);
-                        *value += &*update;
-                    }
-                }
-                if last {
-                    // The whole new state is checked here, in one pass without branches;
-                    // `check_state` finds the particle only if something failed.
-                    valid &= if is_depth {
-                        let floor = &self.negated_bottom[..];
-                        next.iter().zip(floor).fold(true, |ok, (h, floor)| {
-                            ok & h.is_finite() & (*h >= self.zero) & (*h > *floor)
+                // The whole new state is checked in the last stage's pass, without branches;
+                // `check_state` finds the particle only if something failed.
+                let check = last.then_some(floor);
+                valid &= if parallel {
+                    // Element by element: the same bits with any number of threads.
+                    let chunk = PARALLEL_UPDATE_CHUNK;
+                    let parts = next.par_chunks_mut(chunk).zip(start.par_chunks(chunk));
+                    parts
+                        .zip(rate.par_chunks(chunk))
+                        .enumerate()
+                        .map(|(k, ((next, start), rate))| {
+                            let floor = check.map(|f| f.map(|f| &f[k * chunk..][..next.len()]));
+                            let mut update = self.zero.clone();
+                            stage.apply(next, start, rate, floor, &mut update)
                         })
-                    } else {
-                        next.iter().fold(true, |ok, q| ok & q.is_finite())
-                    };
-                }
+                        .reduce(|| true, |a, b| a & b)
+                } else {
+                    stage.apply(next, start, rate, check, update)
+                };
             }
         }
         let reached_end = *dt == *remaining;
