@@ -71,75 +71,71 @@ fn in_pool<R: Send>(threads: usize, body: impl FnOnce() -> R + Send) -> R {
         .install(body)
 }
 
-/// Runs the configurations and prints a table; returns the measurements.
-pub fn bench(budget: Duration, largest: usize) -> Result<Vec<Measurement>, CliError> {
-    let mut all = Vec::new();
-    let mut push = |m: Measurement| {
+/// One configuration of the table: a measurement for a time budget.
+type Config = Box<dyn Fn(Duration) -> Result<Measurement, CliError>>;
+
+fn f64_config(label: String, particles: usize, ratio: f64, threads: usize) -> Config {
+    Box::new(move |budget| {
+        in_pool(threads, || {
+            measure::<f64>(&label, particles, KernelKind::Cubic, ratio, threads, budget)
+        })
+    })
+}
+
+/// Runs every configuration `rounds` times, round-robin (so that each is sampled at
+/// several moments of a shared, noisy machine), and keeps each one's best rate: the ratios
+/// printed compare bests measured in the same run. Prints a table; returns the bests.
+pub fn bench(
+    budget: Duration,
+    largest: usize,
+    rounds: usize,
+) -> Result<Vec<Measurement>, CliError> {
+    let mut configs: Vec<Config> = vec![
+        f64_config("f64, cubic, l = dx, HLL".into(), 200, 1.0, 1),
+        f64_config("f64, cubic, l = dx, HLL".into(), 20_000, 1.0, 1),
+        Box::new(|budget| {
+            let one = wbsph::real::Quad::from_int(1);
+            let label = "113 bits (Quad), cubic, l = dx, HLL";
+            measure::<wbsph::real::Quad>(label, 200, KernelKind::Cubic, one, 1, budget)
+        }),
+    ];
+    for (ratio, name) in [(1.3, "1.3"), (2.0, "2")] {
+        let label = format!("f64, cubic, l = {name} dx, HLL");
+        configs.push(f64_config(label, 20_000, ratio, 1));
+    }
+    let mut n = 100;
+    while n <= largest {
+        configs.push(f64_config(
+            "f64, cubic, l = dx, HLL (N-scaling)".into(),
+            n,
+            1.0,
+            1,
+        ));
+        n *= 10;
+    }
+    for threads in [1, 2] {
+        let label = format!("f64, cubic, l = dx, HLL, {threads} thread(s)");
+        configs.push(f64_config(label, 100_000, 1.0, threads));
+    }
+    let mut best: Vec<Option<Measurement>> = vec![None; configs.len()];
+    for _ in 0..rounds {
+        for (config, best) in configs.iter().zip(&mut best) {
+            let m = config(budget)?;
+            if !best
+                .as_ref()
+                .is_some_and(|b| b.updates_per_second >= m.updates_per_second)
+            {
+                *best = Some(m);
+            }
+        }
+    }
+    let all: Vec<Measurement> = best.into_iter().flatten().collect();
+    println!("best of {rounds} rounds, {budget:?} each:");
+    for m in &all {
         println!(
             "{:<48} N = {:>8}  {:>8} steps  {:>10.3e} particle-updates/s",
             m.label, m.particles, m.steps, m.updates_per_second
         );
-        all.push(m);
-    };
-    let cubic = KernelKind::Cubic;
-    push(measure::<f64>(
-        "f64, cubic, l = dx, HLL",
-        200,
-        cubic,
-        1.0,
-        1,
-        budget,
-    )?);
-    push(measure::<f64>(
-        "f64, cubic, l = dx, HLL",
-        20_000,
-        cubic,
-        1.0,
-        1,
-        budget,
-    )?);
-    push(measure::<wbsph::real::Quad>(
-        "113 bits (Quad), cubic, l = dx, HLL",
-        200,
-        cubic,
-        wbsph::real::Quad::from_int(1),
-        1,
-        budget,
-    )?);
-    for (ratio, name) in [(1.3, "1.3"), (2.0, "2")] {
-        push(measure::<f64>(
-            &format!("f64, cubic, l = {name} dx, HLL"),
-            20_000,
-            cubic,
-            ratio,
-            1,
-            budget,
-        )?);
-    }
-    let mut n = 100;
-    while n <= largest {
-        push(measure::<f64>(
-            "f64, cubic, l = dx, HLL (N-scaling)",
-            n,
-            cubic,
-            1.0,
-            1,
-            budget,
-        )?);
-        n *= 10;
-    }
-    for threads in [1, 2] {
-        let m = in_pool(threads, || {
-            measure::<f64>(
-                &format!("f64, cubic, l = dx, HLL, {threads} thread(s)"),
-                100_000,
-                cubic,
-                1.0,
-                threads,
-                budget,
-            )
-        })?;
-        push(m);
     }
     let f64_200 = all[0].updates_per_second;
     let quad_200 = all[2].updates_per_second;

@@ -49,6 +49,10 @@ struct BenchArgs {
     /// Largest N of the N-scaling sweep (powers of ten from 100).
     #[arg(long, default_value_t = 1_000_000)]
     largest: usize,
+    /// Rounds: every configuration is timed this many times, round-robin, and its best
+    /// rate kept (the machine is shared: the best is the least disturbed).
+    #[arg(long, default_value_t = 3)]
+    rounds: usize,
 }
 
 #[derive(clap::Args)]
@@ -195,10 +199,13 @@ fn main() -> ExitCode {
                     &args.seconds.to_string(),
                     "must be positive",
                 ))
+            } else if args.rounds == 0 {
+                Err(error::CliError::option("rounds", "0", "must be at least 1"))
             } else {
                 wbsph_cli::bench::bench(
                     std::time::Duration::from_secs_f64(args.seconds),
                     args.largest,
+                    args.rounds,
                 )
                 .map(|_| ())
             }

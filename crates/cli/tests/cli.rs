@@ -261,7 +261,15 @@ fn every_case_and_scheme_runs() {
 #[test]
 fn bench_prints_rates_and_the_precision_ratio() {
     let out = Command::new(env!("CARGO_BIN_EXE_wbsph"))
-        .args(["bench", "--seconds", "0.01", "--largest", "1000"])
+        .args([
+            "bench",
+            "--seconds",
+            "0.01",
+            "--largest",
+            "1000",
+            "--rounds",
+            "2",
+        ])
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -274,6 +282,9 @@ fn bench_prints_rates_and_the_precision_ratio() {
         stdout.contains("particle-updates/s") && stdout.contains("113-bit / f64 cost"),
         "{stdout}"
     );
+    assert!(stdout.contains("best of 2 rounds"), "{stdout}");
     let (ok, _, stderr) = wbsph(&["bench", "--seconds", "-1"]);
     assert!(!ok && stderr.contains("--seconds"), "{stderr}");
+    let (ok, _, stderr) = wbsph(&["bench", "--rounds", "0"]);
+    assert!(!ok && stderr.contains("--rounds"), "{stderr}");
 }

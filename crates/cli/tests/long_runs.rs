@@ -198,40 +198,37 @@ fn a_blow_up_stops_with_the_last_good_state() {
     );
 }
 
-/// `--threads 2` runs the SPH pair loop in parallel and writes the same files, byte for
-/// byte, as one thread, in f64 and at 113 bits (reproducibility for precision studies).
+/// `--threads 2` and `--threads 3` run the SPH evaluation (blocks of 2048 particles) and,
+/// from 32 768 particles, the update in parallel, and write the same files, byte for byte,
+/// as one thread: in f64 with 40 000 particles (20 blocks, parallel update) and at 113
+/// bits with 5 000 (3 blocks). Reproducibility for precision studies.
 #[test]
 fn threads_do_not_change_the_results() {
-    for precision in ["f64", "mp113"] {
-        let one = scratch(&format!("threads1-{precision}"));
-        let two = scratch(&format!("threads2-{precision}"));
+    for (precision, particles) in [("f64", "40000"), ("mp113", "5000")] {
         let common = [
             "run",
             "g2",
             "--particles",
-            "120",
+            particles,
             "--t-end",
-            "2",
+            "0.05",
             "--precision",
             precision,
             "--quiet",
             "--parallel-min-pairs",
             "1",
         ];
-        let (ok, err) = wbsph(&[&common[..], &["--out", one.to_str().unwrap()]].concat());
-        assert!(ok, "{err}");
-        let (ok, err) = wbsph(
-            &[
-                &common[..],
-                &["--out", two.to_str().unwrap(), "--threads", "2"],
-            ]
-            .concat(),
+        let mut solutions = Vec::new();
+        for threads in ["1", "2", "3"] {
+            let out = scratch(&format!("threads{threads}-{precision}"));
+            let args = ["--out", out.to_str().unwrap(), "--threads", threads];
+            let (ok, err) = wbsph(&[&common[..], &args].concat());
+            assert!(ok, "{err}");
+            solutions.push(std::fs::read(out.join("solution.csv")).unwrap());
+        }
+        assert!(
+            solutions[0] == solutions[1] && solutions[0] == solutions[2],
+            "{precision}: threads changed the result"
         );
-        assert!(ok, "{err}");
-        let (a, b) = (
-            std::fs::read(one.join("solution.csv")).unwrap(),
-            std::fs::read(two.join("solution.csv")).unwrap(),
-        );
-        assert!(a == b, "{precision}: threads changed the result");
     }
 }
