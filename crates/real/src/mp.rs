@@ -183,6 +183,24 @@ impl<const BITS: u32> PartialOrd for Mp<BITS> {
     fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
         self.0.partial_cmp(&other.0)
     }
+    // One MPFR predicate each (false with a NaN, as the defaults), where the defaults
+    // through `partial_cmp` make two calls: the hot loops compare several times a particle.
+    #[inline]
+    fn lt(&self, other: &Self) -> bool {
+        self.0 < other.0
+    }
+    #[inline]
+    fn le(&self, other: &Self) -> bool {
+        self.0 <= other.0
+    }
+    #[inline]
+    fn gt(&self, other: &Self) -> bool {
+        self.0 > other.0
+    }
+    #[inline]
+    fn ge(&self, other: &Self) -> bool {
+        self.0 >= other.0
+    }
 }
 
 impl<const BITS: u32> fmt::Display for Mp<BITS> {
