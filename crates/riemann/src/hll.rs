@@ -109,6 +109,19 @@ impl NumericalFlux for HllDavis {
     ) {
         crate::flux_hll_davis_with_celerities(left, right, celerities, g, scratch, out)
     }
+    #[inline]
+    fn flux_into_with_terms<T: Real>(
+        &self,
+        left: &State<T>,
+        right: &State<T>,
+        terms: (&crate::StateTerms<T>, &crate::StateTerms<T>),
+        g: &T,
+        scratch: &mut crate::FluxScratch<T>,
+        out: &mut Flux<T>,
+    ) {
+        let _ = g;
+        crate::flux_hll_davis_with_terms(left, right, terms, scratch, out)
+    }
 }
 
 /// [`flux_hll_einfeldt`] as a [`NumericalFlux`].

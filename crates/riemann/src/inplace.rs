@@ -13,6 +13,9 @@ pub struct FluxScratch<T> {
     /// The two celerities, when the caller does not give them.
     pub(crate) cl: T,
     pub(crate) cr: T,
+    /// The two momentum fluxes, when the caller does not give them.
+    pub(crate) pl: T,
+    pub(crate) pr: T,
     pub(crate) zero: T,
 }
 
@@ -29,6 +32,8 @@ impl<T: Real> FluxScratch<T> {
             t: core::array::from_fn(|_| T::zero()),
             cl: T::zero(),
             cr: T::zero(),
+            pl: T::zero(),
+            pr: T::zero(),
             zero: T::zero(),
         }
     }
@@ -42,6 +47,41 @@ impl<T: Real> Flux<T> {
             momentum: T::zero(),
             max_speed: T::zero(),
         }
+    }
+}
+
+/// What a caller that meets each state in several pairs can compute once per state for
+/// [`NumericalFlux::flux_into_with_terms`](crate::NumericalFlux::flux_into_with_terms): the
+/// celerity c = √(g h) and the momentum component q u + g h²/2 of the physical flux F(U).
+#[derive(Debug, Clone)]
+pub struct StateTerms<T> {
+    /// c = √(g h).
+    pub celerity: T,
+    /// q u + g h²/2.
+    pub momentum_flux: T,
+}
+
+impl<T: Real> Default for StateTerms<T> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<T: Real> StateTerms<T> {
+    /// Zero terms, storage for [`compute`](Self::compute).
+    pub fn new() -> Self {
+        Self {
+            celerity: T::zero(),
+            momentum_flux: T::zero(),
+        }
+    }
+
+    /// The terms of `state` under gravity `g`, in place (`tmp` a temporary), with the
+    /// operations the fluxes use, so that the fluxes give the same bits with them.
+    #[inline]
+    pub fn compute(&mut self, state: &State<T>, g: &T, tmp: &mut T) {
+        celerity_into(state, g, &mut self.celerity);
+        momentum_flux_into(state, g, &mut self.momentum_flux, tmp);
     }
 }
 
@@ -64,41 +104,27 @@ pub(crate) fn momentum_flux_into<T: Real>(state: &State<T>, g: &T, momentum: &mu
     *momentum += &*tmp;
 }
 
-/// (mass, momentum) ← F(U) = (q, q u + g h²/2), `tmp` a temporary.
-#[inline]
-pub(crate) fn physical_flux_into<T: Real>(
-    state: &State<T>,
-    g: &T,
-    mass: &mut T,
-    momentum: &mut T,
-    tmp: &mut T,
-) {
-    mass.clone_from(&state.q);
-    momentum_flux_into(state, g, momentum, tmp);
-}
-
 /// out ← ½(F_L + F_R − D) with D = (d_mass, d_momentum) given in `out.mass`, `out.momentum`
-/// on entry: the in-place form of `central_minus_dissipation`.
+/// on entry and the momentum fluxes (p_L, p_R): the in-place form of
+/// `central_minus_dissipation`.
 #[inline]
 pub(crate) fn central_minus_dissipation_into<T: Real>(
     left: &State<T>,
     right: &State<T>,
-    g: &T,
+    (pl, pr): (&T, &T),
     t: &mut [T; 12],
     out: &mut Flux<T>,
 ) {
-    let [ml, pl, pr, tmp, ..] = t;
-    momentum_flux_into(left, g, pl, tmp);
-    momentum_flux_into(right, g, pr, tmp);
+    let [mass, momentum, ..] = t;
     // (ml + mr − d) · ½, as the value form computes it; the mass fluxes are q_L, q_R.
-    ml.assign_add(&left.q, &right.q);
-    *ml -= &out.mass;
-    ml.halve();
-    *pl += &*pr;
-    *pl -= &out.momentum;
-    pl.halve();
-    core::mem::swap(&mut out.mass, ml);
-    core::mem::swap(&mut out.momentum, pl);
+    mass.assign_add(&left.q, &right.q);
+    *mass -= &out.mass;
+    mass.halve();
+    momentum.assign_add(pl, pr);
+    *momentum -= &out.momentum;
+    momentum.halve();
+    core::mem::swap(&mut out.mass, mass);
+    core::mem::swap(&mut out.momentum, momentum);
 }
 
 /// `*target` ← the smaller of `a` and `b` as [`Real::min`] picks it (`a` on ties).
@@ -121,10 +147,19 @@ pub fn flux_hll_davis_into<T: Real>(
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    celerity_into(left, g, &mut scratch.cl);
-    celerity_into(right, g, &mut scratch.cr);
-    let FluxScratch { t, cl, cr, zero } = scratch;
-    hll_davis_core(left, right, cl, cr, g, t, zero, out);
+    let FluxScratch {
+        t,
+        cl,
+        cr,
+        pl,
+        pr,
+        zero,
+    } = scratch;
+    celerity_into(left, g, cl);
+    celerity_into(right, g, cr);
+    momentum_flux_into(left, g, pl, &mut t[0]);
+    momentum_flux_into(right, g, pr, &mut t[0]);
+    hll_davis_core(left, right, [&*cl, &*cr, &*pl, &*pr], t, zero, out);
 }
 
 /// [`flux_hll_davis_into`] with the celerities c_L = √(g h_L), c_R = √(g h_R) given (a
@@ -138,23 +173,45 @@ pub fn flux_hll_davis_with_celerities<T: Real>(
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let FluxScratch { t, zero, .. } = scratch;
-    hll_davis_core(left, right, cl, cr, g, t, zero, out);
+    let FluxScratch {
+        t, pl, pr, zero, ..
+    } = scratch;
+    momentum_flux_into(left, g, pl, &mut t[0]);
+    momentum_flux_into(right, g, pr, &mut t[0]);
+    hll_davis_core(left, right, [cl, cr, &*pl, &*pr], t, zero, out);
 }
 
-#[allow(clippy::too_many_arguments)]
+/// [`flux_hll_davis_into`] with both states' [`StateTerms`] given (a caller that has them
+/// per particle saves two square roots and six products per pair): the same bits.
+#[inline]
+pub fn flux_hll_davis_with_terms<T: Real>(
+    left: &State<T>,
+    right: &State<T>,
+    (tl, tr): (&StateTerms<T>, &StateTerms<T>),
+    scratch: &mut FluxScratch<T>,
+    out: &mut Flux<T>,
+) {
+    let terms = [
+        &tl.celerity,
+        &tr.celerity,
+        &tl.momentum_flux,
+        &tr.momentum_flux,
+    ];
+    hll_davis_core(left, right, terms, &mut scratch.t, &scratch.zero, out);
+}
+
+/// HLL (Davis speeds) from the states, their celerities and momentum fluxes
+/// `[c_L, c_R, p_L, p_R]`.
 #[inline]
 fn hll_davis_core<T: Real>(
     left: &State<T>,
     right: &State<T>,
-    cl: &T,
-    cr: &T,
-    g: &T,
+    [cl, cr, pl, pr]: [&T; 4],
     t: &mut [T; 12],
     zero: &T,
     out: &mut Flux<T>,
 ) {
-    let [width, upwinding, sl, sr, a, b, pl, pr, tmp, jump_q, ..] = t;
+    let [width, upwinding, sl, sr, a, b, tmp, jump_q, ..] = t;
     a.assign_sub(&left.u, cl);
     b.assign_sub(&right.u, cr);
     min_into(a, b, sl);
@@ -166,12 +223,15 @@ fn hll_davis_core<T: Real>(
     b.clone_from(sr);
     b.abs_assign();
     max_into(a, b, &mut out.max_speed);
+    // Supersonic: the upwind state's physical flux F = (q, p).
     if *sl >= *zero {
-        physical_flux_into(left, g, &mut out.mass, &mut out.momentum, tmp);
+        out.mass.clone_from(&left.q);
+        out.momentum.clone_from(pl);
         return;
     }
     if *sr <= *zero {
-        physical_flux_into(right, g, &mut out.mass, &mut out.momentum, tmp);
+        out.mass.clone_from(&right.q);
+        out.momentum.clone_from(pr);
         return;
     }
     // width, upwinding, jump weight (a), as `flux_hll_with_speeds`.
@@ -181,8 +241,6 @@ fn hll_davis_core<T: Real>(
     a.assign_mul(sl, sr);
     *a /= &*width;
     a.double();
-    momentum_flux_into(left, g, pl, tmp);
-    momentum_flux_into(right, g, pr, tmp);
     // D_mass = upwinding (m_R − m_L) − jump (h_R − h_L), D_momentum alike with q; the mass
     // fluxes m are q, so q_R − q_L serves both.
     jump_q.assign_sub(&right.q, &left.q);
@@ -212,10 +270,14 @@ pub fn flux_rusanov_into<T: Real>(
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    celerity_into(left, g, &mut scratch.cl);
-    celerity_into(right, g, &mut scratch.cr);
-    let FluxScratch { t, cl, cr, .. } = scratch;
-    rusanov_core(left, right, (cl, cr), g, t, out);
+    let FluxScratch {
+        t, cl, cr, pl, pr, ..
+    } = scratch;
+    celerity_into(left, g, cl);
+    celerity_into(right, g, cr);
+    momentum_flux_into(left, g, pl, &mut t[0]);
+    momentum_flux_into(right, g, pr, &mut t[0]);
+    rusanov_core(left, right, [&*cl, &*cr, &*pl, &*pr], t, out);
 }
 
 /// [`flux_rusanov_into`] with the celerities given: the same bits.
@@ -223,21 +285,41 @@ pub fn flux_rusanov_into<T: Real>(
 pub fn flux_rusanov_with_celerities<T: Real>(
     left: &State<T>,
     right: &State<T>,
-    celerities: (&T, &T),
+    (cl, cr): (&T, &T),
     g: &T,
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let FluxScratch { t, .. } = scratch;
-    rusanov_core(left, right, celerities, g, t, out);
+    let FluxScratch { t, pl, pr, .. } = scratch;
+    momentum_flux_into(left, g, pl, &mut t[0]);
+    momentum_flux_into(right, g, pr, &mut t[0]);
+    rusanov_core(left, right, [cl, cr, &*pl, &*pr], t, out);
 }
 
+/// [`flux_rusanov_into`] with both states' [`StateTerms`] given: the same bits.
+#[inline]
+pub fn flux_rusanov_with_terms<T: Real>(
+    left: &State<T>,
+    right: &State<T>,
+    (tl, tr): (&StateTerms<T>, &StateTerms<T>),
+    scratch: &mut FluxScratch<T>,
+    out: &mut Flux<T>,
+) {
+    let terms = [
+        &tl.celerity,
+        &tr.celerity,
+        &tl.momentum_flux,
+        &tr.momentum_flux,
+    ];
+    rusanov_core(left, right, terms, &mut scratch.t, out);
+}
+
+/// Rusanov from the states, their celerities and momentum fluxes `[c_L, c_R, p_L, p_R]`.
 #[inline]
 fn rusanov_core<T: Real>(
     left: &State<T>,
     right: &State<T>,
-    (cl, cr): (&T, &T),
-    g: &T,
+    [cl, cr, pl, pr]: [&T; 4],
     t: &mut [T; 12],
     out: &mut Flux<T>,
 ) {
@@ -255,5 +337,5 @@ fn rusanov_core<T: Real>(
     out.mass *= &out.max_speed;
     out.momentum.assign_sub(&right.q, &left.q);
     out.momentum *= &out.max_speed;
-    central_minus_dissipation_into(left, right, g, t, out);
+    central_minus_dissipation_into(left, right, (pl, pr), t, out);
 }

@@ -40,8 +40,9 @@ mod rusanov;
 pub use exact::{flux_godunov, solve_exact, ExactSolution, Godunov, Wave};
 pub use hll::{flux_hll_davis, flux_hll_einfeldt, HllDavis, HllEinfeldt};
 pub use inplace::{
-    flux_hll_davis_into, flux_hll_davis_with_celerities, flux_rusanov_into,
-    flux_rusanov_with_celerities, FluxScratch,
+    flux_hll_davis_into, flux_hll_davis_with_celerities, flux_hll_davis_with_terms,
+    flux_rusanov_into, flux_rusanov_with_celerities, flux_rusanov_with_terms, FluxScratch,
+    StateTerms,
 };
 pub use kind::{FluxKind, UnknownFlux};
 pub use roe::{flux_roe, Roe};
@@ -182,6 +183,23 @@ pub trait NumericalFlux: Copy + Debug + Send + Sync {
     ) {
         let _ = celerities;
         self.flux_into(left, right, g, scratch, out);
+    }
+
+    /// [`flux_into`](Self::flux_into) with both states' [`StateTerms`] (celerity √(g h) and
+    /// momentum flux q u + g h²/2, from [`StateTerms::compute`]) given, for callers that
+    /// compute them once per particle rather than twice per pair. Must give the same bits as
+    /// [`flux`](Self::flux). The default uses the celerities only.
+    fn flux_into_with_terms<T: Real>(
+        &self,
+        left: &State<T>,
+        right: &State<T>,
+        terms: (&StateTerms<T>, &StateTerms<T>),
+        g: &T,
+        scratch: &mut FluxScratch<T>,
+        out: &mut Flux<T>,
+    ) {
+        let celerities = (&terms.0.celerity, &terms.1.celerity);
+        self.flux_into_with_celerities(left, right, celerities, g, scratch, out);
     }
 }
 

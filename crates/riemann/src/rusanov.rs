@@ -57,4 +57,17 @@ impl NumericalFlux for Rusanov {
     ) {
         crate::flux_rusanov_with_celerities(left, right, celerities, g, scratch, out)
     }
+    #[inline]
+    fn flux_into_with_terms<T: Real>(
+        &self,
+        left: &State<T>,
+        right: &State<T>,
+        terms: (&crate::StateTerms<T>, &crate::StateTerms<T>),
+        g: &T,
+        scratch: &mut crate::FluxScratch<T>,
+        out: &mut Flux<T>,
+    ) {
+        let _ = g;
+        crate::flux_rusanov_with_terms(left, right, terms, scratch, out)
+    }
 }

@@ -93,12 +93,21 @@ fn positivity<T: Real>(states: [(f64, f64); 3]) {
     }
 }
 
-/// `flux_into` (in place, reused storage) gives the bits of `flux`, for every flux, with
+/// `flux_into` (in place, reused storage), also with the celerities or all of [`StateTerms`]
+/// given, gives the bits of `flux`, for every flux, with
 /// the storage reused across calls (a stale value must not leak into the next pair).
 fn in_place_matches<T: Real>(states: [(f64, f64); 3]) {
     let states = states.map(|(h, u)| state::<T>(h, u));
     let g = g::<T>();
     let celerity: Vec<T> = states.iter().map(|s| s.celerity(&g)).collect();
+    let terms: Vec<StateTerms<T>> = states
+        .iter()
+        .map(|s| {
+            let mut terms = StateTerms::new();
+            terms.compute(s, &g, &mut T::zero());
+            terms
+        })
+        .collect();
     for kind in fluxes() {
         with_flux!(kind, f => {
             let mut scratch = FluxScratch::new();
@@ -110,6 +119,9 @@ fn in_place_matches<T: Real>(states: [(f64, f64); 3]) {
                 let c = (&celerity[l], &celerity[r]);
                 f.flux_into_with_celerities(&states[l], &states[r], c, &g, &mut scratch, &mut out);
                 assert_eq!(out, value, "{kind} {l} {r}, celerities given");
+                let t = (&terms[l], &terms[r]);
+                f.flux_into_with_terms(&states[l], &states[r], t, &g, &mut scratch, &mut out);
+                assert_eq!(out, value, "{kind} {l} {r}, state terms given");
             }
         })
     }

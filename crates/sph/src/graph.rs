@@ -27,6 +27,8 @@ pub(crate) struct PairGraph<T> {
     pub(crate) pairs: Vec<Pair<T>>,
     /// δ = min_i 2ω_i / Σ_j |a_ij| over real particles.
     pub(crate) cfl_length: T,
+    /// 1/ω_i for every cloud index.
+    pub(crate) inverse_volumes: Vec<T>,
     /// The real particles in blocks of `block_size`, in order.
     pub(crate) blocks: Vec<Block>,
     pub(crate) block_size: usize,
@@ -64,7 +66,9 @@ impl<T: Real> PairGraph<T> {
                 last_pair[i] = last_pair[i].max(k);
             }
         }
+        let inverse_volumes = cloud.volumes().iter().map(|w| T::one() / w).collect();
         let mut graph = Self {
+            inverse_volumes,
             blocks: Vec::new(),
             block_size: BLOCK_PARTICLES,
             first_pair,

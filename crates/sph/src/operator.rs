@@ -4,7 +4,7 @@ use rayon::prelude::*;
 use thiserror::Error;
 use wbsph_kernels::Kernel;
 use wbsph_real::Real;
-use wbsph_riemann::{Flux, FluxScratch, NumericalFlux, State};
+use wbsph_riemann::{Flux, FluxScratch, NumericalFlux, State, StateTerms};
 
 /// Why a [`HybridSph`] operator could not be built.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
@@ -183,8 +183,9 @@ struct Node<T> {
     surface: State<T>,
     /// X̃_i = h_i/H_i.
     fraction: T,
-    /// √(g H_i): the flux's celerity, once per particle rather than twice per pair.
-    celerity: T,
+    /// √(g H_i) and the momentum flux (Hu)u + gH²/2 of V_i: what the flux needs of a
+    /// state besides V_i, once per particle rather than twice per pair.
+    terms: StateTerms<T>,
     /// Z_i.
     bottom: T,
 }
@@ -192,16 +193,27 @@ struct Node<T> {
 /// Fills `nodes` from h, q and Z (slices of one length). A function of its own: its slice
 /// arguments are known not to overlap, which f64 code needs to vectorize the loop (inlined
 /// in the block's evaluation it was vectorized or not by the accidents of inlining).
-fn prepare_nodes<T: Real>(nodes: &mut [Node<T>], (h, q, z): (&[T], &[T], &[T]), g: &T, zero: &T) {
+fn prepare_nodes<T: Real>(
+    nodes: &mut [Node<T>],
+    (h, q, z): (&[T], &[T], &[T]),
+    (g, zero): (&T, &T),
+    tmp: &mut T,
+) {
     for (node, ((h, q), z)) in nodes.iter_mut().zip(h.iter().zip(q).zip(z)) {
-        prepare_node(node, h, q, z, g, zero);
+        prepare_node(node, (h, q, z), (g, zero), tmp);
     }
 }
 
 /// Fills `node` from h_i, q_i and Z_i: V_i = (H_i, u_i, H_i u_i) with H_i = h_i + Z_i and
-/// u_i = q_i/h_i (0 where h_i = 0), X̃_i = h_i/H_i, √(g H_i).
+/// u_i = q_i/h_i (0 where h_i = 0), X̃_i = h_i/H_i, and V_i's flux terms (`tmp` a
+/// temporary).
 #[inline(always)]
-fn prepare_node<T: Real>(node: &mut Node<T>, h: &T, q: &T, z: &T, g: &T, zero: &T) {
+fn prepare_node<T: Real>(
+    node: &mut Node<T>,
+    (h, q, z): (&T, &T, &T),
+    (g, zero): (&T, &T),
+    tmp: &mut T,
+) {
     let surface = &mut node.surface;
     surface.h.assign_add(h, z);
     node.fraction.assign_div(h, &surface.h);
@@ -212,8 +224,7 @@ fn prepare_node<T: Real>(node: &mut Node<T>, h: &T, q: &T, z: &T, g: &T, zero: &
         surface.u.clone_from(zero);
     }
     surface.q.assign_mul(&surface.h, &surface.u);
-    node.celerity.assign_mul(g, &surface.h);
-    node.celerity.sqrt_assign();
+    node.terms.compute(surface, g, tmp);
     node.bottom.clone_from(z);
 }
 
@@ -247,7 +258,7 @@ impl<T: Real> BlockStore<T> {
         let node = Node {
             surface: State::from_depth_velocity(T::zero(), T::zero()),
             fraction: T::zero(),
-            celerity: T::zero(),
+            terms: StateTerms::new(),
             bottom: T::zero(),
         };
         let zero = T::zero();
@@ -526,7 +537,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         } = store;
         let span = block.span.clone();
         let inputs = (&h[span.clone()], &q[span.clone()], &z[span]);
-        prepare_nodes(nodes, inputs, &self.gravity, zero);
+        prepare_nodes(nodes, inputs, (&self.gravity, zero), &mut temporaries[0]);
         for s in sums.iter_mut() {
             s.reset(zero);
         }
@@ -542,10 +553,10 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         for pair in &self.graph.pairs[block.pairs.clone()] {
             let (left, right) = (pair.left - base, pair.right - base);
             let (l, r) = (&nodes[left], &nodes[right]);
-            self.flux.flux_into_with_celerities(
+            self.flux.flux_into_with_terms(
                 &l.surface,
                 &r.surface,
-                (&l.celerity, &r.celerity),
+                (&l.terms, &r.terms),
                 &self.gravity,
                 flux_scratch,
                 flux,
@@ -560,12 +571,16 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             sums[right].add(terms, false);
         }
         *pair_scratch = Some(local);
-        let volumes = &self.graph.cloud.volumes()[block.particles.clone()];
+        let inverse_volumes = &self.graph.inverse_volumes[block.particles.clone()];
         let first = block.particles.start - base;
-        let particles = nodes[first..].iter().zip(&sums[first..]).zip(volumes);
+        let particles = nodes[first..]
+            .iter()
+            .zip(&sums[first..])
+            .zip(inverse_volumes);
         let outputs = dh.iter_mut().zip(dq.iter_mut()).zip(x_bar.iter_mut());
-        for (((node, sums), volume), ((dh, dq), x_bar)) in particles.zip(outputs) {
-            self.finish(node, sums, volume, constants, temporaries, (dh, dq, x_bar));
+        for (((node, sums), inverse_volume), ((dh, dq), x_bar)) in particles.zip(outputs) {
+            let outputs = (dh, dq, x_bar);
+            self.finish(node, sums, inverse_volume, constants, temporaries, outputs);
         }
     }
 
@@ -608,7 +623,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         &self,
         node: &Node<T>,
         s: &Sums<T>,
-        volume: &T,
+        inverse_volume: &T,
         c: &Constants<T>,
         [source, centred]: &mut [T; 2],
         (dh, dq, x_bar): (&mut T, &mut T, &mut T),
@@ -630,9 +645,12 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         *centred *= &s.bottom_excess;
         *source -= &*centred;
         *source -= &s.momentum_flux;
-        // Two divisions by ω_i side by side: f64 code does them as one vector division.
-        dh.assign_div(&s.mass_flux, volume);
-        dq.assign_div(source, volume);
+        // × 1/ω_i (rounded once, when the graph was built) rather than ÷ ω_i: within an
+        // ulp of it, and two divisions fewer per particle (a fifth of MPFR's time was
+        // divisions). Where ω_i is a power of 2, as on the paper's uniform particles, the
+        // bits are the division's.
+        dh.assign_mul(&s.mass_flux, inverse_volume);
+        dq.assign_mul(source, inverse_volume);
         dh.negate();
     }
 }
