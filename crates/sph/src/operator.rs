@@ -452,16 +452,21 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
     /// and bottom `z` given at every cloud index (ghost states set by the caller).
     ///
     /// # Panics
-    /// If a slice length differs from the cloud's, or `eval` was made for another cloud.
+    /// If a slice length differs from the cloud's, or `eval` was made for another cloud or
+    /// block size.
     pub fn evaluate(&self, h: &[T], q: &[T], z: &[T], eval: &mut Evaluation<T>) {
         let n = self.graph.cloud.len();
         assert!(
             h.len() == n && q.len() == n && z.len() == n,
             "state length != cloud length"
         );
+        let same_blocks = eval.blocks.len() == self.graph.blocks.len()
+            && (eval.blocks.iter())
+                .zip(&self.graph.blocks)
+                .all(|(store, block)| store.nodes.len() == block.span.len());
         assert!(
-            eval.dh.len() == n && eval.blocks.len() == self.graph.blocks.len(),
-            "evaluation made for another cloud"
+            eval.dh.len() == n && same_blocks,
+            "evaluation made for another cloud or block size"
         );
         let parallel = self
             .parallel_from

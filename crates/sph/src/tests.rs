@@ -302,6 +302,27 @@ fn bad_operator_parameters_are_errors() {
     assert!(matches!(e, OperatorError::Gravity(_)), "{e}");
 }
 
+/// A workspace is sized for its operator's blocks: one made for blocks of 100 particles is
+/// refused by the same operator with blocks of 120 (both make 3 blocks of 300 particles,
+/// with other spans), rather than evaluating a truncated block.
+#[test]
+#[should_panic(expected = "block size")]
+fn an_evaluation_for_other_blocks_is_refused() {
+    let particles = Particles::<f64>::uniform(&0.0, &1.0, 300).unwrap();
+    let op = HybridSph::new(
+        Cloud::without_ghosts(&particles),
+        &CubicSpline,
+        &(1.0 / 300.0),
+        HllDavis,
+        9.81,
+    )
+    .unwrap();
+    let mut eval = op.clone().with_block_size(100).evaluation();
+    let state = vec![1.0; 300];
+    op.with_block_size(120)
+        .evaluate(&state, &vec![0.0; 300], &vec![0.0; 300], &mut eval);
+}
+
 /// Blocks and threads do not change the bits: evaluating in blocks of 1, 7 or 64 particles
 /// (every block boundary a halo of recomputed pairs and nodes), serially or on 1, 2 and 3
 /// threads, gives exactly what one block (one pass over all pairs, in order) gives, in f64,
