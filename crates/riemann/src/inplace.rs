@@ -137,6 +137,46 @@ fn max_into<T: Real>(a: &T, b: &T, target: &mut T) {
     target.clone_from(if b > a { b } else { a });
 }
 
+/// `[c_L, c_R, p_L, p_R]` for the flux cores, computed into `scratch` (the celerities only
+/// if not `given`), with the rest of the scratch storage.
+#[inline]
+fn computed_terms<'a, T: Real>(
+    (left, right): (&State<T>, &State<T>),
+    given: Option<(&'a T, &'a T)>,
+    g: &T,
+    scratch: &'a mut FluxScratch<T>,
+) -> ([&'a T; 4], &'a mut [T; 12], &'a T) {
+    let FluxScratch {
+        t,
+        cl,
+        cr,
+        pl,
+        pr,
+        zero,
+    } = scratch;
+    let (cl, cr) = match given {
+        Some(celerities) => celerities,
+        None => {
+            celerity_into(left, g, cl);
+            celerity_into(right, g, cr);
+            (&*cl, &*cr)
+        }
+    };
+    momentum_flux_into(left, g, pl, &mut t[0]);
+    momentum_flux_into(right, g, pr, &mut t[0]);
+    ([cl, cr, pl, pr], t, zero)
+}
+
+/// `[c_L, c_R, p_L, p_R]` from both states' [`StateTerms`].
+fn given_terms<'a, T>((tl, tr): (&'a StateTerms<T>, &'a StateTerms<T>)) -> [&'a T; 4] {
+    [
+        &tl.celerity,
+        &tr.celerity,
+        &tl.momentum_flux,
+        &tr.momentum_flux,
+    ]
+}
+
 /// [`flux_hll_davis`](crate::flux_hll_davis), in place: the same operations in the same
 /// order, hence the same bits.
 #[inline]
@@ -147,19 +187,8 @@ pub fn flux_hll_davis_into<T: Real>(
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let FluxScratch {
-        t,
-        cl,
-        cr,
-        pl,
-        pr,
-        zero,
-    } = scratch;
-    celerity_into(left, g, cl);
-    celerity_into(right, g, cr);
-    momentum_flux_into(left, g, pl, &mut t[0]);
-    momentum_flux_into(right, g, pr, &mut t[0]);
-    hll_davis_core(left, right, [&*cl, &*cr, &*pl, &*pr], t, zero, out);
+    let (terms, t, zero) = computed_terms((left, right), None, g, scratch);
+    hll_davis_core(left, right, terms, t, zero, out);
 }
 
 /// [`flux_hll_davis_into`] with the celerities c_L = √(g h_L), c_R = √(g h_R) given (a
@@ -168,17 +197,13 @@ pub fn flux_hll_davis_into<T: Real>(
 pub fn flux_hll_davis_with_celerities<T: Real>(
     left: &State<T>,
     right: &State<T>,
-    (cl, cr): (&T, &T),
+    celerities: (&T, &T),
     g: &T,
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let FluxScratch {
-        t, pl, pr, zero, ..
-    } = scratch;
-    momentum_flux_into(left, g, pl, &mut t[0]);
-    momentum_flux_into(right, g, pr, &mut t[0]);
-    hll_davis_core(left, right, [cl, cr, &*pl, &*pr], t, zero, out);
+    let (terms, t, zero) = computed_terms((left, right), Some(celerities), g, scratch);
+    hll_davis_core(left, right, terms, t, zero, out);
 }
 
 /// [`flux_hll_davis_into`] with both states' [`StateTerms`] given (a caller that has them
@@ -187,16 +212,11 @@ pub fn flux_hll_davis_with_celerities<T: Real>(
 pub fn flux_hll_davis_with_terms<T: Real>(
     left: &State<T>,
     right: &State<T>,
-    (tl, tr): (&StateTerms<T>, &StateTerms<T>),
+    terms: (&StateTerms<T>, &StateTerms<T>),
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let terms = [
-        &tl.celerity,
-        &tr.celerity,
-        &tl.momentum_flux,
-        &tr.momentum_flux,
-    ];
+    let terms = given_terms(terms);
     hll_davis_core(left, right, terms, &mut scratch.t, &scratch.zero, out);
 }
 
@@ -270,14 +290,8 @@ pub fn flux_rusanov_into<T: Real>(
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let FluxScratch {
-        t, cl, cr, pl, pr, ..
-    } = scratch;
-    celerity_into(left, g, cl);
-    celerity_into(right, g, cr);
-    momentum_flux_into(left, g, pl, &mut t[0]);
-    momentum_flux_into(right, g, pr, &mut t[0]);
-    rusanov_core(left, right, [&*cl, &*cr, &*pl, &*pr], t, out);
+    let (terms, t, _) = computed_terms((left, right), None, g, scratch);
+    rusanov_core(left, right, terms, t, out);
 }
 
 /// [`flux_rusanov_into`] with the celerities given: the same bits.
@@ -285,15 +299,13 @@ pub fn flux_rusanov_into<T: Real>(
 pub fn flux_rusanov_with_celerities<T: Real>(
     left: &State<T>,
     right: &State<T>,
-    (cl, cr): (&T, &T),
+    celerities: (&T, &T),
     g: &T,
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let FluxScratch { t, pl, pr, .. } = scratch;
-    momentum_flux_into(left, g, pl, &mut t[0]);
-    momentum_flux_into(right, g, pr, &mut t[0]);
-    rusanov_core(left, right, [cl, cr, &*pl, &*pr], t, out);
+    let (terms, t, _) = computed_terms((left, right), Some(celerities), g, scratch);
+    rusanov_core(left, right, terms, t, out);
 }
 
 /// [`flux_rusanov_into`] with both states' [`StateTerms`] given: the same bits.
@@ -301,17 +313,11 @@ pub fn flux_rusanov_with_celerities<T: Real>(
 pub fn flux_rusanov_with_terms<T: Real>(
     left: &State<T>,
     right: &State<T>,
-    (tl, tr): (&StateTerms<T>, &StateTerms<T>),
+    terms: (&StateTerms<T>, &StateTerms<T>),
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let terms = [
-        &tl.celerity,
-        &tr.celerity,
-        &tl.momentum_flux,
-        &tr.momentum_flux,
-    ];
-    rusanov_core(left, right, terms, &mut scratch.t, out);
+    rusanov_core(left, right, given_terms(terms), &mut scratch.t, out);
 }
 
 /// Rusanov from the states, their celerities and momentum fluxes `[c_L, c_R, p_L, p_R]`.
