@@ -195,6 +195,13 @@ pub trait Real:
         *self *= Self::from_int(2);
     }
 
+    /// x ← max(|a|, |b|), |a| on ties and where a comparison fails (NaN): what
+    /// `a.abs().max(b.abs())` gives (for [`Mp`] two MPFR calls and no copies).
+    fn assign_max_abs(&mut self, a: &Self, b: &Self) {
+        let (a, b) = (a.abs(), b.abs());
+        self.clone_from(if b > a { &b } else { &a });
+    }
+
     /// x ← a + b, rounded once: the value of `a.clone() + b`, written into `self` (for
     /// [`Mp`], one MPFR call into `self`'s limbs, no copy of `a` first).
     fn assign_add(&mut self, a: &Self, b: &Self) {

@@ -409,6 +409,19 @@ impl<const BITS: u32> Real for Mp<BITS> {
     fn double(&mut self) {
         self.0 <<= 1u32;
     }
+    fn assign_max_abs(&mut self, a: &Self, b: &Self) {
+        // mpfr_cmpabs (None with a NaN: |a|, as the default), then mpfr_abs into self at
+        // the chosen value's precision, as clone_from would take it.
+        let larger = if b.0.cmp_abs(&a.0) == Some(Ordering::Greater) {
+            b
+        } else {
+            a
+        };
+        if self.0.prec() != larger.0.prec() {
+            self.0.set_prec(larger.0.prec());
+        }
+        self.0.assign(larger.0.abs_ref());
+    }
     fn assign_add(&mut self, a: &Self, b: &Self) {
         self.assign_binary(a, b, |x, a, b| x.assign(a + b));
     }

@@ -100,6 +100,12 @@ fn in_place_forms_equal_value_forms<T: Real>() {
             }
         }
         let a = T::from_ratio(an, ad);
+        for &(bn, bd) in &values {
+            let b = T::from_ratio(-bn, bd);
+            let mut target = T::from_ratio(5, 9);
+            target.assign_max_abs(&a, &b);
+            assert!(target == a.abs().max(b.abs()));
+        }
         let mut x = a.abs();
         x.sqrt_assign();
         assert!(x == a.abs().sqrt());

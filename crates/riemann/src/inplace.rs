@@ -238,11 +238,7 @@ fn hll_davis_core<T: Real>(
     a.assign_add(&left.u, cl);
     b.assign_add(&right.u, cr);
     max_into(a, b, sr);
-    a.clone_from(sl);
-    a.abs_assign();
-    b.clone_from(sr);
-    b.abs_assign();
-    max_into(a, b, &mut out.max_speed);
+    out.max_speed.assign_max_abs(sl, sr);
     // Supersonic: the upwind state's physical flux F = (q, p).
     if *sl >= *zero {
         out.mass.clone_from(&left.q);
