@@ -32,7 +32,7 @@ pub(crate) struct PairGraph<T> {
     /// The real particles in blocks of `block_size`, in order.
     pub(crate) blocks: Vec<Block>,
     pub(crate) block_size: usize,
-    /// The first and last pair of every cloud index (0 and `usize::MAX` if it has none).
+    /// The first and last pair of every cloud index (`usize::MAX` and 0 if it has none).
     first_pair: Vec<usize>,
     last_pair: Vec<usize>,
 }

@@ -32,8 +32,26 @@ struct StepScratch<T> {
 const PARALLEL_UPDATE_FROM: usize = 1 << 15;
 const PARALLEL_UPDATE_CHUNK: usize = 8192;
 
+/// What a stage's update pass checks of the values it writes.
+enum Check<'a, T> {
+    /// Nothing (not the last stage).
+    Nothing,
+    /// Depths: finite, h ≥ 0 and h > −Z, with `floor` = −Z.
+    Depth { floor: &'a [T] },
+    /// Discharges: finite.
+    Discharge,
+}
+
+// By hand: derived, they would require T: Copy.
+impl<T> Clone for Check<'_, T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<T> Copy for Check<'_, T> {}
+
 /// One stage's update U ← a U⁰ + b (U + Δt L(U)) (U = U⁰ at the first stage).
-struct Stage<'a, T> {
+struct StageUpdate<'a, T> {
     dt: &'a T,
     /// (a, b) = (keep, fresh)/denominator.
     weights: (&'a T, &'a T),
@@ -43,16 +61,15 @@ struct Stage<'a, T> {
     zero: &'a T,
 }
 
-impl<T: Real> Stage<'_, T> {
-    /// Updates `next` from U⁰ = `start` and the rates, `update` a temporary. With `check`,
-    /// returns whether every new value is finite and, for depths (`check` = Some(floor),
-    /// floor = −Z), h ≥ 0 and h > −Z; else true.
+impl<T: Real> StageUpdate<'_, T> {
+    /// Updates `next` from U⁰ = `start` and the rates, `update` a temporary; returns whether
+    /// the new values pass `check` (true for [`Check::Nothing`]).
     fn apply(
         &self,
         next: &mut [T],
         start: &[T],
         rate: &[T],
-        check: Option<Option<&[T]>>,
+        check: Check<'_, T>,
         update: &mut T,
     ) -> bool {
         let (a, b) = self.weights;
@@ -72,11 +89,11 @@ impl<T: Real> Stage<'_, T> {
             }
         }
         match check {
-            None => true,
-            Some(Some(floor)) => next.iter().zip(floor).fold(true, |ok, (h, floor)| {
+            Check::Nothing => true,
+            Check::Depth { floor } => next.iter().zip(floor).fold(true, |ok, (h, floor)| {
                 ok & h.is_finite() & (*h >= *self.zero) & (*h > *floor)
             }),
-            Some(None) => next.iter().fold(true, |ok, q| ok & q.is_finite()),
+            Check::Discharge => next.iter().fold(true, |ok, q| ok & q.is_finite()),
         }
     }
 }
@@ -358,7 +375,7 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             let (a, b) = &self.stage_weights[stage];
             let rates = (self.eval.dh(), self.eval.dq());
             let last = stage + 1 == stages.len();
-            let stage = Stage {
+            let update_rule = StageUpdate {
                 dt,
                 weights: (a, b),
                 keep: keep != 0,
@@ -366,20 +383,19 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                 zero: &self.zero,
             };
             let parallel = real.len() >= PARALLEL_UPDATE_FROM && rayon::current_num_threads() > 1;
-            for (next, (start, rate), floor) in [
-                (
-                    &mut self.h_next,
-                    (&self.h, rates.0),
-                    Some(&self.negated_bottom[..]),
-                ),
-                (&mut self.q_next, (&self.q, rates.1), None),
+            let depth_check = Check::Depth {
+                floor: &self.negated_bottom,
+            };
+            for (next, (start, rate), check) in [
+                (&mut self.h_next, (&self.h, rates.0), depth_check),
+                (&mut self.q_next, (&self.q, rates.1), Check::Discharge),
             ] {
                 let range = real.clone();
                 let next = &mut next[range.clone()];
                 let (start, rate) = (&start[range.clone()], &rate[range]);
                 // The whole new state is checked in the last stage's pass, without branches;
                 // `check_state` finds the particle only if something failed.
-                let check = last.then_some(floor);
+                let check = if last { check } else { Check::Nothing };
                 valid &= if parallel {
                     // Element by element: the same bits with any number of threads.
                     let chunk = PARALLEL_UPDATE_CHUNK;
@@ -388,13 +404,18 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                         .zip(rate.par_chunks(chunk))
                         .enumerate()
                         .map(|(k, ((next, start), rate))| {
-                            let floor = check.map(|f| f.map(|f| &f[k * chunk..][..next.len()]));
+                            let check = match check {
+                                Check::Depth { floor } => Check::Depth {
+                                    floor: &floor[k * chunk..][..next.len()],
+                                },
+                                other => other,
+                            };
                             let mut update = self.zero.clone();
-                            stage.apply(next, start, rate, floor, &mut update)
+                            update_rule.apply(next, start, rate, check, &mut update)
                         })
                         .reduce(|| true, |a, b| a & b)
                 } else {
-                    stage.apply(next, start, rate, check, update)
+                    update_rule.apply(next, start, rate, check, update)
                 };
             }
         }
