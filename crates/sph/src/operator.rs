@@ -1,6 +1,5 @@
 use crate::graph::{Block, PairGraph};
 use crate::{build_pairs, Cloud, Pair, Rates, SpatialOperator};
-use rayon::prelude::*;
 use thiserror::Error;
 use wbsph_kernels::Kernel;
 use wbsph_real::Real;
@@ -169,6 +168,9 @@ impl<T: Real> PairTerms<T> {
     }
 }
 
+/// Tasks per thread of a parallel evaluation.
+const TASKS_PER_THREAD: usize = 2;
+
 /// Constants of an evaluation, made once on the thread that made the workspace.
 #[derive(Debug, Clone)]
 struct Constants<T> {
@@ -228,33 +230,39 @@ fn prepare_node<T: Real>(
     node.bottom.clone_from(z);
 }
 
-/// What the pair loop computes one pair at a time.
+/// A block evaluation's temporaries: what the pair loop computes one pair at a time, the
+/// largest wave speed so far, and two temporaries of the finish.
 #[derive(Debug, Clone)]
-struct PairScratch<T> {
+struct Scratch<T> {
     terms: PairTerms<T>,
     flux: Flux<T>,
     flux_scratch: FluxScratch<T>,
+    max_speed: T,
+    temporaries: [T; 2],
 }
 
-/// The storage one [`Block`] is evaluated in: its nodes and sums (indexed from the block's
-/// span start), its pair loop's temporaries and the largest wave speed of its pairs.
+/// The storage a [`Block`] is evaluated in: its nodes and sums (indexed from the block's
+/// span start; room for the graph's largest span), its pair loop's temporaries and the
+/// largest wave speed of the pairs it saw. One store serves every block of a task in turn,
+/// so that an evaluation touches as many stores as it runs tasks: with a store per block,
+/// the nodes and sums of all blocks (about 100 bytes a particle in f64) were streamed
+/// through the caches every evaluation.
 #[derive(Debug, Clone)]
 struct BlockStore<T> {
     nodes: Vec<Node<T>>,
     sums: Vec<Sums<T>>,
-    /// Reused so that an MPFR evaluation allocates nothing. The pair loop borrows them as
-    /// a local (moved out and back, no allocation), so that in f64 they stay in registers:
-    /// as fields of the workspace every temporary was stored to memory and reloaded across
-    /// failed store forwarding.
-    pair_scratch: Option<PairScratch<T>>,
-    /// Two temporaries for the finish.
-    temporaries: [T; 2],
+    /// Reused so that an MPFR evaluation allocates nothing. A block evaluation borrows
+    /// them as a local (moved out and back, no allocation), so that in f64 they stay in
+    /// registers: as fields of the workspace every temporary (the wave speed maximum too)
+    /// was stored to memory and reloaded, across failed store forwarding for some.
+    scratch: Option<Scratch<T>>,
+    /// The largest wave speed of the blocks evaluated since the task began.
     max_speed: T,
 }
 
 impl<T: Real> BlockStore<T> {
-    fn new(block: &Block) -> Self {
-        let len = block.span.len();
+    /// Room for blocks whose spans have at most `len` particles.
+    fn new(len: usize) -> Self {
         let node = Node {
             surface: State::from_depth_velocity(T::zero(), T::zero()),
             fraction: T::zero(),
@@ -265,12 +273,13 @@ impl<T: Real> BlockStore<T> {
         Self {
             nodes: vec![node; len],
             sums: vec![Sums::zero_like(&zero); len],
-            pair_scratch: Some(PairScratch {
+            scratch: Some(Scratch {
                 terms: PairTerms::zero_like(&zero),
                 flux: Flux::zero(),
                 flux_scratch: FluxScratch::new(),
+                max_speed: zero.clone(),
+                temporaries: [zero.clone(), zero.clone()],
             }),
-            temporaries: [zero.clone(), zero.clone()],
             max_speed: zero,
         }
     }
@@ -281,8 +290,9 @@ impl<T: Real> BlockStore<T> {
 /// `MpDyn`): an evaluation, serial or parallel, creates no value.
 #[derive(Debug, Clone)]
 pub struct Evaluation<T> {
-    /// One per block of the operator's graph.
-    blocks: Vec<BlockStore<T>>,
+    /// One per block of the operator's graph (a task uses one for all its blocks; there
+    /// are never more tasks than blocks).
+    stores: Vec<BlockStore<T>>,
     constants: Constants<T>,
     dh: Vec<T>,
     dq: Vec<T>,
@@ -293,8 +303,11 @@ pub struct Evaluation<T> {
 impl<T: Real> Evaluation<T> {
     /// Storage for a cloud of `len` particles evaluated in `blocks`.
     fn new(len: usize, blocks: &[Block], gravity: &T) -> Self {
+        let largest_span = blocks.iter().map(|b| b.span.len()).max().unwrap_or(0);
         Self {
-            blocks: blocks.iter().map(BlockStore::new).collect(),
+            stores: (0..blocks.len())
+                .map(|_| BlockStore::new(largest_span))
+                .collect(),
             dh: vec![T::zero(); len],
             dq: vec![T::zero(); len],
             x_bar: vec![T::zero(); len],
@@ -460,63 +473,106 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             h.len() == n && q.len() == n && z.len() == n,
             "state length != cloud length"
         );
-        let same_blocks = eval.blocks.len() == self.graph.blocks.len()
-            && (eval.blocks.iter())
-                .zip(&self.graph.blocks)
-                .all(|(store, block)| store.nodes.len() == block.span.len());
-        assert!(
-            eval.dh.len() == n && same_blocks,
-            "evaluation made for another cloud or block size"
-        );
         let parallel = self
             .parallel_from
             .is_some_and(|min| self.graph.pairs.len() >= min)
             && rayon::current_num_threads() > 1;
+        let blocks = &self.graph.blocks;
+        // Tasks of consecutive blocks, each evaluated in one store: one task serially; in
+        // parallel a few per thread, so that a thread slowed by the machine's other load is
+        // helped by the others (work stealing), while few stores are touched.
+        let tasks = if parallel {
+            (TASKS_PER_THREAD * rayon::current_num_threads()).min(blocks.len())
+        } else {
+            1
+        };
+        let largest_span = blocks.iter().map(|b| b.span.len()).max().unwrap_or(0);
+        let fits =
+            eval.stores.len() >= tasks && eval.stores.iter().all(|s| s.nodes.len() >= largest_span);
+        assert!(
+            eval.dh.len() == n && fits,
+            "evaluation made for another cloud or block size"
+        );
         let Evaluation {
-            blocks,
+            stores,
             constants,
             dh,
             dq,
             x_bar,
             max_speed,
         } = eval;
-        let constants = &*constants;
         // Ghost entries of the outputs stay 0 from the workspace's creation: blocks cover
         // the real particles, in order.
         let real = self.graph.cloud.real();
-        let size = self.graph.block_size;
-        let run = |(((block, store), dh), (dq, x_bar)): (((&Block, &mut BlockStore<T>), _), _)| {
-            self.evaluate_block(block, store, (h, q, z), constants, (dh, dq, x_bar))
-        };
-        if parallel {
-            let outputs = dq[real.clone()]
-                .par_chunks_mut(size)
-                .zip(x_bar[real.clone()].par_chunks_mut(size));
-            self.graph
-                .blocks
-                .par_iter()
-                .zip(blocks.par_iter_mut())
-                .zip(dh[real].par_chunks_mut(size))
-                .zip(outputs)
-                .for_each(run);
-        } else {
-            let outputs = dq[real.clone()]
-                .chunks_mut(size)
-                .zip(x_bar[real.clone()].chunks_mut(size));
-            self.graph
-                .blocks
-                .iter()
-                .zip(blocks.iter_mut())
-                .zip(dh[real].chunks_mut(size))
-                .zip(outputs)
-                .for_each(run);
-        }
-        // max is exact: the blocks' maxima in any order give the serial loop's.
+        let outputs = (
+            &mut dh[real.clone()],
+            &mut dq[real.clone()],
+            &mut x_bar[real],
+        );
+        let used = &mut stores[..tasks];
+        self.evaluate_tasks(blocks, used, (h, q, z), constants, outputs);
+        // max is exact: the tasks' maxima in any order give the serial loop's.
         max_speed.clone_from(&constants.zero);
-        for store in blocks.iter() {
+        for store in used.iter() {
             if store.max_speed > *max_speed {
                 max_speed.clone_from(&store.max_speed);
             }
+        }
+    }
+
+    /// Evaluates `blocks` (at least as many as `stores`) in one task per store, of as
+    /// equal block counts as can be: halves the stores and the blocks and evaluates the
+    /// halves with `rayon::join`, down to one store (no allocation, and a thread that is
+    /// done steals the other half's work). The outputs start at the first block's first
+    /// particle.
+    fn evaluate_tasks(
+        &self,
+        blocks: &[Block],
+        stores: &mut [BlockStore<T>],
+        inputs: (&[T], &[T], &[T]),
+        constants: &Constants<T>,
+        (dh, dq, x_bar): (&mut [T], &mut [T], &mut [T]),
+    ) {
+        if let [store] = stores {
+            return self.evaluate_task(blocks, store, inputs, constants, (dh, dq, x_bar));
+        }
+        let left_tasks = stores.len() / 2;
+        // ≥ left_tasks blocks on the left, ≥ the rest of the tasks on the right.
+        let (left, right) = blocks.split_at(blocks.len() * left_tasks / stores.len());
+        let (left_stores, right_stores) = stores.split_at_mut(left_tasks);
+        let at = right[0].particles.start - left[0].particles.start;
+        let (dh_left, dh_right) = dh.split_at_mut(at);
+        let (dq_left, dq_right) = dq.split_at_mut(at);
+        let (x_bar_left, x_bar_right) = x_bar.split_at_mut(at);
+        rayon::join(
+            || {
+                let outputs = (dh_left, dq_left, x_bar_left);
+                self.evaluate_tasks(left, left_stores, inputs, constants, outputs)
+            },
+            || {
+                let outputs = (dh_right, dq_right, x_bar_right);
+                self.evaluate_tasks(right, right_stores, inputs, constants, outputs)
+            },
+        );
+    }
+
+    /// Consecutive blocks in one store, with their outputs (from the first block's first
+    /// particle); the store's `max_speed` ends as the largest of their pairs'.
+    fn evaluate_task(
+        &self,
+        blocks: &[Block],
+        store: &mut BlockStore<T>,
+        inputs: (&[T], &[T], &[T]),
+        constants: &Constants<T>,
+        (dh, dq, x_bar): (&mut [T], &mut [T], &mut [T]),
+    ) {
+        store.max_speed.clone_from(&constants.zero);
+        let size = self.graph.block_size;
+        let outputs = dh
+            .chunks_mut(size)
+            .zip(dq.chunks_mut(size).zip(x_bar.chunks_mut(size)));
+        for (block, (dh, (dq, x_bar))) in blocks.iter().zip(outputs) {
+            self.evaluate_block(block, store, inputs, constants, (dh, dq, x_bar));
         }
     }
 
@@ -536,25 +592,25 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         let BlockStore {
             nodes,
             sums,
-            pair_scratch,
-            temporaries,
-            max_speed,
+            scratch,
+            max_speed: store_max_speed,
         } = store;
+        let mut local = scratch.take().expect("the scratch is always returned");
+        let Scratch {
+            terms,
+            flux,
+            flux_scratch,
+            max_speed,
+            temporaries,
+        } = &mut local;
         let span = block.span.clone();
+        let (nodes, sums) = (&mut nodes[..span.len()], &mut sums[..span.len()]);
         let inputs = (&h[span.clone()], &q[span.clone()], &z[span]);
         prepare_nodes(nodes, inputs, (&self.gravity, zero), &mut temporaries[0]);
         for s in sums.iter_mut() {
             s.reset(zero);
         }
         max_speed.clone_from(zero);
-        let mut local = pair_scratch
-            .take()
-            .expect("the pair scratch is always returned");
-        let PairScratch {
-            terms,
-            flux,
-            flux_scratch,
-        } = &mut local;
         for pair in &self.graph.pairs[block.pairs.clone()] {
             let (left, right) = (pair.left - base, pair.right - base);
             let (l, r) = (&nodes[left], &nodes[right]);
@@ -575,7 +631,9 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             sums[left].add(terms, true);
             sums[right].add(terms, false);
         }
-        *pair_scratch = Some(local);
+        if *max_speed > *store_max_speed {
+            store_max_speed.clone_from(max_speed);
+        }
         let inverse_volumes = &self.graph.inverse_volumes[block.particles.clone()];
         let first = block.particles.start - base;
         let particles = nodes[first..]
@@ -587,6 +645,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             let outputs = (dh, dq, x_bar);
             self.finish(node, sums, inverse_volume, constants, temporaries, outputs);
         }
+        *scratch = Some(local);
     }
 
     /// What one pair adds to its two particles, from its flux (in place).
