@@ -19,12 +19,24 @@ pub(crate) struct Block {
     pub(crate) span: Range<usize>,
 }
 
+/// A pair as the pair loop reads it: 32-bit indices (16 bytes with an f64 weight, not 24:
+/// the pairs are streamed from memory every evaluation).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Link<T> {
+    pub(crate) left: u32,
+    pub(crate) right: u32,
+    /// a_LR.
+    pub(crate) weight: T,
+}
+
 /// The pairs of a fixed cloud with what every pair-loop operator derives from them once:
 /// the CFL length and the blocks the paper's operator is evaluated in.
 #[derive(Debug, Clone)]
 pub(crate) struct PairGraph<T> {
     pub(crate) cloud: Cloud<T>,
     pub(crate) pairs: Vec<Pair<T>>,
+    /// The pairs, compact, in the same order.
+    pub(crate) links: Vec<Link<T>>,
     /// δ = min_i 2ω_i / Σ_j |a_ij| over real particles.
     pub(crate) cfl_length: T,
     /// 1/ω_i for every cloud index.
@@ -39,6 +51,10 @@ pub(crate) struct PairGraph<T> {
 
 impl<T: Real> PairGraph<T> {
     /// `Err(i)`: real particle i has no pair of non-zero weight.
+    ///
+    /// # Panics
+    /// If a pair names an index beyond the cloud or the cloud has more than 2^32
+    /// particles (the caller checks both).
     pub(crate) fn new(cloud: Cloud<T>, pairs: Vec<Pair<T>>) -> Result<Self, usize> {
         let mut reach_sum = vec![T::zero(); cloud.len()];
         for pair in &pairs {
@@ -67,6 +83,14 @@ impl<T: Real> PairGraph<T> {
             }
         }
         let inverse_volumes = cloud.volumes().iter().map(|w| T::one() / w).collect();
+        let index = |i: usize| u32::try_from(i).expect("the caller checked the cloud's size");
+        let links = (pairs.iter())
+            .map(|p| Link {
+                left: index(p.left),
+                right: index(p.right),
+                weight: p.weight.clone(),
+            })
+            .collect();
         let mut graph = Self {
             inverse_volumes,
             blocks: Vec::new(),
@@ -75,6 +99,7 @@ impl<T: Real> PairGraph<T> {
             last_pair,
             cloud,
             pairs,
+            links,
             cfl_length: cfl_length.expect("a cloud has real particles"),
         };
         graph.set_block_size(BLOCK_PARTICLES);

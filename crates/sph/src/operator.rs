@@ -24,6 +24,19 @@ pub enum OperatorError {
         /// κℓ.
         reach: String,
     },
+    /// A given pair names a particle the cloud does not have.
+    #[error("pair {pair} names particle {index}, but the cloud has {len} particles")]
+    PairIndex {
+        /// Position of the pair in the list given.
+        pair: usize,
+        /// The index it names.
+        index: usize,
+        /// The cloud's particles, ghosts included.
+        len: usize,
+    },
+    /// More particles than the pair loop's 32-bit indices reach.
+    #[error("the cloud has {0} particles; a pair operator takes at most 2^32")]
+    TooManyParticles(usize),
 }
 
 /// The hybrid SPH operator: the right-hand side of the paper's (7) with the source (8) and
@@ -168,6 +181,9 @@ impl<T: Real> PairTerms<T> {
     }
 }
 
+/// dh/dt, dq/dt and X̄ (if recorded) of consecutive real particles.
+type Outputs<'a, T> = (&'a mut [T], &'a mut [T], Option<&'a mut [T]>);
+
 /// Tasks per thread of a parallel evaluation.
 const TASKS_PER_THREAD: usize = 2;
 
@@ -238,7 +254,8 @@ struct Scratch<T> {
     flux: Flux<T>,
     flux_scratch: FluxScratch<T>,
     max_speed: T,
-    temporaries: [T; 2],
+    /// The finish's: its two and X̄_i.
+    temporaries: [T; 3],
 }
 
 /// The storage a [`Block`] is evaluated in: its nodes and sums (indexed from the block's
@@ -278,7 +295,7 @@ impl<T: Real> BlockStore<T> {
                 flux: Flux::zero(),
                 flux_scratch: FluxScratch::new(),
                 max_speed: zero.clone(),
-                temporaries: [zero.clone(), zero.clone()],
+                temporaries: [zero.clone(), zero.clone(), zero.clone()],
             }),
             max_speed: zero,
         }
@@ -296,13 +313,15 @@ pub struct Evaluation<T> {
     constants: Constants<T>,
     dh: Vec<T>,
     dq: Vec<T>,
-    x_bar: Vec<T>,
+    /// Recorded only when asked for: writing it cost 7 % of a run at 20 000 particles.
+    x_bar: Option<Vec<T>>,
     max_speed: T,
 }
 
 impl<T: Real> Evaluation<T> {
-    /// Storage for a cloud of `len` particles evaluated in `blocks`.
-    fn new(len: usize, blocks: &[Block], gravity: &T) -> Self {
+    /// Storage for a cloud of `len` particles evaluated in `blocks`, recording X̄ if
+    /// `x_bar`.
+    fn new(len: usize, blocks: &[Block], gravity: &T, x_bar: bool) -> Self {
         let largest_span = blocks.iter().map(|b| b.span.len()).max().unwrap_or(0);
         Self {
             stores: (0..blocks.len())
@@ -310,7 +329,7 @@ impl<T: Real> Evaluation<T> {
                 .collect(),
             dh: vec![T::zero(); len],
             dq: vec![T::zero(); len],
-            x_bar: vec![T::zero(); len],
+            x_bar: x_bar.then(|| vec![T::zero(); len]),
             max_speed: T::zero(),
             constants: Constants {
                 half_g: gravity.clone() / T::from_int(2),
@@ -329,9 +348,11 @@ impl<T: Real> Evaluation<T> {
         &self.dq
     }
 
-    /// X̄_i of (9) as used (X̃_i where the denominator vanished; 0 at ghosts).
-    pub fn x_bar(&self) -> &[T] {
-        &self.x_bar
+    /// X̄_i of (9) as used (X̃_i where the denominator vanished; 0 at ghosts), for every
+    /// cloud index, if this workspace records it
+    /// ([`HybridSph::evaluation_with_x_bar`]).
+    pub fn x_bar(&self) -> Option<&[T]> {
+        self.x_bar.as_deref()
     }
 
     /// The largest wave speed any pair's flux reported: the CFL speed.
@@ -435,9 +456,18 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         &self.graph.cfl_length
     }
 
-    /// Storage for [`evaluate`](Self::evaluate), sized for this cloud.
+    /// Storage for [`evaluate`](Self::evaluate), sized for this cloud: the rates and the
+    /// CFL speed ([`Evaluation::x_bar`] is `None`).
     pub fn evaluation(&self) -> Evaluation<T> {
-        Evaluation::new(self.graph.cloud.len(), &self.graph.blocks, &self.gravity)
+        let n = self.graph.cloud.len();
+        Evaluation::new(n, &self.graph.blocks, &self.gravity, false)
+    }
+
+    /// [`evaluation`](Self::evaluation) that also records X̄_i of (9) at every particle
+    /// ([`Evaluation::x_bar`]): for studies of the source's conditioning.
+    pub fn evaluation_with_x_bar(&self) -> Evaluation<T> {
+        let n = self.graph.cloud.len();
+        Evaluation::new(n, &self.graph.blocks, &self.gravity, true)
     }
 
     /// Evaluates on rayon's current thread pool once there are at least `min_pairs` pairs
@@ -504,11 +534,8 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         // Ghost entries of the outputs stay 0 from the workspace's creation: blocks cover
         // the real particles, in order.
         let real = self.graph.cloud.real();
-        let outputs = (
-            &mut dh[real.clone()],
-            &mut dq[real.clone()],
-            &mut x_bar[real],
-        );
+        let x_bar = x_bar.as_mut().map(|x| &mut x[real.clone()]);
+        let outputs = (&mut dh[real.clone()], &mut dq[real], x_bar);
         let used = &mut stores[..tasks];
         self.evaluate_tasks(blocks, used, (h, q, z), constants, outputs);
         // max is exact: the tasks' maxima in any order give the serial loop's.
@@ -531,7 +558,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         stores: &mut [BlockStore<T>],
         inputs: (&[T], &[T], &[T]),
         constants: &Constants<T>,
-        (dh, dq, x_bar): (&mut [T], &mut [T], &mut [T]),
+        (dh, dq, x_bar): Outputs<'_, T>,
     ) {
         if let [store] = stores {
             return self.evaluate_task(blocks, store, inputs, constants, (dh, dq, x_bar));
@@ -543,7 +570,10 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         let at = right[0].particles.start - left[0].particles.start;
         let (dh_left, dh_right) = dh.split_at_mut(at);
         let (dq_left, dq_right) = dq.split_at_mut(at);
-        let (x_bar_left, x_bar_right) = x_bar.split_at_mut(at);
+        let (x_bar_left, x_bar_right) = match x_bar.map(|x| x.split_at_mut(at)) {
+            Some((left, right)) => (Some(left), Some(right)),
+            None => (None, None),
+        };
         rayon::join(
             || {
                 let outputs = (dh_left, dq_left, x_bar_left);
@@ -564,14 +594,14 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         store: &mut BlockStore<T>,
         inputs: (&[T], &[T], &[T]),
         constants: &Constants<T>,
-        (dh, dq, x_bar): (&mut [T], &mut [T], &mut [T]),
+        (dh, dq, x_bar): Outputs<'_, T>,
     ) {
         store.max_speed.clone_from(&constants.zero);
         let size = self.graph.block_size;
-        let outputs = dh
-            .chunks_mut(size)
-            .zip(dq.chunks_mut(size).zip(x_bar.chunks_mut(size)));
-        for (block, (dh, (dq, x_bar))) in blocks.iter().zip(outputs) {
+        let mut x_bar = x_bar.map(|x| x.chunks_mut(size));
+        let outputs = dh.chunks_mut(size).zip(dq.chunks_mut(size));
+        for (block, (dh, dq)) in blocks.iter().zip(outputs) {
+            let x_bar = x_bar.as_mut().and_then(Iterator::next);
             self.evaluate_block(block, store, inputs, constants, (dh, dq, x_bar));
         }
     }
@@ -585,7 +615,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         store: &mut BlockStore<T>,
         (h, q, z): (&[T], &[T], &[T]),
         constants: &Constants<T>,
-        (dh, dq, x_bar): (&mut [T], &mut [T], &mut [T]),
+        (dh, dq, x_bar): Outputs<'_, T>,
     ) {
         let zero = &constants.zero;
         let base = block.span.start;
@@ -611,8 +641,8 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             s.reset(zero);
         }
         max_speed.clone_from(zero);
-        for pair in &self.graph.pairs[block.pairs.clone()] {
-            let (left, right) = (pair.left - base, pair.right - base);
+        for link in &self.graph.links[block.pairs.clone()] {
+            let (left, right) = (link.left as usize - base, link.right as usize - base);
             let (l, r) = (&nodes[left], &nodes[right]);
             self.flux.flux_into_with_terms(
                 &l.surface,
@@ -625,7 +655,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             if flux.max_speed > *max_speed {
                 max_speed.clone_from(&flux.max_speed);
             }
-            self.pair_terms(pair, l, r, flux, zero, terms);
+            self.pair_terms(&link.weight, l, r, flux, zero, terms);
             // Particles outside the block (and ghosts) are added to as well, cheaper than a
             // test per pair; their sums are never read.
             sums[left].add(terms, true);
@@ -640,18 +670,22 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             .iter()
             .zip(&sums[first..])
             .zip(inverse_volumes);
-        let outputs = dh.iter_mut().zip(dq.iter_mut()).zip(x_bar.iter_mut());
-        for (((node, sums), inverse_volume), ((dh, dq), x_bar)) in particles.zip(outputs) {
-            let outputs = (dh, dq, x_bar);
-            self.finish(node, sums, inverse_volume, constants, temporaries, outputs);
+        let mut x_bar = x_bar.map(|x| x.iter_mut());
+        let outputs = dh.iter_mut().zip(dq.iter_mut());
+        for (((node, sums), inverse_volume), (dh, dq)) in particles.zip(outputs) {
+            self.finish(node, sums, inverse_volume, constants, temporaries, (dh, dq));
+            if let Some(out) = x_bar.as_mut().and_then(Iterator::next) {
+                out.clone_from(&temporaries[2]);
+            }
         }
         *scratch = Some(local);
     }
 
-    /// What one pair adds to its two particles, from its flux (in place).
+    /// What one pair, of weight `a` = a_LR, adds to its two particles, from its flux (in
+    /// place).
     fn pair_terms(
         &self,
-        pair: &Pair<T>,
+        a: &T,
         node_l: &Node<T>,
         node_r: &Node<T>,
         flux: &Flux<T>,
@@ -661,7 +695,6 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         // Upwind particle for the pair's mass flux; a tie (lake at rest) goes left.
         let up = if flux.mass >= *zero { node_l } else { node_r };
         let (x_up, z_up) = (&up.fraction, &up.bottom);
-        let a = &pair.weight;
         // a X_ij, held in `fraction_squared` until the last use.
         let ax = &mut out.fraction_squared;
         ax.assign_mul(a, x_up);
@@ -689,8 +722,8 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         s: &Sums<T>,
         inverse_volume: &T,
         c: &Constants<T>,
-        [source, centred]: &mut [T; 2],
-        (dh, dq, x_bar): (&mut T, &mut T, &mut T),
+        [source, centred, x_bar]: &mut [T; 3],
+        (dh, dq): (&mut T, &mut T),
     ) {
         let x_tilde = &node.fraction;
         let h_bar = &node.surface.h;
@@ -745,6 +778,19 @@ pub(crate) fn checked_graph<T: Real>(
 ) -> Result<PairGraph<T>, OperatorError> {
     if !(gravity.is_finite() && *gravity > T::zero()) {
         return Err(OperatorError::Gravity(gravity.to_string()));
+    }
+    let len = cloud.len();
+    if u32::try_from(len.saturating_sub(1)).is_err() {
+        return Err(OperatorError::TooManyParticles(len));
+    }
+    for (k, pair) in pairs.iter().enumerate() {
+        if let Some(&index) = [pair.left, pair.right].iter().find(|&&i| i >= len) {
+            return Err(OperatorError::PairIndex {
+                pair: k,
+                index,
+                len,
+            });
+        }
     }
     let positions = cloud.positions().to_vec();
     PairGraph::new(cloud, pairs).map_err(|index| OperatorError::Isolated {

@@ -24,6 +24,10 @@ pub struct RoundoffScale<T> {
 impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
     /// The [`RoundoffScale`] of the state (h, q, z) after [`evaluate`](Self::evaluate) filled
     /// `eval` (its X̄ is reused). Recomputes every pair's flux: a diagnostic, not for hot loops.
+    ///
+    /// # Panics
+    /// If `eval` does not record X̄ (make it with
+    /// [`evaluation_with_x_bar`](HybridSph::evaluation_with_x_bar)).
     pub fn roundoff_scale(
         &self,
         h: &[T],
@@ -31,6 +35,9 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         z: &[T],
         eval: &Evaluation<T>,
     ) -> RoundoffScale<T> {
+        let x_bar = eval
+            .x_bar()
+            .expect("roundoff_scale needs an evaluation that records X̄ (evaluation_with_x_bar)");
         let n = self.cloud().len();
         let g = self.gravity().clone();
         let surface: Vec<State<T>> = (0..n)
@@ -64,7 +71,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
                 if !self.cloud().is_real(i) {
                     continue;
                 }
-                let x_bar = eval.x_bar()[i].abs();
+                let x_bar = x_bar[i].abs();
                 let source = g.clone() * &surface[i].h * &x_bar * (z[up].abs() + z[i].abs());
                 mass[i] += &mass_term;
                 momentum[i] += weight.clone() * (flux_term.clone() + source);

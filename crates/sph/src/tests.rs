@@ -89,7 +89,7 @@ fn lake_at_rest<T: Real, K: Kernel, F: NumericalFlux>(
         .collect();
     let h: Vec<T> = z.iter().map(|z| level.clone() - z).collect();
     let q = vec![T::zero(); n];
-    let mut eval = op.evaluation();
+    let mut eval = op.evaluation_with_x_bar();
     op.evaluate(&h, &q, &z, &mut eval);
     let magnitude = op.roundoff_scale(&h, &q, &z, &eval).momentum;
     for i in 0..n {
@@ -149,7 +149,7 @@ fn conservation<T: Real, K: Kernel, F: NumericalFlux>(
     let q: Vec<T> = (0..n)
         .map(|i| h[i].clone() * T::from_f64_rounded(velocity[i]))
         .collect();
-    let mut eval = op.evaluation();
+    let mut eval = op.evaluation_with_x_bar();
     op.evaluate(&h, &q, &z, &mut eval);
     let vol = particles.volumes();
     let mass = (0..n).fold(T::zero(), |s, i| s + eval.dh()[i].clone() * &vol[i]);
@@ -298,8 +298,31 @@ fn bad_operator_parameters_are_errors() {
     assert!(matches!(e, OperatorError::Isolated { index: 2, .. }), "{e}");
     let e = HybridSph::new(cloud.clone(), &CubicSpline, &-0.1, HllDavis, 9.81).unwrap_err();
     assert!(e.to_string().contains("-0.1"), "{e}");
-    let e = HybridSph::new(cloud, &CubicSpline, &0.1, HllDavis, f64::NAN).unwrap_err();
+    let e = HybridSph::new(cloud.clone(), &CubicSpline, &0.1, HllDavis, f64::NAN).unwrap_err();
     assert!(matches!(e, OperatorError::Gravity(_)), "{e}");
+    // Given pairs are checked against the cloud: an error, not an out-of-bounds panic.
+    let pairs = vec![
+        Pair {
+            left: 0,
+            right: 1,
+            weight: 1.0,
+        },
+        Pair {
+            left: 1,
+            right: 3,
+            weight: 1.0,
+        },
+    ];
+    let e = HybridSph::with_pairs(cloud, pairs, HllDavis, 9.81).unwrap_err();
+    assert_eq!(
+        e,
+        OperatorError::PairIndex {
+            pair: 1,
+            index: 3,
+            len: 3
+        }
+    );
+    assert!(e.to_string().contains("pair 1 names particle 3"), "{e}");
 }
 
 /// A workspace is sized for its operator's blocks: one made for blocks of 100 particles is
@@ -368,8 +391,9 @@ fn blocks_and_threads_do_not_change_the_bits() {
             .iter()
             .map(|x| (x.clone() * T::from_int(3)).sin())
             .collect();
-        let mut reference = one_block.evaluation();
+        let mut reference = one_block.evaluation_with_x_bar();
         one_block.evaluate(&h, &q, &z, &mut reference);
+        let reference_x_bar = reference.x_bar().expect("recorded");
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .start_handler(move |_| {
@@ -388,17 +412,25 @@ fn blocks_and_threads_do_not_change_the_bits() {
                 ("serial", blocks.clone()),
                 ("parallel", blocks.parallel_above(1)),
             ] {
-                let mut eval = op.evaluation();
+                // With and without X̄ recorded: the rates must not depend on it.
+                let mut eval = op.evaluation_with_x_bar();
+                let mut rates_only = op.evaluation();
                 pool.install(|| op.evaluate(&h, &q, &z, &mut eval));
+                pool.install(|| op.evaluate(&h, &q, &z, &mut rates_only));
+                let x_bar = eval.x_bar().expect("recorded");
+                assert!(rates_only.x_bar().is_none());
                 for i in 0..cloud.len() {
                     assert!(
                         reference.dh()[i] == eval.dh()[i]
                             && reference.dq()[i] == eval.dq()[i]
-                            && reference.x_bar()[i] == eval.x_bar()[i],
+                            && reference_x_bar[i] == x_bar[i]
+                            && reference.dh()[i] == rates_only.dh()[i]
+                            && reference.dq()[i] == rates_only.dq()[i],
                         "{label}, blocks of {size}, {threads} threads, particle {i}"
                     );
                 }
                 assert!(reference.max_speed() == eval.max_speed());
+                assert!(reference.max_speed() == rates_only.max_speed());
             }
         }
     }

@@ -123,7 +123,7 @@ fn lake_at_rest_with_ghosts<T: Real, K: Kernel, F: NumericalFlux>(
     let q = vec![T::zero(); n];
     let (hc, qc) = cloud_state(&model, &h, &q);
     let op = model.operator();
-    let mut eval = op.evaluation();
+    let mut eval = op.evaluation_with_x_bar();
     op.evaluate(&hc, &qc, model.cloud_bottom(), &mut eval);
     let scale = op.roundoff_scale(&hc, &qc, model.cloud_bottom(), &eval);
     let eight_eps = T::epsilon() * T::from_int(8);
@@ -192,7 +192,7 @@ fn conservation_with_ghosts<T: Real, K: Kernel, F: NumericalFlux>(
         .collect();
     let (hc, qc) = cloud_state(&model, &h, &q);
     let op = model.operator();
-    let mut eval = op.evaluation();
+    let mut eval = op.evaluation_with_x_bar();
     op.evaluate(&hc, &qc, model.cloud_bottom(), &mut eval);
     let scale = op.roundoff_scale(&hc, &qc, model.cloud_bottom(), &eval);
     let w = op.cloud().volumes();
