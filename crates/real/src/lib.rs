@@ -195,6 +195,17 @@ pub trait Real:
         *self *= Self::from_int(2);
     }
 
+    /// `value`, to be read: copied into `slot` and `slot` returned, or `value` itself where
+    /// a copy costs. Either way the same value; for code that picks one of several values
+    /// at run time. A primitive float is copied (a reference picked at run time would
+    /// force the candidates out of registers into memory); [`Mp`] is borrowed (its copy is
+    /// an MPFR call and a limb copy).
+    #[inline]
+    fn borrow_or_copy<'a>(value: &'a Self, slot: &'a mut Self) -> &'a Self {
+        slot.clone_from(value);
+        slot
+    }
+
     /// x ← max(|a|, |b|), |a| on ties and where a comparison fails (NaN): what
     /// `a.abs().max(b.abs())` gives (for [`Mp`] two MPFR calls and no copies).
     fn assign_max_abs(&mut self, a: &Self, b: &Self) {

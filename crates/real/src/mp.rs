@@ -409,6 +409,10 @@ impl<const BITS: u32> Real for Mp<BITS> {
     fn double(&mut self) {
         self.0 <<= 1u32;
     }
+    #[inline]
+    fn borrow_or_copy<'a>(value: &'a Self, _slot: &'a mut Self) -> &'a Self {
+        value
+    }
     fn assign_max_abs(&mut self, a: &Self, b: &Self) {
         // mpfr_cmpabs (None with a NaN: |a|, as the default), then mpfr_abs into self at
         // the chosen value's precision, as clone_from would take it.

@@ -115,6 +115,8 @@ fn in_place_forms_equal_value_forms<T: Real>() {
         let mut x = a.clone();
         x.negate();
         assert!(x == -a.clone());
+        let mut slot = T::from_ratio(5, 9);
+        assert!(*T::borrow_or_copy(&a, &mut slot) == a);
     }
 }
 

@@ -127,21 +127,28 @@ impl<T: Real> Sums<T> {
     }
 
     /// Adds one pair's terms, seen from its left (`+a`) or right (`−a`) particle.
+    ///
+    /// The excess terms a (X_ij − X̃_k) and a (Z_ij − Z_k) go to the downwind particle k
+    /// only: at the upwind one they are a (X̃_up − X̃_up) = ±0, and a sum that starts at +0
+    /// never becomes −0, so adding them changes no bit. At the downwind one they are
+    /// ±a (X̃_R − X̃_L) and ±a (Z_R − Z_L), one product each per pair (negating a product
+    /// or a difference is exact). Four MPFR operations a pair fewer, same bits.
     fn add(&mut self, t: &PairTerms<T>, left: bool) {
         if left {
             self.mass_flux += &t.mass;
             self.momentum_flux += &t.momentum;
             self.fraction_squared += &t.fraction_squared;
-            self.fraction_excess += &t.excess_left;
             self.source_upwind += &t.source_upwind;
-            self.bottom_excess += &t.bottom_left;
         } else {
             self.mass_flux -= &t.mass;
             self.momentum_flux -= &t.momentum;
             self.fraction_squared -= &t.fraction_squared;
-            self.fraction_excess -= &t.excess_right;
             self.source_upwind -= &t.source_upwind;
-            self.bottom_excess -= &t.bottom_right;
+        }
+        // Left downwind: + a (X̃_R − X̃_L); right downwind: − a (X̃_L − X̃_R), the same.
+        if left != t.left_upwind {
+            self.fraction_excess += &t.fraction_jump;
+            self.bottom_excess += &t.bottom_jump;
         }
     }
 }
@@ -157,12 +164,11 @@ struct PairTerms<T> {
     fraction_squared: T,
     /// a X_ij H_ij Z_ij.
     source_upwind: T,
-    /// a (X_ij − X̃_L), a (X_ij − X̃_R).
-    excess_left: T,
-    excess_right: T,
-    /// a (Z_ij − Z_L), a (Z_ij − Z_R).
-    bottom_left: T,
-    bottom_right: T,
+    /// a (X̃_R − X̃_L), a (Z_R − Z_L): the excess terms of the downwind particle.
+    fraction_jump: T,
+    bottom_jump: T,
+    /// Whether L is the upwind particle (X_ij = X̃_L, Z_ij = Z_L).
+    left_upwind: bool,
 }
 
 impl<T: Real> PairTerms<T> {
@@ -173,10 +179,9 @@ impl<T: Real> PairTerms<T> {
             momentum: zero.clone(),
             fraction_squared: zero.clone(),
             source_upwind: zero.clone(),
-            excess_left: zero.clone(),
-            excess_right: zero.clone(),
-            bottom_left: zero.clone(),
-            bottom_right: zero.clone(),
+            fraction_jump: zero.clone(),
+            bottom_jump: zero.clone(),
+            left_upwind: true,
         }
     }
 }
@@ -673,9 +678,9 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         let mut x_bar = x_bar.map(|x| x.iter_mut());
         let outputs = dh.iter_mut().zip(dq.iter_mut());
         for (((node, sums), inverse_volume), (dh, dq)) in particles.zip(outputs) {
-            self.finish(node, sums, inverse_volume, constants, temporaries, (dh, dq));
+            let used = self.finish(node, sums, inverse_volume, constants, temporaries, (dh, dq));
             if let Some(out) = x_bar.as_mut().and_then(Iterator::next) {
-                out.clone_from(&temporaries[2]);
+                out.clone_from(used);
             }
         }
         *scratch = Some(local);
@@ -693,7 +698,8 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         out: &mut PairTerms<T>,
     ) {
         // Upwind particle for the pair's mass flux; a tie (lake at rest) goes left.
-        let up = if flux.mass >= *zero { node_l } else { node_r };
+        out.left_upwind = flux.mass >= *zero;
+        let up = if out.left_upwind { node_l } else { node_r };
         let (x_up, z_up) = (&up.fraction, &up.bottom);
         // a X_ij, held in `fraction_squared` until the last use.
         let ax = &mut out.fraction_squared;
@@ -703,44 +709,47 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         out.source_upwind.assign_mul(ax, &up.surface.h);
         out.source_upwind *= z_up;
         *ax *= x_up;
-        for (target, value, own) in [
-            (&mut out.excess_left, x_up, &node_l.fraction),
-            (&mut out.excess_right, x_up, &node_r.fraction),
-            (&mut out.bottom_left, z_up, &node_l.bottom),
-            (&mut out.bottom_right, z_up, &node_r.bottom),
+        for (target, right, left) in [
+            (&mut out.fraction_jump, &node_r.fraction, &node_l.fraction),
+            (&mut out.bottom_jump, &node_r.bottom, &node_l.bottom),
         ] {
-            // a (v_ij − v_own)
-            target.assign_sub(value, own);
+            // a (v_R − v_L)
+            target.assign_sub(right, left);
             *target *= a;
         }
     }
 
-    /// Turns a real particle's sums into dh_i/dt, dq_i/dt and X̄_i, in place.
-    fn finish(
+    /// Turns a real particle's sums into dh_i/dt and dq_i/dt, in place; returns X̄_i.
+    fn finish<'a>(
         &self,
-        node: &Node<T>,
+        node: &'a Node<T>,
         s: &Sums<T>,
         inverse_volume: &T,
         c: &Constants<T>,
-        [source, centred, x_bar]: &mut [T; 3],
+        [source, centred, quotient]: &'a mut [T; 3],
         (dh, dq): (&mut T, &mut T),
-    ) {
-        let x_tilde = &node.fraction;
+    ) -> &'a T {
         let h_bar = &node.surface.h;
         // Corrected (9); a zero denominator leaves X̄ free (NOTES.md §2): take X̃_i.
-        if s.fraction_excess == c.zero {
-            x_bar.clone_from(x_tilde);
+        let x_bar: &T = if s.fraction_excess == c.zero {
+            T::borrow_or_copy(&node.fraction, quotient)
         } else {
-            x_bar.assign_div(&s.fraction_squared, &s.fraction_excess);
+            quotient.assign_div(&s.fraction_squared, &s.fraction_excess);
             // The value of a division by 2, cheaper.
-            x_bar.halve();
-        }
+            quotient.halve();
+            quotient
+        };
         // (8) as g/2 Σ a X H Z − g H̄ X̄ Σ a (Z_ij − Z_i): see the type's documentation.
         source.assign_mul(&c.half_g, &s.source_upwind);
-        centred.assign_mul(&self.gravity, h_bar);
-        *centred *= &*x_bar;
-        *centred *= &s.bottom_excess;
-        *source -= &*centred;
+        // Where Σ a (Z_ij − Z_i) = 0 (a flat stencil) the centred part is ±0 and `source`
+        // (a product of g/2 > 0 and a sum started at +0) is not −0: subtracting it would
+        // change no bit. Skipped: four MPFR operations fewer on flat ground.
+        if s.bottom_excess != c.zero {
+            centred.assign_mul(&self.gravity, h_bar);
+            *centred *= x_bar;
+            *centred *= &s.bottom_excess;
+            *source -= &*centred;
+        }
         *source -= &s.momentum_flux;
         // × 1/ω_i (rounded once, when the graph was built) rather than ÷ ω_i: within an
         // ulp of it, and two divisions fewer per particle (a fifth of MPFR's time was
@@ -749,6 +758,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         dh.assign_mul(&s.mass_flux, inverse_volume);
         dq.assign_mul(source, inverse_volume);
         dh.negate();
+        x_bar
     }
 }
 
