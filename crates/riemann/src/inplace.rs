@@ -127,11 +127,6 @@ pub(crate) fn central_minus_dissipation_into<T: Real>(
     core::mem::swap(&mut out.momentum, momentum);
 }
 
-/// `*target` ← the smaller of `a` and `b` as [`Real::min`] picks it (`a` on ties).
-fn min_into<T: Real>(a: &T, b: &T, target: &mut T) {
-    target.clone_from(if b < a { b } else { a });
-}
-
 /// `*target` ← the larger of `a` and `b` as [`Real::max`] picks it (`a` on ties).
 fn max_into<T: Real>(a: &T, b: &T, target: &mut T) {
     target.clone_from(if b > a { b } else { a });
@@ -232,12 +227,19 @@ fn hll_davis_core<T: Real>(
     out: &mut Flux<T>,
 ) {
     let [width, upwinding, sl, sr, a, b, tmp, jump_q, ..] = t;
-    a.assign_sub(&left.u, cl);
-    b.assign_sub(&right.u, cr);
-    min_into(a, b, sl);
-    a.assign_add(&left.u, cl);
-    b.assign_add(&right.u, cr);
-    max_into(a, b, sr);
+    // s_L = min(u_L − c_L, u_R − c_R) and s_R = max(u_L + c_L, u_R + c_R), the values
+    // `Real::min` and `Real::max` pick, computed in place and swapped rather than copied
+    // (two MPFR copies a pair fewer).
+    sl.assign_sub(&left.u, cl);
+    a.assign_sub(&right.u, cr);
+    if *a < *sl {
+        core::mem::swap(sl, a);
+    }
+    sr.assign_add(&left.u, cl);
+    a.assign_add(&right.u, cr);
+    if *a > *sr {
+        core::mem::swap(sr, a);
+    }
     out.max_speed.assign_max_abs(sl, sr);
     // Supersonic: the upwind state's physical flux F = (q, p).
     if *sl >= *zero {
