@@ -6,8 +6,8 @@ use wbsph_real::Real;
 /// particle in f64) stay in the core's L2 cache while its passes run.
 pub(crate) const BLOCK_PARTICLES: usize = 2048;
 
-/// A run of consecutive real particles evaluated together (serially, or as one task of a
-/// parallel evaluation), with what their evaluation reads.
+/// A run of consecutive real particles evaluated together (serially, or within one task of
+/// a parallel evaluation), with what their evaluation reads.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub(crate) struct Block {
     /// Its real particles: the graph's `block_size` of them, from the first (the last block

@@ -476,8 +476,8 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
     }
 
     /// Evaluates on rayon's current thread pool once there are at least `min_pairs` pairs
-    /// (run inside `pool.install(..)` to choose the threads), one task per block of
-    /// consecutive particles. The results are the same bits with any number of threads: a
+    /// (run inside `pool.install(..)` to choose the threads), in two tasks per thread of
+    /// consecutive blocks (see [`with_block_size`](Self::with_block_size)). The results are the same bits with any number of threads: a
     /// block recomputes the few pairs and nodes it shares with its neighbours, so that every
     /// particle adds its pairs in increasing pair order, as the serial loop does.
     pub fn parallel_above(mut self, min_pairs: usize) -> Self {
@@ -486,7 +486,8 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
     }
 
     /// Evaluates in blocks of `particles` consecutive real particles (at least 1; 2048 by
-    /// default): the unit of cache locality, and the task of a parallel evaluation. The
+    /// default): the unit of cache locality; a parallel evaluation's tasks are runs of
+    /// blocks. The
     /// results are the same bits for any block size: a block recomputes the pairs and nodes
     /// it shares with its neighbours, and every particle adds its pairs in increasing pair
     /// order. (Pairs sorted by their left particle, as [`build_pairs`] makes them, keep a
