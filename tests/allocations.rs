@@ -126,7 +126,33 @@ fn the_113_bit_time_loop_allocates_nothing() {
             "{name}: (Rust, GMP) allocations in the time loop"
         );
     }
+    // On 2 threads with 40 000 particles the evaluation and the update are parallel (tasks
+    // of blocks, update chunks): still nothing allocated, on any thread.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let counts = pool.install(|| count(figure1_parallel(40_000), 3));
+    assert_eq!(counts, (0, 0), "2 threads: (Rust, GMP) allocations");
     // A flux without an in-place form still works, allocating.
     let (_, gmp) = count(figure1(Roe, Integrator::Euler), 10);
     assert!(gmp > 0);
+}
+
+/// Figure 1's lake at rest with `n` particles, evaluated in parallel from the first pair.
+fn figure1_parallel(n: usize) -> Simulation<Quad, HybridSph<Quad, HllDavis>> {
+    let spec = ModelSpec::uniform(Quad::zero(), Quad::from_int(25), n);
+    let bottom = spec
+        .bottom_at_particles(&Topography::paper_sine_exponential())
+        .unwrap();
+    let support = CubicSpline.support::<Quad>();
+    let model = spec
+        .build_operator(bottom, &support, |cloud, ell, g| {
+            Ok(HybridSph::new(cloud, &CubicSpline, ell, HllDavis, g)
+                .unwrap()
+                .parallel_above(0))
+        })
+        .unwrap();
+    let h = model.lake_at_rest_depth(&Quad::from_ratio(1, 2)).unwrap();
+    Simulation::new(model, h, None, Quad::from_ratio(1, 2), Integrator::Euler).unwrap()
 }

@@ -127,6 +127,10 @@ pub struct Simulation<T: Real, O: SpatialOperator<T>> {
     stage_weights: Vec<(T, T)>,
     negated_bottom: Vec<T>,
     step: StepScratch<T>,
+    /// One update temporary per chunk of a parallel update (none below
+    /// `PARALLEL_UPDATE_FROM` particles): made here, on the caller's thread, so that a
+    /// parallel MPFR step allocates nothing either.
+    chunk_updates: Vec<T>,
     zero: T,
 }
 
@@ -170,7 +174,13 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             })
             .collect();
         let negated_bottom = model.bottom().iter().map(|z| -z.clone()).collect();
+        let chunks = if real.len() >= PARALLEL_UPDATE_FROM {
+            real.len().div_ceil(PARALLEL_UPDATE_CHUNK)
+        } else {
+            0
+        };
         Ok(Self {
+            chunk_updates: vec![T::zero(); chunks],
             stage_weights,
             negated_bottom,
             step: StepScratch {
@@ -402,16 +412,16 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                     let parts = next.par_chunks_mut(chunk).zip(start.par_chunks(chunk));
                     parts
                         .zip(rate.par_chunks(chunk))
+                        .zip(self.chunk_updates.par_iter_mut())
                         .enumerate()
-                        .map(|(k, ((next, start), rate))| {
+                        .map(|(k, (((next, start), rate), update))| {
                             let check = match check {
                                 Check::Depth { floor } => Check::Depth {
                                     floor: &floor[k * chunk..][..next.len()],
                                 },
                                 other => other,
                             };
-                            let mut update = self.zero.clone();
-                            update_rule.apply(next, start, rate, check, &mut update)
+                            update_rule.apply(next, start, rate, check, update)
                         })
                         .reduce(|| true, |a, b| a & b)
                 } else {
