@@ -252,7 +252,7 @@ fn prepare_node<T: Real>(
 }
 
 /// A block evaluation's temporaries: what the pair loop computes one pair at a time, the
-/// largest wave speed so far, and two temporaries of the finish.
+/// largest wave speed so far, and the finish's three.
 #[derive(Debug, Clone)]
 struct Scratch<T> {
     terms: PairTerms<T>,
@@ -318,7 +318,7 @@ pub struct Evaluation<T> {
     constants: Constants<T>,
     dh: Vec<T>,
     dq: Vec<T>,
-    /// Recorded only when asked for: writing it cost 7 % of a run at 20 000 particles.
+    /// Recorded only when asked for: writing it cost 2–7 % of a run at 20 000 particles.
     x_bar: Option<Vec<T>>,
     max_speed: T,
 }
@@ -477,9 +477,10 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
 
     /// Evaluates on rayon's current thread pool once there are at least `min_pairs` pairs
     /// (run inside `pool.install(..)` to choose the threads), in two tasks per thread of
-    /// consecutive blocks (see [`with_block_size`](Self::with_block_size)). The results are the same bits with any number of threads: a
-    /// block recomputes the few pairs and nodes it shares with its neighbours, so that every
-    /// particle adds its pairs in increasing pair order, as the serial loop does.
+    /// consecutive blocks (see [`with_block_size`](Self::with_block_size)). The results
+    /// are the same bits with any number of threads: a block recomputes the few pairs and
+    /// nodes it shares with its neighbours, so that every particle adds its pairs in
+    /// increasing pair order, as the serial loop does.
     pub fn parallel_above(mut self, min_pairs: usize) -> Self {
         self.parallel_from = Some(min_pairs);
         self
@@ -743,8 +744,9 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         // (8) as g/2 Σ a X H Z − g H̄ X̄ Σ a (Z_ij − Z_i): see the type's documentation.
         source.assign_mul(&c.half_g, &s.source_upwind);
         // Where Σ a (Z_ij − Z_i) = 0 (a flat stencil) the centred part is ±0 and `source`
-        // (a product of g/2 > 0 and a sum started at +0) is not −0: subtracting it would
-        // change no bit. Skipped: four MPFR operations fewer on flat ground.
+        // (a product of g/2 > 0 and a sum started at +0) is not −0 (barring an underflow
+        // of that product): subtracting it would change no bit. Skipped: four MPFR
+        // operations fewer on flat ground.
         if s.bottom_excess != c.zero {
             centred.assign_mul(&self.gravity, h_bar);
             *centred *= x_bar;
