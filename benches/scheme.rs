@@ -73,7 +73,8 @@ fn threads(c: &mut Criterion) {
             .num_threads(threads)
             .build()
             .unwrap();
-        let mut ws = operator.evaluation();
+        // Made in the pool it evaluates in: room for that pool's tasks.
+        let mut ws = pool.install(|| operator.evaluation());
         group.bench_function(format!("threads={threads}"), |b| {
             b.iter(|| {
                 pool.install(|| operator.evaluate(black_box(&h), &q, model.cloud_bottom(), &mut ws))

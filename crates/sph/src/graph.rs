@@ -106,6 +106,11 @@ impl<T: Real> PairGraph<T> {
         Ok(graph)
     }
 
+    /// The most particles a block's evaluation touches (its span): what a store holds.
+    pub(crate) fn largest_span(&self) -> usize {
+        self.blocks.iter().map(|b| b.span.len()).max().unwrap_or(0)
+    }
+
     /// Splits the real particles into blocks of `size` (at least 1).
     pub(crate) fn set_block_size(&mut self, size: usize) {
         self.block_size = size.max(1);

@@ -109,9 +109,7 @@ impl<T: Real> Sums<T> {
             bottom_excess: zero.clone(),
         }
     }
-}
 
-impl<T: Real> Sums<T> {
     /// Sets every sum to zero in place.
     fn reset(&mut self, zero: &T) {
         for v in [
@@ -312,8 +310,8 @@ impl<T: Real> BlockStore<T> {
 /// `MpDyn`): an evaluation, serial or parallel, creates no value.
 #[derive(Debug, Clone)]
 pub struct Evaluation<T> {
-    /// One per block of the operator's graph (a task uses one for all its blocks; there
-    /// are never more tasks than blocks).
+    /// One per task (a task uses one for all its blocks): one for a serial operator, two
+    /// per thread of the pool the workspace was made in for a parallel one.
     stores: Vec<BlockStore<T>>,
     constants: Constants<T>,
     dh: Vec<T>,
@@ -324,12 +322,11 @@ pub struct Evaluation<T> {
 }
 
 impl<T: Real> Evaluation<T> {
-    /// Storage for a cloud of `len` particles evaluated in `blocks`, recording X̄ if
-    /// `x_bar`.
-    fn new(len: usize, blocks: &[Block], gravity: &T, x_bar: bool) -> Self {
-        let largest_span = blocks.iter().map(|b| b.span.len()).max().unwrap_or(0);
+    /// Storage for a cloud of `len` particles, `stores` tasks (at least 1) and blocks of at
+    /// most `largest_span` particles, recording X̄ if `x_bar`.
+    fn new(len: usize, (stores, largest_span): (usize, usize), gravity: &T, x_bar: bool) -> Self {
         Self {
-            stores: (0..blocks.len())
+            stores: (0..stores.max(1))
                 .map(|_| BlockStore::new(largest_span))
                 .collect(),
             dh: vec![T::zero(); len],
@@ -463,16 +460,34 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
 
     /// Storage for [`evaluate`](Self::evaluate), sized for this cloud: the rates and the
     /// CFL speed ([`Evaluation::x_bar`] is `None`).
+    ///
+    /// A parallel operator's workspace has room for two tasks per thread of rayon's
+    /// current pool: make it inside the `pool.install(..)` it will evaluate in. In a pool
+    /// of more threads it evaluates in as many tasks as it has room for (the same bits).
     pub fn evaluation(&self) -> Evaluation<T> {
-        let n = self.graph.cloud.len();
-        Evaluation::new(n, &self.graph.blocks, &self.gravity, false)
+        self.workspace_recording(false)
     }
 
     /// [`evaluation`](Self::evaluation) that also records X̄_i of (9) at every particle
     /// ([`Evaluation::x_bar`]): for studies of the source's conditioning.
     pub fn evaluation_with_x_bar(&self) -> Evaluation<T> {
-        let n = self.graph.cloud.len();
-        Evaluation::new(n, &self.graph.blocks, &self.gravity, true)
+        self.workspace_recording(true)
+    }
+
+    fn workspace_recording(&self, x_bar: bool) -> Evaluation<T> {
+        let stores = match self.parallel_from {
+            Some(_) => self.tasks_wanted(),
+            None => 1,
+        };
+        let room = (stores, self.graph.largest_span());
+        Evaluation::new(self.graph.cloud.len(), room, &self.gravity, x_bar)
+    }
+
+    /// Tasks of a parallel evaluation on rayon's current pool: two per thread, so that a
+    /// thread slowed by the machine's other load is helped by the others (work stealing),
+    /// while few stores are touched; never more than the blocks.
+    fn tasks_wanted(&self) -> usize {
+        (TASKS_PER_THREAD * rayon::current_num_threads()).min(self.graph.blocks.len())
     }
 
     /// Evaluates on rayon's current thread pool once there are at least `min_pairs` pairs
@@ -515,17 +530,14 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             .is_some_and(|min| self.graph.pairs.len() >= min)
             && rayon::current_num_threads() > 1;
         let blocks = &self.graph.blocks;
-        // Tasks of consecutive blocks, each evaluated in one store: one task serially; in
-        // parallel a few per thread, so that a thread slowed by the machine's other load is
-        // helped by the others (work stealing), while few stores are touched.
+        // Tasks of consecutive blocks, each evaluated in one store.
         let tasks = if parallel {
-            (TASKS_PER_THREAD * rayon::current_num_threads()).min(blocks.len())
+            self.tasks_wanted().min(eval.stores.len())
         } else {
             1
         };
-        let largest_span = blocks.iter().map(|b| b.span.len()).max().unwrap_or(0);
-        let fits =
-            eval.stores.len() >= tasks && eval.stores.iter().all(|s| s.nodes.len() >= largest_span);
+        let largest_span = self.graph.largest_span();
+        let fits = eval.stores.iter().all(|s| s.nodes.len() >= largest_span);
         assert!(
             eval.dh.len() == n && fits,
             "evaluation made for another cloud or block size"

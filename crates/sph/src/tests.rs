@@ -413,8 +413,9 @@ fn blocks_and_threads_do_not_change_the_bits() {
                 ("parallel", blocks.parallel_above(1)),
             ] {
                 // With and without X̄ recorded: the rates must not depend on it.
-                let mut eval = op.evaluation_with_x_bar();
-                let mut rates_only = op.evaluation();
+                // Made in the pool, as a parallel workspace should be: room for its tasks.
+                let mut eval = pool.install(|| op.evaluation_with_x_bar());
+                let mut rates_only = pool.install(|| op.evaluation());
                 pool.install(|| op.evaluate(&h, &q, &z, &mut eval));
                 pool.install(|| op.evaluate(&h, &q, &z, &mut rates_only));
                 let x_bar = eval.x_bar().expect("recorded");
