@@ -54,7 +54,7 @@ pub struct RunOptions {
     pub steady_tolerance: Option<f64>,
     /// Threads for the SPH pair loop (results are the same bits for any number).
     pub threads: usize,
-    /// Pairs from which the SPH evaluation runs in parallel, a block per task (when
+    /// Pairs from which the SPH evaluation runs in parallel, in tasks of blocks (when
     /// `threads > 1`).
     pub parallel_min_pairs: usize,
     /// Snapshots, time series, checkpoints, progress.

@@ -325,9 +325,9 @@ fn bad_operator_parameters_are_errors() {
     assert!(e.to_string().contains("pair 1 names particle 3"), "{e}");
 }
 
-/// A workspace is sized for its operator's blocks: one made for blocks of 100 particles is
-/// refused by the same operator with blocks of 120 (both make 3 blocks of 300 particles,
-/// with other spans), rather than evaluating a truncated block.
+/// A workspace is sized for its operator's blocks: one made for blocks of 100 particles
+/// (stores for spans of about 100) is refused by the same operator with blocks of 120
+/// (spans of about 120), rather than evaluating a truncated block.
 #[test]
 #[should_panic(expected = "block size")]
 fn an_evaluation_for_other_blocks_is_refused() {
