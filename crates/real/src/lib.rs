@@ -195,6 +195,27 @@ pub trait Real:
         *self *= Self::from_int(2);
     }
 
+    /// x > 0 (false for NaN): `*self > Self::zero()` without a zero to compare with. For
+    /// [`Mp`] a look at the sign and exponent fields where a comparison is two MPFR calls
+    /// (the hot loops test signs about seven times a particle update); for primitive
+    /// floats the comparison itself.
+    #[inline]
+    fn gt_zero(&self) -> bool {
+        *self > Self::zero()
+    }
+
+    /// x ≥ 0 (false for NaN, true for −0): see [`gt_zero`](Real::gt_zero).
+    #[inline]
+    fn ge_zero(&self) -> bool {
+        *self >= Self::zero()
+    }
+
+    /// x ≤ 0 (false for NaN, true for −0): see [`gt_zero`](Real::gt_zero).
+    #[inline]
+    fn le_zero(&self) -> bool {
+        *self <= Self::zero()
+    }
+
     /// `value`, to be read: copied into `slot` and `slot` returned, or `value` itself where
     /// a copy costs. Either way the same value; for code that picks one of several values
     /// at run time. A primitive float is copied (a reference picked at run time would

@@ -20,6 +20,9 @@ use rug::float::Constant;
 use rug::ops::{CompleteRound, Pow};
 use rug::{Assign, Float};
 
+/// MPFR's exponent field of a zero, `0 − MPFR_EXP_MAX` (mpfr.h; private in gmp-mpfr-sys).
+const EXP_ZERO: gmp_mpfr_sys::mpfr::exp_t = -gmp_mpfr_sys::mpfr::exp_t::MAX;
+
 /// An MPFR float with `BITS` significand bits (`BITS = 0`: see [`MpDyn`]).
 ///
 /// Arithmetic is correctly rounded to nearest (ties to even), like IEEE 754, so `Mp<53>`
@@ -131,6 +134,19 @@ impl<const BITS: u32> Mp<BITS> {
         Self(Float::with_val(Self::bits(), value))
     }
 
+    /// ±0 in place (−0 if `negative`), at this value's precision: two field writes.
+    #[inline]
+    fn set_signed_zero(&mut self, negative: bool) {
+        let raw = self.0.as_raw_mut();
+        // SAFETY: `raw` points to this initialized value. A zero is MPFR's singular value
+        // with exponent field EXP_ZERO and sign ±1; its limbs are not read, and the
+        // precision and limb pointer stay as they are (MPFR's MPFR_SET_ZERO does the same).
+        unsafe {
+            (*raw).sign = if negative { -1 } else { 1 };
+            (*raw).exp = EXP_ZERO;
+        }
+    }
+
     /// The underlying rug value.
     pub fn as_float(&self) -> &Float {
         &self.0
@@ -163,12 +179,16 @@ impl<const BITS: u32> Clone for Mp<BITS> {
     fn clone(&self) -> Self {
         Self(self.0.clone())
     }
+    #[inline]
     fn clone_from(&mut self, source: &Self) {
-        // Same precision by construction: assign reuses the limbs.
-        if self.0.prec() == source.0.prec() {
-            self.0.assign(&source.0);
-        } else {
+        // Same precision by construction: assign reuses the limbs. A zero (the hot loops
+        // reset their sums from one) is two field writes where mpfr_set is a call.
+        if self.0.prec() != source.0.prec() {
             self.0.clone_from(&source.0);
+        } else if source.0.is_zero() {
+            self.set_signed_zero(source.0.is_sign_negative());
+        } else {
+            self.0.assign(&source.0);
         }
     }
 }
@@ -284,8 +304,14 @@ impl<const BITS: u32> Zero for Mp<BITS> {
     fn zero() -> Self {
         Self(Float::new(Self::bits()))
     }
+    #[inline]
     fn is_zero(&self) -> bool {
         self.0.is_zero()
+    }
+    /// +0 in place: two field writes, no MPFR call.
+    #[inline]
+    fn set_zero(&mut self) {
+        self.set_signed_zero(false);
     }
 }
 
@@ -408,6 +434,19 @@ impl<const BITS: u32> Real for Mp<BITS> {
     }
     fn double(&mut self) {
         self.0 <<= 1u32;
+    }
+    // rug's cmp0 is mpfr_sgn, a macro in C and inline in gmp-mpfr-sys: no call.
+    #[inline]
+    fn gt_zero(&self) -> bool {
+        self.0.cmp0() == Some(Ordering::Greater)
+    }
+    #[inline]
+    fn ge_zero(&self) -> bool {
+        self.0.cmp0().is_some_and(Ordering::is_ge)
+    }
+    #[inline]
+    fn le_zero(&self) -> bool {
+        self.0.cmp0().is_some_and(Ordering::is_le)
     }
     #[inline]
     fn borrow_or_copy<'a>(value: &'a Self, _slot: &'a mut Self) -> &'a Self {

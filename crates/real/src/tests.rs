@@ -120,6 +120,45 @@ fn in_place_forms_equal_value_forms<T: Real>() {
     }
 }
 
+/// `gt_zero`, `ge_zero`, `le_zero` are the comparisons with zero, on special values too; a
+/// copy keeps the sign of a zero; `Zero::set_zero` (which `Mp` overrides) makes +0 from
+/// anything, and the value computes as a zero made new.
+fn zero_shortcuts_equal_comparisons<T: Real>() {
+    let zero = T::zero();
+    let nan = T::zero() / T::zero();
+    let inf = T::one() / T::zero();
+    let minus_zero = -T::zero();
+    let mut values = vec![zero.clone(), minus_zero, nan, inf.clone(), -inf];
+    for (n, d) in [(1, 3), (-7, 11), (1, 1_000_000_007), (-123_456, 1)] {
+        values.push(T::from_ratio(n, d));
+    }
+    let tiny = T::epsilon() * T::epsilon() * T::epsilon();
+    values.extend([tiny.clone(), -tiny]);
+    for v in &values {
+        let signs = (v.gt_zero(), v.ge_zero(), v.le_zero());
+        assert_eq!(signs, (*v > zero, *v >= zero, *v <= zero), "signs of {v}");
+        // A copy (`Mp` copies zeros by hand) keeps the value and a zero's sign.
+        let mut copy = T::from_ratio(2, 3);
+        copy.clone_from(v);
+        let same_sign =
+            |a: &T, b: &T| (T::one() / a.clone() > zero) == (T::one() / b.clone() > zero);
+        let is_nan = |x: &T| x.partial_cmp(x).is_none();
+        assert!(if is_nan(v) {
+            is_nan(&copy)
+        } else {
+            copy == *v && same_sign(&copy, v)
+        });
+        let mut x = v.clone();
+        x.set_zero();
+        assert!(x == zero && x.ge_zero() && x.le_zero());
+        // +0, not −0: 1/x is +∞.
+        assert!(T::one() / x.clone() > zero, "set_zero({v}) is -0");
+        let third = T::from_ratio(1, 3);
+        x += &third;
+        assert!(x == third, "arithmetic after set_zero({v})");
+    }
+}
+
 macro_rules! generic_tests {
     ($($module:ident: $t:ty,)*) => {$(
         mod $module {
@@ -133,6 +172,8 @@ macro_rules! generic_tests {
             fn functions() { run(elementary_functions_agree_with_f64::<T>); }
             #[test]
             fn in_place_forms() { run(in_place_forms_equal_value_forms::<T>); }
+            #[test]
+            fn zero_shortcuts() { run(zero_shortcuts_equal_comparisons::<T>); }
             #[test]
             fn round_trip_and_rounding() {
                 let mut runner = runner(256);
@@ -189,6 +230,19 @@ mod mpfr {
         expected.clone_from(&a);
         expected *= &b;
         assert!(target == expected && target.clone().into_float().prec() == 113);
+    }
+
+    /// `set_zero` writes the exponent field MPFR gives a zero it makes.
+    #[test]
+    fn set_zero_writes_mpfr_zero_fields() {
+        let made = rug::Float::new(113);
+        let mut x = Quad::from_ratio(-1, 3);
+        num_traits::Zero::set_zero(&mut x);
+        let (made, set) = unsafe { (*made.as_raw(), *x.as_float().as_raw()) };
+        assert_eq!(
+            (set.exp, set.sign, set.prec),
+            (made.exp, made.sign, made.prec)
+        );
     }
 
     /// With the same operations in the same order, Mp<53> and f64 give the same bits:

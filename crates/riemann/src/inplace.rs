@@ -16,7 +16,6 @@ pub struct FluxScratch<T> {
     /// The two momentum fluxes, when the caller does not give them.
     pub(crate) pl: T,
     pub(crate) pr: T,
-    pub(crate) zero: T,
 }
 
 impl<T: Real> Default for FluxScratch<T> {
@@ -34,7 +33,6 @@ impl<T: Real> FluxScratch<T> {
             cr: T::zero(),
             pl: T::zero(),
             pr: T::zero(),
-            zero: T::zero(),
         }
     }
 }
@@ -140,15 +138,8 @@ fn computed_terms<'a, T: Real>(
     given: Option<(&'a T, &'a T)>,
     g: &T,
     scratch: &'a mut FluxScratch<T>,
-) -> ([&'a T; 4], &'a mut [T; 12], &'a T) {
-    let FluxScratch {
-        t,
-        cl,
-        cr,
-        pl,
-        pr,
-        zero,
-    } = scratch;
+) -> ([&'a T; 4], &'a mut [T; 12]) {
+    let FluxScratch { t, cl, cr, pl, pr } = scratch;
     let (cl, cr) = match given {
         Some(celerities) => celerities,
         None => {
@@ -159,7 +150,7 @@ fn computed_terms<'a, T: Real>(
     };
     momentum_flux_into(left, g, pl, &mut t[0]);
     momentum_flux_into(right, g, pr, &mut t[0]);
-    ([cl, cr, pl, pr], t, zero)
+    ([cl, cr, pl, pr], t)
 }
 
 /// `[c_L, c_R, p_L, p_R]` from both states' [`StateTerms`].
@@ -182,8 +173,8 @@ pub fn flux_hll_davis_into<T: Real>(
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let (terms, t, zero) = computed_terms((left, right), None, g, scratch);
-    hll_davis_core(left, right, terms, t, zero, out);
+    let (terms, t) = computed_terms((left, right), None, g, scratch);
+    hll_davis_core(left, right, terms, t, out);
 }
 
 /// [`flux_hll_davis_into`] with the celerities c_L = √(g h_L), c_R = √(g h_R) given (a
@@ -197,8 +188,8 @@ pub fn flux_hll_davis_with_celerities<T: Real>(
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let (terms, t, zero) = computed_terms((left, right), Some(celerities), g, scratch);
-    hll_davis_core(left, right, terms, t, zero, out);
+    let (terms, t) = computed_terms((left, right), Some(celerities), g, scratch);
+    hll_davis_core(left, right, terms, t, out);
 }
 
 /// [`flux_hll_davis_into`] with both states' [`StateTerms`] given (a caller that has them
@@ -212,7 +203,7 @@ pub fn flux_hll_davis_with_terms<T: Real>(
     out: &mut Flux<T>,
 ) {
     let terms = given_terms(terms);
-    hll_davis_core(left, right, terms, &mut scratch.t, &scratch.zero, out);
+    hll_davis_core(left, right, terms, &mut scratch.t, out);
 }
 
 /// HLL (Davis speeds) from the states, their celerities and momentum fluxes
@@ -223,7 +214,6 @@ fn hll_davis_core<T: Real>(
     right: &State<T>,
     [cl, cr, pl, pr]: [&T; 4],
     t: &mut [T; 12],
-    zero: &T,
     out: &mut Flux<T>,
 ) {
     let [width, upwinding, sl, sr, a, b, tmp, jump_q, ..] = t;
@@ -242,12 +232,12 @@ fn hll_davis_core<T: Real>(
     }
     out.max_speed.assign_max_abs(sl, sr);
     // Supersonic: the upwind state's physical flux F = (q, p).
-    if *sl >= *zero {
+    if sl.ge_zero() {
         out.mass.clone_from(&left.q);
         out.momentum.clone_from(pl);
         return;
     }
-    if *sr <= *zero {
+    if sr.le_zero() {
         out.mass.clone_from(&right.q);
         out.momentum.clone_from(pr);
         return;
@@ -288,7 +278,7 @@ pub fn flux_rusanov_into<T: Real>(
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let (terms, t, _) = computed_terms((left, right), None, g, scratch);
+    let (terms, t) = computed_terms((left, right), None, g, scratch);
     rusanov_core(left, right, terms, t, out);
 }
 
@@ -302,7 +292,7 @@ pub fn flux_rusanov_with_celerities<T: Real>(
     scratch: &mut FluxScratch<T>,
     out: &mut Flux<T>,
 ) {
-    let (terms, t, _) = computed_terms((left, right), Some(celerities), g, scratch);
+    let (terms, t) = computed_terms((left, right), Some(celerities), g, scratch);
     rusanov_core(left, right, terms, t, out);
 }
 

@@ -674,7 +674,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
             if flux.max_speed > *max_speed {
                 max_speed.clone_from(&flux.max_speed);
             }
-            self.pair_terms(&link.weight, l, r, flux, zero, terms);
+            self.pair_terms(&link.weight, l, r, flux, terms);
             // Particles outside the block (and ghosts) are added to as well, cheaper than a
             // test per pair; their sums are never read.
             sums[left].add(terms, true);
@@ -708,11 +708,10 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         node_l: &Node<T>,
         node_r: &Node<T>,
         flux: &Flux<T>,
-        zero: &T,
         out: &mut PairTerms<T>,
     ) {
         // Upwind particle for the pair's mass flux; a tie (lake at rest) goes left.
-        out.left_upwind = flux.mass >= *zero;
+        out.left_upwind = flux.mass.ge_zero();
         let up = if out.left_upwind { node_l } else { node_r };
         let (x_up, z_up) = (&up.fraction, &up.bottom);
         // a X_ij, held in `fraction_squared` until the last use.
@@ -745,7 +744,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
     ) -> &'a T {
         let h_bar = &node.surface.h;
         // Corrected (9); a zero denominator leaves X̄ free (NOTES.md §2): take X̃_i.
-        let x_bar: &T = if s.fraction_excess == c.zero {
+        let x_bar: &T = if s.fraction_excess.is_zero() {
             T::borrow_or_copy(&node.fraction, quotient)
         } else {
             quotient.assign_div(&s.fraction_squared, &s.fraction_excess);
@@ -759,7 +758,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         // (a product of g/2 > 0 and a sum started at +0) is not −0 (barring an underflow
         // of that product): subtracting it would change no bit. Skipped: four MPFR
         // operations fewer on flat ground.
-        if s.bottom_excess != c.zero {
+        if !s.bottom_excess.is_zero() {
             centred.assign_mul(&self.gravity, h_bar);
             *centred *= x_bar;
             *centred *= &s.bottom_excess;
