@@ -100,6 +100,10 @@ pub fn set_thread_precision(bits: u32) -> Result<(), PrecisionError> {
 
 impl<const BITS: u32> Mp<BITS> {
     const VALID: () = assert!(BITS == 0 || BITS >= 2, "Mp<BITS> needs BITS >= 2");
+    /// Whether two values of the type can differ in precision: only for [`MpDyn`]. Every
+    /// `Mp<N>` (N > 0) is made at N bits and every operation keeps its target's precision,
+    /// so the precision tests of in-place operations are compiled out.
+    const MIXED_PRECISIONS: bool = BITS == 0;
 
     /// The precision new values of this type get.
     #[inline]
@@ -168,7 +172,7 @@ impl<const BITS: u32> Mp<BITS> {
     /// so that the value is the trait default's in every case.
     #[inline]
     fn assign_binary(&mut self, a: &Self, b: &Self, op: impl FnOnce(&mut Float, &Float, &Float)) {
-        if self.0.prec() != a.0.prec() {
+        if Self::MIXED_PRECISIONS && self.0.prec() != a.0.prec() {
             self.0.set_prec(a.0.prec());
         }
         op(&mut self.0, &a.0, &b.0);
@@ -183,7 +187,7 @@ impl<const BITS: u32> Clone for Mp<BITS> {
     fn clone_from(&mut self, source: &Self) {
         // Same precision by construction: assign reuses the limbs. A zero (the hot loops
         // reset their sums from one) is two field writes where mpfr_set is a call.
-        if self.0.prec() != source.0.prec() {
+        if Self::MIXED_PRECISIONS && self.0.prec() != source.0.prec() {
             self.0.clone_from(&source.0);
         } else if source.0.is_zero() {
             self.set_signed_zero(source.0.is_sign_negative());
@@ -460,7 +464,7 @@ impl<const BITS: u32> Real for Mp<BITS> {
         } else {
             a
         };
-        if self.0.prec() != larger.0.prec() {
+        if Self::MIXED_PRECISIONS && self.0.prec() != larger.0.prec() {
             self.0.set_prec(larger.0.prec());
         }
         self.0.assign(larger.0.abs_ref());
