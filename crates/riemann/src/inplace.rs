@@ -78,8 +78,15 @@ impl<T: Real> StateTerms<T> {
     /// operations the fluxes use, so that the fluxes give the same bits with them.
     #[inline]
     pub fn compute(&mut self, state: &State<T>, g: &T, tmp: &mut T) {
-        celerity_into(state, g, &mut self.celerity);
-        momentum_flux_into(state, g, &mut self.momentum_flux, tmp);
+        // g h once for both: (g h) h/2 + q u, then √(g h); the operations of
+        // `celerity_into` and `momentum_flux_into`, one product fewer.
+        let gh = &mut self.celerity;
+        gh.assign_mul(g, &state.h);
+        tmp.assign_mul(gh, &state.h);
+        tmp.halve();
+        self.momentum_flux.assign_mul(&state.q, &state.u);
+        self.momentum_flux += &*tmp;
+        self.celerity.sqrt_assign();
     }
 }
 
