@@ -28,9 +28,12 @@ struct StepScratch<T> {
 }
 
 /// Real particles from which a step's update runs on rayon's current pool (when it has more
-/// than one thread), in chunks of `PARALLEL_UPDATE_CHUNK`.
+/// than one thread), in chunks of at most `PARALLEL_UPDATE_CHUNK`, as many as a multiple of
+/// `UPDATE_CHUNKS_MULTIPLE` (2, 4 or 8 threads then get equal shares: with 13 chunks at
+/// 10⁵ particles, one of 2 threads had 7).
 const PARALLEL_UPDATE_FROM: usize = 1 << 15;
 const PARALLEL_UPDATE_CHUNK: usize = 8192;
+const UPDATE_CHUNKS_MULTIPLE: usize = 8;
 
 /// What a stage's update pass checks of the values it writes.
 enum Check<'a, T> {
@@ -131,6 +134,8 @@ pub struct Simulation<T: Real, O: SpatialOperator<T>> {
     /// `PARALLEL_UPDATE_FROM` particles): made here, on the caller's thread, so that a
     /// parallel MPFR step allocates nothing either.
     chunk_updates: Vec<T>,
+    /// Particles per chunk of a parallel update.
+    update_chunk: usize,
     zero: T,
 }
 
@@ -174,13 +179,16 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             })
             .collect();
         let negated_bottom = model.bottom().iter().map(|z| -z.clone()).collect();
-        let chunks = if real.len() >= PARALLEL_UPDATE_FROM {
-            real.len().div_ceil(PARALLEL_UPDATE_CHUNK)
+        let (chunks, update_chunk) = if real.len() >= PARALLEL_UPDATE_FROM {
+            let wanted = real.len().div_ceil(PARALLEL_UPDATE_CHUNK);
+            let chunks = wanted.next_multiple_of(UPDATE_CHUNKS_MULTIPLE);
+            (chunks, real.len().div_ceil(chunks))
         } else {
-            0
+            (0, PARALLEL_UPDATE_CHUNK)
         };
         Ok(Self {
             chunk_updates: vec![T::zero(); chunks],
+            update_chunk,
             stage_weights,
             negated_bottom,
             step: StepScratch {
@@ -408,7 +416,7 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                 let check = if last { check } else { Check::Nothing };
                 valid &= if parallel {
                     // Element by element: the same bits with any number of threads.
-                    let chunk = PARALLEL_UPDATE_CHUNK;
+                    let chunk = self.update_chunk;
                     let parts = next.par_chunks_mut(chunk).zip(start.par_chunks(chunk));
                     parts
                         .zip(rate.par_chunks(chunk))
