@@ -50,8 +50,10 @@ struct BenchArgs {
     #[arg(long, default_value_t = 1_000_000)]
     largest: usize,
     /// Rounds: every configuration is timed this many times, round-robin, and its best
-    /// rate kept (the machine is shared: the best is the least disturbed).
-    #[arg(long, default_value_t = 3)]
+    /// rate kept (the machine is shared: the best is the least disturbed). A disturbance of
+    /// either core stalls a whole 2-thread step, so that rate needs more samples than the
+    /// serial ones to meet an undisturbed one (see benches/README.md).
+    #[arg(long, default_value_t = 6)]
     rounds: usize,
 }
 
