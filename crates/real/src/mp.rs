@@ -22,6 +22,8 @@ use rug::{Assign, Float};
 
 /// MPFR's exponent field of a zero, `0 − MPFR_EXP_MAX` (mpfr.h; private in gmp-mpfr-sys).
 const EXP_ZERO: gmp_mpfr_sys::mpfr::exp_t = -gmp_mpfr_sys::mpfr::exp_t::MAX;
+/// MPFR's exponent field of an infinity, `2 − MPFR_EXP_MAX`; regular numbers have larger ones.
+const EXP_INF: gmp_mpfr_sys::mpfr::exp_t = 2 - gmp_mpfr_sys::mpfr::exp_t::MAX;
 
 /// An MPFR float with `BITS` significand bits (`BITS = 0`: see [`MpDyn`]).
 ///
@@ -197,33 +199,84 @@ impl<const BITS: u32> Clone for Mp<BITS> {
     }
 }
 
+/// The order of `a` and `b` where their sign and exponent fields decide it, with no MPFR
+/// call: `Some(None)` if unordered (a NaN against a zero), `None` where the significands
+/// must be compared (two regular numbers of one sign and exponent, or a NaN or infinity
+/// against a non-zero). Against a zero the order is the other value's sign (mpfr_sgn,
+/// inline); two regular numbers (normalized significands, value ±0.1…₂ × 2^exp) of
+/// different signs or exponents are ordered by those. The hot loops compare with zero or
+/// with values of another sign or magnitude most of the time.
+#[inline]
+fn order_by_fields(a: &Float, b: &Float) -> Option<Option<Ordering>> {
+    // SAFETY: both point to initialized values; only the sign and exponent are read.
+    let (x, y) = unsafe { (&*a.as_raw(), &*b.as_raw()) };
+    if y.exp == EXP_ZERO {
+        return Some(a.cmp0());
+    }
+    if x.exp == EXP_ZERO {
+        return Some(b.cmp0().map(Ordering::reverse));
+    }
+    if x.exp > EXP_INF && y.exp > EXP_INF {
+        if x.sign != y.sign {
+            return Some(Some(x.sign.cmp(&y.sign)));
+        }
+        if x.exp != y.exp {
+            let by_magnitude = x.exp.cmp(&y.exp);
+            return Some(Some(if x.sign > 0 {
+                by_magnitude
+            } else {
+                by_magnitude.reverse()
+            }));
+        }
+    }
+    None
+}
+
 impl<const BITS: u32> PartialEq for Mp<BITS> {
+    #[inline]
     fn eq(&self, other: &Self) -> bool {
-        self.0 == other.0
+        match order_by_fields(&self.0, &other.0) {
+            Some(order) => order == Some(Ordering::Equal),
+            None => self.0 == other.0,
+        }
     }
 }
 
 impl<const BITS: u32> PartialOrd for Mp<BITS> {
+    #[inline]
     fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        self.0.partial_cmp(&other.0)
+        order_by_fields(&self.0, &other.0).unwrap_or_else(|| self.0.partial_cmp(&other.0))
     }
-    // One MPFR predicate each (false with a NaN, as the defaults), where the defaults
-    // through `partial_cmp` make two calls: the hot loops compare several times a particle.
+    // Decided by the fields where they can (see `order_by_fields`), else one MPFR
+    // predicate each (false with a NaN, as the defaults), where the defaults through
+    // `partial_cmp` make two calls.
     #[inline]
     fn lt(&self, other: &Self) -> bool {
-        self.0 < other.0
+        match order_by_fields(&self.0, &other.0) {
+            Some(order) => order == Some(Ordering::Less),
+            None => self.0 < other.0,
+        }
     }
     #[inline]
     fn le(&self, other: &Self) -> bool {
-        self.0 <= other.0
+        match order_by_fields(&self.0, &other.0) {
+            Some(order) => order.is_some_and(Ordering::is_le),
+            None => self.0 <= other.0,
+        }
     }
     #[inline]
     fn gt(&self, other: &Self) -> bool {
-        self.0 > other.0
+        match order_by_fields(&self.0, &other.0) {
+            Some(order) => order == Some(Ordering::Greater),
+            None => self.0 > other.0,
+        }
     }
     #[inline]
     fn ge(&self, other: &Self) -> bool {
-        self.0 >= other.0
+        match order_by_fields(&self.0, &other.0) {
+            Some(order) => order.is_some_and(Ordering::is_ge),
+            None => self.0 >= other.0,
+        }
     }
 }
 

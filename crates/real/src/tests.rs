@@ -232,6 +232,44 @@ mod mpfr {
         assert!(target == expected && target.clone().into_float().prec() == 113);
     }
 
+    /// Every comparison (decided by the sign and exponent fields where they can) is what
+    /// MPFR's comparison of the same values says, on special values, values of one
+    /// exponent and sign (where the significands decide) and equal values.
+    #[test]
+    fn comparisons_agree_with_mpfr() {
+        use num_traits::{One, Zero};
+        use rug::Float;
+        fn value(kind: u8, num: i64, den: i64) -> Quad {
+            match kind {
+                0 => Quad::zero(),
+                1 => -Quad::zero(),
+                2 => Quad::zero() / Quad::zero(),
+                3 => Quad::one() / Quad::zero(),
+                4 => -Quad::one() / Quad::zero(),
+                _ => Quad::from_ratio(num, den),
+            }
+        }
+        let kinds = 0u8..12;
+        // Numerators near one another, so that many pairs share sign and exponent.
+        let ratio = (-40i64..40, 1i64..9);
+        let mut runner = TestRunner::deterministic();
+        runner
+            .run(
+                &((kinds.clone(), ratio.clone()), (kinds, ratio)),
+                |((ka, (na, da)), (kb, (nb, db)))| {
+                    let (a, b) = (value(ka, na, da), value(kb, nb, db));
+                    for (a, b) in [(&a, &b), (&a, &a), (&b, &a)] {
+                        let (x, y): (&Float, &Float) = (a.as_float(), b.as_float());
+                        let ours = (a < b, a <= b, a > b, a >= b, a == b, a.partial_cmp(b));
+                        let mpfr = (x < y, x <= y, x > y, x >= y, x == y, x.partial_cmp(y));
+                        prop_assert_eq!(ours, mpfr, "{} vs {}", a, b);
+                    }
+                    Ok(())
+                },
+            )
+            .unwrap();
+    }
+
     /// `set_zero` writes the exponent field MPFR gives a zero it makes.
     #[test]
     fn set_zero_writes_mpfr_zero_fields() {
