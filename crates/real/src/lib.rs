@@ -195,10 +195,10 @@ pub trait Real:
         *self *= Self::from_int(2);
     }
 
-    /// x > 0 (false for NaN): `*self > Self::zero()` without a zero to compare with. For
-    /// [`Mp`] a look at the sign and exponent fields where a comparison is two MPFR calls
-    /// (the hot loops test signs about seven times a particle update); for primitive
-    /// floats the comparison itself.
+    /// x > 0 (false for NaN): `*self > Self::zero()` without a zero to compare with (for
+    /// [`Mp`] making one allocates, so generic code would have to carry one). For `Mp` a
+    /// look at the sign and exponent fields, no MPFR call; for primitive floats the
+    /// comparison itself.
     #[inline]
     fn gt_zero(&self) -> bool {
         *self > Self::zero()

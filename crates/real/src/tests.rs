@@ -234,9 +234,12 @@ mod mpfr {
 
     /// Every comparison (decided by the sign and exponent fields where they can) is what
     /// MPFR's comparison of the same values says, on special values, values of one
-    /// exponent and sign (where the significands decide) and equal values.
+    /// exponent and sign (where the significands decide) and equal values; so are the sign
+    /// tests, and a copy is the value (MPFR's total order: a zero's sign too). The generic
+    /// zero test compares these with `Mp`'s own operators; here the reference is rug's.
     #[test]
     fn comparisons_agree_with_mpfr() {
+        use core::cmp::Ordering;
         use num_traits::{One, Zero};
         use rug::Float;
         fn value(kind: u8, num: i64, den: i64) -> Quad {
@@ -263,6 +266,15 @@ mod mpfr {
                         let ours = (a < b, a <= b, a > b, a >= b, a == b, a.partial_cmp(b));
                         let mpfr = (x < y, x <= y, x > y, x >= y, x == y, x.partial_cmp(y));
                         prop_assert_eq!(ours, mpfr, "{} vs {}", a, b);
+                        // The sign tests against rug's comparison with the integer 0.
+                        let signs = (a.gt_zero(), a.ge_zero(), a.le_zero());
+                        prop_assert_eq!(signs, (*x > 0, *x >= 0, *x <= 0), "signs of {}", a);
+                        // A copy (zeros copied by hand) is the value, a zero's sign too.
+                        let mut copy = Quad::from_ratio(2, 3);
+                        copy.clone_from(a);
+                        if !x.is_nan() {
+                            prop_assert_eq!(copy.as_float().total_cmp(x), Ordering::Equal);
+                        }
                     }
                     Ok(())
                 },
