@@ -17,17 +17,26 @@ pub enum Scheme {
     /// Hybrid SPH with the pairwise hydrodynamic reconstruction (BEYOND.md §B): moving
     /// steady states to round-off.
     SphFwb,
+    /// Hybrid SPH with a pairwise hydrostatic reconstruction: dry particles, shorelines.
+    SphHr,
 }
 
 impl Scheme {
     /// Every scheme.
-    pub const ALL: [Scheme; 5] = [
+    pub const ALL: [Scheme; 6] = [
         Scheme::Sph,
         Scheme::Hr,
         Scheme::Hu,
         Scheme::SphHu,
         Scheme::SphFwb,
+        Scheme::SphHr,
     ];
+
+    /// Whether the scheme takes dry particles (h = 0) with a positivity preserving flux:
+    /// `hr` and `sph-hr`.
+    pub fn takes_dry_states(&self) -> bool {
+        matches!(self, Scheme::Hr | Scheme::SphHr)
+    }
 
     /// Whether the scheme is a particle (SPH) scheme: kernels, weights and jitter apply.
     pub fn is_particle(&self) -> bool {
@@ -42,6 +51,7 @@ impl Scheme {
             Scheme::Hu => "hu",
             Scheme::SphHu => "sph-hu",
             Scheme::SphFwb => "sph-fwb",
+            Scheme::SphHr => "sph-hr",
         }
     }
 }
@@ -59,7 +69,7 @@ impl FromStr for Scheme {
             .into_iter()
             .find(|s| s.name() == text)
             .ok_or_else(|| {
-                format!("unknown scheme `{text}` (expected one of: sph, hr, hu, sph-hu, sph-fwb)")
+                format!("unknown scheme `{text}` (expected one of: sph, hr, hu, sph-hu, sph-fwb, sph-hr)")
             })
     }
 }

@@ -157,7 +157,9 @@ fn prepare_file<T: Real>(
         InitialSource::LakeAtRest(level) => {
             let level: T = at(level).map_err(fail)?;
             (
-                bottom.iter().map(|z| level.clone() - z).collect(),
+                (bottom.iter())
+                    .map(|z| (level.clone() - z).max(T::zero()))
+                    .collect(),
                 vec![T::zero(); x.len()],
             )
         }

@@ -14,7 +14,7 @@ use wbsph::kernels::KernelKind;
 use wbsph::real::Real;
 use wbsph::riemann::{FluxKind, NumericalFlux};
 use wbsph::sph::{
-    FwbParameters, HybridSph, SpatialOperator, SphFwb, SphHu, VolumeKind, WeightKind,
+    FwbParameters, HybridSph, SpatialOperator, SphFwb, SphHr, SphHu, VolumeKind, WeightKind,
 };
 use wbsph::swe::{Integrator, ModelError, PaperCase, ShallowWater, Simulation};
 
@@ -448,6 +448,12 @@ fn build_model<T: Real, F: NumericalFlux, J: ModelJob<T>>(
                     g,
                     FwbParameters::default(),
                 )?)
+            })?;
+            job.with(options, model, prepared)
+        }
+        Scheme::SphHr => {
+            let model = spec.build_pairwise(bottom, kernel, |cloud, pairs, g| {
+                Ok(SphHr::with_pairs(cloud, pairs, flux, g)?)
             })?;
             job.with(options, model, prepared)
         }

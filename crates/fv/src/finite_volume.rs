@@ -23,8 +23,13 @@ pub trait InterfaceRule: Copy + Debug + Default + Send + Sync {
     /// Short name (`hr`, `hu`).
     const NAME: &'static str;
 
-    /// The per-cell state the flux sees (depth or free surface, and velocity).
-    fn cell_state<T: Real>(h: &T, q: &T, z: &T) -> State<T>;
+    /// Whether the rule takes dry cells (with a positivity preserving flux): see
+    /// [`SpatialOperator::dry_states`]. Default `false`.
+    const DRY_STATES: bool = false;
+
+    /// The per-cell state the flux sees (depth or free surface, and velocity); `thin` is the
+    /// thin-layer depth of [`wbsph_riemann::desingularized_velocity`].
+    fn cell_state<T: Real>(h: &T, q: &T, z: &T, thin: &T) -> State<T>;
 
     /// The terms of the interface between cells `l` and `l + 1`.
     #[allow(clippy::too_many_arguments)]
@@ -49,6 +54,8 @@ pub struct FiniteVolume<T, F, S> {
     flux: F,
     gravity: T,
     cfl_length: T,
+    /// The thin-layer depth √ε of the type.
+    thin: T,
     rule: S,
 }
 
@@ -61,6 +68,7 @@ impl<T: Real, F: NumericalFlux, S: InterfaceRule> FiniteVolume<T, F, S> {
             flux,
             gravity,
             cfl_length,
+            thin: wbsph_riemann::thin_layer_depth(),
             rule: S::default(),
         })
     }
@@ -82,6 +90,9 @@ impl<T: Real, F: NumericalFlux, S: InterfaceRule> SpatialOperator<T> for FiniteV
     fn cfl_length(&self) -> &T {
         &self.cfl_length
     }
+    fn dry_states(&self) -> bool {
+        S::DRY_STATES && self.flux.positivity_preserving()
+    }
     fn workspace(&self) -> FvWorkspace<T> {
         FvWorkspace::new(self.cloud.len())
     }
@@ -89,7 +100,7 @@ impl<T: Real, F: NumericalFlux, S: InterfaceRule> SpatialOperator<T> for FiniteV
     fn evaluate(&self, h: &[T], q: &[T], z: &[T], ws: &mut FvWorkspace<T>) {
         ws.reset();
         for (i, state) in ws.states.iter_mut().enumerate() {
-            *state = S::cell_state(&h[i], &q[i], &z[i]);
+            *state = S::cell_state(&h[i], &q[i], &z[i], &self.thin);
         }
         let real = self.cloud.real();
         let width = self.cloud.volumes();

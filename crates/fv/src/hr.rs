@@ -1,11 +1,18 @@
 use crate::finite_volume::{FiniteVolume, InterfaceRule, InterfaceTerms};
-use crate::workspace::velocity;
 use wbsph_real::Real;
-use wbsph_riemann::{NumericalFlux, State};
+use wbsph_riemann::{desingularized_velocity, NumericalFlux, State};
+use wbsph_sph::hydrostatic_pair;
 
 /// The interface rule of the hydrostatic reconstruction (Audusse et al. 2004): states
 /// (h_{i+½∓}, u) with h_{i+½−} = max(0, h_i + Z_i − Z*), Z* = max(Z_i, Z_{i+1}), and the
-/// pressure corrections g/2 (h_i² − h_{i+½−}²) on each side.
+/// pressure corrections g/2 (h_i² − h_{i+½−}²) on each side: [`hydrostatic_pair`], the same
+/// function the particle scheme `sph-hr` calls per pair.
+///
+/// Dry cells (h = 0) are valid: with a positivity preserving flux the scheme keeps h ≥ 0
+/// under CFL ≤ ½ (Audusse et al. 2004; the proof of `wbsph_sph::SphHr` with a = 1, ω = Δx),
+/// and a lake at rest with emerged topography is kept, the dry cells exactly dry. Cell
+/// velocities are desingularized below the thin-layer depth √ε
+/// ([`desingularized_velocity`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Reconstruction;
 
@@ -14,9 +21,10 @@ pub type HydrostaticReconstruction<T, F> = FiniteVolume<T, F, Reconstruction>;
 
 impl InterfaceRule for Reconstruction {
     const NAME: &'static str = "hr";
+    const DRY_STATES: bool = true;
 
-    fn cell_state<T: Real>(h: &T, q: &T, _z: &T) -> State<T> {
-        State::from_depth_velocity(h.clone(), velocity(h, q))
+    fn cell_state<T: Real>(h: &T, q: &T, _z: &T, thin: &T) -> State<T> {
+        State::from_depth_velocity(h.clone(), desingularized_velocity(h, q, thin))
     }
 
     fn interface<T: Real, F: NumericalFlux>(
@@ -28,21 +36,19 @@ impl InterfaceRule for Reconstruction {
         l: usize,
         r: usize,
     ) -> InterfaceTerms<T> {
-        let zero = T::zero();
-        let z_star = z[l].clone().max(z[r].clone());
-        let h_l = (h[l].clone() + &z[l] - &z_star).max(zero.clone());
-        let h_r = (h[r].clone() + &z[r] - &z_star).max(zero);
-        let state_l = State::from_depth_velocity(h_l.clone(), states[l].u.clone());
-        let state_r = State::from_depth_velocity(h_r.clone(), states[r].u.clone());
-        let f = flux.flux(&state_l, &state_r, g);
         let half_g = g.clone() / T::from_int(2);
-        let pressure_l = half_g.clone() * (h[l].square() - h_l.square());
-        let pressure_r = half_g * (h[r].square() - h_r.square());
+        let t = hydrostatic_pair(
+            flux,
+            g,
+            &half_g,
+            (&h[l], &states[l].u, &z[l]),
+            (&h[r], &states[r].u, &z[r]),
+        );
         InterfaceTerms {
-            momentum_left: f.momentum.clone() + pressure_l,
-            momentum_right: f.momentum + pressure_r,
-            mass: f.mass,
-            max_speed: f.max_speed,
+            momentum_left: t.momentum_left,
+            momentum_right: t.momentum_right,
+            mass: t.mass,
+            max_speed: t.max_speed,
         }
     }
 }

@@ -15,7 +15,7 @@ pub type HydrostaticUpwind<T, F> = FiniteVolume<T, F, Upwind>;
 impl InterfaceRule for Upwind {
     const NAME: &'static str = "hu";
 
-    fn cell_state<T: Real>(h: &T, q: &T, z: &T) -> State<T> {
+    fn cell_state<T: Real>(h: &T, q: &T, z: &T, _thin: &T) -> State<T> {
         State::from_depth_velocity(h.clone() + z, velocity(h, q))
     }
 

@@ -261,6 +261,9 @@ impl NumericalFlux for Godunov {
     fn name(&self) -> &'static str {
         "godunov"
     }
+    fn positivity_preserving(&self) -> bool {
+        true
+    }
     fn flux<T: Real>(&self, left: &State<T>, right: &State<T>, g: &T) -> Flux<T> {
         flux_godunov(left, right, g)
     }

@@ -83,6 +83,9 @@ impl NumericalFlux for HllDavis {
     fn name(&self) -> &'static str {
         "hll"
     }
+    fn positivity_preserving(&self) -> bool {
+        true
+    }
     fn flux<T: Real>(&self, left: &State<T>, right: &State<T>, g: &T) -> Flux<T> {
         flux_hll_davis(left, right, g)
     }
@@ -131,6 +134,9 @@ pub struct HllEinfeldt;
 impl NumericalFlux for HllEinfeldt {
     fn name(&self) -> &'static str {
         "hll-einfeldt"
+    }
+    fn positivity_preserving(&self) -> bool {
+        true
     }
     fn flux<T: Real>(&self, left: &State<T>, right: &State<T>, g: &T) -> Flux<T> {
         flux_hll_einfeldt(left, right, g)

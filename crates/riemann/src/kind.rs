@@ -67,6 +67,9 @@ impl NumericalFlux for FluxKind {
     fn flux<T: Real>(&self, left: &State<T>, right: &State<T>, g: &T) -> Flux<T> {
         crate::with_flux!(self, f => f.flux(left, right, g))
     }
+    fn positivity_preserving(&self) -> bool {
+        crate::with_flux!(self, f => f.positivity_preserving())
+    }
 }
 
 /// Runs `$body` with `$f` bound to the zero-sized flux type of a [`FluxKind`] value: match

@@ -97,6 +97,33 @@ impl<T: Real> State<T> {
     }
 }
 
+/// The depth below which a state counts as a thin layer for its velocity: h_ε = √ε of the
+/// type (1.5e-8 in f64, 1.4e-17 at 113 bits; depths are in the length unit of the case,
+/// metres for the built-in ones). See [`desingularized_velocity`].
+pub fn thin_layer_depth<T: Real>() -> T {
+    T::epsilon().sqrt()
+}
+
+/// The velocity of a state (h, q) that never divides by a vanishing depth:
+///
+/// u = q/h for h ≥ h_ε,   u = 2 h q / (h² + h_ε²) for 0 ≤ h < h_ε,
+///
+/// the desingularization of Kurganov & Petrova (Commun. Math. Sci. 5, 2007, eq. (2.17)) with
+/// squares instead of fourth powers: continuous at h = h_ε, |u| ≤ |q|/h_ε, and u = 0 on a dry
+/// state. Above h_ε it is the plain quotient, so wet states get the same bits as before.
+/// `thin` is h_ε, usually [`thin_layer_depth`].
+pub fn desingularized_velocity<T: Real>(h: &T, q: &T, thin: &T) -> T {
+    if *h >= *thin {
+        q.clone() / h
+    } else if h.gt_zero() {
+        let mut two_hq = h.clone() * q;
+        two_hq.double();
+        two_hq / (h.square() + thin.square())
+    } else {
+        T::zero()
+    }
+}
+
 /// A numerical flux through an interface, and the largest |wave speed| it involved.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Flux<T> {
@@ -149,6 +176,16 @@ pub fn physical_flux<T: Real>(state: &State<T>, g: &T) -> (T, T) {
 pub trait NumericalFlux: Copy + Debug + Send + Sync {
     /// Short name, as accepted by [`FluxKind`]'s parser for the built-in fluxes.
     fn name(&self) -> &'static str;
+
+    /// Whether the mass flux is bounded by the depth of the side it drains:
+    /// f_h(U_L, U_R) ≤ λ h_L and −f_h(U_L, U_R) ≤ λ h_R, λ the flux's `max_speed`. This is the
+    /// property that makes a first-order scheme on it keep h ≥ 0 under the CFL condition
+    /// (see `wbsph_sph::SphHr`) and lets dry states (h = 0) in. HLL (either speed
+    /// estimate), Rusanov and Godunov have it; Roe's linearization does not (it can create
+    /// negative depths at a dry front). The default is `false`: a flux must claim it.
+    fn positivity_preserving(&self) -> bool {
+        false
+    }
 
     /// The interface flux between `left` and `right` (left at smaller x), gravity `g`.
     fn flux<T: Real>(&self, left: &State<T>, right: &State<T>, g: &T) -> Flux<T>;

@@ -31,6 +31,9 @@ impl NumericalFlux for Rusanov {
     fn name(&self) -> &'static str {
         "rusanov"
     }
+    fn positivity_preserving(&self) -> bool {
+        true
+    }
     fn flux<T: Real>(&self, left: &State<T>, right: &State<T>, g: &T) -> Flux<T> {
         flux_rusanov(left, right, g)
     }

@@ -60,6 +60,16 @@
 //!   proof, the discharge error alone cannot see a state on the wrong branch (check the
 //!   Bernoulli head and the depth too), and G1's discrete state differs from the sampled
 //!   exact one near the crest.
+//!
+//! # Dry land
+//!
+//! [`SphHr`] (`sph-hr`) takes dry particles (h = 0), shorelines and emerged topography: a
+//! pairwise hydrostatic reconstruction (Audusse et al. 2004) that keeps h ≥ 0 under CFL ≤ ½
+//! with a positivity preserving flux, conserves mass, and keeps a lake at rest, wet or dry
+//! at each particle, wherever the signed row sums S_i vanish. The paper's operator, [`SphHu`]
+//! and [`SphFwb`] refuse dry particles ([`SpatialOperator::dry_states`]): the paper's
+//! reformulation works with X = h/H and needs H = h + Z > 0, and none of them has a
+//! positivity proof (sph-fwb divides by h_L² h_R²).
 
 #![warn(missing_docs)]
 // `!(x > y)` is deliberate throughout: unlike `x <= y` it is true when x is NaN.
@@ -67,6 +77,7 @@
 
 mod cloud;
 mod graph;
+mod hydrostatic;
 mod jitter;
 mod operator;
 mod pairs;
@@ -78,6 +89,7 @@ mod upwind_source;
 mod weights;
 
 pub use cloud::{Cloud, CloudError, GhostImage};
+pub use hydrostatic::{hydrostatic_pair, HydrostaticEvaluation, HydrostaticTerms, SphHr};
 pub use jitter::VolumeKind;
 pub use operator::{Evaluation, HybridSph, OperatorError};
 pub use pairs::{build_pairs, Pair};

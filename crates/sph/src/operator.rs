@@ -34,6 +34,18 @@ pub enum OperatorError {
         /// The cloud's particles, ghosts included.
         len: usize,
     },
+    /// A pair weight a_LR < 0, which an operator that needs a_LR ≥ 0 (positivity) refuses.
+    #[error("pair {pair} ({left}, {right}) has the weight a = {weight} < 0; sph-hr needs a_LR ≥ 0 (a kernel decreasing in |x|, or corrected weights of such a kernel)")]
+    NegativeWeight {
+        /// Position of the pair in the list.
+        pair: usize,
+        /// Its left particle.
+        left: usize,
+        /// Its right particle.
+        right: usize,
+        /// The weight.
+        weight: String,
+    },
     /// More particles than the pair loop's 32-bit indices reach.
     #[error("the cloud has {0} particles; a pair operator takes at most 2^32")]
     TooManyParticles(usize),

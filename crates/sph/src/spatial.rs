@@ -31,6 +31,14 @@ pub trait SpatialOperator<T: Real>: Clone + Debug + Send + Sync {
     /// The length δ in the CFL condition Δt ≤ CFL · δ / max λ.
     fn cfl_length(&self) -> &T;
 
+    /// Whether the operator takes dry states (h = 0, possibly with H = h + Z ≤ 0) and keeps
+    /// h ≥ 0 under its CFL condition: the hydrostatic reconstructions (`hr`, `sph-hr`) on a
+    /// positivity preserving flux. The others divide by H = h + Z (the paper's
+    /// reformulation X = h/H) or by h, and refuse dry particles. Default `false`.
+    fn dry_states(&self) -> bool {
+        false
+    }
+
     /// Storage sized for this cloud.
     fn workspace(&self) -> Self::Workspace;
 

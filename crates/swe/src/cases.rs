@@ -1,7 +1,7 @@
 //! The paper's test cases (Section 4), generic in the float type: geometry, bottom,
 //! boundary conditions, initial state and exact solution.
 
-use crate::exact::{BumpFlow, DamBreak};
+use crate::exact::{BumpFlow, DamBreak, ThackerPlanar};
 use crate::{Boundary, ModelSpec, Topography};
 use core::fmt;
 use core::str::FromStr;
@@ -22,6 +22,19 @@ pub enum PaperCase {
     /// Dam break on a flat bottom (SWASHES' Stoker case): [0, 10], h = 0.005 | 0.001 at
     /// x = 5, transmissive ends, t = 6 s.
     DamBreak,
+    /// Ritter's dam break onto a dry bed: [0, 10], h = 1 | 0 at x = 5, flat, walls,
+    /// t = 0.5 s (the wave has not reached the walls). Dry particles: `hr` and `sph-hr` only.
+    Ritter,
+    /// Stoker's dam break onto a wet bed, for comparison with Ritter's: the same dam with
+    /// h = 1 | 0.2 (SWASHES' depth ratio), walls, t = 0.5 s.
+    Stoker,
+    /// Thacker's planar surface oscillating in a parabolic bowl (SWASHES §4.2.1): [0, 4],
+    /// Z = 0.5 ((x − 2)² − 1), η = 0.5, walls, one period t = 2π/ω, ω = √(2 g h₀)/a. Two moving
+    /// shorelines; `hr` and `sph-hr` only.
+    Thacker,
+    /// SWASHES' lake at rest with an emerged bump: the Goutal–Maurel bump (crest 0.2) under
+    /// h + Z = 0.1, dry over the crest, walls, t = 100 s. `hr` and `sph-hr` only.
+    LakeEmerged,
 }
 
 /// The exact solution of a case.
@@ -31,8 +44,10 @@ pub enum ExactCase<T> {
     Rest(T),
     /// A steady flow over the bump.
     Steady(BumpFlow<T>),
-    /// The dam break.
+    /// A dam break (wet or dry bed).
     DamBreak(DamBreak<T>),
+    /// Thacker's oscillation in a parabolic bowl.
+    Thacker(ThackerPlanar<T>),
 }
 
 impl<T: Real> ExactCase<T> {
@@ -42,21 +57,27 @@ impl<T: Real> ExactCase<T> {
             ExactCase::Rest(level) => ((level.clone() - z).max(T::zero()), T::zero()),
             ExactCase::Steady(flow) => (flow.depth(x), flow.discharge.clone()),
             ExactCase::DamBreak(dam) => dam.at(x, t),
+            ExactCase::Thacker(thacker) => thacker.at(x, t),
         }
     }
 }
 
 impl PaperCase {
     /// Every case.
-    pub const ALL: [PaperCase; 5] = [
+    pub const ALL: [PaperCase; 9] = [
         PaperCase::LakeAtRest,
         PaperCase::G1,
         PaperCase::G2,
         PaperCase::G3,
         PaperCase::DamBreak,
+        PaperCase::Ritter,
+        PaperCase::Stoker,
+        PaperCase::Thacker,
+        PaperCase::LakeEmerged,
     ];
 
-    /// Name: `lake-at-rest`, `g1`, `g2`, `g3`, `dam-break`.
+    /// Name: `lake-at-rest`, `g1`, `g2`, `g3`, `dam-break`, `ritter`, `stoker`, `thacker`,
+    /// `lake-emerged`.
     pub fn name(&self) -> &'static str {
         match self {
             PaperCase::LakeAtRest => "lake-at-rest",
@@ -64,6 +85,28 @@ impl PaperCase {
             PaperCase::G2 => "g2",
             PaperCase::G3 => "g3",
             PaperCase::DamBreak => "dam-break",
+            PaperCase::Ritter => "ritter",
+            PaperCase::Stoker => "stoker",
+            PaperCase::Thacker => "thacker",
+            PaperCase::LakeEmerged => "lake-emerged",
+        }
+    }
+
+    /// Whether the case has dry particles, which only `hr` and `sph-hr` take.
+    pub fn has_dry_land(&self) -> bool {
+        matches!(
+            self,
+            PaperCase::Ritter | PaperCase::Thacker | PaperCase::LakeEmerged
+        )
+    }
+
+    /// The dam of the Ritter and Stoker cases: (left depth, right depth).
+    fn dam<T: Real>(&self) -> Option<(T, T)> {
+        match self {
+            PaperCase::DamBreak => Some((T::from_ratio(5, 1000), T::from_ratio(1, 1000))),
+            PaperCase::Ritter => Some((T::one(), T::zero())),
+            PaperCase::Stoker => Some((T::one(), T::from_ratio(1, 5))),
+            _ => None,
         }
     }
 
@@ -84,7 +127,10 @@ impl PaperCase {
     /// Domain, `particles` uniform particles and boundary conditions.
     pub fn spec<T: Real>(&self, particles: usize) -> ModelSpec<T> {
         let (a, b) = match self {
-            PaperCase::DamBreak => (T::zero(), T::from_int(10)),
+            PaperCase::DamBreak | PaperCase::Ritter | PaperCase::Stoker => {
+                (T::zero(), T::from_int(10))
+            }
+            PaperCase::Thacker => (T::zero(), T::from_int(4)),
             _ => (T::zero(), T::from_int(25)),
         };
         let spec = ModelSpec::uniform(a, b, particles);
@@ -104,40 +150,56 @@ impl PaperCase {
     pub fn topography<T: Real>(&self) -> Topography<T> {
         match self {
             PaperCase::LakeAtRest => Topography::paper_sine_exponential(),
-            PaperCase::DamBreak => Topography::Flat(T::zero()),
+            PaperCase::DamBreak | PaperCase::Ritter | PaperCase::Stoker => {
+                Topography::Flat(T::zero())
+            }
+            PaperCase::Thacker => ThackerPlanar::swashes(&T::from_ratio(981, 100)).topography(),
             _ => Topography::goutal_maurel_bump(),
         }
     }
 
-    /// The paper's end time: 600 s (6 s for the dam break).
+    /// The end time: the paper's 600 s; 6 s for the dam break, 0.5 s for Ritter's and
+    /// Stoker's, one period for Thacker's (at g = 9.81), 100 s for the emerged lake.
     pub fn end_time<T: Real>(&self) -> T {
         match self {
             PaperCase::DamBreak => T::from_int(6),
+            PaperCase::Ritter | PaperCase::Stoker => T::from_ratio(1, 2),
+            PaperCase::Thacker => ThackerPlanar::swashes(&T::from_ratio(981, 100)).period(),
+            PaperCase::LakeEmerged => T::from_int(100),
             _ => T::from_int(600),
         }
     }
 
     /// Initial (h, q) at particles `x` with bottom `z`: at rest at the outflow level for the
-    /// bump cases, h + Z = 0.5 for the lake, the two depths of the dam.
+    /// bump cases, h + Z = 0.5 for the lake (0.1, dry over the crest, for the emerged one),
+    /// the two depths of a dam, Thacker's plane at t = 0.
     pub fn initial_state<T: Real>(&self, x: &[T], z: &[T]) -> (Vec<T>, Vec<T>) {
         let level = match (self, self.inflow_outflow::<T>()) {
             (_, Some((_, h_out))) => h_out,
             (PaperCase::LakeAtRest, _) => T::from_ratio(1, 2),
+            (PaperCase::LakeEmerged, _) => T::from_ratio(1, 10),
             _ => T::zero(),
         };
-        let h = match self {
-            PaperCase::DamBreak => {
+        let h = match (self, self.dam::<T>()) {
+            (_, Some((left, right))) => {
                 let dam = T::from_int(5);
                 x.iter()
                     .map(|x| {
                         if *x < dam {
-                            T::from_ratio(5, 1000)
+                            left.clone()
                         } else {
-                            T::from_ratio(1, 1000)
+                            right.clone()
                         }
                     })
                     .collect()
             }
+            (PaperCase::Thacker, _) => {
+                let thacker = ThackerPlanar::swashes(&T::from_ratio(981, 100));
+                return (x.iter()).map(|x| thacker.at(x, &T::zero())).unzip();
+            }
+            (PaperCase::LakeEmerged, _) => (z.iter())
+                .map(|z| (level.clone() - z).max(T::zero()))
+                .collect(),
             _ => z.iter().map(|z| level.clone() - z).collect(),
         };
         (h, vec![T::zero(); x.len()])
@@ -173,12 +235,12 @@ impl PaperCase {
                 crest,
                 gravity.clone(),
             )),
-            PaperCase::DamBreak => ExactCase::DamBreak(DamBreak::new(
-                T::from_ratio(5, 1000),
-                T::from_ratio(1, 1000),
-                T::from_int(5),
-                gravity,
-            )),
+            PaperCase::DamBreak | PaperCase::Ritter | PaperCase::Stoker => {
+                let (left, right) = self.dam::<T>().expect("a dam");
+                ExactCase::DamBreak(DamBreak::new(left, right, T::from_int(5), gravity))
+            }
+            PaperCase::Thacker => ExactCase::Thacker(ThackerPlanar::swashes(gravity)),
+            PaperCase::LakeEmerged => ExactCase::Rest(T::from_ratio(1, 10)),
         }
     }
 }
@@ -197,7 +259,7 @@ impl FromStr for PaperCase {
             .find(|c| c.name() == text)
             .ok_or_else(|| {
                 format!(
-                    "unknown case `{text}` (expected one of: lake-at-rest, g1, g2, g3, dam-break)"
+                    "unknown case `{text}` (expected one of: lake-at-rest, g1, g2, g3, dam-break, ritter, stoker, thacker, lake-emerged)"
                 )
             })
     }

@@ -96,6 +96,22 @@ pub enum ModelError {
         /// What it must be.
         requirement: &'static str,
     },
+    /// A dry particle (h = 0, or H = h + Z ≤ 0) given to an operator that cannot take it.
+    #[error("h[{index}] = {depth} at x = {x} (H = h + z = {free_surface}) is dry, and scheme {scheme} cannot take dry particles ({reason}); use --scheme hr or sph-hr (with a positivity preserving flux: hll, hll-einfeldt, rusanov or godunov), or raise the water above the bottom everywhere")]
+    DryParticle {
+        /// Particle index.
+        index: usize,
+        /// Its position.
+        x: String,
+        /// Its depth.
+        depth: String,
+        /// h + Z.
+        free_surface: String,
+        /// The operator's name.
+        scheme: &'static str,
+        /// Why it cannot.
+        reason: &'static str,
+    },
     /// CFL number outside (0, 1].
     #[error("CFL number {0} must lie in (0, 1]")]
     Cfl(String),

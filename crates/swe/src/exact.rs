@@ -264,3 +264,93 @@ impl<T: Real> DamBreak<T> {
         (s.h, s.q)
     }
 }
+
+/// Thacker's planar surface oscillating in a parabolic bowl (Thacker, "Some exact solutions
+/// to the nonlinear shallow-water wave equations", JFM 107, 1981; SWASHES §4.2.1): over
+/// Z = h₀ ((x − c)²/a² − 1), with ω = √(2 g h₀)/a and an amplitude η,
+///
+/// u(t) = η ω sin(ω t),   H(x, t) = −(η h₀/a²) (2 (x − c) cos(ω t) + η cos²(ω t)),
+///
+/// h = max(0, H − Z) = h₀ max(0, 1 − ((x − c + η cos ω t)/a)²): a free surface that stays a
+/// plane, and two shorelines x_± = c ± a − η cos(ω t) moving with the water. Periodic in
+/// time with period 2π/ω. Derived here from the ansatz H linear in x, u uniform: mass
+/// gives α' = 2 h₀ u/a², β' = −u α; momentum gives u' = −g α, hence u'' = −ω² u.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThackerPlanar<T> {
+    /// h₀.
+    pub depth: T,
+    /// a.
+    pub half_width: T,
+    /// c.
+    pub centre: T,
+    /// η.
+    pub amplitude: T,
+    /// ω = √(2 g h₀)/a.
+    pub frequency: T,
+}
+
+impl<T: Real> ThackerPlanar<T> {
+    /// The oscillation of amplitude `amplitude` (η) in the bowl (h₀, a, c), gravity `g`.
+    pub fn new(depth: T, half_width: T, centre: T, amplitude: T, g: &T) -> Self {
+        let frequency = (g.clone() * &depth * T::from_int(2)).sqrt() / &half_width;
+        Self {
+            depth,
+            half_width,
+            centre,
+            amplitude,
+            frequency,
+        }
+    }
+
+    /// SWASHES' case: h₀ = 0.5, a = 1, c = 2 (domain [0, 4]), η = 0.5.
+    pub fn swashes(g: &T) -> Self {
+        Self::new(
+            T::from_ratio(1, 2),
+            T::one(),
+            T::from_int(2),
+            T::from_ratio(1, 2),
+            g,
+        )
+    }
+
+    /// The bowl Z(x).
+    pub fn topography(&self) -> crate::Topography<T> {
+        crate::Topography::Parabola {
+            depth: self.depth.clone(),
+            half_width: self.half_width.clone(),
+            centre: self.centre.clone(),
+        }
+    }
+
+    /// The period 2π/ω.
+    pub fn period(&self) -> T {
+        T::pi() * T::from_int(2) / &self.frequency
+    }
+
+    /// (h, q) at x and time t.
+    pub fn at(&self, x: &T, t: &T) -> (T, T) {
+        let phase = self.frequency.clone() * t;
+        let s =
+            (x.clone() - &self.centre + self.amplitude.clone() * phase.cos()) / &self.half_width;
+        let h = (self.depth.clone() * (T::one() - s.square())).max(T::zero());
+        let u = self.amplitude.clone() * &self.frequency * phase.sin();
+        let q = h.clone() * u;
+        (h, q)
+    }
+
+    /// The shorelines (x₋, x₊) = c ∓ a − η cos(ω t) at time t.
+    pub fn shorelines(&self, t: &T) -> (T, T) {
+        let shift =
+            self.centre.clone() - self.amplitude.clone() * (self.frequency.clone() * t).cos();
+        (shift.clone() - &self.half_width, shift + &self.half_width)
+    }
+
+    /// The free surface at t = 0, H = −(η h₀/a²)(2 (x − c) + η) = level + slope (x − c):
+    /// (level, slope) of the initial plane.
+    pub fn initial_plane(&self) -> (T, T) {
+        let k = self.amplitude.clone() * &self.depth / self.half_width.square();
+        let slope = -(k.clone() * T::from_int(2));
+        let level = -(k * &self.amplitude);
+        (level, slope)
+    }
+}

@@ -423,15 +423,21 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
         }
     }
 
-    /// Depths h_i = level − Z_i of a lake at rest at free-surface `level`.
+    /// Depths h_i = max(0, level − Z_i) of a lake at rest at free-surface `level`: dry where
+    /// the bottom rises above the level (valid only for an operator that takes dry states,
+    /// [`SpatialOperator::dry_states`]; the others get [`ModelError::DryParticle`]).
     pub fn lake_at_rest_depth(&self, level: &T) -> Result<Vec<T>, ModelError> {
-        let depth: Vec<T> = self.bottom().iter().map(|z| level.clone() - z).collect();
+        let depth: Vec<T> = (self.bottom().iter())
+            .map(|z| (level.clone() - z).max(T::zero()))
+            .collect();
         self.validate_state(&depth, &vec![T::zero(); depth.len()])?;
         Ok(depth)
     }
 
-    /// Checks a state of the real particles: h finite and ≥ 0, q finite, H = h + Z > 0
-    /// (the scheme divides by H).
+    /// Checks a state of the real particles: h finite and ≥ 0, q finite and, unless the
+    /// operator takes dry states ([`SpatialOperator::dry_states`]), h > 0 and H = h + Z > 0
+    /// (the paper's scheme divides by H): a dry particle is then a
+    /// [`ModelError::DryParticle`] that names the schemes which take it.
     pub fn validate_state(&self, h: &[T], q: &[T]) -> Result<(), ModelError> {
         let n = self.particles.len();
         for (field, len) in [("h", h.len()), ("q", q.len())] {
@@ -462,14 +468,23 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
             if !q[i].is_finite() {
                 return Err(invalid("q", i, &q[i], "must be finite"));
             }
+            if self.operator.dry_states() {
+                continue;
+            }
             let free_surface = h[i].clone() + &z[i];
-            if free_surface <= T::zero() {
-                return Err(invalid(
-                    "H = h + z",
-                    i,
-                    &free_surface,
-                    "free surface must be positive",
-                ));
+            if h[i] == T::zero() || free_surface <= T::zero() {
+                return Err(ModelError::DryParticle {
+                    index: i,
+                    x: x[i].to_string(),
+                    depth: h[i].to_string(),
+                    free_surface: free_surface.to_string(),
+                    scheme: self.operator.name(),
+                    reason: if matches!(self.operator.name(), "hr" | "sph-hr") {
+                        "Roe's flux is not positivity preserving"
+                    } else {
+                        "it divides by H = h + Z or by h, and has no positivity proof"
+                    },
+                });
             }
         }
         Ok(())

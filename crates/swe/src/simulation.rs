@@ -1,6 +1,7 @@
 use crate::{Integrator, ModelError, ShallowWater, SimulationError};
 use rayon::prelude::*;
 use wbsph_real::Real;
+use wbsph_riemann::{desingularized_velocity, thin_layer_depth};
 use wbsph_sph::{Rates, SpatialOperator};
 
 /// Global diagnostics of the real particles.
@@ -39,8 +40,9 @@ const UPDATE_CHUNKS_MULTIPLE: usize = 8;
 enum Check<'a, T> {
     /// Nothing (not the last stage).
     Nothing,
-    /// Depths: finite, h ≥ 0 and h > −Z, with `floor` = −Z.
-    Depth { floor: &'a [T] },
+    /// Depths: finite, h ≥ 0 and, with `floor` = −Z (operators that refuse dry states),
+    /// h > −Z.
+    Depth { floor: Option<&'a [T]> },
     /// Discharges: finite.
     Discharge,
 }
@@ -93,9 +95,14 @@ impl<T: Real> StageUpdate<'_, T> {
         }
         match check {
             Check::Nothing => true,
-            Check::Depth { floor } => next.iter().zip(floor).fold(true, |ok, (h, floor)| {
-                ok & h.is_finite() & (*h >= *self.zero) & (*h > *floor)
-            }),
+            Check::Depth { floor: Some(floor) } => {
+                next.iter().zip(floor).fold(true, |ok, (h, floor)| {
+                    ok & h.is_finite() & (*h >= *self.zero) & (*h > *floor)
+                })
+            }
+            Check::Depth { floor: None } => next
+                .iter()
+                .fold(true, |ok, h| ok & h.is_finite() & (*h >= *self.zero)),
             Check::Discharge => next.iter().fold(true, |ok, q| ok & q.is_finite()),
         }
     }
@@ -136,6 +143,8 @@ pub struct Simulation<T: Real, O: SpatialOperator<T>> {
     chunk_updates: Vec<T>,
     /// Particles per chunk of a parallel update.
     update_chunk: usize,
+    /// The operator takes dry states: depths are checked for h ≥ 0 only, not H > 0.
+    dry_states: bool,
     zero: T,
 }
 
@@ -187,6 +196,7 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             (0, PARALLEL_UPDATE_CHUNK)
         };
         Ok(Self {
+            dry_states: model.operator().dry_states(),
             chunk_updates: vec![T::zero(); chunks],
             update_chunk,
             stage_weights,
@@ -285,18 +295,13 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
         &self.q[self.model.operator().cloud().real()]
     }
 
-    /// Velocities u_i = q_i/h_i of the real particles (0 where dry).
+    /// Velocities u_i = q_i/h_i of the real particles, desingularized below the thin-layer
+    /// depth √ε ([`desingularized_velocity`]): 0 where dry, never a division by a vanishing
+    /// depth.
     pub fn velocity(&self) -> Vec<T> {
-        self.depth()
-            .iter()
-            .zip(self.discharge())
-            .map(|(h, q)| {
-                if *h > T::zero() {
-                    q.clone() / h
-                } else {
-                    T::zero()
-                }
-            })
+        let thin = thin_layer_depth::<T>();
+        (self.depth().iter().zip(self.discharge()))
+            .map(|(h, q)| desingularized_velocity(h, q, &thin))
             .collect()
     }
 
@@ -308,12 +313,11 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
         let mut max_u = T::zero();
         let mut max_dev = T::zero();
         let z = self.model.bottom();
+        let thin = thin_layer_depth::<T>();
         for (i, (h, q)) in self.depth().iter().zip(self.discharge()).enumerate() {
             mass += volumes[i].clone() * h;
             momentum += volumes[i].clone() * q;
-            if *h > T::zero() {
-                max_u = max_u.max((q.clone() / h).abs());
-            }
+            max_u = max_u.max(desingularized_velocity(h, q, &thin).abs());
             let deviation = (h.clone() + &z[i] - &self.initial_free_surface[i]).abs();
             max_dev = max_dev.max(deviation);
         }
@@ -402,7 +406,7 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             };
             let parallel = real.len() >= PARALLEL_UPDATE_FROM && rayon::current_num_threads() > 1;
             let depth_check = Check::Depth {
-                floor: &self.negated_bottom,
+                floor: (!self.dry_states).then_some(&self.negated_bottom[..]),
             };
             for (next, (start, rate), check) in [
                 (&mut self.h_next, (&self.h, rates.0), depth_check),
@@ -424,8 +428,8 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                         .enumerate()
                         .map(|(k, (((next, start), rate), update))| {
                             let check = match check {
-                                Check::Depth { floor } => Check::Depth {
-                                    floor: &floor[k * chunk..][..next.len()],
+                                Check::Depth { floor: Some(floor) } => Check::Depth {
+                                    floor: Some(&floor[k * chunk..][..next.len()]),
                                 },
                                 other => other,
                             };
@@ -470,7 +474,7 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                 "not finite"
             } else if *h < self.zero {
                 "negative depth"
-            } else if *h <= self.negated_bottom[i] {
+            } else if !self.dry_states && *h <= self.negated_bottom[i] {
                 "free surface H = h + z not positive"
             } else {
                 continue;

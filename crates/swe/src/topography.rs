@@ -21,6 +21,16 @@ pub enum Topography<T> {
         /// Crest position x₀.
         centre: T,
     },
+    /// Z = h₀ ((x − c)²/a² − 1): the parabolic bowl of Thacker's oscillation (Thacker, JFM
+    /// 107, 1981; SWASHES §4.2.1 with h₀ = 0.5, a = 1, c = 2), below 0 for |x − c| < a.
+    Parabola {
+        /// h₀, the depth of the bowl's bottom below 0.
+        depth: T,
+        /// a, the half-width of the bowl at level 0.
+        half_width: T,
+        /// c, the centre.
+        centre: T,
+    },
     /// Z = left for x < position, right otherwise.
     Step {
         /// Discontinuity position.
@@ -63,6 +73,14 @@ impl<T: Real> Topography<T> {
             } => {
                 let z = height.clone() - curvature.clone() * (x.clone() - centre).square();
                 z.max(T::zero())
+            }
+            Topography::Parabola {
+                depth,
+                half_width,
+                centre,
+            } => {
+                let s = (x.clone() - centre) / half_width;
+                depth.clone() * (s.square() - T::one())
             }
             Topography::Step {
                 position,
