@@ -18,9 +18,13 @@
 //! seed = 7                    # with seed and volumes = "voronoi" or "random"
 //! [topography]
 //! profile = "bump"            # flat (level), sine-exponential (amplitude), bump (height,
-//!                             # curvature, centre), step (position, left, right), table (file: x,z)
-//! [initial]
-//! kind = "lake-at-rest"       # level; constant (h, u); dam-break (left, right, position); table (file: x,h,u)
+//!                             # curvature, centre), step (position, left, right), parabola
+//!                             # (depth, half_width, centre: Z = depth ((x − centre)²/half_width² − 1)),
+//!                             # table (file: x,z)
+//! [initial]                   # depths may be 0 (dry) with the schemes hr and sph-hr
+//! kind = "lake-at-rest"       # level (h = max(0, level − Z)); planar (level, slope, position:
+//!                             # H = level + slope (x − position), h = max(0, H − Z)); constant (h, u);
+//!                             # dam-break (left, right, position); table (file: x,h,u)
 //! level = 2
 //! [boundary]
 //! left = { kind = "inflow", discharge = 4.42 }   # wall, periodic, transmissive, inflow, outflow (depth)
@@ -123,6 +127,8 @@ struct TopographyDoc {
     left: Option<Raw>,
     right: Option<Raw>,
     file: Option<Spanned<String>>,
+    depth: Option<Raw>,
+    half_width: Option<Raw>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -130,6 +136,7 @@ struct TopographyDoc {
 struct InitialDoc {
     kind: Spanned<String>,
     level: Option<Raw>,
+    slope: Option<Raw>,
     h: Option<Raw>,
     u: Option<Raw>,
     left: Option<Raw>,
@@ -200,8 +207,11 @@ pub enum TopographySource {
 /// The initial state.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum InitialSource {
-    /// h + Z = level, u = 0.
+    /// h = max(0, level − Z), u = 0.
     LakeAtRest(Decimal),
+    /// A plane free surface at rest, H = level + slope (x − position), h = max(0, H − Z),
+    /// u = 0 (Thacker's oscillation starts from one).
+    Planar(Decimal, Decimal, Decimal),
     /// Constant h and u.
     Constant(Decimal, Decimal),
     /// Left and right depths at rest either side of a position.
@@ -503,11 +513,11 @@ pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
     let profile = t.profile.get_ref().as_str();
     let topography = match profile {
         "flat" => {
-            r.none_of(&[("amplitude", t.amplitude.is_some()), ("height", t.height.is_some()), ("curvature", t.curvature.is_some()), ("centre", t.centre.is_some()), ("position", t.position.is_some()), ("left", t.left.is_some()), ("right", t.right.is_some()), ("file", t.file.is_some())], "profile flat")?;
+            r.none_of(&[("amplitude", t.amplitude.is_some()), ("height", t.height.is_some()), ("curvature", t.curvature.is_some()), ("centre", t.centre.is_some()), ("position", t.position.is_some()), ("left", t.left.is_some()), ("right", t.right.is_some()), ("file", t.file.is_some()), ("depth", t.depth.is_some()), ("half_width", t.half_width.is_some())], "profile flat")?;
             TopographySource::Profile("flat".into(), vec![("level", r.required(&t.level, "level", "profile flat")?)])
         }
         "sine-exponential" => {
-            r.none_of(&[("level", t.level.is_some()), ("height", t.height.is_some()), ("curvature", t.curvature.is_some()), ("centre", t.centre.is_some()), ("position", t.position.is_some()), ("left", t.left.is_some()), ("right", t.right.is_some()), ("file", t.file.is_some())], "profile sine-exponential")?;
+            r.none_of(&[("level", t.level.is_some()), ("height", t.height.is_some()), ("curvature", t.curvature.is_some()), ("centre", t.centre.is_some()), ("position", t.position.is_some()), ("left", t.left.is_some()), ("right", t.right.is_some()), ("file", t.file.is_some()), ("depth", t.depth.is_some()), ("half_width", t.half_width.is_some())], "profile sine-exponential")?;
             let amplitude = match &t.amplitude {
                 Some(a) => r.decimal(a, "amplitude")?,
                 None => Decimal { text: "0.4".into(), place: "default amplitude".into() },
@@ -515,7 +525,7 @@ pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
             TopographySource::Profile("sine-exponential".into(), vec![("amplitude", amplitude)])
         }
         "bump" => {
-            r.none_of(&[("level", t.level.is_some()), ("amplitude", t.amplitude.is_some()), ("position", t.position.is_some()), ("left", t.left.is_some()), ("right", t.right.is_some()), ("file", t.file.is_some())], "profile bump")?;
+            r.none_of(&[("level", t.level.is_some()), ("amplitude", t.amplitude.is_some()), ("position", t.position.is_some()), ("left", t.left.is_some()), ("right", t.right.is_some()), ("file", t.file.is_some()), ("depth", t.depth.is_some()), ("half_width", t.half_width.is_some())], "profile bump")?;
             let or = |raw: &Option<Raw>, key: &'static str, default: &str| -> Result<(&'static str, Decimal), CaseError> {
                 Ok((key, match raw {
                     Some(v) => r.decimal(v, key)?,
@@ -525,37 +535,45 @@ pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
             TopographySource::Profile("bump".into(), vec![or(&t.height, "height", "0.2")?, or(&t.curvature, "curvature", "0.05")?, or(&t.centre, "centre", "10")?])
         }
         "step" => {
-            r.none_of(&[("level", t.level.is_some()), ("amplitude", t.amplitude.is_some()), ("height", t.height.is_some()), ("curvature", t.curvature.is_some()), ("centre", t.centre.is_some()), ("file", t.file.is_some())], "profile step")?;
+            r.none_of(&[("level", t.level.is_some()), ("amplitude", t.amplitude.is_some()), ("height", t.height.is_some()), ("curvature", t.curvature.is_some()), ("centre", t.centre.is_some()), ("file", t.file.is_some()), ("depth", t.depth.is_some()), ("half_width", t.half_width.is_some())], "profile step")?;
             TopographySource::Profile("step".into(), vec![("position", r.required(&t.position, "position", "profile step")?), ("left", r.required(&t.left, "left", "profile step")?), ("right", r.required(&t.right, "right", "profile step")?)])
         }
         "table" => {
-            r.none_of(&[("level", t.level.is_some()), ("amplitude", t.amplitude.is_some()), ("height", t.height.is_some()), ("curvature", t.curvature.is_some()), ("centre", t.centre.is_some()), ("position", t.position.is_some()), ("left", t.left.is_some()), ("right", t.right.is_some())], "profile table")?;
+            r.none_of(&[("level", t.level.is_some()), ("amplitude", t.amplitude.is_some()), ("height", t.height.is_some()), ("curvature", t.curvature.is_some()), ("centre", t.centre.is_some()), ("position", t.position.is_some()), ("left", t.left.is_some()), ("right", t.right.is_some()), ("depth", t.depth.is_some()), ("half_width", t.half_width.is_some())], "profile table")?;
             let file = t.file.as_ref().ok_or_else(|| r.error(None, "file", "profile table needs `file`".into()))?;
             TopographySource::Table(r.table(file, "file", &["x", "z"])?)
         }
-        other => return Err(r.error(Some(t.profile.span()), "profile", format!("unknown profile `{other}` (expected one of: flat, sine-exponential, bump, step, table)"))),
+        "parabola" => {
+            r.none_of(&[("level", t.level.is_some()), ("amplitude", t.amplitude.is_some()), ("height", t.height.is_some()), ("curvature", t.curvature.is_some()), ("position", t.position.is_some()), ("left", t.left.is_some()), ("right", t.right.is_some()), ("file", t.file.is_some())], "profile parabola")?;
+            TopographySource::Profile("parabola".into(), vec![("depth", r.required(&t.depth, "depth", "profile parabola")?), ("half_width", r.required(&t.half_width, "half_width", "profile parabola")?), ("centre", r.required(&t.centre, "centre", "profile parabola")?)])
+        }
+        other => return Err(r.error(Some(t.profile.span()), "profile", format!("unknown profile `{other}` (expected one of: flat, sine-exponential, bump, step, parabola, table)"))),
     };
 
     let i = &doc.initial;
     let initial = match i.kind.get_ref().as_str() {
         "lake-at-rest" => {
-            r.none_of(&[("h", i.h.is_some()), ("u", i.u.is_some()), ("left", i.left.is_some()), ("right", i.right.is_some()), ("position", i.position.is_some()), ("file", i.file.is_some())], "initial kind lake-at-rest")?;
+            r.none_of(&[("h", i.h.is_some()), ("u", i.u.is_some()), ("left", i.left.is_some()), ("right", i.right.is_some()), ("position", i.position.is_some()), ("file", i.file.is_some()), ("slope", i.slope.is_some())], "initial kind lake-at-rest")?;
             InitialSource::LakeAtRest(r.required(&i.level, "level", "initial kind lake-at-rest")?)
         }
         "constant" => {
-            r.none_of(&[("level", i.level.is_some()), ("left", i.left.is_some()), ("right", i.right.is_some()), ("position", i.position.is_some()), ("file", i.file.is_some())], "initial kind constant")?;
+            r.none_of(&[("level", i.level.is_some()), ("left", i.left.is_some()), ("right", i.right.is_some()), ("position", i.position.is_some()), ("file", i.file.is_some()), ("slope", i.slope.is_some())], "initial kind constant")?;
             InitialSource::Constant(r.required(&i.h, "h", "initial kind constant")?, r.required(&i.u, "u", "initial kind constant")?)
         }
         "dam-break" => {
-            r.none_of(&[("level", i.level.is_some()), ("h", i.h.is_some()), ("u", i.u.is_some()), ("file", i.file.is_some())], "initial kind dam-break")?;
+            r.none_of(&[("level", i.level.is_some()), ("h", i.h.is_some()), ("u", i.u.is_some()), ("file", i.file.is_some()), ("slope", i.slope.is_some())], "initial kind dam-break")?;
             InitialSource::DamBreak(r.required(&i.left, "left", "initial kind dam-break")?, r.required(&i.right, "right", "initial kind dam-break")?, r.required(&i.position, "position", "initial kind dam-break")?)
         }
         "table" => {
-            r.none_of(&[("level", i.level.is_some()), ("h", i.h.is_some()), ("u", i.u.is_some()), ("left", i.left.is_some()), ("right", i.right.is_some()), ("position", i.position.is_some())], "initial kind table")?;
+            r.none_of(&[("level", i.level.is_some()), ("h", i.h.is_some()), ("u", i.u.is_some()), ("left", i.left.is_some()), ("right", i.right.is_some()), ("position", i.position.is_some()), ("slope", i.slope.is_some())], "initial kind table")?;
             let file = i.file.as_ref().ok_or_else(|| r.error(None, "file", "initial kind table needs `file`".into()))?;
             InitialSource::Table(r.table(file, "file", &["x", "h", "u"])?)
         }
-        other => return Err(r.error(Some(i.kind.span()), "kind", format!("unknown initial kind `{other}` (expected one of: lake-at-rest, constant, dam-break, table)"))),
+        "planar" => {
+            r.none_of(&[("h", i.h.is_some()), ("u", i.u.is_some()), ("left", i.left.is_some()), ("right", i.right.is_some()), ("file", i.file.is_some())], "initial kind planar")?;
+            InitialSource::Planar(r.required(&i.level, "level", "initial kind planar")?, r.required(&i.slope, "slope", "initial kind planar")?, r.required(&i.position, "position", "initial kind planar")?)
+        }
+        other => return Err(r.error(Some(i.kind.span()), "kind", format!("unknown initial kind `{other}` (expected one of: lake-at-rest, planar, constant, dam-break, table)"))),
     };
 
     let boundary = |b: &BoundaryDoc, side: &str| -> Result<BoundarySource, CaseError> {
@@ -707,6 +725,11 @@ impl TopographySource {
             "bump" => Topography::Bump {
                 height: p(0)?,
                 curvature: p(1)?,
+                centre: p(2)?,
+            },
+            "parabola" => Topography::Parabola {
+                depth: p(0)?,
+                half_width: p(1)?,
                 centre: p(2)?,
             },
             _ => Topography::Step {

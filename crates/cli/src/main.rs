@@ -60,11 +60,15 @@ struct BenchArgs {
 #[derive(clap::Args)]
 struct RunArgs {
     /// A built-in case (lake-at-rest: Figure 1; g1, g2, g3: Goutal–Maurel, Table 1;
-    /// dam-break) or a case file (`*.toml`, see data/cases/).
+    /// dam-break; with dry land, for hr and sph-hr: ritter, stoker, thacker, lake-emerged) or a
+    /// case file (`*.toml`, see data/cases/).
     case: String,
     /// Space discretization: sph (the paper's), hr (hydrostatic reconstruction), hu
     /// (hydrostatic upwind), sph-hu (SPH with a division-free pairwise source), sph-fwb
-    /// (SPH with a pairwise hydrodynamic reconstruction: moving steady states) [default: sph].
+    /// (SPH with a pairwise hydrodynamic reconstruction: moving steady states), sph-hr (SPH
+    /// with a pairwise hydrostatic reconstruction: dry particles, shorelines; hr and sph-hr
+    /// are the schemes that take dry particles, positivity preserving for CFL ≤ ½)
+    /// [default: sph].
     #[arg(long)]
     scheme: Option<scheme::Scheme>,
     /// Float type: f32, f64 or mpN (MPFR, N bits, 24 ≤ N ≤ 4096) [default: f64].

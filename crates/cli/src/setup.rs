@@ -163,6 +163,20 @@ fn prepare_file<T: Real>(
                 vec![T::zero(); x.len()],
             )
         }
+        InitialSource::Planar(level, slope, position) => {
+            let (level, slope, position): (T, T, T) = (
+                at(level).map_err(fail)?,
+                at(slope).map_err(fail)?,
+                at(position).map_err(fail)?,
+            );
+            let h = (x.iter().zip(&bottom))
+                .map(|(xi, z)| {
+                    let surface = level.clone() + slope.clone() * (xi.clone() - &position);
+                    (surface - z).max(T::zero())
+                })
+                .collect();
+            (h, vec![T::zero(); x.len()])
+        }
         InitialSource::Constant(h, u) => {
             let (h, u): (T, T) = (at(h).map_err(fail)?, at(u).map_err(fail)?);
             (vec![h.clone(); x.len()], vec![h * u; x.len()])

@@ -379,3 +379,67 @@ fn tables_are_read_at_the_run_precision() {
     assert_eq!(z, Quad::from_ratio(1, 10), "0.1 rounded once, at 113 bits");
     assert_ne!(z, Quad::from_f64_rounded(0.1), "not the widened double");
 }
+
+/// The dry-land case files reproduce their built-in cases byte for byte (the same numbers,
+/// written as decimals), in f64 and at 113 bits; Thacker's file starts from its plane
+/// written in decimals, the built-in from the formula, so they agree to round-off only and
+/// are left to `every_example_checks_and_runs`.
+#[test]
+fn dry_land_case_files_reproduce_the_built_in_cases() {
+    for (file, case) in [
+        ("ritter.toml", "ritter"),
+        ("stoker.toml", "stoker"),
+        ("lake-emerged.toml", "lake-emerged"),
+    ] {
+        for precision in ["f64", "mp113"] {
+            let a = scratch(&format!("dry-file-{case}-{precision}"));
+            let b = scratch(&format!("dry-builtin-{case}-{precision}"));
+            let path = cases_dir().join(file);
+            let common = [
+                "--t-end",
+                "0.3",
+                "--precision",
+                precision,
+                "--scheme",
+                "sph-hr",
+            ];
+            let (ok, err) = wbsph(
+                &[
+                    &["run", path.to_str().unwrap(), "--out", a.to_str().unwrap()][..],
+                    &common,
+                ]
+                .concat(),
+            );
+            assert!(ok, "{err}");
+            let (ok, err) =
+                wbsph(&[&["run", case, "--out", b.to_str().unwrap()][..], &common].concat());
+            assert!(ok, "{err}");
+            let (fa, fb) = (
+                std::fs::read(a.join("solution.csv")).unwrap(),
+                std::fs::read(b.join("solution.csv")).unwrap(),
+            );
+            assert!(fa == fb, "{case} {precision}: solutions differ");
+        }
+    }
+}
+
+/// A dry particle given to a scheme that cannot take it is an error naming the ones that
+/// can; the same file runs with them.
+#[test]
+fn dry_case_file_refused_by_the_paper_scheme() {
+    let path = cases_dir().join("ritter.toml");
+    let out = scratch("dry-refused");
+    let (ok, err) = wbsph(&[
+        "run",
+        path.to_str().unwrap(),
+        "--scheme",
+        "sph",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(
+        err.contains("cannot take dry particles") && err.contains("sph-hr"),
+        "{err}"
+    );
+}

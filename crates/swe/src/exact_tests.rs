@@ -177,3 +177,101 @@ fn bump_flows_match_swashes() {
         assert!(worst <= 1e-6, "{case}: {worst:e}");
     }
 }
+
+/// Rows (x, h, u) of a SWASHES file (`NaN` fields read as NaN).
+fn swashes_rows(file: &str) -> Vec<(f64, f64, f64)> {
+    (file.lines())
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| {
+            let v: Vec<f64> = (l.split_whitespace())
+                .map(|t| t.parse().unwrap_or(f64::NAN))
+                .collect();
+            (v[0], v[1], v[2])
+        })
+        .collect()
+}
+
+/// Thacker's planar oscillation and the emerged-bump lake against SWASHES (`swashes 1 4 1 1
+/// 200` at t = 10.0303 s, printed to 6 digits, and `swashes 1 1 1 5 200`), generic in the type.
+/// SWASHES prints 10.0303 for 5 periods (10.030333...), so the comparison is at 5 periods
+/// of this implementation: the printed depths are 6 significant digits (≤ 5e-6 absolute
+/// for h ≤ 0.5), hence 5e-6. The velocities SWASHES prints (|u| ≤ 6e-8) are sin(10π)
+/// rounding: ours must be as small (≤ 1e-6).
+fn wet_dry_exact_solutions_match_swashes<T: Real>() {
+    let g = T::from_ratio(981, 100);
+    let thacker = crate::exact::ThackerPlanar::swashes(&g);
+    let t = thacker.period() * T::from_int(5);
+    let file = include_str!("../../../data/reference/swashes/thacker_planar_200.txt");
+    for (x, h_ref, u_ref) in swashes_rows(file) {
+        let x = T::from_f64_rounded(x);
+        let (h, q) = thacker.at(&x, &t);
+        assert!(
+            (h.as_f64() - h_ref).abs() <= 5e-6,
+            "x = {x}: h {h} vs {h_ref}"
+        );
+        if h_ref > 0.0 {
+            let u = q.as_f64() / h.as_f64();
+            assert!((u - u_ref).abs() <= 1e-6, "x = {x}: u {u} vs {u_ref}");
+        }
+    }
+    let (left, right) = thacker.shorelines(&t);
+    assert!((left.as_f64() - 0.5).abs() < 1e-12 && (right.as_f64() - 2.5).abs() < 1e-12);
+
+    let lake = crate::PaperCase::LakeEmerged;
+    let exact = lake.exact::<T>(&g);
+    let bump = lake.topography::<T>();
+    let file = include_str!("../../../data/reference/swashes/lake_emerged_bump_200.txt");
+    for (x, h_ref, u_ref) in swashes_rows(file) {
+        let x = T::from_f64_rounded(x);
+        let z = bump.elevation(&x);
+        let (h, q) = exact.at(&x, &z, &T::zero());
+        assert!(
+            (h.as_f64() - h_ref).abs() <= 5e-7,
+            "x = {x}: h {h} vs {h_ref}"
+        );
+        assert!(q == T::zero() && u_ref == 0.0);
+    }
+}
+
+#[test]
+fn wet_dry_exact_solutions_match_swashes_f64() {
+    wet_dry_exact_solutions_match_swashes::<f64>();
+}
+
+#[cfg(feature = "mpfr")]
+#[test]
+fn wet_dry_exact_solutions_match_swashes_quad() {
+    wet_dry_exact_solutions_match_swashes::<wbsph_real::Quad>();
+}
+
+/// Thacker's solution solves the equations: mass and momentum residuals of the formula by
+/// central differences in x and t (step 1e-4, truncation ~1e-8) inside the wet region.
+#[test]
+fn thacker_solves_the_shallow_water_equations() {
+    let g = 9.81f64;
+    let th = crate::exact::ThackerPlanar::swashes(&g);
+    let bowl = th.topography();
+    let d = 1e-4;
+    for k in 0..40 {
+        let t = 0.05 * k as f64 + 0.013;
+        let (xl, xr) = th.shorelines(&t);
+        for j in 1..20 {
+            let x = xl + (xr - xl) * j as f64 / 20.0;
+            let (h, q) = th.at(&x, &t);
+            let dh_dt = (th.at(&x, &(t + d)).0 - th.at(&x, &(t - d)).0) / (2.0 * d);
+            let dq_dt = (th.at(&x, &(t + d)).1 - th.at(&x, &(t - d)).1) / (2.0 * d);
+            let flux = |x: f64| {
+                let (h, q) = th.at(&x, &t);
+                (q, q * q / h + g * h * h / 2.0)
+            };
+            let (fp, fm) = (flux(x + d), flux(x - d));
+            let dz = (bowl.elevation(&(x + d)) - bowl.elevation(&(x - d))) / (2.0 * d);
+            let mass = dh_dt + (fp.0 - fm.0) / (2.0 * d);
+            let momentum = dq_dt + (fp.1 - fm.1) / (2.0 * d) + g * h * dz;
+            assert!(
+                mass.abs() < 1e-6 && momentum.abs() < 1e-5,
+                "t {t} x {x}: {mass:e} {momentum:e} (q {q})"
+            );
+        }
+    }
+}

@@ -1,5 +1,6 @@
-//! `wbsph reproduce`: the paper's Table 1 and Figures 1–2, and four studies past it (a
-//! precision sweep, convergence orders, disordered particles, moving steady states). Each target writes CSV data, a Markdown summary
+//! `wbsph reproduce`: the paper's Table 1 and Figures 1–2, and five studies past it (a
+//! precision sweep, convergence orders, disordered particles, moving steady states, dry
+//! land). Each target writes CSV data, a Markdown summary
 //! and plots (SVG and PNG) into its own directory under the output directory.
 
 mod convergence;
@@ -11,6 +12,7 @@ mod paper;
 pub mod plot;
 mod precision_sweep;
 mod table1;
+mod wetdry;
 
 use crate::error::CliError;
 use crate::output::write_atomically;
@@ -74,12 +76,14 @@ pub enum Target {
     Disorder,
     /// G1 and G3 discharge errors against N for sph, sph-hu, sph-fwb and HR.
     Moving,
+    /// Dry land: the emerged-bump lake, Ritter, Stoker, Thacker, for hr and sph-hr.
+    WetDry,
     /// Everything above.
     All,
 }
 
 impl Target {
-    const EACH: [Target; 7] = [
+    const EACH: [Target; 8] = [
         Target::Table1,
         Target::Fig1,
         Target::Fig2,
@@ -87,6 +91,7 @@ impl Target {
         Target::Convergence,
         Target::Disorder,
         Target::Moving,
+        Target::WetDry,
     ];
 
     fn name(&self) -> &'static str {
@@ -98,6 +103,7 @@ impl Target {
             Target::Convergence => "convergence",
             Target::Disorder => "disorder",
             Target::Moving => "moving",
+            Target::WetDry => "wetdry",
             Target::All => "all",
         }
     }
@@ -110,7 +116,7 @@ impl FromStr for Target {
             .into_iter()
             .chain([Target::All])
             .find(|t| t.name() == text)
-            .ok_or_else(|| format!("unknown target `{text}` (expected one of: table1, fig1, fig2, precision, convergence, disorder, moving, all)"))
+            .ok_or_else(|| format!("unknown target `{text}` (expected one of: table1, fig1, fig2, precision, convergence, disorder, moving, wetdry, all)"))
     }
 }
 
@@ -126,6 +132,7 @@ fn run_one(target: Target, out: &Path) -> Result<String, CliError> {
         Target::Convergence => convergence::reproduce(&dir)?,
         Target::Disorder => disorder::reproduce(&dir)?,
         Target::Moving => moving::reproduce(&dir)?,
+        Target::WetDry => wetdry::reproduce(&dir)?,
         Target::All => unreachable!("expanded by the caller"),
     };
     let markdown = format!(
