@@ -35,7 +35,9 @@ pub struct OutputPlan {
     pub snapshot_every: Option<String>,
     /// Steps between rows of `series.csv`.
     pub series_every: Option<u64>,
-    /// Simulated seconds between checkpoints (decimal text); steps land on them too.
+    /// Simulated seconds between checkpoints (decimal text): one is written at the first step
+    /// at or past each multiple, without shortening a step (a run with checkpoints is the run
+    /// without them, bit for bit).
     pub checkpoint_every: Option<String>,
     /// Draw a progress bar (only on a terminal).
     pub progress: bool,
@@ -186,8 +188,11 @@ pub fn drive<T: Real, O: SpatialOperator<T>>(
             Ok(path)
         };
     while *sim.time() < *t_end {
+        // Only snapshots shorten a step (to land on their times, as documented with the
+        // option); checkpoints are taken at the first step at or past their times, so that
+        // turning them on never changes a bit of the trajectory.
         let mut target = t_end.clone();
-        for mark in [&next_snapshot, &next_checkpoint].into_iter().flatten() {
+        if let Some(mark) = &next_snapshot {
             if *mark < target {
                 target = mark.clone();
             }
@@ -243,7 +248,10 @@ pub fn drive<T: Real, O: SpatialOperator<T>>(
             )?;
             next_snapshot = next_mark(sim.time(), &snapshot_every);
         }
-        if next_checkpoint.as_ref() == Some(sim.time()) {
+        if next_checkpoint
+            .as_ref()
+            .is_some_and(|mark| *sim.time() >= *mark)
+        {
             write_checkpoint(sim, &report)?;
             next_checkpoint = next_mark(sim.time(), &checkpoint_every);
         }

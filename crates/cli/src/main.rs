@@ -119,14 +119,18 @@ struct RunArgs {
     /// Output directory [default: results/CASE-SCHEME-PRECISION].
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Write a snapshot CSV every T simulated seconds (steps land on these times).
+    /// Write a snapshot CSV every T simulated seconds. Steps are shortened to land exactly on
+    /// these times (as Clawpack's outputs do), so a run with snapshots takes other steps than
+    /// one without; checkpoints and the series never change a step.
     #[arg(long, value_name = "T")]
     snapshot_every: Option<String>,
     /// Write a row of DIR/series.csv every K steps.
     #[arg(long, value_name = "K")]
     series_every: Option<u64>,
-    /// Write DIR/checkpoint.json (every digit) every T simulated seconds; `wbsph resume DIR`
-    /// continues bit for bit. Ctrl-C also writes one and stops.
+    /// Write DIR/checkpoint.json (every digit) at the first step at or past every multiple
+    /// of T simulated seconds; no step is shortened for it, so the run is the same bits as
+    /// without checkpoints, and `wbsph resume DIR` continues it bit for bit. Ctrl-C also
+    /// writes one and stops.
     #[arg(long, value_name = "T")]
     checkpoint_every: Option<String>,
     /// No progress bar.

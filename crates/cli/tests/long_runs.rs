@@ -232,3 +232,63 @@ fn threads_do_not_change_the_results() {
         );
     }
 }
+
+/// Checkpoints and the series never change the trajectory: for the paper's scheme and
+/// sph-fwb, in f64 and at 113 bits, run A (no side outputs), run B (checkpoints every 2 s,
+/// a series row every 10 steps) and run C (B interrupted twice and resumed) write the same
+/// `solution.csv`, byte for byte. A checkpoint that shortened a step to land on t = 2 would
+/// make B differ from A.
+#[test]
+fn checkpoints_and_series_never_change_the_trajectory() {
+    for precision in ["f64", "mp113"] {
+        for scheme in ["sph", "sph-fwb"] {
+            let tag = format!("{scheme}-{precision}");
+            let [a, b, c] = ["plain", "outputs", "resumed"].map(|k| scratch(&format!("{k}-{tag}")));
+            let common = [
+                "run",
+                "g3",
+                "--particles",
+                "50",
+                "--t-end",
+                "5",
+                "--precision",
+                precision,
+                "--scheme",
+                scheme,
+                "--quiet",
+            ];
+            let outputs = ["--checkpoint-every", "2", "--series-every", "10"];
+            let (ok, err) = wbsph(&[&common[..], &["--out", a.to_str().unwrap()]].concat());
+            assert!(ok, "{err}");
+            let (ok, err) =
+                wbsph(&[&common[..], &outputs, &["--out", b.to_str().unwrap()]].concat());
+            assert!(ok, "{err}");
+            let interrupt = ["--interrupt-after-steps", "40"];
+            let (ok, err) = wbsph(
+                &[
+                    &common[..],
+                    &outputs,
+                    &interrupt,
+                    &["--out", c.to_str().unwrap()],
+                ]
+                .concat(),
+            );
+            assert!(
+                !ok && err.contains("interrupted at step 40"),
+                "{tag}: {err}"
+            );
+            let (ok, err) =
+                wbsph(&[&["resume", c.to_str().unwrap(), "--quiet"][..], &interrupt].concat());
+            assert!(
+                !ok && err.contains("interrupted at step 80"),
+                "{tag}: {err}"
+            );
+            let (ok, err) = wbsph(&["resume", c.to_str().unwrap(), "--quiet"]);
+            assert!(ok, "{tag}: {err}");
+            let read = |d: &std::path::Path| std::fs::read(d.join("solution.csv")).unwrap();
+            assert!(read(&a) == read(&b), "{tag}: checkpoints changed the run");
+            assert!(read(&a) == read(&c), "{tag}: the resumed run differs");
+            assert!(b.join("checkpoint.json").exists() && b.join("series.csv").exists());
+        }
+    }
+}
