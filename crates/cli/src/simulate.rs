@@ -571,6 +571,22 @@ fn finish<T: Real, O: SpatialOperator<T>>(
         }
     };
     if !(*sim.time() < t_end) {
+        if options.resume.is_some() && *sim.time() == t_end {
+            let dir = options
+                .plan
+                .dir
+                .as_deref()
+                .unwrap_or(std::path::Path::new("DIR"));
+            return Err(CliError::Case(format!(
+                "the run in {} is complete: it reached t = {}, its end time {}. To extend it, give a later end time: `wbsph resume {} --t-end T` with T > {}. The extension starts from the saved state, whose last step was shortened to land on t = {}, so it equals a longer run from the start only up to the step before that one",
+                dir.display(),
+                sim.time(),
+                t_end,
+                dir.display(),
+                sim.time(),
+                sim.time()
+            )));
+        }
         return Err(CliError::option(
             "t-end",
             &t_end.to_string(),

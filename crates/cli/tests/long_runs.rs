@@ -292,3 +292,33 @@ fn checkpoints_and_series_never_change_the_trajectory() {
         }
     }
 }
+
+/// Resuming a run that reached its end time says so and how to extend it (not an option the
+/// user did not pass); `--t-end` extends it.
+#[test]
+fn resuming_a_complete_run_says_how_to_extend_it() {
+    let dir = scratch("complete");
+    let d = dir.to_str().unwrap();
+    let (ok, err) = wbsph(&[
+        "run",
+        "g3",
+        "--particles",
+        "40",
+        "--t-end",
+        "1",
+        "--checkpoint-every",
+        "1",
+        "--quiet",
+        "--out",
+        d,
+    ]);
+    assert!(ok, "{err}");
+    let (ok, err) = wbsph(&["resume", d, "--quiet"]);
+    assert!(!ok, "a complete run resumed");
+    assert!(
+        err.contains("is complete") && err.contains("--t-end T") && !err.contains("option"),
+        "{err}"
+    );
+    let (ok, err) = wbsph(&["resume", d, "--quiet", "--t-end", "2"]);
+    assert!(ok, "{err}");
+}
