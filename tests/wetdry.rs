@@ -333,7 +333,7 @@ fn one_step<T: Real, F: NumericalFlux>(
             ))
         }
     }
-    let (h0, q0) = (h.clone(), q.clone());
+    let h0 = h.clone();
     let (h1, q1, mass0, mass, dt_over_delta, g) =
         with_dry_model(scheme, &spec, bottom, flux, Step { h, q })
             .map_err(|e| TestCaseError::fail(e.to_string()))?
@@ -363,7 +363,6 @@ fn one_step<T: Real, F: NumericalFlux>(
                 );
             }
         }
-        let _ = q0;
     }
     Ok(())
 }
