@@ -20,7 +20,7 @@
 //!   (README, "Dry land": a phase lag, and a film left on the banks).
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
+use proptest::test_runner::{Config, TestRng, TestRunner};
 use wbsph::fv::HydrostaticReconstruction;
 use wbsph::prelude::*;
 use wbsph::riemann::{Roe, Rusanov};
@@ -368,11 +368,14 @@ fn one_step<T: Real, F: NumericalFlux>(
 }
 
 fn property<T: Real>(cases: u32) {
-    let mut runner = TestRunner::new(Config {
+    // A fixed seed: CI and every machine run the same cases.
+    let config = Config {
         cases,
         failure_persistence: None,
         ..Config::default()
-    });
+    };
+    let rng = TestRng::deterministic_rng(config.rng_algorithm);
+    let mut runner = TestRunner::new_with_rng(config, rng);
     runner
         .run(&setups(), |s| {
             for scheme in [DryScheme::Hr, DryScheme::SphHr] {
@@ -426,6 +429,65 @@ fn dry_particles_are_refused_by_name() {
         err.contains("Roe's flux is not positivity preserving"),
         "{err}"
     );
+}
+
+/// Still puddles in pits between dry particles, and a domain with no water: every
+/// reconstructed state is dry, no wave moves, and the run still goes to its end (steps of
+/// the deepest particle's gravity wave, or one step when there is no water), with the
+/// puddles exactly where they were. The bottom is the one of a property-test case that once
+/// stopped with "no wave moves" (three bumps on [0, 10], 24 particles, level 0.069).
+fn still_puddles<T: Real>() {
+    let spec = ModelSpec::uniform(T::zero(), T::from_int(10), 24);
+    let x = spec.particles().unwrap();
+    let bumps = [
+        (9.899014037336348, 0.7053255766097186, 1.3949602659832039),
+        (0.0, 0.6448555546981761, 1.4595592557493433),
+        (5.022461515451347, 0.5255466787960877, 1.4609057308283504),
+    ];
+    let bottom: Vec<T> = (x.positions().iter())
+        .map(|x| {
+            let x = x.as_f64();
+            let z: f64 = (bumps.iter())
+                .map(|(c, height, width)| height * (-((x - c) / width).powi(2)).exp())
+                .sum();
+            T::from_f64_rounded(z)
+        })
+        .collect();
+    for (level, wet) in [(0.06938307282743834, true), (0.0, false)] {
+        let level = T::from_f64_rounded(level);
+        let h: Vec<T> = (bottom.iter())
+            .map(|z| (level.clone() - z).max(T::zero()))
+            .collect();
+        assert_eq!(h.iter().any(|h| *h > T::zero()), wet);
+        for scheme in [DryScheme::Hr, DryScheme::SphHr] {
+            let t_end = T::from_int(10);
+            let job = RunTo {
+                h: h.clone(),
+                t_end,
+            };
+            let run = with_dry_model(scheme, &spec, bottom.clone(), HllDavis, job).unwrap();
+            assert_eq!(run.h, run.h0, "{scheme:?}: a puddle moved");
+            // The pair pressure terms of a puddle cancel to a few ε of g h²/2 ≈ 3e-4 (exactly,
+            // for hr); over 10 s that is far below 64 ε m/s (measured 8e-32 in f64).
+            let bound = T::epsilon() * T::from_int(64);
+            assert!(run.max_u <= bound, "{scheme:?}: max|u| = {}", run.max_u);
+            if wet {
+                assert!(run.steps > 1, "{scheme:?}: {} steps", run.steps);
+            } else {
+                assert_eq!(run.steps, 1, "{scheme:?}: a dry domain lands on t_end");
+            }
+        }
+    }
+}
+
+#[test]
+fn still_puddles_and_dry_domains_run_f64() {
+    still_puddles::<f64>();
+}
+
+#[test]
+fn still_puddles_and_dry_domains_run_quad() {
+    still_puddles::<Quad>();
 }
 
 /// A flat bottom is never touched by the reconstruction, and a dry bed is a valid bottom

@@ -144,11 +144,15 @@ pub enum SimulationError {
         /// What is wrong.
         reason: &'static str,
     },
-    /// Every wave speed is zero (a dry, still domain): no CFL time step exists.
-    #[error("no wave moves at t = {time}: the CFL time step is undefined")]
+    /// No wave speed is positive (zero, or not a number) on a scheme that does not take dry
+    /// states: no CFL time step exists. (Dry-capable schemes step through still, dry
+    /// domains: see [`Simulation::advance`](crate::Simulation::advance).)
+    #[error("no wave moves at t = {time} (largest wave speed {speed}): the CFL time step is undefined")]
     NoWaveSpeed {
         /// Current time.
         time: String,
+        /// The largest wave speed the operator reported.
+        speed: String,
     },
     /// An end time that is not after the current time, or not finite.
     #[error("end time {end} must be finite and after the current time {time}")]

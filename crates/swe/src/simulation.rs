@@ -342,6 +342,12 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
     }
 
     /// One time step, shortened to land exactly on `t_end`. Returns Δt.
+    ///
+    /// Δt = CFL δ / λ with λ the largest wave speed of the operator (δ its
+    /// [`cfl_length`](SpatialOperator::cfl_length)). On a dry-capable operator λ can be 0:
+    /// still puddles in pits whose neighbours are dry, or no water at all. Any Δt then meets
+    /// the CFL condition, and the step uses λ = √(g max_i h_i) (landing on `t_end` if every
+    /// particle is dry). Any other scheme with no positive wave speed is an error.
     pub fn step(&mut self, t_end: &T) -> Result<T, SimulationError> {
         self.advance(t_end)?;
         Ok(self.last_dt.clone())
@@ -379,15 +385,38 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                 .evaluate(h, q, self.model.cloud_bottom(), &mut self.eval);
             if stage == 0 {
                 let speed = self.eval.max_speed();
-                if !(*speed > self.zero) {
+                // Δt = min(CFL δ / λ, t_end − t)
+                if *speed > self.zero {
+                    dt.clone_from(&self.cfl);
+                    *dt *= self.model.operator().cfl_length();
+                    *dt /= speed;
+                } else if *speed == self.zero && self.dry_states {
+                    // Still water in pits between dry particles (or no water at all): every
+                    // reconstructed state is dry, no wave moves and the CFL condition bounds
+                    // no step. Take the step a wave of the deepest particle, √(g max h),
+                    // would allow, so that round-off in the rates is not multiplied by an
+                    // arbitrary length of time; with no water anywhere, land on t_end.
+                    let deepest = h[real.clone()].iter().fold(self.zero.clone(), |m, h| {
+                        if *h > m {
+                            h.clone()
+                        } else {
+                            m
+                        }
+                    });
+                    let gravity_speed = (deepest * self.model.gravity()).sqrt();
+                    if gravity_speed > self.zero {
+                        dt.clone_from(&self.cfl);
+                        *dt *= self.model.operator().cfl_length();
+                        *dt /= &gravity_speed;
+                    } else {
+                        dt.clone_from(remaining);
+                    }
+                } else {
                     return Err(SimulationError::NoWaveSpeed {
                         time: self.time.to_string(),
+                        speed: speed.to_string(),
                     });
                 }
-                // Δt = min(CFL δ / λ, t_end − t)
-                dt.clone_from(&self.cfl);
-                *dt *= self.model.operator().cfl_length();
-                *dt /= speed;
                 if *remaining < *dt {
                     dt.clone_from(remaining);
                 }
