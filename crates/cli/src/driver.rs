@@ -75,6 +75,8 @@ pub struct DriveReport {
     pub snapshots: Vec<(u64, String)>,
     /// Rows of the series.
     pub series: Vec<Vec<String>>,
+    /// Seconds spent in the time steps alone (no side outputs, progress bar or checks).
+    pub step_seconds: f64,
 }
 
 fn state_of<T: Real, O: SpatialOperator<T>>(
@@ -167,6 +169,7 @@ pub fn drive<T: Real, O: SpatialOperator<T>>(
     let mut report = DriveReport {
         snapshots: previous.map(|p| p.snapshots.clone()).unwrap_or_default(),
         series: previous.map(|p| p.series.clone()).unwrap_or_default(),
+        step_seconds: 0.0,
     };
     let tolerance = steady_tolerance.map(T::from_f64_rounded);
     let bar = progress_bar(plan, sim.time().as_f64(), t_end.as_f64());
@@ -197,7 +200,10 @@ pub fn drive<T: Real, O: SpatialOperator<T>>(
                 target = mark.clone();
             }
         }
-        if let Err(error) = sim.step(&target) {
+        let step_clock = Instant::now();
+        let stepped = sim.advance(&target);
+        report.step_seconds += step_clock.elapsed().as_secs_f64();
+        if let Err(error) = stepped {
             if plan.dir.is_some() {
                 let path = dir.join("last_good_state.csv");
                 write_atomically(

@@ -136,7 +136,7 @@ struct RunArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
-    /// Threads for the SPH pair loop; the results are the same bits for any number.
+    /// Threads of the run (the SPH pair loop and, from 32768 particles, the state update; nothing else runs on more); the results are the same bits for any number.
     #[arg(long, default_value_t = 1)]
     threads: usize,
     /// Pairs from which the pair loop runs in parallel.
@@ -453,9 +453,9 @@ fn finish_run(
     let s = &outcome.summary;
     let norm = |v: Option<f64>| v.map_or("n/a".to_owned(), |v| format!("{v:.3e}"));
     println!(
-        "{} {} {} ({} bits): {} steps to t = {} in {:.2} s; max|u| = {:.3e}, max|H - H(0)| = {:.3e}, \
+        "{} {} {} ({} bits): {} steps to t = {} in {:.2} s ({:.2} s in the steps, {} thread(s)); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, \
          discharge L2 = {}, Linf = {}, steady residual {:.2e}; wrote {}",
-        s.case, s.scheme, s.precision, s.precision_bits, s.steps, s.t_end, s.wall_seconds, s.max_abs_u,
+        s.case, s.scheme, s.precision, s.precision_bits, s.steps, s.t_end, s.wall_seconds, s.loop_seconds, s.threads, s.max_abs_u,
         s.max_abs_free_surface_deviation, norm(s.discharge_l2), norm(s.discharge_linf), s.steady_residual, out.display()
     );
     Ok(())

@@ -296,8 +296,16 @@ pub struct Summary {
     pub steps: u64,
     /// End time.
     pub t_end: f64,
-    /// Wall-clock seconds of the time loop.
+    /// Wall-clock seconds of the whole run: the particles, pairs and weights, the initial
+    /// state, the time loop with its side outputs (snapshots, series, checkpoints) and the
+    /// final diagnostics; not the writing of `solution.csv` and this file.
     pub wall_seconds: f64,
+    /// Wall-clock seconds of the time steps alone, without the side outputs, the progress
+    /// bar and the set-up: the figure to compare between runs.
+    pub loop_seconds: f64,
+    /// Threads the run used (`--threads`: the pair loop of `sph` and the state update of
+    /// runs with 32768 particles or more run in parallel; the others on one).
+    pub threads: usize,
     /// max_i |u_i| at t_end.
     pub max_abs_u: f64,
     /// max_i |H_i − H_i(0)| at t_end.
@@ -486,7 +494,10 @@ fn end_time<T: Real>(options: &RunOptions, case_end: Option<T>) -> Result<T, Cli
 }
 
 /// Runs the model: [`finish`].
-struct RunJob;
+struct RunJob {
+    /// When the run started (before the particles were built), for `wall_seconds`.
+    started: Instant,
+}
 
 impl<T: Real> ModelJob<T> for RunJob {
     type Output = Outcome;
@@ -496,7 +507,7 @@ impl<T: Real> ModelJob<T> for RunJob {
         model: ShallowWater<T, O>,
         prepared: Prepared<T>,
     ) -> Result<Outcome, CliError> {
-        finish(options, model, prepared)
+        finish(options, model, prepared, self.started)
     }
 }
 
@@ -533,7 +544,8 @@ pub fn simulate_in<T: Real, F: NumericalFlux>(
     options: &RunOptions,
     flux: F,
 ) -> Result<Outcome, CliError> {
-    build_model::<T, F, _>(options, flux, RunJob)
+    let started = Instant::now();
+    build_model::<T, F, _>(options, flux, RunJob { started })
 }
 
 /// Runs a built model to the end time and measures it against the exact solution, if any.
@@ -541,6 +553,7 @@ fn finish<T: Real, O: SpatialOperator<T>>(
     options: &RunOptions,
     model: ShallowWater<T, O>,
     prepared: Prepared<T>,
+    started: Instant,
 ) -> Result<Outcome, CliError> {
     let cfl: T = parse_at("cfl", &options.cfl)?;
     let t_end: T = end_time(options, prepared.t_end)?;
@@ -603,7 +616,6 @@ fn finish<T: Real, O: SpatialOperator<T>>(
         T::parse_decimal(&momentum0).unwrap_or(initial.momentum),
     );
     let header = serde_json::to_value(options.record()).expect("serializable");
-    let clock = Instant::now();
     let report = drive(
         &mut sim,
         &t_end,
@@ -614,7 +626,6 @@ fn finish<T: Real, O: SpatialOperator<T>>(
         &momentum0,
         options.resume.as_ref(),
     )?;
-    let wall_seconds = clock.elapsed().as_secs_f64();
     let last = sim.diagnostics();
     let (_, steady_residual) = sim.residual();
 
@@ -656,6 +667,7 @@ fn finish<T: Real, O: SpatialOperator<T>>(
         profile.q_exact.push(q_ex.as_f64());
         profile.h_error.push(dh.as_f64());
     }
+    let wall_seconds = started.elapsed().as_secs_f64();
     let measured = |v: T| exact.as_ref().map(|_| v.as_f64());
     let decimal = |text: &str| f64::parse_decimal(text).unwrap_or(f64::NAN);
     let summary = Summary {
@@ -672,6 +684,8 @@ fn finish<T: Real, O: SpatialOperator<T>>(
         steps: sim.steps(),
         t_end: sim.time().as_f64(),
         wall_seconds,
+        loop_seconds: report.step_seconds,
+        threads: rayon::current_num_threads(),
         max_abs_u: last.max_abs_velocity.as_f64(),
         max_abs_free_surface_deviation: last.max_free_surface_deviation.as_f64(),
         mass_initial: mass0_t.as_f64(),
@@ -717,28 +731,24 @@ pub fn simulate(options: &RunOptions) -> Result<Outcome, CliError> {
             wbsph::riemann::with_flux!(options.flux, f => simulate_in::<T, _>(options, f))
         })
     };
-    let result = if options.threads > 1 {
-        // Worker threads get the run's MPFR precision when they start.
-        let bits = match options.precision {
-            Precision::Mp(bits) => Some(bits),
-            _ => None,
-        };
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(options.threads)
-            .start_handler(move |_| {
-                if let Some(bits) = bits {
-                    wbsph::real::set_thread_precision(bits).expect("validated precision");
-                }
-            })
-            .build()
-            .map_err(|e| {
-                CliError::option("threads", &options.threads.to_string(), &e.to_string())
-            })?;
-        pool.install(run)
-    } else {
-        run()
+    // The run goes in a pool of exactly `--threads` threads (one included), so that no part
+    // of it (the state update of large runs) spreads over rayon's global pool unasked, and
+    // `threads` in the summary is what it used. Workers get the run's MPFR precision when
+    // they start.
+    let bits = match options.precision {
+        Precision::Mp(bits) => Some(bits),
+        _ => None,
     };
-    in_file(options, result)
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .start_handler(move |_| {
+            if let Some(bits) = bits {
+                wbsph::real::set_thread_precision(bits).expect("validated precision");
+            }
+        })
+        .build()
+        .map_err(|e| CliError::option("threads", &options.threads.to_string(), &e.to_string()))?;
+    in_file(options, pool.install(run))
 }
 
 /// Errors of a case-file run name the file (model errors name the field, index and value).

@@ -44,6 +44,8 @@ fn run_writes_solution_and_summary() {
         "steps",
         "t_end",
         "wall_seconds",
+        "loop_seconds",
+        "threads",
         "max_abs_u",
         "max_abs_free_surface_deviation",
         "mass_initial",
@@ -56,6 +58,10 @@ fn run_writes_solution_and_summary() {
     assert_eq!(s["case"], "lake-at-rest");
     assert_eq!(s["precision_bits"], 53);
     assert_eq!(s["t_end"], 2.0);
+    // The time steps are part of the whole run, and the run used the one thread asked for.
+    let (wall, steps) = (s["wall_seconds"].as_f64().unwrap(), s["loop_seconds"].as_f64().unwrap());
+    assert!(0.0 < steps && steps <= wall, "loop {steps} s, wall {wall} s");
+    assert_eq!(s["threads"], 1);
     assert!(s["max_abs_u"].as_f64().unwrap() < 1e-13);
     assert!(!dir.read_dir().unwrap().any(|e| e
         .unwrap()

@@ -201,7 +201,8 @@ fn a_blow_up_stops_with_the_last_good_state() {
 /// `--threads 2` and `--threads 3` run the SPH evaluation (blocks of 2048 particles) and,
 /// from 32 768 particles, the update in parallel, and write the same files, byte for byte,
 /// as one thread: in f64 with 40 000 particles (20 blocks, parallel update) and at 113
-/// bits with 5 000 (3 blocks). Reproducibility for precision studies.
+/// bits with 5 000 (3 blocks). Reproducibility for precision studies. The summary records
+/// the threads used.
 #[test]
 fn threads_do_not_change_the_results() {
     for (precision, particles) in [("f64", "40000"), ("mp113", "5000")] {
@@ -225,6 +226,9 @@ fn threads_do_not_change_the_results() {
             let (ok, err) = wbsph(&[&common[..], &args].concat());
             assert!(ok, "{err}");
             solutions.push(std::fs::read(out.join("solution.csv")).unwrap());
+            let summary: serde_json::Value =
+                serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+            assert_eq!(summary["threads"].to_string(), threads, "threads recorded");
         }
         assert!(
             solutions[0] == solutions[1] && solutions[0] == solutions[2],
