@@ -37,3 +37,8 @@ pub use workspace::{FvError, FvWorkspace};
 
 #[cfg(test)]
 mod tests;
+
+// The README's examples are compiled and run as doctests, so they cannot rot.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

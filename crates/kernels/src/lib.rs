@@ -98,3 +98,8 @@ pub(crate) fn one_minus_half_q_pow<T: Real>(q: &T, n: u32) -> T {
 
 #[cfg(test)]
 mod tests;
+
+// The README's examples are compiled and run as doctests, so they cannot rot.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -265,3 +265,8 @@ pub trait Real:
 
 #[cfg(test)]
 mod tests;
+
+// The README's examples are compiled and run as doctests, so they cannot rot.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -262,3 +262,8 @@ pub(crate) fn central_minus_dissipation<T: Real>(
 
 #[cfg(test)]
 mod tests;
+
+// The README's examples are compiled and run as doctests, so they cannot rot.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

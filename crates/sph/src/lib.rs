@@ -102,3 +102,8 @@ pub use weights::{correct_weights, residuals, row_sums, Correction, WeightError,
 
 #[cfg(test)]
 mod tests;
+
+// The README's examples are compiled and run as doctests, so they cannot rot.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

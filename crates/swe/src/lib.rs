@@ -56,3 +56,8 @@ mod tests;
 
 #[cfg(test)]
 mod exact_tests;
+
+// The README's examples are compiled and run as doctests, so they cannot rot.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
