@@ -326,8 +326,12 @@ fn progress_bar(plan: &OutputPlan, t0: f64, t_end: f64) -> Option<indicatif::Pro
 /// Reads `DIR/checkpoint.json`: the run's options and its saved state.
 pub fn read_checkpoint(dir: &Path) -> Result<(serde_json::Value, SavedState), CliError> {
     let path = dir.join("checkpoint.json");
-    let bytes = std::fs::read(&path)
-        .map_err(|e| CliError::Case(format!("{}: cannot read: {e}", path.display())))?;
+    let bytes = std::fs::read(&path).map_err(|e| {
+        CliError::Case(format!(
+            "{}: cannot read: {e}. `wbsph resume DIR` continues a run whose DIR has a checkpoint: one is written by `wbsph run ... --out DIR --checkpoint-every T`, and when a run is interrupted (Ctrl-C)",
+            path.display()
+        ))
+    })?;
     let document: serde_json::Value = serde_json::from_slice(&bytes)
         .map_err(|e| CliError::Case(format!("{}: not a checkpoint: {e}", path.display())))?;
     if document["version"] != 1 {

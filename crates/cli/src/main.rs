@@ -277,7 +277,7 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
         .transpose()
     }
     let defaults = simulate::RunOptions::paper(PaperCase::LakeAtRest);
-    Ok(simulate::RunOptions {
+    let options = simulate::RunOptions {
         scheme: args
             .scheme
             .or(parse("scheme", from_file("scheme"))?)
@@ -346,7 +346,25 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
         },
         resume: None,
         case,
-    })
+    };
+    // A kernel option given to a finite-volume scheme would be ignored: say so instead.
+    if !options.scheme.is_particle() {
+        let ignored = [
+            ("kernel", args.kernel.map(|k| k.to_string())),
+            ("smoothing-ratio", args.smoothing_ratio.clone()),
+        ];
+        if let Some((option, Some(value))) = ignored.into_iter().find(|(_, v)| v.is_some()) {
+            return Err(error::CliError::option(
+                option,
+                &value,
+                &format!(
+                    "applies to the particle schemes, not to {} (finite volumes have no kernel); drop it, or pick a particle scheme (sph, sph-hu, sph-fwb, sph-hr)",
+                    options.scheme
+                ),
+            ));
+        }
+    }
+    Ok(options)
 }
 
 fn check_command(args: RunArgs) -> Result<(), error::CliError> {
@@ -383,10 +401,6 @@ fn resume_command(args: ResumeArgs) -> Result<(), error::CliError> {
         &record.scheme,
         "--precision",
         &record.precision,
-        "--kernel",
-        &record.kernel,
-        "--smoothing-ratio",
-        &record.smoothing_ratio,
         "--flux",
         &record.flux,
         "--cfl",
@@ -397,6 +411,18 @@ fn resume_command(args: ResumeArgs) -> Result<(), error::CliError> {
     .into_iter()
     .map(str::to_owned)
     .collect();
+    if record
+        .scheme
+        .parse::<scheme::Scheme>()
+        .map_or(true, |s| s.is_particle())
+    {
+        words.extend([
+            "--kernel".to_owned(),
+            record.kernel.clone(),
+            "--smoothing-ratio".to_owned(),
+            record.smoothing_ratio.clone(),
+        ]);
+    }
     if let Some(n) = record.particles {
         words.extend(["--particles".to_owned(), n.to_string()]);
     }

@@ -255,6 +255,13 @@ impl RunOptions {
                 "at least 1 thread is needed",
             ));
         }
+        if self.plan.series_every == Some(0) {
+            return Err(CliError::option(
+                "series-every",
+                "0",
+                "must be at least 1 (a row every K steps)",
+            ));
+        }
         if let Some(n) = self.particles {
             if n < 2 {
                 return Err(CliError::option(
@@ -263,8 +270,52 @@ impl RunOptions {
                     "at least 2 particles are needed",
                 ));
             }
+            if n > u32::MAX as usize {
+                return Err(CliError::option(
+                    "particles",
+                    &n.to_string(),
+                    &format!("at most {} (the pair loop's 32-bit indices)", u32::MAX),
+                ));
+            }
+            if let Some(reason) = self.too_large_for_memory(n) {
+                return Err(CliError::option("particles", &n.to_string(), &reason));
+            }
         }
         Ok(())
+    }
+
+    /// Why `n` particles cannot fit in this machine's memory, if they cannot: a run holds
+    /// at least 12 values per particle (x, ω, z, h, q, the next h and q, the rates dh and
+    /// dq, H(0), −z and a pair weight), so it needs at least 12 n times a value's size; an
+    /// allocation that large would abort the process instead of giving an error. `None`
+    /// where the memory cannot be read (not Linux).
+    fn too_large_for_memory(&self, n: usize) -> Option<String> {
+        let meminfo = std::fs::read_to_string("/proc/meminfo").ok()?;
+        let total_kib: f64 = meminfo
+            .lines()
+            .find_map(|l| l.strip_prefix("MemTotal:"))?
+            .trim()
+            .trim_end_matches("kB")
+            .trim()
+            .parse()
+            .ok()?;
+        let value_bytes = match self.precision {
+            Precision::F32 => 4.0,
+            Precision::F64 => 8.0,
+            // An MPFR value: its 32-byte header and its limbs.
+            Precision::Mp(bits) => 32.0 + 8.0 * f64::from(bits.div_ceil(64)),
+        };
+        let needed = 12.0 * n as f64 * value_bytes;
+        let total = total_kib * 1024.0;
+        (needed > total).then(|| {
+            format!(
+                "a run needs at least {:.1} GiB ({} values of {} bytes per particle), and this machine has {:.1} GiB",
+                needed / f64::from(1u32 << 30),
+                12,
+                value_bytes,
+                total / f64::from(1u32 << 30)
+            )
+        })
     }
 }
 
@@ -404,6 +455,29 @@ trait ModelJob<T: Real> {
     ) -> Result<Self::Output, CliError>;
 }
 
+/// A kernel support too short for some particle is the `--smoothing-ratio` option's fault
+/// when the case is built in (a case file's error names the file and its `smoothing_ratio`).
+fn smoothing_option(options: &RunOptions, error: ModelError) -> CliError {
+    match (&options.case, error) {
+        (
+            CaseSource::Paper(_),
+            ModelError::SmoothingTooShort {
+                ratio,
+                index,
+                x,
+                reach,
+                gap,
+                smallest,
+            },
+        ) => CliError::option(
+                "smoothing-ratio",
+                &ratio,
+                &format!("too small: particle {index} at x = {x} has no neighbour within the kernel support κℓ = {reach}. Give --smoothing-ratio above {smallest}: κℓ must exceed {gap}, the widest gap between a particle and its nearest neighbour"),
+        ),
+        (_, error) => error.into(),
+    }
+}
+
 /// Prepares the case and builds the model of `options` in `T` with `flux`, on the chosen
 /// scheme, then hands it to `job`: `wbsph run` and `wbsph check` build alike.
 fn build_model<T: Real, F: NumericalFlux, J: ModelJob<T>>(
@@ -431,38 +505,46 @@ fn build_model<T: Real, F: NumericalFlux, J: ModelJob<T>>(
     let kernel = &options.kernel;
     match options.scheme {
         Scheme::Sph => {
-            let model = spec.build_pairwise(bottom, kernel, |cloud, pairs, g| {
-                let op = HybridSph::with_pairs(cloud, pairs, flux, g)?;
-                Ok(if options.threads > 1 {
-                    op.parallel_above(options.parallel_min_pairs)
-                } else {
-                    op
+            let model = spec
+                .build_pairwise(bottom, kernel, |cloud, pairs, g| {
+                    let op = HybridSph::with_pairs(cloud, pairs, flux, g)?;
+                    Ok(if options.threads > 1 {
+                        op.parallel_above(options.parallel_min_pairs)
+                    } else {
+                        op
+                    })
                 })
-            })?;
+                .map_err(|e| smoothing_option(options, e))?;
             job.with(options, model, prepared)
         }
         Scheme::SphHu => {
-            let model = spec.build_pairwise(bottom, kernel, |cloud, pairs, g| {
-                Ok(SphHu::with_pairs(cloud, pairs, flux, g)?)
-            })?;
+            let model = spec
+                .build_pairwise(bottom, kernel, |cloud, pairs, g| {
+                    Ok(SphHu::with_pairs(cloud, pairs, flux, g)?)
+                })
+                .map_err(|e| smoothing_option(options, e))?;
             job.with(options, model, prepared)
         }
         Scheme::SphFwb => {
-            let model = spec.build_pairwise(bottom, kernel, |cloud, pairs, g| {
-                Ok(SphFwb::with_pairs(
-                    cloud,
-                    pairs,
-                    flux,
-                    g,
-                    FwbParameters::default(),
-                )?)
-            })?;
+            let model = spec
+                .build_pairwise(bottom, kernel, |cloud, pairs, g| {
+                    Ok(SphFwb::with_pairs(
+                        cloud,
+                        pairs,
+                        flux,
+                        g,
+                        FwbParameters::default(),
+                    )?)
+                })
+                .map_err(|e| smoothing_option(options, e))?;
             job.with(options, model, prepared)
         }
         Scheme::SphHr => {
-            let model = spec.build_pairwise(bottom, kernel, |cloud, pairs, g| {
-                Ok(SphHr::with_pairs(cloud, pairs, flux, g)?)
-            })?;
+            let model = spec
+                .build_pairwise(bottom, kernel, |cloud, pairs, g| {
+                    Ok(SphHr::with_pairs(cloud, pairs, flux, g)?)
+                })
+                .map_err(|e| smoothing_option(options, e))?;
             job.with(options, model, prepared)
         }
         Scheme::Hr => {

@@ -59,8 +59,14 @@ fn run_writes_solution_and_summary() {
     assert_eq!(s["precision_bits"], 53);
     assert_eq!(s["t_end"], 2.0);
     // The time steps are part of the whole run, and the run used the one thread asked for.
-    let (wall, steps) = (s["wall_seconds"].as_f64().unwrap(), s["loop_seconds"].as_f64().unwrap());
-    assert!(0.0 < steps && steps <= wall, "loop {steps} s, wall {wall} s");
+    let (wall, steps) = (
+        s["wall_seconds"].as_f64().unwrap(),
+        s["loop_seconds"].as_f64().unwrap(),
+    );
+    assert!(
+        0.0 < steps && steps <= wall,
+        "loop {steps} s, wall {wall} s"
+    );
     assert_eq!(s["threads"], 1);
     assert!(s["max_abs_u"].as_f64().unwrap() < 1e-13);
     assert!(!dir.read_dir().unwrap().any(|e| e
@@ -131,7 +137,22 @@ fn bad_options_are_clear_errors() {
         (&["--cfl", "abc"], "--cfl = `abc`"),
         (&["--t-end", "-1"], "--t-end = `-1`"),
         (&["--smoothing-ratio", "nan"], "--smoothing-ratio = `nan`"),
+        (
+            &["--smoothing-ratio", "0.2"],
+            "--smoothing-ratio = `0.2`: too small",
+        ),
+        (
+            &["--smoothing-ratio", "0.5"],
+            "Give --smoothing-ratio above 0.5:",
+        ),
         (&["--particles", "1"], "--particles = `1`"),
+        (&["--particles", "5000000000"], "at most 4294967295"),
+        (&["--series-every", "0"], "--series-every = `0`"),
+        (
+            &["--scheme", "hr", "--kernel", "quintic"],
+            "--kernel = `quintic`: applies to the particle schemes",
+        ),
+        (&["--scheme", "hu", "--smoothing-ratio", "2"], "not to hu"),
         (&["--precision", "mp10"], "24..=4096"),
         (&["--precision", "mp5000"], "24..=4096"),
         (&["--precision", "f16"], "f16"),

@@ -17,7 +17,7 @@ pub enum ModelError {
     #[error("weights: {0}")]
     Weights(#[from] WeightError),
     /// Jitter asked of particles that are given explicitly.
-    #[error("jitter applies to uniform particle counts, not to given particle sets")]
+    #[error("jitter applies to uniform particle counts, not to given particle sets: perturb the positions of the set itself, or lay out uniform particles")]
     JitterGiven,
     /// Another space discretization rejected the cloud (see its own error type).
     #[error("scheme: {0}")]
@@ -53,7 +53,7 @@ pub enum ModelError {
         right: String,
     },
     /// The kernel support reaches across the whole domain.
-    #[error("the kernel support {reach} is not shorter than the domain length {length}")]
+    #[error("the kernel support κℓ = {reach} is not shorter than the domain length {length}: use more particles or a smaller smoothing ratio ℓ/Δx")]
     DomainTooShort {
         /// b − a.
         length: String,
@@ -121,6 +121,23 @@ pub enum ModelError {
     /// Smoothing length not positive.
     #[error("smoothing length ratio {0} must be positive and finite")]
     SmoothingRatio(String),
+    /// The kernel support is too short for a particle to have a neighbour.
+    #[error("the smoothing length ratio ℓ/Δx = {ratio} is too small: particle {index} at x = {x} has no neighbour within the kernel support κℓ = {reach}. Use a ratio above {smallest}: κℓ must exceed {gap}, the widest gap between a particle and its nearest neighbour")]
+    SmoothingTooShort {
+        /// ℓ/Δx given.
+        ratio: String,
+        /// The first real particle without a neighbour (0-based among the real ones).
+        index: usize,
+        /// Its position.
+        x: String,
+        /// κℓ.
+        reach: String,
+        /// The widest nearest-neighbour gap D.
+        gap: String,
+        /// D/(κ Δx) rounded up to four decimals: every ratio above it gives each particle a
+        /// neighbour.
+        smallest: String,
+    },
 }
 
 /// A run that could not go on.
@@ -147,7 +164,9 @@ pub enum SimulationError {
     /// No wave speed is positive (zero, or not a number) on a scheme that does not take dry
     /// states: no CFL time step exists. (Dry-capable schemes step through still, dry
     /// domains: see [`Simulation::advance`](crate::Simulation::advance).)
-    #[error("no wave moves at t = {time} (largest wave speed {speed}): the CFL time step is undefined")]
+    #[error(
+        "no wave moves at t = {time} (largest wave speed {speed}): the CFL time step is undefined"
+    )]
     NoWaveSpeed {
         /// Current time.
         time: String,

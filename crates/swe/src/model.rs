@@ -111,10 +111,76 @@ impl<T: Real> ModelSpec<T> {
         ell: &T,
     ) -> Result<Vec<Pair<T>>, ModelError> {
         let mut pairs = build_pairs(cloud, kernel, ell);
+        self.check_neighbours(cloud, &pairs, kernel, ell)?;
         if self.weights == WeightKind::Corrected {
             correct_weights(cloud, &mut pairs)?;
         }
         Ok(pairs)
+    }
+
+    /// Every real particle of `cloud` must be in a pair, or it would never evolve. If one is
+    /// not, the error names it and the smallest ratio ℓ/Δx that gives every particle a
+    /// neighbour: κℓ must exceed the widest gap D between a particle and its nearest
+    /// neighbour (ghost images included: 2 (x_0 − a) at a mirrored end, the wrap-around gap
+    /// at a periodic one), so ℓ/Δx > D/(κ Δx) with Δx = (b − a)/N.
+    fn check_neighbours<K: Kernel>(
+        &self,
+        cloud: &Cloud<T>,
+        pairs: &[Pair<T>],
+        kernel: &K,
+        ell: &T,
+    ) -> Result<(), ModelError> {
+        let real = cloud.real();
+        let mut paired = vec![false; real.len()];
+        for pair in pairs {
+            for k in [pair.left, pair.right] {
+                if real.contains(&k) {
+                    paired[k - real.start] = true;
+                }
+            }
+        }
+        let Some(lonely) = paired.iter().position(|p| !p) else {
+            return Ok(());
+        };
+        let x = &cloud.positions()[real.clone()];
+        let n = x.len();
+        let length = self.b.clone() - &self.a;
+        let periodic = matches!(self.left, Boundary::Periodic);
+        let wrap = || x[0].clone() - &self.a + (self.b.clone() - &x[n - 1]);
+        let two = T::from_int(2);
+        let mut widest = T::zero();
+        for i in 0..n {
+            let left_gap = if i > 0 {
+                x[i].clone() - &x[i - 1]
+            } else if periodic {
+                wrap()
+            } else {
+                (x[0].clone() - &self.a) * &two
+            };
+            let right_gap = if i + 1 < n {
+                x[i + 1].clone() - &x[i]
+            } else if periodic {
+                wrap()
+            } else {
+                (self.b.clone() - &x[n - 1]) * &two
+            };
+            let nearest = left_gap.min(right_gap);
+            if nearest > widest {
+                widest = nearest;
+            }
+        }
+        let spacing = length / T::from_int(n as i64);
+        let smallest = widest.clone() / (kernel.support::<T>() * &spacing);
+        Err(ModelError::SmoothingTooShort {
+            ratio: self.smoothing_ratio.to_string(),
+            index: lonely,
+            x: x[lonely].to_string(),
+            reach: (kernel.support::<T>() * ell).to_string(),
+            gap: widest.to_string(),
+            // Rounded up to four decimals, so that every ratio above the figure works, but not
+            // for the round-off in the gaps (0.5 on uniform particles, not 0.5001).
+            smallest: ((smallest.as_f64() * (1e4 - 1e-6)).ceil() / 1e4).to_string(),
+        })
     }
 
     /// Builds a model on an SPH pair operator: ghosts fill κℓ, the pairs are built with the

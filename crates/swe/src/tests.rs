@@ -402,6 +402,62 @@ fn bad_input_is_reported_with_field_and_value() {
     assert!(matches!(e, ModelError::DomainTooShort { .. }), "{e}");
 }
 
+/// A smoothing ratio too small for some particle to have a neighbour names the particle and
+/// the smallest ratio that works, and that ratio is right: just above it every particle has a
+/// neighbour, just below it one has none. Uniform particles with walls (the gap is Δx, so
+/// 1/κ: ½ for the cubic spline, ⅓ for the quintic), periodic ends, and jittered particles.
+#[test]
+fn a_short_kernel_support_names_the_smallest_ratio_that_works() {
+    let smallest = |spec: &ModelSpec<f64>, kernel: KernelKind| -> f64 {
+        match spec.build(&Topography::Flat(0.0), &kernel, HllDavis) {
+            Err(ModelError::SmoothingTooShort { smallest, .. }) => smallest.parse().unwrap(),
+            Err(e) => panic!("{e}"),
+            Ok(_) => panic!("built"),
+        }
+    };
+    let builds = |spec: ModelSpec<f64>, kernel: KernelKind, ratio: f64| {
+        spec.with_smoothing_ratio(ratio)
+            .build(&Topography::Flat(0.0), &kernel, HllDavis)
+            .is_ok()
+    };
+    let uniform = ModelSpec::uniform(0.0, 1.0, 40).with_smoothing_ratio(0.2);
+    assert_eq!(smallest(&uniform, KernelKind::Cubic), 0.5);
+    assert_eq!(smallest(&uniform, KernelKind::Quintic), 0.3334);
+    let e = uniform
+        .build(&Topography::Flat(0.0), &KernelKind::Cubic, HllDavis)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("ℓ/Δx = 0.2")
+            && e.contains("particle 0 at x = 0.0125")
+            && e.contains("above 0.5"),
+        "{e}"
+    );
+    let periodic = uniform
+        .clone()
+        .with_boundaries(Boundary::Periodic, Boundary::Periodic);
+    assert_eq!(smallest(&periodic, KernelKind::Cubic), 0.5);
+    assert!(builds(periodic, KernelKind::Cubic, 0.5001));
+    for seed in 0..8 {
+        let jittered = ModelSpec::uniform(0.0, 1.0, 40)
+            .with_jitter(0.4, seed, wbsph_sph::VolumeKind::Voronoi)
+            .with_smoothing_ratio(0.3);
+        let ratio = smallest(&jittered, KernelKind::Cubic);
+        assert!(
+            ratio > 0.5,
+            "seed {seed}: a jittered gap is wider than Δx: {ratio}"
+        );
+        assert!(
+            builds(jittered.clone(), KernelKind::Cubic, ratio + 1e-4),
+            "seed {seed}"
+        );
+        assert!(
+            !builds(jittered, KernelKind::Cubic, ratio - 1e-3),
+            "seed {seed}"
+        );
+    }
+}
+
 /// Two streams moving apart at 10 m/s: Roe's linearized solver is not positively
 /// conservative (Einfeldt, Munz, Roe & Sjögreen, JCP 92, 1991) and the depth between them
 /// goes negative within a few steps; HLL, which is, survives the same problem. The step that
