@@ -58,7 +58,9 @@ pub enum WeightError {
     /// e.g. an end particle without ghosts has neighbours on one side only).
     #[error(
         "corrected weights: Newton did not converge in {iterations} iterations \
-         (largest relative row sum {residual} at particle {particle})"
+         (largest relative row sum {residual} at particle {particle}): zero row sums with the \
+         signs of W' need neighbours on both sides of every particle; give ghosts (boundaries), \
+         or a larger smoothing ratio, or less jitter"
     )]
     NotConverged {
         /// Iterations done.
