@@ -1,6 +1,7 @@
-//! Dry land (issue 13): the schemes that take dry particles, `hr` (finite volumes) and
-//! `sph-hr` (pairwise hydrostatic reconstruction), on shorelines, dry beds and emerged
-//! topography, in f64 and at 113 bits; the others refuse dry particles by name.
+//! Dry land (issue 13): the schemes that take dry particles, `hr` and `hr2` (finite volumes,
+//! first and second order) and `sph-hr` (pairwise hydrostatic reconstruction), on
+//! shorelines, dry beds and emerged topography, in f64 and at 113 bits; the others refuse
+//! dry particles by name.
 //!
 //! Bounds and their reasons:
 //! - lake at rest with an emerged bump for 100 s: the issue's 1e-13 (f64) and 1e-30 (113
@@ -13,26 +14,32 @@
 //!   few ε, weighted by Δt Σ_j a_ij/ω_i ≤ 2 Δt/δ; measured ≤ 20 ε);
 //! - Ritter at 200 particles: h L1 ≤ 1.1 × Clawpack's 6.6e-2 (the issue's bound; measured
 //!   6.2e-2 for both schemes);
-//! - Thacker after one period at 200 particles: h L1 ≤ 3.6e-2, the measured 3.41e-2 with 5 %
-//!   slack, and the shorelines (depths above 1e-2) within 8 particle spacings of the exact ones
-//!   at every step (measured 6.3): regression bounds, not the issue's 1.38e-2 (2 × Clawpack)
-//!   and two spacings, which this first-order hydrostatic reconstruction does not reach
-//!   (README, "Dry land": a phase lag, and a film left on the banks).
+//! - Thacker after one period at 200 particles, first order (hr, sph-hr): h L1 ≤ 3.6e-2, the
+//!   measured 3.41e-2 with 5 % slack, and the shorelines (depths above 1e-2) within 8 particle
+//!   spacings of the exact ones at every step (measured 6.3): regression bounds, not the
+//!   issue's 1.38e-2 (2 × Clawpack) and two spacings, which the first-order hydrostatic
+//!   reconstruction does not reach (README, "Dry land": a phase lag, and a film left on the
+//!   banks);
+//! - Thacker with hr2 and SSP-RK2: the issue's h L1 ≤ 1.38e-2 (measured 2.37e-3) and two
+//!   spacings counting depths above 1e-3 (measured 1.82); above 1e-6, ≤ 5.5 (measured 5.20).
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRng, TestRunner};
-use wbsph::fv::HydrostaticReconstruction;
+use wbsph::fv::{HydrostaticReconstruction, HydrostaticReconstruction2};
 use wbsph::prelude::*;
 use wbsph::riemann::{Roe, Rusanov};
 use wbsph::sph::{SpatialOperator, SphHr, VolumeKind, WeightKind};
 use wbsph::swe::{ModelError, PaperCase, Topography};
 
-/// The two dry-capable schemes.
+/// The dry-capable schemes.
 #[derive(Debug, Clone, Copy)]
 enum DryScheme {
     Hr,
     SphHr,
+    Hr2,
 }
+
+const DRY_SCHEMES: [DryScheme; 3] = [DryScheme::Hr, DryScheme::SphHr, DryScheme::Hr2];
 
 /// Builds `spec` with `bottom` on `scheme` with `flux` and runs `job` on the model.
 fn with_dry_model<T: Real, F: NumericalFlux, R>(
@@ -50,6 +57,12 @@ fn with_dry_model<T: Real, F: NumericalFlux, R>(
         DryScheme::SphHr => job.run(spec.build_pairwise(bottom, &CubicSpline, |c, p, g| {
             Ok(SphHr::with_pairs(c, p, flux, g)?)
         })?),
+        DryScheme::Hr2 => {
+            job.run(spec.build_operator(bottom, &T::from_int(2), |cloud, _, g| {
+                HydrostaticReconstruction2::new(cloud, flux, g)
+                    .map_err(|e| ModelError::Scheme(e.to_string()))
+            })?)
+        }
     })
 }
 
@@ -98,7 +111,11 @@ impl<T: Real> DryJob<T> for RunTo<T> {
 /// on uniform particles and (sph-hr) on ±30 % jittered ones with corrected weights.
 fn emerged_lake_body<T: Real>(bound: f64) {
     let case = PaperCase::LakeEmerged;
-    let mut configurations = vec![(DryScheme::Hr, None), (DryScheme::SphHr, None)];
+    let mut configurations = vec![
+        (DryScheme::Hr, None),
+        (DryScheme::SphHr, None),
+        (DryScheme::Hr2, None),
+    ];
     configurations.push((DryScheme::SphHr, Some(7)));
     for (scheme, jitter) in configurations {
         let mut spec = case.spec::<T>(200);
@@ -159,67 +176,119 @@ fn depth_l1<T: Real>(case: PaperCase, x: &Particles<T>, z: &[T], h: &[T], t: &T)
     sum.as_f64()
 }
 
-/// Runs `case` on `scheme` at 200 particles, checking at every step that no depth is negative
-/// (the step refuses one), and returns (L1 depth error at the end, worst shoreline error
-/// in particle spacings, mass drift / ε).
-fn dry_case_errors(case: PaperCase, scheme: DryScheme) -> (f64, f64, f64) {
-    struct Job(PaperCase);
+/// What [`dry_case_errors`] measures.
+struct DryCaseErrors {
+    /// Σ ω |h − h_exact| at the end.
+    l1: f64,
+    /// Worst distance, in particle spacings over every step, between the outermost particles
+    /// with h > 1e-2 and the exact shorelines (Thacker only).
+    shore_1e2: f64,
+    /// The same with h > 1e-3.
+    shore_1e3: f64,
+    /// The same with h > 1e-6, Clawpack's dry tolerance.
+    shore_1e6: f64,
+    /// |mass − mass(0)| / mass(0) / ε at the end.
+    drift: f64,
+}
+
+/// Runs `case` on `scheme` at 200 particles with `integrator`, checking at every step that no
+/// depth is negative (the step refuses one).
+fn dry_case_errors(case: PaperCase, scheme: DryScheme, integrator: Integrator) -> DryCaseErrors {
+    struct Job(PaperCase, Integrator);
     impl DryJob<f64> for Job {
-        type Output = (f64, f64, f64);
-        fn run<O: SpatialOperator<f64>>(self, model: ShallowWater<f64, O>) -> (f64, f64, f64) {
+        type Output = DryCaseErrors;
+        fn run<O: SpatialOperator<f64>>(self, model: ShallowWater<f64, O>) -> DryCaseErrors {
             let case = self.0;
             let particles = model.particles().clone();
             let z = model.bottom().to_vec();
             let (h, q) = case.initial_state(particles.positions(), &z);
-            let mut sim = Simulation::new(model, h, Some(q), 0.5, Integrator::Euler).unwrap();
+            let mut sim = Simulation::new(model, h, Some(q), 0.5, self.1).unwrap();
             let mass0 = sim.diagnostics().mass;
             let exact = case.exact::<f64>(&9.81);
             let dx = 4.0 / particles.len() as f64;
-            let mut worst_shore = 0.0f64;
+            let mut worst = [0.0f64; 3];
             let t_end = case.end_time::<f64>();
             sim.run_until(&t_end, |s| {
                 if let wbsph::swe::ExactCase::Thacker(th) = &exact {
                     let (xl, xr) = th.shorelines(s.time());
                     let x = particles.positions();
-                    let wet: Vec<usize> = (0..x.len()).filter(|&i| s.depth()[i] > 1e-2).collect();
-                    let (a, b) = (x[wet[0]], x[*wet.last().unwrap()]);
-                    worst_shore = worst_shore.max((a - xl).abs().max((b - xr).abs()) / dx);
+                    for (k, tolerance) in [1e-2, 1e-3, 1e-6].into_iter().enumerate() {
+                        let wet: Vec<usize> =
+                            (0..x.len()).filter(|&i| s.depth()[i] > tolerance).collect();
+                        let (a, b) = (x[wet[0]], x[*wet.last().unwrap()]);
+                        worst[k] = worst[k].max((a - xl).abs().max((b - xr).abs()) / dx);
+                    }
                 }
                 Ok(())
             })
             .unwrap();
-            let l1 = depth_l1(case, &particles, &z, sim.depth(), sim.time());
-            let drift = (sim.diagnostics().mass - mass0).abs() / mass0 / f64::EPSILON;
-            (l1, worst_shore, drift)
+            DryCaseErrors {
+                l1: depth_l1(case, &particles, &z, sim.depth(), sim.time()),
+                shore_1e2: worst[0],
+                shore_1e3: worst[1],
+                shore_1e6: worst[2],
+                drift: (sim.diagnostics().mass - mass0).abs() / mass0 / f64::EPSILON,
+            }
         }
     }
     let spec = case.spec::<f64>(200);
     let bottom = spec.bottom_at_particles(&case.topography()).unwrap();
-    with_dry_model(scheme, &spec, bottom, HllDavis, Job(case)).unwrap()
+    with_dry_model(scheme, &spec, bottom, HllDavis, Job(case, integrator)).unwrap()
 }
 
 #[test]
 fn ritter_within_clawpack_and_conservative() {
-    for scheme in [DryScheme::Hr, DryScheme::SphHr] {
-        let (l1, _, drift) = dry_case_errors(PaperCase::Ritter, scheme);
-        println!("ritter {scheme:?}: L1 {l1:e}, mass drift {drift} ε");
-        assert!(l1 <= 1.1 * 6.6e-2, "{scheme:?}: L1 {l1:e}");
-        assert!(drift <= 64.0, "{scheme:?}: mass drift {drift} ε");
+    for scheme in DRY_SCHEMES {
+        let e = dry_case_errors(PaperCase::Ritter, scheme, Integrator::Euler);
+        println!("ritter {scheme:?}: L1 {:e}, mass drift {} ε", e.l1, e.drift);
+        assert!(e.l1 <= 1.1 * 6.6e-2, "{scheme:?}: L1 {:e}", e.l1);
+        assert!(e.drift <= 64.0, "{scheme:?}: mass drift {} ε", e.drift);
     }
 }
 
+/// The first-order schemes (explicit Euler, the paper's integrator): regression bounds.
 #[test]
-fn thacker_one_period() {
+fn thacker_one_period_first_order() {
     for scheme in [DryScheme::Hr, DryScheme::SphHr] {
-        let (l1, shore, drift) = dry_case_errors(PaperCase::Thacker, scheme);
-        println!("thacker {scheme:?}: L1 {l1:e}, shoreline {shore} spacings, mass {drift} ε");
-        assert!(l1 <= 3.6e-2, "{scheme:?}: L1 {l1:e}");
-        assert!(
-            shore <= 8.0,
-            "{scheme:?}: shoreline off by {shore} spacings"
+        let e = dry_case_errors(PaperCase::Thacker, scheme, Integrator::Euler);
+        println!(
+            "thacker {scheme:?}: L1 {:e}, shoreline {} / {} spacings, mass {} ε",
+            e.l1, e.shore_1e2, e.shore_1e6, e.drift
         );
-        assert!(drift <= 64.0, "{scheme:?}: mass drift {drift} ε");
+        assert!(e.l1 <= 3.6e-2, "{scheme:?}: L1 {:e}", e.l1);
+        assert!(
+            e.shore_1e2 <= 8.0,
+            "{scheme:?}: shoreline off by {} spacings",
+            e.shore_1e2
+        );
+        assert!(e.drift <= 64.0, "{scheme:?}: mass drift {} ε", e.drift);
     }
+}
+
+/// `hr2` with SSP-RK2 (second order in space and time): h L1 within the issue's 2 ×
+/// Clawpack's 6.9e-3 (measured 2.37e-3), and the shorelines within two particle spacings at
+/// every step counting depths above 1e-3 m (measured 1.82). Counting every depth above
+/// Clawpack's 1e-6 it is 5.20 spacings (films left on the receding banks): a regression bound
+/// with 5 % slack, not the issue's two.
+#[test]
+fn thacker_one_period_second_order() {
+    let e = dry_case_errors(PaperCase::Thacker, DryScheme::Hr2, Integrator::SspRk2);
+    println!(
+        "thacker hr2 ssp-rk2: L1 {:e}, shoreline {} / {} / {} spacings, mass {} ε",
+        e.l1, e.shore_1e2, e.shore_1e3, e.shore_1e6, e.drift
+    );
+    assert!(e.l1 <= 2.0 * 6.9e-3, "L1 {:e}", e.l1);
+    assert!(
+        e.shore_1e3 <= 2.0,
+        "shoreline off by {} spacings",
+        e.shore_1e3
+    );
+    assert!(
+        e.shore_1e6 <= 5.5,
+        "shoreline off by {} spacings",
+        e.shore_1e6
+    );
+    assert!(e.drift <= 64.0, "mass drift {} ε", e.drift);
 }
 
 /// One random configuration of the property tests: particles (uniform, or jittered with
@@ -378,7 +447,7 @@ fn property<T: Real>(cases: u32) {
     let mut runner = TestRunner::new_with_rng(config, rng);
     runner
         .run(&setups(), |s| {
-            for scheme in [DryScheme::Hr, DryScheme::SphHr] {
+            for scheme in DRY_SCHEMES {
                 for at_rest in [true, false] {
                     match s.flux {
                         0 => one_step::<T, _>(&s, scheme, HllDavis, at_rest)?,
@@ -418,7 +487,7 @@ fn dry_particles_are_refused_by_name() {
         "{err}"
     );
     let hr_roe = spec
-        .build_operator(bottom, &1.0, |cloud, _, g| {
+        .build_operator(bottom.clone(), &1.0, |cloud, _, g| {
             HydrostaticReconstruction::new(cloud, Roe, g)
                 .map_err(|e| ModelError::Scheme(e.to_string()))
         })
@@ -426,7 +495,21 @@ fn dry_particles_are_refused_by_name() {
     assert!(!hr_roe.operator().dry_states());
     let err = hr_roe.lake_at_rest_depth(&0.1).unwrap_err().to_string();
     assert!(
-        err.contains("Roe's flux is not positivity preserving"),
+        err.contains("scheme hr cannot take dry particles (its flux is not positivity preserving)")
+            && err.contains("hll, hll-einfeldt, rusanov or godunov"),
+        "{err}"
+    );
+    let hr2_roe = spec
+        .build_operator(bottom, &2.0, |cloud, _, g| {
+            HydrostaticReconstruction2::new(cloud, Roe, g)
+                .map_err(|e| ModelError::Scheme(e.to_string()))
+        })
+        .unwrap();
+    let err = hr2_roe.lake_at_rest_depth(&0.1).unwrap_err().to_string();
+    assert!(
+        err.contains(
+            "scheme hr2 cannot take dry particles (its flux is not positivity preserving)"
+        ),
         "{err}"
     );
 }
@@ -459,7 +542,7 @@ fn still_puddles<T: Real>() {
             .map(|z| (level.clone() - z).max(T::zero()))
             .collect();
         assert_eq!(h.iter().any(|h| *h > T::zero()), wet);
-        for scheme in [DryScheme::Hr, DryScheme::SphHr] {
+        for scheme in DRY_SCHEMES {
             let t_end = T::from_int(10);
             let job = RunTo {
                 h: h.clone(),

@@ -60,14 +60,15 @@ struct BenchArgs {
 #[derive(clap::Args)]
 struct RunArgs {
     /// A built-in case (lake-at-rest: Figure 1; g1, g2, g3: Goutal–Maurel, Table 1;
-    /// dam-break; with dry land, for hr and sph-hr: ritter, stoker, thacker, lake-emerged) or a
+    /// dam-break; with dry land, for hr, hr2 and sph-hr: ritter, stoker, thacker, lake-emerged) or a
     /// case file (`*.toml`, see data/cases/).
     case: String,
     /// Space discretization: sph (the paper's), hr (hydrostatic reconstruction), hu
     /// (hydrostatic upwind), sph-hu (SPH with a division-free pairwise source), sph-fwb
     /// (SPH with a pairwise hydrodynamic reconstruction: moving steady states), sph-hr (SPH
-    /// with a pairwise hydrostatic reconstruction: dry particles, shorelines; hr and sph-hr
-    /// are the schemes that take dry particles, positivity preserving for CFL ≤ ½)
+    /// with a pairwise hydrostatic reconstruction: dry particles, shorelines), hr2 (hr at
+    /// second order in space, MUSCL with minmod: use with --integrator ssp-rk2); hr, hr2 and
+    /// sph-hr are the schemes that take dry particles, positivity preserving for CFL ≤ ½
     /// [default: sph].
     #[arg(long)]
     scheme: Option<scheme::Scheme>,

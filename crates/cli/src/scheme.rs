@@ -19,28 +19,31 @@ pub enum Scheme {
     SphFwb,
     /// Hybrid SPH with a pairwise hydrostatic reconstruction: dry particles, shorelines.
     SphHr,
+    /// Hydrostatic reconstruction at second order in space (MUSCL, minmod), finite volumes.
+    Hr2,
 }
 
 impl Scheme {
     /// Every scheme.
-    pub const ALL: [Scheme; 6] = [
+    pub const ALL: [Scheme; 7] = [
         Scheme::Sph,
         Scheme::Hr,
         Scheme::Hu,
         Scheme::SphHu,
         Scheme::SphFwb,
         Scheme::SphHr,
+        Scheme::Hr2,
     ];
 
     /// Whether the scheme takes dry particles (h = 0) with a positivity preserving flux:
-    /// `hr` and `sph-hr`.
+    /// `hr`, `hr2` and `sph-hr`.
     pub fn takes_dry_states(&self) -> bool {
-        matches!(self, Scheme::Hr | Scheme::SphHr)
+        matches!(self, Scheme::Hr | Scheme::Hr2 | Scheme::SphHr)
     }
 
     /// Whether the scheme is a particle (SPH) scheme: kernels, weights and jitter apply.
     pub fn is_particle(&self) -> bool {
-        !matches!(self, Scheme::Hr | Scheme::Hu)
+        !matches!(self, Scheme::Hr | Scheme::Hr2 | Scheme::Hu)
     }
 
     /// Name on the command line.
@@ -52,6 +55,7 @@ impl Scheme {
             Scheme::SphHu => "sph-hu",
             Scheme::SphFwb => "sph-fwb",
             Scheme::SphHr => "sph-hr",
+            Scheme::Hr2 => "hr2",
         }
     }
 }
@@ -69,7 +73,7 @@ impl FromStr for Scheme {
             .into_iter()
             .find(|s| s.name() == text)
             .ok_or_else(|| {
-                format!("unknown scheme `{text}` (expected one of: sph, hr, hu, sph-hu, sph-fwb, sph-hr)")
+                format!("unknown scheme `{text}` (expected one of: sph, hr, hr2, hu, sph-hu, sph-fwb, sph-hr)")
             })
     }
 }

@@ -9,14 +9,14 @@ use crate::scheme::Scheme;
 use crate::setup::{prepare, CaseSource, Prepared};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
-use wbsph::fv::{HydrostaticReconstruction, HydrostaticUpwind};
+use wbsph::fv::{HydrostaticReconstruction, HydrostaticReconstruction2, HydrostaticUpwind};
 use wbsph::kernels::KernelKind;
 use wbsph::real::Real;
 use wbsph::riemann::{FluxKind, NumericalFlux};
 use wbsph::sph::{
     FwbParameters, HybridSph, SpatialOperator, SphFwb, SphHr, SphHu, VolumeKind, WeightKind,
 };
-use wbsph::swe::{Integrator, ModelError, PaperCase, ShallowWater, Simulation};
+use wbsph::swe::{Integrator, ModelError, PaperCase, ShallowWater, ShortSupport, Simulation};
 
 /// The options of one run, parsed once; decimal values are kept as text and parsed at the
 /// run's precision, so `--cfl 0.1` is 0.1 correctly rounded to 113 bits in an mp113 run.
@@ -459,21 +459,21 @@ trait ModelJob<T: Real> {
 /// when the case is built in (a case file's error names the file and its `smoothing_ratio`).
 fn smoothing_option(options: &RunOptions, error: ModelError) -> CliError {
     match (&options.case, error) {
-        (
-            CaseSource::Paper(_),
-            ModelError::SmoothingTooShort {
+        (CaseSource::Paper(_), ModelError::SmoothingTooShort(short)) => {
+            let ShortSupport {
                 ratio,
                 index,
                 x,
                 reach,
                 gap,
                 smallest,
-            },
-        ) => CliError::option(
+            } = *short;
+            CliError::option(
                 "smoothing-ratio",
                 &ratio,
                 &format!("too small: particle {index} at x = {x} has no neighbour within the kernel support κℓ = {reach}. Give --smoothing-ratio above {smallest}: κℓ must exceed {gap}, the widest gap between a particle and its nearest neighbour"),
-        ),
+            )
+        }
         (_, error) => error.into(),
     }
 }
@@ -550,6 +550,13 @@ fn build_model<T: Real, F: NumericalFlux, J: ModelJob<T>>(
         Scheme::Hr => {
             let model = spec.build_operator(bottom, &T::one(), |cloud, _, g| {
                 HydrostaticReconstruction::new(cloud, flux, g).map_err(fv_error)
+            })?;
+            job.with(options, model, prepared)
+        }
+        Scheme::Hr2 => {
+            // Two ghost cells per side: the MUSCL stencil of the ghost next to the boundary.
+            let model = spec.build_operator(bottom, &T::from_int(2), |cloud, _, g| {
+                HydrostaticReconstruction2::new(cloud, flux, g).map_err(fv_error)
             })?;
             job.with(options, model, prepared)
         }

@@ -93,6 +93,9 @@ impl<T: Real, F: NumericalFlux, S: InterfaceRule> SpatialOperator<T> for FiniteV
     fn dry_states(&self) -> bool {
         S::DRY_STATES && self.flux.positivity_preserving()
     }
+    fn dry_capable(&self) -> bool {
+        S::DRY_STATES
+    }
     fn workspace(&self) -> FvWorkspace<T> {
         FvWorkspace::new(self.cloud.len())
     }

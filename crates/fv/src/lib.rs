@@ -28,11 +28,13 @@
 mod finite_volume;
 mod hr;
 mod hu;
+mod muscl;
 mod workspace;
 
 pub use finite_volume::{FiniteVolume, InterfaceRule, InterfaceTerms};
 pub use hr::{HydrostaticReconstruction, Reconstruction};
 pub use hu::{HydrostaticUpwind, Upwind};
+pub use muscl::{HydrostaticReconstruction2, MusclWorkspace};
 pub use workspace::{FvError, FvWorkspace};
 
 #[cfg(test)]

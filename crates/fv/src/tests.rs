@@ -1,7 +1,7 @@
 //! HR and HU keep the lake at rest to round-off and conserve mass (and momentum on a
 //! periodic flat bottom), for every flux, in f64 and at 113 bits.
 
-use crate::{HydrostaticReconstruction, HydrostaticUpwind};
+use crate::{HydrostaticReconstruction, HydrostaticReconstruction2, HydrostaticUpwind};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use wbsph_real::Real;
@@ -16,9 +16,11 @@ fn runner(cases: u32) -> TestRunner {
     TestRunner::new_with_rng(config, rng)
 }
 
+/// The model on uniform cells of [0, 1]; `ghosts` cells of ghosts per side (hr2 needs 2).
 fn model<T: Real, O: SpatialOperator<T>>(
     bottom: &[f64],
     periodic: bool,
+    ghosts: i64,
     make: impl FnOnce(wbsph_sph::Cloud<T>, T) -> Result<O, crate::FvError>,
 ) -> ShallowWater<T, O> {
     let b = if periodic {
@@ -28,7 +30,7 @@ fn model<T: Real, O: SpatialOperator<T>>(
     };
     let spec = ModelSpec::uniform(T::zero(), T::one(), bottom.len()).with_boundaries(b.0, b.1);
     let z = bottom.iter().map(|v| T::from_f64_rounded(*v)).collect();
-    spec.build_operator(z, &T::one(), |cloud, _, g| {
+    spec.build_operator(z, &T::from_int(ghosts), |cloud, _, g| {
         make(cloud, g).map_err(|e| ModelError::Scheme(e.to_string()))
     })
     .unwrap()
@@ -131,8 +133,9 @@ macro_rules! fv_tests {
                 runner($cases).run(&case, |(bottom, level, periodic)| {
                     scoped(|| for kind in FluxKind::ALL {
                         wbsph_riemann::with_flux!(kind, f => {
-                            lake_at_rest(model::<T, _>(&bottom, periodic, |c, g| HydrostaticReconstruction::new(c, f, g)), level);
-                            lake_at_rest(model::<T, _>(&bottom, periodic, |c, g| HydrostaticUpwind::new(c, f, g)), level);
+                            lake_at_rest(model::<T, _>(&bottom, periodic, 1, |c, g| HydrostaticReconstruction::new(c, f, g)), level);
+                            lake_at_rest(model::<T, _>(&bottom, periodic, 1, |c, g| HydrostaticUpwind::new(c, f, g)), level);
+                            lake_at_rest(model::<T, _>(&bottom, periodic, 2, |c, g| HydrostaticReconstruction2::new(c, f, g)), level);
                         });
                     });
                     Ok(())
@@ -145,8 +148,9 @@ macro_rules! fv_tests {
                     let bottom: Vec<f64> = if periodic { vec![0.3; n] } else { bottom[..n].to_vec() };
                     scoped(|| for kind in FluxKind::ALL {
                         wbsph_riemann::with_flux!(kind, f => {
-                            conservation(model::<T, _>(&bottom, periodic, |c, g| HydrostaticReconstruction::new(c, f, g)), &h[..n], &u[..n], periodic);
-                            conservation(model::<T, _>(&bottom, periodic, |c, g| HydrostaticUpwind::new(c, f, g)), &h[..n], &u[..n], periodic);
+                            conservation(model::<T, _>(&bottom, periodic, 1, |c, g| HydrostaticReconstruction::new(c, f, g)), &h[..n], &u[..n], periodic);
+                            conservation(model::<T, _>(&bottom, periodic, 1, |c, g| HydrostaticUpwind::new(c, f, g)), &h[..n], &u[..n], periodic);
+                            conservation(model::<T, _>(&bottom, periodic, 2, |c, g| HydrostaticReconstruction2::new(c, f, g)), &h[..n], &u[..n], periodic);
                         });
                     });
                     Ok(())
@@ -171,4 +175,21 @@ fn a_cloud_without_ghosts_is_an_error() {
     let e =
         HydrostaticUpwind::new(wbsph_sph::Cloud::without_ghosts(&p), HllDavis, 9.81).unwrap_err();
     assert!(e.to_string().contains("ghost"), "{e}");
+}
+
+/// hr2's MUSCL stencil needs two ghost cells per side, and says so.
+#[test]
+fn hr2_with_one_ghost_cell_is_an_error() {
+    let spec = ModelSpec::uniform(0.0, 1.0, 10);
+    let e = spec
+        .build_operator(vec![0.0; 10], &1.0, |cloud, _, g| {
+            HydrostaticReconstruction2::new(cloud, HllDavis, g)
+                .map_err(|e| ModelError::Scheme(e.to_string()))
+        })
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("hr2 needs 2 ghost cells on each side") && e.contains("1 on the left"),
+        "{e}"
+    );
 }

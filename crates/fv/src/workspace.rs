@@ -16,6 +16,18 @@ pub enum FvError {
         /// Cloud length.
         len: usize,
     },
+    /// Fewer ghost cells on a side than the scheme's stencil reaches.
+    #[error("{scheme} needs {needed} ghost cells on each side, the cloud has {left} on the left and {right} on the right (build the model with a support of {needed} cells)")]
+    TooFewGhosts {
+        /// The scheme's name.
+        scheme: &'static str,
+        /// Ghost cells it needs per side.
+        needed: usize,
+        /// Ghost cells on the left.
+        left: usize,
+        /// Ghost cells on the right.
+        right: usize,
+    },
     /// Gravity not positive.
     #[error("gravity g = {0} must be positive and finite")]
     Gravity(String),

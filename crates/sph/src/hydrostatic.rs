@@ -284,6 +284,9 @@ impl<T: Real, F: NumericalFlux> SpatialOperator<T> for SphHr<T, F> {
     fn dry_states(&self) -> bool {
         self.flux.positivity_preserving()
     }
+    fn dry_capable(&self) -> bool {
+        true
+    }
     fn workspace(&self) -> HydrostaticEvaluation<T> {
         let n = self.graph.cloud.len();
         let z = T::zero();

@@ -32,10 +32,17 @@ pub trait SpatialOperator<T: Real>: Clone + Debug + Send + Sync {
     fn cfl_length(&self) -> &T;
 
     /// Whether the operator takes dry states (h = 0, possibly with H = h + Z ≤ 0) and keeps
-    /// h ≥ 0 under its CFL condition: the hydrostatic reconstructions (`hr`, `sph-hr`) on a
+    /// h ≥ 0 under its CFL condition: the hydrostatic reconstructions (`hr`, `hr2`, `sph-hr`) on a
     /// positivity preserving flux. The others divide by H = h + Z (the paper's
     /// reformulation X = h/H) or by h, and refuse dry particles. Default `false`.
     fn dry_states(&self) -> bool {
+        false
+    }
+
+    /// Whether the scheme takes dry states on a positivity preserving flux, whatever the flux
+    /// it has now: what a refusal says (the flux is the obstacle, or the scheme). Default
+    /// `false`.
+    fn dry_capable(&self) -> bool {
         false
     }
 

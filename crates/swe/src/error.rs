@@ -97,7 +97,7 @@ pub enum ModelError {
         requirement: &'static str,
     },
     /// A dry particle (h = 0, or H = h + Z ≤ 0) given to an operator that cannot take it.
-    #[error("h[{index}] = {depth} at x = {x} (H = h + z = {free_surface}) is dry, and scheme {scheme} cannot take dry particles ({reason}); use --scheme hr or sph-hr (with a positivity preserving flux: hll, hll-einfeldt, rusanov or godunov), or raise the water above the bottom everywhere")]
+    #[error("h[{index}] = {depth} at x = {x} (H = h + z = {free_surface}) is dry, and scheme {scheme} cannot take dry particles ({reason}); use --scheme hr, hr2 or sph-hr (with a positivity preserving flux: hll, hll-einfeldt, rusanov or godunov), or raise the water above the bottom everywhere")]
     DryParticle {
         /// Particle index.
         index: usize,
@@ -122,22 +122,8 @@ pub enum ModelError {
     #[error("smoothing length ratio {0} must be positive and finite")]
     SmoothingRatio(String),
     /// The kernel support is too short for a particle to have a neighbour.
-    #[error("the smoothing length ratio ℓ/Δx = {ratio} is too small: particle {index} at x = {x} has no neighbour within the kernel support κℓ = {reach}. Use a ratio above {smallest}: κℓ must exceed {gap}, the widest gap between a particle and its nearest neighbour")]
-    SmoothingTooShort {
-        /// ℓ/Δx given.
-        ratio: String,
-        /// The first real particle without a neighbour (0-based among the real ones).
-        index: usize,
-        /// Its position.
-        x: String,
-        /// κℓ.
-        reach: String,
-        /// The widest nearest-neighbour gap D.
-        gap: String,
-        /// D/(κ Δx) rounded up to four decimals: every ratio above it gives each particle a
-        /// neighbour.
-        smallest: String,
-    },
+    #[error("the smoothing length ratio ℓ/Δx = {} is too small: particle {} at x = {} has no neighbour within the kernel support κℓ = {}. Use a ratio above {}: κℓ must exceed {}, the widest gap between a particle and its nearest neighbour", .0.ratio, .0.index, .0.x, .0.reach, .0.smallest, .0.gap)]
+    SmoothingTooShort(Box<ShortSupport>),
 }
 
 /// A run that could not go on.
@@ -189,4 +175,22 @@ pub enum SimulationError {
         /// The observer's reason.
         reason: String,
     },
+}
+
+/// What [`ModelError::SmoothingTooShort`] reports (boxed: it is the largest error).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ShortSupport {
+    /// ℓ/Δx given.
+    pub ratio: String,
+    /// The first real particle without a neighbour (0-based among the real ones).
+    pub index: usize,
+    /// Its position.
+    pub x: String,
+    /// κℓ.
+    pub reach: String,
+    /// The widest nearest-neighbour gap D.
+    pub gap: String,
+    /// D/(κ Δx) rounded up to four decimals (up to the round-off of the gaps): every ratio
+    /// above it gives each particle a neighbour.
+    pub smallest: String,
 }

@@ -45,7 +45,7 @@ mod topography;
 
 pub use boundary::{Boundary, Side};
 pub use cases::{ExactCase, PaperCase};
-pub use error::{ModelError, SimulationError};
+pub use error::{ModelError, ShortSupport, SimulationError};
 pub use integrator::Integrator;
 pub use model::{ModelSpec, ShallowWater};
 pub use simulation::{Diagnostics, Simulation};

@@ -1,4 +1,5 @@
 use crate::boundary::depth_from_invariant;
+use crate::error::ShortSupport;
 use crate::{Boundary, ModelError, Side, Topography};
 use wbsph_kernels::Kernel;
 use wbsph_real::Real;
@@ -171,7 +172,7 @@ impl<T: Real> ModelSpec<T> {
         }
         let spacing = length / T::from_int(n as i64);
         let smallest = widest.clone() / (kernel.support::<T>() * &spacing);
-        Err(ModelError::SmoothingTooShort {
+        Err(ModelError::SmoothingTooShort(Box::new(ShortSupport {
             ratio: self.smoothing_ratio.to_string(),
             index: lonely,
             x: x[lonely].to_string(),
@@ -180,7 +181,7 @@ impl<T: Real> ModelSpec<T> {
             // Rounded up to four decimals, so that every ratio above the figure works, but not
             // for the round-off in the gaps (0.5 on uniform particles, not 0.5001).
             smallest: ((smallest.as_f64() * (1e4 - 1e-6)).ceil() / 1e4).to_string(),
-        })
+        })))
     }
 
     /// Builds a model on an SPH pair operator: ghosts fill κℓ, the pairs are built with the
@@ -545,8 +546,8 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
                     depth: h[i].to_string(),
                     free_surface: free_surface.to_string(),
                     scheme: self.operator.name(),
-                    reason: if matches!(self.operator.name(), "hr" | "sph-hr") {
-                        "Roe's flux is not positivity preserving"
+                    reason: if self.operator.dry_capable() {
+                        "its flux is not positivity preserving"
                     } else {
                         "it divides by H = h + Z or by h, and has no positivity proof"
                     },

@@ -410,7 +410,7 @@ fn bad_input_is_reported_with_field_and_value() {
 fn a_short_kernel_support_names_the_smallest_ratio_that_works() {
     let smallest = |spec: &ModelSpec<f64>, kernel: KernelKind| -> f64 {
         match spec.build(&Topography::Flat(0.0), &kernel, HllDavis) {
-            Err(ModelError::SmoothingTooShort { smallest, .. }) => smallest.parse().unwrap(),
+            Err(ModelError::SmoothingTooShort(short)) => short.smallest.parse().unwrap(),
             Err(e) => panic!("{e}"),
             Ok(_) => panic!("built"),
         }

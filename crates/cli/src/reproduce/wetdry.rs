@@ -1,7 +1,8 @@
 //! `reproduce wetdry`: dry land. The emerged-bump lake at rest in f64 and at 113 bits,
 //! Ritter's and Thacker's solutions against the exact ones (profiles, the Thacker shoreline
-//! against time), convergence orders, and the two schemes that take dry particles (`hr`,
-//! `sph-hr`) side by side, with Clawpack's figures quoted from the issue.
+//! against time), convergence orders, and the schemes that take dry particles (`hr`,
+//! `sph-hr`, and `hr2` at second order) side by side, with Clawpack's figures quoted from
+//! the issue.
 
 use super::convergence::orders;
 use super::markdown::{sci, table};
@@ -12,12 +13,13 @@ use crate::precision::Precision;
 use crate::scheme::Scheme;
 use crate::simulate::{simulate, Disorder, RunOptions};
 use std::path::Path;
+use wbsph::fv::HydrostaticReconstruction2;
 use wbsph::prelude::*;
-use wbsph::sph::{SphHr, VolumeKind, WeightKind};
+use wbsph::sph::{SpatialOperator, SphHr, VolumeKind, WeightKind};
 use wbsph::swe::{ExactCase, PaperCase};
 
 /// The schemes that take dry particles.
-const SCHEMES: [Scheme; 2] = [Scheme::Hr, Scheme::SphHr];
+const SCHEMES: [Scheme; 3] = [Scheme::Hr, Scheme::SphHr, Scheme::Hr2];
 
 /// Particle counts of the convergence study.
 const COUNTS: [usize; 6] = [100, 200, 400, 800, 1600, 3200];
@@ -26,10 +28,17 @@ const COUNTS: [usize; 6] = [100, 200, 400, 800, 1600, 3200];
 /// as measured and quoted in issue 13 (not rerun here).
 const CLAWPACK: &str = "Clawpack 5.14 (GeoClaw's augmented solver `sw_aug_1D`, first order, 200 cells, dry tolerance 1e-6), **quoted from issue 13, not rerun here**: emerged-bump lake at rest to t = 100 s max|u| 1.9e-15; Ritter (t = 0.5) h L1 6.6e-2, L∞ 5.5e-2, mass exact; Thacker after one period h L1 6.9e-3.";
 
+/// `scheme` on `case` with `n` particles: explicit Euler (the paper's), SSP-RK2 for the
+/// second-order `hr2`.
 fn options(case: PaperCase, scheme: Scheme, n: usize) -> RunOptions {
     RunOptions {
         scheme,
         particles: Some(n),
+        integrator: if scheme == Scheme::Hr2 {
+            Integrator::SspRk2
+        } else {
+            Integrator::Euler
+        },
         ..RunOptions::paper(case)
     }
 }
@@ -37,7 +46,7 @@ fn options(case: PaperCase, scheme: Scheme, n: usize) -> RunOptions {
 /// Runs the study into `dir` and returns its Markdown summary.
 pub fn reproduce(dir: &Path) -> Result<String, CliError> {
     let mut md = String::from("## Dry land: shorelines, dry beds, emerged topography\n\n");
-    md.push_str("The schemes that take dry particles: `hr` (Audusse et al. 2004, finite volumes) and `sph-hr` (the hybrid SPH scheme with a pairwise hydrostatic reconstruction), HLL (Davis), CFL 0.5 (positivity needs CFL ≤ ½), explicit Euler, cubic spline with ℓ = Δx. The other schemes refuse dry particles. Depth errors are L1 = Σ_i ω_i |h_i − h_exact| and L∞; mass drift is |Σω h(t) − Σω h(0)| / Σω h(0).\n\n");
+    md.push_str("The schemes that take dry particles: `hr` (Audusse et al. 2004, finite volumes) and `sph-hr` (the hybrid SPH scheme with a pairwise hydrostatic reconstruction), explicit Euler, and `hr2` (`hr` at second order in space, MUSCL with minmod, Audusse et al. 2004 §3.2) with SSP-RK2; HLL (Davis), CFL 0.5 (positivity needs CFL ≤ ½), cubic spline with ℓ = Δx for sph-hr. The other schemes refuse dry particles. Depth errors are L1 = Σ_i ω_i |h_i − h_exact| and L∞; mass drift is |Σω h(t) − Σω h(0)| / Σω h(0).\n\n");
     md.push_str(&format!("{CLAWPACK}\n\n"));
     md.push_str(&lake(dir)?);
     md.push_str(&side_by_side(dir)?);
@@ -156,10 +165,18 @@ fn side_by_side(dir: &Path) -> Result<String, CliError> {
     let mut rows = Vec::new();
     let mut csv = Vec::new();
     let mut panels = Vec::new();
+    let mut thacker = Vec::new();
     for (options, run) in jobs.iter().zip(runs) {
         let run = run?;
         let s = &run.summary;
         let case = options.case.name();
+        if case == "thacker" {
+            thacker.push(format!(
+                "{} {}",
+                options.scheme,
+                sci(super::measured(s.depth_l1))
+            ));
+        }
         rows.push(vec![
             case.clone(),
             options.scheme.to_string(),
@@ -214,7 +231,7 @@ fn side_by_side(dir: &Path) -> Result<String, CliError> {
         &["case", "scheme", "h L1", "h L∞", "mass drift", "steps"],
         &rows,
     ));
-    md.push_str("\n**Thacker is not within 2× of Clawpack**: both schemes are 5× above it at 200 particles, and first order (table below). Most of the error is a phase lag of the oscillation spread over the whole lake; it does not depend on the flux (HLL, HLLE, Rusanov and Godunov measured 3.4–3.5e-2 with `hr`) nor on the time step (CFL 0.1: 4.4e-2), so it is the first-order hydrostatic reconstruction's O(Δx) error on a bottom that is steep against the depth (ΔZ per cell up to 0.03 against depths of 0.1–0.5). A Chen–Noelle (SINUM 2017) variant of the pair reconstruction, tried while building this, measured 3.6e-2 too. GeoClaw's augmented solver puts the bottom into the Riemann problem instead. Files: `dry_cases.csv`, `profiles.svg`/`.png`.\n\n");
+    md.push_str(&format!("\nThacker (h L1: {}): **the first-order schemes are not within 2× of Clawpack**, 5× above it at 200 particles and first order (table below). Most of their error is a phase lag of the oscillation spread over the whole lake; it does not depend on the flux (HLL, HLLE, Rusanov and Godunov measured 3.4–3.5e-2 with `hr`) nor on the time step (CFL 0.1: 4.4e-2), so it is the first-order hydrostatic reconstruction's O(Δx) error on a bottom that is steep against the depth (ΔZ per cell up to 0.03 against depths of 0.1–0.5); a Chen–Noelle (SINUM 2017) variant of the pair reconstruction, tried while building this, measured 3.6e-2 too. **`hr2` with SSP-RK2 is within it**, below Clawpack's first-order figure. Files: `dry_cases.csv`, `profiles.svg`/`.png`.\n\n", thacker.join(", ")));
     Ok(md)
 }
 
@@ -290,65 +307,126 @@ fn convergence(dir: &Path) -> Result<String, CliError> {
     Ok(md)
 }
 
-/// Thacker's shorelines against time: the outermost particles with h > 1e-6 (Clawpack's dry
-/// tolerance), sph-hr, 200 particles, against x± = 2 ∓ 1 − ½ cos ωt.
+/// The dry tolerances the shorelines are read with: Clawpack's 1e-6, then 1e-3 and 1e-2.
+const DRY_TOLERANCES: [f64; 3] = [1e-6, 1e-3, 1e-2];
+
+/// One Thacker run's shorelines: rows (t, wet left, wet right at 1e-6, exact left, exact
+/// right) at every step, and the worst distance at each of [`DRY_TOLERANCES`].
+struct ShorelineTrack {
+    rows: Vec<[f64; 5]>,
+    worst: [f64; 3],
+}
+
+fn track_shorelines<O: SpatialOperator<f64>>(
+    model: ShallowWater<f64, O>,
+    integrator: Integrator,
+) -> Result<ShorelineTrack, CliError> {
+    let case = PaperCase::Thacker;
+    let x = model.particles().positions().to_vec();
+    let bottom = model.bottom().to_vec();
+    let (h, q) = case.initial_state(&x, &bottom);
+    let mut sim = Simulation::new(model, h, Some(q), 0.5, integrator)?;
+    let ExactCase::Thacker(exact) = case.exact::<f64>(&9.81) else {
+        unreachable!("Thacker's case has Thacker's solution")
+    };
+    let mut track = ShorelineTrack {
+        rows: Vec::new(),
+        worst: [0.0; 3],
+    };
+    sim.run_until(&case.end_time(), |s| {
+        let (xl, xr) = exact.shorelines(s.time());
+        let mut shore = [(0.0, 0.0); 3];
+        for (k, tolerance) in DRY_TOLERANCES.into_iter().enumerate() {
+            let wet: Vec<usize> = (0..x.len()).filter(|&i| s.depth()[i] > tolerance).collect();
+            let (left, right) = (x[wet[0]], x[*wet.last().expect("water")]);
+            track.worst[k] = track.worst[k].max((left - xl).abs().max((right - xr).abs()));
+            shore[k] = (left, right);
+        }
+        track.rows.push([*s.time(), shore[0].0, shore[0].1, xl, xr]);
+        Ok(())
+    })?;
+    Ok(track)
+}
+
+/// Thacker's shorelines against time for sph-hr (Euler) and hr2 (SSP-RK2), 200 particles:
+/// the outermost particles with h above each dry tolerance, against x± = 2 ∓ 1 − ½ cos ωt.
 fn shoreline(dir: &Path) -> Result<String, CliError> {
     let case = PaperCase::Thacker;
     let n = 200;
     let spec = case.spec::<f64>(n);
     let bottom = spec.bottom_at_particles(&case.topography())?;
-    let model = spec.build_pairwise(bottom.clone(), &CubicSpline, |c, p, g| {
+    let sph = spec.build_pairwise(bottom.clone(), &CubicSpline, |c, p, g| {
         Ok(SphHr::with_pairs(c, p, HllDavis, g)?)
     })?;
-    let x = model.particles().positions().to_vec();
-    let (h, q) = case.initial_state(&x, &bottom);
-    let mut sim = Simulation::new(model, h, Some(q), 0.5, Integrator::Euler)?;
-    let ExactCase::Thacker(exact) = case.exact::<f64>(&9.81) else {
-        unreachable!("Thacker's case has Thacker's solution")
-    };
-    let dx = 4.0 / n as f64;
-    let mut track = Vec::new();
-    // The worst distance with the dry tolerances 1e-6 (Clawpack's) and 1e-2.
-    let mut worst = [0.0f64; 2];
-    sim.run_until(&case.end_time(), |s| {
-        let (xl, xr) = exact.shorelines(s.time());
-        let mut shore = [(0.0, 0.0); 2];
-        for (k, tolerance) in [1e-6, 1e-2].into_iter().enumerate() {
-            let wet: Vec<usize> = (0..x.len()).filter(|&i| s.depth()[i] > tolerance).collect();
-            let (left, right) = (x[wet[0]], x[*wet.last().expect("water")]);
-            worst[k] = worst[k].max((left - xl).abs().max((right - xr).abs()));
-            shore[k] = (left, right);
-        }
-        track.push([*s.time(), shore[0].0, shore[0].1, xl, xr]);
-        Ok(())
+    let sph = track_shorelines(sph, Integrator::Euler)?;
+    let muscl = spec.build_operator(bottom, &2.0, |cloud, _, g| {
+        HydrostaticReconstruction2::new(cloud, HllDavis, g)
+            .map_err(|e| wbsph::swe::ModelError::Scheme(e.to_string()))
     })?;
-    let csv: Vec<Vec<String>> = (track.iter())
-        .map(|r| r.iter().map(|v| v.to_string()).collect())
-        .collect();
+    let muscl = track_shorelines(muscl, Integrator::SspRk2)?;
+    let dx = 4.0 / n as f64;
+    let mut csv = Vec::new();
+    for (scheme, track) in [("sph-hr", &sph), ("hr2", &muscl)] {
+        for r in &track.rows {
+            let mut row = vec![scheme.to_string()];
+            row.extend(r.iter().map(|v| v.to_string()));
+            csv.push(row);
+        }
+    }
     write_atomically(
         &dir.join("thacker_shoreline.csv"),
         &csv_bytes(
-            &["t", "wet_left", "wet_right", "exact_left", "exact_right"],
+            &[
+                "scheme",
+                "t",
+                "wet_left",
+                "wet_right",
+                "exact_left",
+                "exact_right",
+            ],
             &csv,
         ),
     )?;
-    let column = |k: usize| track.iter().map(|r| r[k]).collect::<Vec<f64>>();
-    let t = column(0);
-    draw(
-        &dir.join("thacker_shoreline"),
-        &[Panel {
-            title: "Thacker: shorelines against time, sph-hr, 200 particles".into(),
+    let column = |track: &ShorelineTrack, k: usize| -> Vec<f64> {
+        track.rows.iter().map(|r| r[k]).collect()
+    };
+    let mut panels = Vec::new();
+    for (scheme, track) in [("sph-hr", &sph), ("hr2", &muscl)] {
+        let t = column(track, 0);
+        panels.push(Panel {
+            title: format!("Thacker: shorelines (h > 1e-6) against time, {scheme}, 200 particles"),
             x_label: "t".into(),
             y_label: "x".into(),
             log_x: false,
             log_y: false,
             series: vec![
-                Series::new("exact left", &t, &column(3), Mark::Line),
-                Series::new("exact right", &t, &column(4), Mark::Line),
-                Series::new("sph-hr left", &t, &column(1), Mark::Thin),
-                Series::new("sph-hr right", &t, &column(2), Mark::Thin),
+                Series::new("exact left", &t, &column(track, 3), Mark::Line),
+                Series::new("exact right", &t, &column(track, 4), Mark::Line),
+                Series::new(format!("{scheme} left"), &t, &column(track, 1), Mark::Thin),
+                Series::new(format!("{scheme} right"), &t, &column(track, 2), Mark::Thin),
             ],
-        }],
-    )?;
-    Ok(format!("### Thacker's shorelines\n\nThe outermost particles with h > 1e-6 (Clawpack's dry tolerance) against the exact shorelines x± = 2 ± 1 − ½ cos ωt, every step of one period (sph-hr, 200 particles, Δx = {dx}): worst distance **{} = {:.1} particle spacings**; the issue asks for at most two, and this is **not met**. The receding water leaves a film of 1e-3 to 1e-2 m on the banks that the hydrostatic reconstruction does not drain: a thin layer on a slope sees h* = 0 at its uphill pair, so the pressure terms that should carry g h ∂Z vanish (a known weakness of Audusse's reconstruction; the Chen–Noelle variant tried here brought it to 13 spacings, not 2). Counting only depths above 1e-2 m, the worst distance is {:.1} spacings. Files: `thacker_shoreline.csv`, `thacker_shoreline.svg`/`.png`.\n", sci(worst[0]), worst[0] / dx, worst[1] / dx))
+        });
+    }
+    draw(&dir.join("thacker_shoreline"), &panels)?;
+    let rows: Vec<Vec<String>> = [("sph-hr", "euler", &sph), ("hr2", "ssp-rk2", &muscl)]
+        .iter()
+        .map(|(scheme, integrator, track)| {
+            let mut row = vec![scheme.to_string(), integrator.to_string()];
+            row.extend(track.worst.iter().map(|w| format!("{:.2}", w / dx)));
+            row
+        })
+        .collect();
+    let mut md = format!("### Thacker's shorelines\n\nThe outermost particles with h above a dry tolerance against the exact shorelines x± = 2 ± 1 − ½ cos ωt, at every step of one period, 200 particles (Δx = {dx}): the worst distance in particle spacings. The issue asks for at most two.\n\n");
+    md.push_str(&table(
+        &[
+            "scheme",
+            "integrator",
+            "h > 1e-6 (Clawpack's)",
+            "h > 1e-3",
+            "h > 1e-2",
+        ],
+        &rows,
+    ));
+    md.push_str("\nThe first-order schemes leave a film of 1e-3 to 1e-2 m on the receding banks: a thin layer on a slope sees h* = 0 at its uphill pair, so the pressure terms that should carry g h ∂Z vanish (a known weakness of Audusse's reconstruction; the Chen–Noelle variant tried here brought sph-hr to 13 spacings). `hr2` drains the banks to films below 1e-3 m: two spacings are met counting depths above 1e-3 m, not at Clawpack's 1e-6 (the films left where the water recedes fastest, worst near t ≈ 1.2 s) nor quite at 1e-2 (the steepest part of the advancing front, near t ≈ 0.7 s). Files: `thacker_shoreline.csv`, `thacker_shoreline.svg`/`.png`.\n");
+    Ok(md)
 }
