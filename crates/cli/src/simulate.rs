@@ -305,13 +305,14 @@ impl RunOptions {
             // An MPFR value: its 32-byte header and its limbs.
             Precision::Mp(bits) => 32.0 + 8.0 * f64::from(bits.div_ceil(64)),
         };
-        let needed = 12.0 * n as f64 * value_bytes;
+        const VALUES_PER_PARTICLE: f64 = 12.0;
+        let needed = VALUES_PER_PARTICLE * n as f64 * value_bytes;
         let total = total_kib * 1024.0;
         (needed > total).then(|| {
             format!(
                 "a run needs at least {:.1} GiB ({} values of {} bytes per particle), and this machine has {:.1} GiB",
                 needed / f64::from(1u32 << 30),
-                12,
+                VALUES_PER_PARTICLE,
                 value_bytes,
                 total / f64::from(1u32 << 30)
             )

@@ -178,13 +178,23 @@ impl<T: Real, F: NumericalFlux> SpatialOperator<T> for HydrostaticReconstruction
         }
         ws.max_speed = T::zero();
         for i in 0..n {
+            // Half a cell over the distances to the neighbouring centres, once per cell: the
+            // three slopes share them. The outermost cells keep a zero slope.
+            let scales = (i > 0 && i + 1 < n).then(|| {
+                let half = width[i].clone() / &two;
+                (
+                    half.clone() / (x[i + 1].clone() - &x[i]),
+                    half / (x[i].clone() - &x[i - 1]),
+                )
+            });
             let slope = |v: &[T]| -> T {
-                if i == 0 || i + 1 == n {
-                    return T::zero();
+                match &scales {
+                    Some((right, left)) => minmod(
+                        (v[i + 1].clone() - &v[i]) * right,
+                        (v[i].clone() - &v[i - 1]) * left,
+                    ),
+                    None => T::zero(),
                 }
-                let right = (v[i + 1].clone() - &v[i]) / (x[i + 1].clone() - &x[i]);
-                let left = (v[i].clone() - &v[i - 1]) / (x[i].clone() - &x[i - 1]);
-                minmod(right, left) * &width[i] / &two
             };
             let (dh, du, dsurface) = (slope(h), slope(&ws.velocity), slope(&ws.surface));
             let h_left = h[i].clone() - &dh;
