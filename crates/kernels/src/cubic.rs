@@ -42,4 +42,8 @@ impl Kernel for CubicSpline {
             T::zero()
         }
     }
+    /// ∫_0^2 f(q) q dq = 7/30, so σ₂ = 15/(7π).
+    fn planar_moment<T: Real>(&self) -> T {
+        T::from_ratio(7, 30)
+    }
 }

@@ -93,4 +93,7 @@ impl Kernel for KernelKind {
     fn profile_derivative<T: Real>(&self, q: &T) -> T {
         dispatch!(self, k => k.profile_derivative(q))
     }
+    fn planar_moment<T: Real>(&self) -> T {
+        dispatch!(self, k => k.planar_moment())
+    }
 }

@@ -1,4 +1,5 @@
-//! SPH smoothing kernels W(x, ℓ) in one space dimension, generic over the float type.
+//! SPH smoothing kernels W(x, ℓ) in one space dimension, and the same profiles in the plane
+//! ([`PlanarKernel`]: W₂(r, ℓ) = σ₂ f(r/ℓ)/ℓ²), generic over the float type.
 //!
 //! A kernel is a bell-shaped, compactly supported profile f(q) ≥ 0 of the dimensionless
 //! distance q = |x|/ℓ (ℓ: smoothing length), with W(x, ℓ) = f(|x|/ℓ)/ℓ. It satisfies the
@@ -33,12 +34,14 @@
 mod consistency;
 mod cubic;
 mod kind;
+mod planar;
 mod quintic;
 mod wendland;
 
 pub use consistency::{consistency_sums, ConsistencyError, ConsistencySums};
 pub use cubic::CubicSpline;
 pub use kind::{KernelKind, UnknownKernel};
+pub use planar::{planar_moment_by_quadrature, PlanarKernel};
 pub use quintic::QuinticSpline;
 pub use wendland::{WendlandC2, WendlandC4};
 
@@ -58,6 +61,14 @@ pub trait Kernel: Copy + Debug + Send + Sync {
 
     /// f'(q) = df/dq for q ≥ 0; zero for q ≥ κ.
     fn profile_derivative<T: Real>(&self, q: &T) -> T;
+
+    /// The planar moment m₂ = ∫_0^κ f(q) q dq, which gives the 2D normalisation
+    /// σ₂ = 1/(2π m₂) of [`PlanarKernel`]. The default integrates by Gauss–Legendre on unit
+    /// pieces ([`planar_moment_by_quadrature`]), exact to round-off for piecewise polynomials
+    /// of degree ≤ 8 with integer knots; the built-in kernels return the exact rational.
+    fn planar_moment<T: Real>(&self) -> T {
+        planar_moment_by_quadrature(self, 1)
+    }
 
     /// W(x, ℓ) = f(|x|/ℓ)/ℓ.
     fn value<T: Real>(&self, x: &T, ell: &T) -> T {

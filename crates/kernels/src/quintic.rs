@@ -35,4 +35,9 @@ impl Kernel for QuinticSpline {
     fn profile_derivative<T: Real>(&self, q: &T) -> T {
         -truncated_powers(q, 4) / T::from_int(24)
     }
+    /// ∫_0^3 f(q) q dq = (3⁷ − 6·2⁷ + 15)/(42·120) = 239/840, so σ₂ = 420/(239π)
+    /// (Morris et al.'s 7/(478π) for the unscaled profile).
+    fn planar_moment<T: Real>(&self) -> T {
+        T::from_ratio(239, 840)
+    }
 }

@@ -23,6 +23,11 @@ impl Kernel for WendlandC2 {
     fn profile_derivative<T: Real>(&self, q: &T) -> T {
         -T::from_ratio(15, 8) * q * one_minus_half_q_pow(q, 2)
     }
+    /// ∫_0^2 f(q) q dq = 1/4 (Beta integrals in s = q/2), so σ₂ = 2/π. This is the line's
+    /// Wendland function in the plane, not the plane's own C² function (1 − r)⁴(4r + 1).
+    fn planar_moment<T: Real>(&self) -> T {
+        T::from_ratio(1, 4)
+    }
 }
 
 /// Wendland's C⁴ kernel in 1D (Wendland 1995), φ(r) = (1 − r)⁵₊ (8r² + 5r + 1) scaled to
@@ -47,5 +52,9 @@ impl Kernel for WendlandC4 {
     fn profile_derivative<T: Real>(&self, q: &T) -> T {
         let poly = T::one() + q.clone() * T::from_int(2);
         -T::from_ratio(21, 8) * q * poly * one_minus_half_q_pow(q, 4)
+    }
+    /// ∫_0^2 f(q) q dq = 5/24, so σ₂ = 12/(5π). The line's C⁴ function, used in the plane.
+    fn planar_moment<T: Real>(&self) -> T {
+        T::from_ratio(5, 24)
     }
 }
