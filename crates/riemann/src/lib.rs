@@ -14,6 +14,9 @@
 //! | [`flux_roe`] | Roe, Harten–Hyman entropy fix | Roe, JCP 43 (1981); Harten & Hyman, JCP 50 (1983) |
 //! | [`flux_godunov`] | exact Riemann solver | Toro, *Shock-capturing methods for free-surface shallow flows* (2001) |
 //!
+//! In the plane, [`flux_rotated`] applies any of them to the normal problem of an interface
+//! and upwinds the tangential velocity.
+//!
 //! In the well-balanced hybrid SPH scheme of Berthon, de Leffe & Michel-Dansac (FVCA VII
 //! 2014) these fluxes are applied to V = (H, H u), H = h + Z the free surface: pass
 //! `State::from_depth_velocity(H, u)`.
@@ -35,6 +38,7 @@ mod hll;
 mod inplace;
 mod kind;
 mod roe;
+mod rotated;
 mod rusanov;
 
 pub use exact::{flux_godunov, solve_exact, ExactSolution, Godunov, Wave};
@@ -46,6 +50,7 @@ pub use inplace::{
 };
 pub use kind::{FluxKind, UnknownFlux};
 pub use roe::{flux_roe, Roe};
+pub use rotated::{flux_rotated, physical_flux_planar, PlanarFlux, PlanarState};
 pub use rusanov::{flux_rusanov, Rusanov};
 
 use core::fmt::Debug;
@@ -260,6 +265,8 @@ pub(crate) fn central_minus_dissipation<T: Real>(
     }
 }
 
+#[cfg(test)]
+mod rotated_tests;
 #[cfg(test)]
 mod tests;
 
