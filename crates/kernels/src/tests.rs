@@ -122,7 +122,10 @@ fn planar_moment_is_exact<T: Real, K: Kernel>(kernel: K) {
     let finer = crate::planar_moment_by_quadrature::<T, _>(&kernel, 4);
     for q in [&quadrature, &finer] {
         let err = (q.clone() - &exact).abs();
-        assert!(err <= T::epsilon() * T::from_int(16), "{kernel:?}: m₂ = {exact}, quadrature {q}");
+        assert!(
+            err <= T::epsilon() * T::from_int(16),
+            "{kernel:?}: m₂ = {exact}, quadrature {q}"
+        );
     }
 }
 
@@ -136,11 +139,20 @@ fn planar_mass_and_derivative<T: Real, K: Kernel>(kernel: K) {
     let radial = integrate(|q: &T| planar.value(&(q.clone() * &ell), &ell) * q, pieces);
     let mass = radial * T::pi() * T::from_int(2) * ell.square();
     let tol = T::epsilon() * T::from_int(64);
-    assert!((mass.clone() - T::one()).abs() <= tol, "{kernel:?}: ∫W₂ = {mass}");
-    let slope = integrate(|q: &T| planar.radial_derivative(&(q.clone() * &ell), &ell), pieces) * &ell;
+    assert!(
+        (mass.clone() - T::one()).abs() <= tol,
+        "{kernel:?}: ∫W₂ = {mass}"
+    );
+    let slope = integrate(
+        |q: &T| planar.radial_derivative(&(q.clone() * &ell), &ell),
+        pieces,
+    ) * &ell;
     let expected = -planar.value(&T::zero(), &ell);
     let err = (slope.clone() - &expected).abs();
-    assert!(err <= tol * &expected.abs(), "{kernel:?}: ∫∂W₂/∂r = {slope}, −W₂(0) = {expected}");
+    assert!(
+        err <= tol * &expected.abs(),
+        "{kernel:?}: ∫∂W₂/∂r = {slope}, −W₂(0) = {expected}"
+    );
 }
 
 macro_rules! generic_kernel_tests {
@@ -265,12 +277,18 @@ fn planar_lattice_moments() {
             }
         }
         assert!((unity - 1.0).abs() < 3e-2, "{kind}: Σ ω W₂ = {unity}");
-        assert!(grad[0].abs() < 1e-12 && grad[1].abs() < 1e-12, "{kind}: {grad:?}");
+        assert!(
+            grad[0].abs() < 1e-12 && grad[1].abs() < 1e-12,
+            "{kind}: {grad:?}"
+        );
         // Σ_j ω_j (x_j − x_i)_k ∂_m W₂(x_j − x_i) ≈ −δ_km (integration by parts).
         for k in 0..2 {
             for m in 0..2 {
                 let expected = if k == m { -1.0 } else { 0.0 };
-                assert!((moment[k][m] - expected).abs() < 3e-2, "{kind}: moment {moment:?}");
+                assert!(
+                    (moment[k][m] - expected).abs() < 3e-2,
+                    "{kind}: moment {moment:?}"
+                );
             }
         }
     }

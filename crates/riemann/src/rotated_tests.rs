@@ -23,7 +23,10 @@ fn planar<T: Real>(h: f64, u: f64, v: f64) -> PlanarState<T> {
 
 /// The unit normal at `angle`, as a pair geometry computes it: d/|d| in the type.
 fn normal<T: Real>(angle: f64) -> Vector2<T> {
-    let (x, y) = (T::from_f64_rounded(angle.cos()), T::from_f64_rounded(angle.sin()));
+    let (x, y) = (
+        T::from_f64_rounded(angle.cos()),
+        T::from_f64_rounded(angle.sin()),
+    );
     let r = (x.square() + y.square()).sqrt();
     Vector2::new(x / &r, y / &r)
 }
@@ -46,12 +49,15 @@ fn consistency<T: Real>(s: (f64, f64, f64), angle: f64) {
     let state = planar::<T>(s.0, s.1, s.2);
     let (n, g) = (normal::<T>(angle), g::<T>());
     let (mass, momentum) = physical_flux_planar(&state, &n, &g);
-    let scale = state.h.clone() * (state.velocity.norm_squared_real() + g.clone() * &state.h)
-        + T::one();
+    let scale =
+        state.h.clone() * (state.velocity.norm_squared_real() + g.clone() * &state.h) + T::one();
     let tol = scale * T::epsilon() * T::from_int(64);
     for kind in FluxKind::ALL {
         let f = flux_rotated(&kind, &state, &state, &n, &g);
-        assert!((f.mass.clone() - &mass).abs() <= tol, "{kind}: {f:?} vs {mass}");
+        assert!(
+            (f.mass.clone() - &mass).abs() <= tol,
+            "{kind}: {f:?} vs {mass}"
+        );
         for k in 0..2 {
             let err = (f.momentum[k].clone() - &momentum[k]).abs();
             assert!(err <= tol, "{kind}: {f:?} vs {momentum:?}");
@@ -68,7 +74,10 @@ fn quarter_turn_invariance<T: Real>(l: (f64, f64, f64), r: (f64, f64, f64), angl
         let f = flux_rotated(&kind, &sl, &sr, &n, &g);
         let t = flux_rotated(&kind, &turned(&sl), &turned(&sr), &quarter_turn(&n), &g);
         assert!(t.mass == f.mass, "{kind}: {f:?} vs {t:?}");
-        assert!(t.momentum == quarter_turn(&f.momentum), "{kind}: {f:?} vs {t:?}");
+        assert!(
+            t.momentum == quarter_turn(&f.momentum),
+            "{kind}: {f:?} vs {t:?}"
+        );
         assert!(t.max_speed == f.max_speed, "{kind}");
     }
 }
@@ -90,7 +99,10 @@ fn antisymmetry<T: Real>(l: (f64, f64, f64), r: (f64, f64, f64), angle: f64) {
             let tol = scale * T::epsilon() * T::from_int(64);
             assert!((b.mass + &f.mass).abs() <= tol, "{kind}");
             for k in 0..2 {
-                assert!((b.momentum[k].clone() + &f.momentum[k]).abs() <= tol, "{kind}");
+                assert!(
+                    (b.momentum[k].clone() + &f.momentum[k]).abs() <= tol,
+                    "{kind}"
+                );
             }
         }
     }
@@ -105,7 +117,10 @@ fn reduces_to_1d<T: Real>(l: (f64, f64, f64), r: (f64, f64, f64)) {
     for kind in FluxKind::ALL {
         let f = flux_rotated(&kind, &sl, &sr, &n, &g);
         let one_d = kind.flux(&sl.split(&n).0, &sr.split(&n).0, &g);
-        assert!(f.mass == one_d.mass && f.momentum.x == one_d.momentum, "{kind}");
+        assert!(
+            f.mass == one_d.mass && f.momentum.x == one_d.momentum,
+            "{kind}"
+        );
         let upwind = if one_d.mass.ge_zero() { &sl } else { &sr };
         assert!(f.momentum.y == one_d.mass * &upwind.velocity.y, "{kind}");
     }

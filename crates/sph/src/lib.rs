@@ -82,6 +82,7 @@ mod jitter;
 mod operator;
 mod pairs;
 mod particles;
+pub mod plane;
 mod reconstruction;
 mod scale;
 mod spatial;

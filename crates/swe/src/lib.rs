@@ -40,6 +40,7 @@ mod error;
 pub mod exact;
 mod integrator;
 mod model;
+pub mod plane;
 mod simulation;
 mod topography;
 

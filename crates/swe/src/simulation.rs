@@ -37,7 +37,7 @@ const PARALLEL_UPDATE_CHUNK: usize = 8192;
 const UPDATE_CHUNKS_MULTIPLE: usize = 8;
 
 /// What a stage's update pass checks of the values it writes.
-enum Check<'a, T> {
+pub(crate) enum Check<'a, T> {
     /// Nothing (not the last stage).
     Nothing,
     /// Depths: finite, h ≥ 0 and, with `floor` = −Z (operators that refuse dry states),
@@ -56,20 +56,20 @@ impl<T> Clone for Check<'_, T> {
 impl<T> Copy for Check<'_, T> {}
 
 /// One stage's update U ← a U⁰ + b (U + Δt L(U)) (U = U⁰ at the first stage).
-struct StageUpdate<'a, T> {
-    dt: &'a T,
+pub(crate) struct StageUpdate<'a, T> {
+    pub(crate) dt: &'a T,
     /// (a, b) = (keep, fresh)/denominator.
-    weights: (&'a T, &'a T),
+    pub(crate) weights: (&'a T, &'a T),
     /// a ≠ 0.
-    keep: bool,
-    first: bool,
-    zero: &'a T,
+    pub(crate) keep: bool,
+    pub(crate) first: bool,
+    pub(crate) zero: &'a T,
 }
 
 impl<T: Real> StageUpdate<'_, T> {
     /// Updates `next` from U⁰ = `start` and the rates, `update` a temporary; returns whether
     /// the new values pass `check` (true for [`Check::Nothing`]).
-    fn apply(
+    pub(crate) fn apply(
         &self,
         next: &mut [T],
         start: &[T],

@@ -1,0 +1,142 @@
+//! The particles a planar operator acts on: the real particles, then the mirror ghosts that
+//! fill the kernel support beyond the walls (corners included), with their images.
+
+use super::geometry::{AxisBoundary, GeometryError, PlanarParticles, Rectangle, AXES};
+use nalgebra::Vector2;
+use wbsph_real::Real;
+
+/// How a ghost is made from the real particle it copies: mirrored across the walls of the
+/// axes flagged (both at a corner). Its velocity is the source's with those components
+/// negated; depth, bottom and volume are the source's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlanarImage {
+    /// Index of the real particle.
+    pub source: usize,
+    /// Mirrored across a wall of x (the x component flips), of y.
+    pub flip: [bool; 2],
+}
+
+/// Real particles (indices 0..N) followed by their wall ghosts, in a [`Rectangle`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarCloud<T: Real> {
+    domain: Rectangle<T>,
+    positions: Vec<Vector2<T>>,
+    volumes: Vec<T>,
+    real: usize,
+    images: Vec<PlanarImage>,
+}
+
+impl<T: Real> PlanarCloud<T> {
+    /// The real particles with the mirror ghosts of every particle closer than `reach` (the
+    /// kernel support κℓ) to a wall: x_g = 2a − x_k across a wall at a, and across both walls
+    /// near a corner. Periodic axes need no ghosts (pairs take the minimum image), but must be
+    /// at least 3 supports long.
+    pub fn new(
+        particles: &PlanarParticles<T>,
+        domain: &Rectangle<T>,
+        reach: &T,
+    ) -> Result<Self, GeometryError> {
+        for (axis, name) in AXES.iter().enumerate() {
+            if domain.boundaries[axis] == AxisBoundary::Periodic
+                && domain.length(axis) < reach.clone() * T::from_int(3)
+            {
+                return Err(GeometryError::PeriodTooShort {
+                    axis: name,
+                    length: domain.length(axis).to_string(),
+                    reach: reach.to_string(),
+                });
+            }
+        }
+        let mut positions = particles.positions().to_vec();
+        let mut volumes = particles.volumes().to_vec();
+        let mut images = Vec::new();
+        for (k, p) in particles.positions().iter().enumerate() {
+            // Per axis: the mirror coordinates this particle needs (none, one, or two when
+            // the rectangle is narrower than two supports).
+            let mirrors: [Vec<T>; 2] = core::array::from_fn(|axis| {
+                let mut out = Vec::new();
+                if domain.boundaries[axis] == AxisBoundary::Walls {
+                    let (a, b, v) = (&domain.lower[axis], &domain.upper[axis], &p[axis]);
+                    if v.clone() - a < *reach {
+                        out.push(a.clone() * T::from_int(2) - v);
+                    }
+                    if b.clone() - v < *reach {
+                        out.push(b.clone() * T::from_int(2) - v);
+                    }
+                }
+                out
+            });
+            let xs = core::iter::once((p.x.clone(), false))
+                .chain(mirrors[0].iter().map(|x| (x.clone(), true)));
+            for (x, flip_x) in xs {
+                let ys = core::iter::once((p.y.clone(), false))
+                    .chain(mirrors[1].iter().map(|y| (y.clone(), true)));
+                for (y, flip_y) in ys {
+                    if flip_x || flip_y {
+                        positions.push(Vector2::new(x.clone(), y));
+                        volumes.push(particles.volumes()[k].clone());
+                        images.push(PlanarImage {
+                            source: k,
+                            flip: [flip_x, flip_y],
+                        });
+                    }
+                }
+            }
+        }
+        Ok(Self {
+            domain: domain.clone(),
+            positions,
+            volumes,
+            real: particles.len(),
+            images,
+        })
+    }
+
+    /// The rectangle.
+    pub fn domain(&self) -> &Rectangle<T> {
+        &self.domain
+    }
+
+    /// Positions, real particles then ghosts.
+    pub fn positions(&self) -> &[Vector2<T>] {
+        &self.positions
+    }
+
+    /// Volumes, real particles then ghosts.
+    pub fn volumes(&self) -> &[T] {
+        &self.volumes
+    }
+
+    /// Real particles and ghosts.
+    pub fn len(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Never true: a cloud has real particles.
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+
+    /// The number of real particles N (they are the indices 0..N).
+    pub fn real_len(&self) -> usize {
+        self.real
+    }
+
+    /// Whether index `i` is a real particle.
+    pub fn is_real(&self, i: usize) -> bool {
+        i < self.real
+    }
+
+    /// One image per ghost, ghost N + k having `images()[k]`.
+    pub fn images(&self) -> &[PlanarImage] {
+        &self.images
+    }
+
+    /// The period along each axis (`None` along walls).
+    pub fn periods(&self) -> [Option<T>; 2] {
+        core::array::from_fn(|axis| {
+            (self.domain.boundaries[axis] == AxisBoundary::Periodic)
+                .then(|| self.domain.length(axis))
+        })
+    }
+}

@@ -1,0 +1,149 @@
+//! Planar pairs: neighbour search by cell lists (once, in f64: particles are fixed), the
+//! pair geometry and weights then computed in the run's type.
+
+use super::cloud::PlanarCloud;
+use super::geometry::GeometryError;
+use nalgebra::Vector2;
+use std::collections::HashMap;
+use wbsph_kernels::{Kernel, PlanarKernel};
+use wbsph_real::Real;
+
+/// One interacting pair (L, R) of a planar cloud: L is real; R is real (L < R) or a ghost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarPair<T: Real> {
+    /// The real particle L.
+    pub left: usize,
+    /// R: a real particle (> L) or a ghost.
+    pub right: usize,
+    /// The unit vector n_LR = (x_R − x_L)/r_LR (minimum image across periodic sides).
+    pub normal: Vector2<T>,
+    /// r_LR = |x_R − x_L|.
+    pub distance: T,
+    /// The scalar weight c_LR = ω_L ω_R |∂W₂/∂r (r_LR)| ≥ 0 (TWO-D.md), or corrected.
+    pub weight: T,
+}
+
+/// Every pair of `cloud` closer than the support κℓ of `kernel`, with the kernel weights
+/// c_LR = ω_L ω_R |∂W₂/∂r|. Candidates come from a cell list on f64 positions (cells of at
+/// least κℓ, wrapped along periodic axes); r, n and c are then computed in `T` (a candidate
+/// at exactly κℓ has weight 0 and is dropped). Pairs are sorted by (L, R). Coincident
+/// particles are an error.
+pub fn build_planar_pairs<T: Real, K: Kernel>(
+    cloud: &PlanarCloud<T>,
+    kernel: &PlanarKernel<T, K>,
+    ell: &T,
+) -> Result<Vec<PlanarPair<T>>, GeometryError> {
+    let reach = kernel.reach(ell);
+    let reach64 = reach.as_f64() * (1.0 + 1e-9);
+    let domain = cloud.domain();
+    let periods = cloud.periods();
+    let period64: [Option<f64>; 2] = core::array::from_fn(|a| periods[a].as_ref().map(T::as_f64));
+    let lower64 = [domain.lower[0].as_f64(), domain.lower[1].as_f64()];
+    // Cells per periodic axis: ⌊L/κℓ⌋ ≥ 3 (PlanarCloud checked L ≥ 3κℓ), so the 3 × 3 cells
+    // around a particle are distinct.
+    let cells: [Option<i64>; 2] =
+        core::array::from_fn(|a| period64[a].map(|l| ((l / reach64).floor() as i64).max(3)));
+    let size: [f64; 2] = core::array::from_fn(|a| match (period64[a], cells[a]) {
+        (Some(l), Some(n)) => l / n as f64,
+        _ => reach64,
+    });
+    let cell_of = |p: &Vector2<T>| -> [i64; 2] {
+        core::array::from_fn(|a| {
+            let c = ((p[a].as_f64() - lower64[a]) / size[a]).floor() as i64;
+            match cells[a] {
+                Some(n) => c.rem_euclid(n),
+                None => c,
+            }
+        })
+    };
+    let mut grid: HashMap<[i64; 2], Vec<usize>> = HashMap::new();
+    for (i, p) in cloud.positions().iter().enumerate() {
+        grid.entry(cell_of(p)).or_default().push(i);
+    }
+    let positions = cloud.positions();
+    let volumes = cloud.volumes();
+    let mut pairs = Vec::new();
+    let mut candidates = Vec::new();
+    for i in 0..cloud.real_len() {
+        let home = cell_of(&positions[i]);
+        candidates.clear();
+        for da in -1..=1 {
+            for db in -1..=1 {
+                let mut c = [home[0] + da, home[1] + db];
+                for a in 0..2 {
+                    if let Some(n) = cells[a] {
+                        c[a] = c[a].rem_euclid(n);
+                    }
+                }
+                if let Some(list) = grid.get(&c) {
+                    candidates.extend(list.iter().copied().filter(|&j| j > i));
+                }
+            }
+        }
+        candidates.sort_unstable();
+        for &j in &candidates {
+            // Minimum image, decided in f64 and applied in T.
+            let mut d = [
+                positions[j].x.clone() - &positions[i].x,
+                positions[j].y.clone() - &positions[i].y,
+            ];
+            for a in 0..2 {
+                if let (Some(l), Some(l64)) = (&periods[a], period64[a]) {
+                    let d64 = d[a].as_f64();
+                    if d64 > l64 / 2.0 {
+                        d[a] -= l;
+                    } else if d64 < -l64 / 2.0 {
+                        d[a] += l;
+                    }
+                }
+            }
+            let [dx, dy] = d;
+            if dx.as_f64().abs() > reach64 || dy.as_f64().abs() > reach64 {
+                continue;
+            }
+            let distance = (dx.square() + dy.square()).sqrt();
+            if distance.le_zero() {
+                return Err(GeometryError::Coincident {
+                    first: i,
+                    second: j,
+                    x: positions[i].x.to_string(),
+                    y: positions[i].y.to_string(),
+                });
+            }
+            if !(distance < reach) {
+                continue;
+            }
+            let slope = kernel.radial_derivative(&distance, ell).abs();
+            let weight = volumes[i].clone() * &volumes[j] * slope;
+            if !weight.gt_zero() {
+                continue;
+            }
+            let normal = Vector2::new(dx / &distance, dy / &distance);
+            pairs.push(PlanarPair {
+                left: i,
+                right: j,
+                normal,
+                distance,
+                weight,
+            });
+        }
+    }
+    Ok(pairs)
+}
+
+/// The vector row sums S_i = Σ_j c_ij n_ij at the real particles (n_ij from i to j): the
+/// lake at rest is kept exactly where they vanish (TWO-D.md).
+pub fn planar_row_sums<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T>]) -> Vec<[T; 2]> {
+    let mut sums = vec![[T::zero(), T::zero()]; cloud.real_len()];
+    for p in pairs {
+        let cx = p.weight.clone() * &p.normal.x;
+        let cy = p.weight.clone() * &p.normal.y;
+        sums[p.left][0] += &cx;
+        sums[p.left][1] += &cy;
+        if cloud.is_real(p.right) {
+            sums[p.right][0] -= &cx;
+            sums[p.right][1] -= &cy;
+        }
+    }
+    sums
+}

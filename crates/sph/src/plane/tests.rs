@@ -1,0 +1,271 @@
+//! Checks of the planar operator, one generic body per property, in f64 and at 113 bits.
+
+use super::*;
+use nalgebra::Vector2;
+use wbsph_kernels::{CubicSpline, PlanarKernel};
+use wbsph_real::Real;
+use wbsph_riemann::FluxKind;
+
+fn unit_square<T: Real>(boundaries: [AxisBoundary; 2]) -> Rectangle<T> {
+    Rectangle::new([T::zero(), T::zero()], [T::one(), T::one()], boundaries).unwrap()
+}
+
+/// A rough bottom: a smooth hump, a step at x = 0.7, and a deterministic per-particle
+/// roughness of up to ±0.05 (TWO-D.md's prototype case).
+fn rough_bottom<T: Real>(positions: &[Vector2<T>]) -> Vec<T> {
+    positions
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let dx = p.x.clone() - T::from_ratio(1, 2);
+            let dy = p.y.clone() - T::from_ratio(2, 5);
+            let hump = T::from_ratio(1, 5) * (-(dx.square() + dy.square()) * T::from_int(20)).exp();
+            let step = if p.x > T::from_ratio(7, 10) {
+                T::from_ratio(1, 10)
+            } else {
+                T::zero()
+            };
+            let rough = T::from_ratio(((i * 7919) % 101) as i64 - 50, 1000);
+            hump + step + rough
+        })
+        .collect()
+}
+
+struct Setup<T: Real> {
+    op: PlanarSphHu<T, FluxKind>,
+    z: Vec<T>,
+}
+
+fn setup<T: Real>(
+    n: usize,
+    jitter: f64,
+    ratio: (i64, i64),
+    boundaries: [AxisBoundary; 2],
+    corrected: bool,
+    flux: FluxKind,
+) -> Setup<T> {
+    let domain = unit_square::<T>(boundaries);
+    let particles = PlanarParticles::lattice(
+        &domain,
+        n,
+        n,
+        Lattice::Square,
+        &T::from_f64_rounded(jitter),
+        7,
+    )
+    .unwrap();
+    let kernel = PlanarKernel::<T, _>::new(CubicSpline);
+    let ell = T::from_ratio(ratio.0, ratio.1 * n as i64);
+    let cloud = PlanarCloud::new(&particles, &domain, &kernel.reach(&ell)).unwrap();
+    let mut pairs = build_planar_pairs(&cloud, &kernel, &ell).unwrap();
+    if corrected {
+        correct_planar_weights(&cloud, &mut pairs).unwrap();
+    }
+    let z_real = rough_bottom(particles.positions());
+    let mut z = z_real.clone();
+    z.extend(cloud.images().iter().map(|g| z_real[g.source].clone()));
+    let op = PlanarSphHu::with_pairs(cloud, pairs, flux, T::from_ratio(981, 100)).unwrap();
+    Setup { op, z }
+}
+
+/// max_i |dq_i/dt| at rest (H = 1), over the scale g H Σ_j c_ij/ω_i of the terms that cancel.
+fn rest_residual<T: Real>(s: &Setup<T>) -> (T, T) {
+    let cloud = s.op.cloud();
+    let h: Vec<T> = s.z.iter().map(|z| T::one() - z).collect();
+    let zero = vec![T::zero(); cloud.len()];
+    let mut eval = s.op.workspace();
+    s.op.evaluate(&h, &zero, &zero, &s.z, &mut eval);
+    let mut worst = T::zero();
+    let mut dh = T::zero();
+    for i in 0..cloud.real_len() {
+        let v = (eval.dqx()[i].square() + eval.dqy()[i].square()).sqrt();
+        worst = worst.max(v);
+        dh = dh.max(eval.dh()[i].abs());
+    }
+    // dh/dt is round-off too (H = (1 − z) + z is 1 within an ulp): scaled by δ/√(g H).
+    let delta = s.op.cfl_length();
+    let g = T::from_ratio(981, 100);
+    (worst * delta / &g, dh * delta / g.sqrt())
+}
+
+/// On a square lattice with walls the vector row sums vanish by symmetry: the lake at rest
+/// over the rough bottom is kept to round-off with the kernel weights. On the ±30 %
+/// jittered lattice the kernel weights do not balance it (relative residual ≥ 1e-2); the
+/// corrected ones do, to round-off. Tolerance: 64 ε of the scales g H Σ_j c_ij / ω_i (dq/dt)
+/// and √(g H) Σ_j c_ij / ω_i (dh/dt).
+fn lake_at_rest<T: Real>(n: usize) {
+    let walls = [AxisBoundary::Walls; 2];
+    let tol = T::epsilon() * T::from_int(64);
+    let lattice = setup::<T>(n, 0.0, (13, 10), walls, false, FluxKind::Hll);
+    let (r, dh) = rest_residual(&lattice);
+    assert!(
+        r <= tol && dh <= tol,
+        "lattice, kernel weights: {r}, dh {dh}"
+    );
+    let jittered = setup::<T>(n, 0.3, (13, 10), walls, false, FluxKind::Hll);
+    let (r, _) = rest_residual(&jittered);
+    assert!(r >= T::from_ratio(1, 100), "jittered, kernel weights: {r}");
+    let corrected = setup::<T>(n, 0.3, (13, 10), walls, true, FluxKind::Hll);
+    let (r, dh) = rest_residual(&corrected);
+    assert!(r <= tol && dh <= tol, "jittered, corrected: {r}, dh {dh}");
+    let periodic = [AxisBoundary::Periodic, AxisBoundary::Walls];
+    let mixed = setup::<T>(n, 0.3, (13, 10), periodic, true, FluxKind::Rusanov);
+    let (r, _) = rest_residual(&mixed);
+    assert!(r <= tol, "periodic x, corrected: {r}");
+}
+
+/// A moving state: Σ_i ω_i dh_i/dt = 0 to round-off, and on a flat bottom with periodic
+/// sides Σ_i ω_i dq_i/dt = 0 too. The tolerance is 16 ε times Σ_i |ω_i dh_i/dt| (the sum
+/// cancels terms of that size).
+fn conservation<T: Real>(flux: FluxKind) {
+    let periodic = [AxisBoundary::Periodic; 2];
+    let mut s = setup::<T>(12, 0.3, (3, 2), periodic, false, flux);
+    s.z = vec![T::zero(); s.op.cloud().len()];
+    let cloud = s.op.cloud();
+    let n = cloud.real_len();
+    let wave = |i: usize, k: i64| T::from_ratio(((i as i64 * k) % 17) - 8, 40);
+    let h: Vec<T> = (0..n).map(|i| T::one() + wave(i, 5)).collect();
+    let qx: Vec<T> = (0..n).map(|i| wave(i, 3)).collect();
+    let qy: Vec<T> = (0..n).map(|i| wave(i, 11)).collect();
+    let mut eval = s.op.workspace();
+    s.op.evaluate(&h, &qx, &qy, &s.z, &mut eval);
+    let w = &cloud.volumes()[..n];
+    for (name, rate) in [("mass", eval.dh()), ("qx", eval.dqx()), ("qy", eval.dqy())] {
+        let total = (0..n).fold(T::zero(), |acc, i| acc + rate[i].clone() * &w[i]);
+        let scale = (0..n).fold(T::zero(), |acc, i| acc + (rate[i].clone() * &w[i]).abs());
+        assert!(
+            total.abs() <= scale.clone() * T::epsilon() * T::from_int(16),
+            "{flux} {name}: {total} of {scale}"
+        );
+    }
+}
+
+#[test]
+fn lake_at_rest_f64() {
+    lake_at_rest::<f64>(16);
+}
+
+#[cfg(feature = "mpfr")]
+#[test]
+fn lake_at_rest_quad() {
+    lake_at_rest::<wbsph_real::Quad>(10);
+}
+
+#[test]
+fn conservation_f64() {
+    for flux in FluxKind::ALL {
+        conservation::<f64>(flux);
+    }
+}
+
+#[cfg(feature = "mpfr")]
+#[test]
+fn conservation_quad() {
+    conservation::<wbsph_real::Quad>(FluxKind::Hll);
+}
+
+/// The corrected weights converge at 113 bits too, to a few ε of that type.
+#[cfg(feature = "mpfr")]
+#[test]
+fn corrected_weights_converge_at_113_bits() {
+    use wbsph_real::Quad;
+    let domain = unit_square::<Quad>([AxisBoundary::Walls; 2]);
+    let particles = PlanarParticles::lattice(
+        &domain,
+        12,
+        12,
+        Lattice::Hexagonal,
+        &Quad::from_ratio(3, 10),
+        3,
+    )
+    .unwrap();
+    let kernel = PlanarKernel::<Quad, _>::new(CubicSpline);
+    let ell = Quad::from_ratio(13, 120);
+    let cloud = PlanarCloud::new(&particles, &domain, &kernel.reach(&ell)).unwrap();
+    let mut pairs = build_planar_pairs(&cloud, &kernel, &ell).unwrap();
+    let c = correct_planar_weights(&cloud, &mut pairs).unwrap();
+    assert!(
+        c.row_residual <= Quad::epsilon() * Quad::from_int(32),
+        "{c:?}"
+    );
+    assert!(c.initial_residual > Quad::from_ratio(1, 100), "{c:?}");
+}
+
+/// 1 and 2 threads give the same bits (the pair terms are gathered in a fixed order).
+#[test]
+fn threads_give_the_same_bits() {
+    let s = setup::<f64>(
+        40,
+        0.3,
+        (13, 10),
+        [AxisBoundary::Walls; 2],
+        true,
+        FluxKind::Hll,
+    );
+    assert!(s.op.pairs().len() >= 4096, "the parallel path must run");
+    let n = s.op.cloud().len();
+    let h: Vec<f64> = (0..n)
+        .map(|i| 1.2 - s.z[i] + 0.01 * (i % 7) as f64)
+        .collect();
+    let qx: Vec<f64> = (0..n).map(|i| 0.1 * ((i % 5) as f64 - 2.0)).collect();
+    let qy: Vec<f64> = (0..n).map(|i| 0.1 * ((i % 3) as f64 - 1.0)).collect();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut eval = s.op.workspace();
+            s.op.evaluate(&h, &qx, &qy, &s.z, &mut eval);
+            (eval.dh().to_vec(), eval.dqx().to_vec(), eval.dqy().to_vec())
+        })
+    };
+    let (one, two) = (run(1), run(2));
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&one.0), bits(&two.0));
+    assert_eq!(bits(&one.1), bits(&two.1));
+    assert_eq!(bits(&one.2), bits(&two.2));
+}
+
+/// A particle whose neighbours all lie on one side cannot be balanced: the error names it.
+#[test]
+fn unsurrounded_particle_is_named() {
+    let domain = unit_square::<f64>([AxisBoundary::Walls; 2]);
+    let mut positions = vec![Vector2::new(0.5, 0.5)];
+    for k in 0..6 {
+        positions.push(Vector2::new(0.55 + 0.01 * k as f64, 0.45 + 0.02 * k as f64));
+    }
+    let volumes = vec![1e-3; positions.len()];
+    let particles = PlanarParticles::new(positions, volumes, &domain).unwrap();
+    let kernel = PlanarKernel::<f64, _>::new(CubicSpline);
+    let ell = 0.1;
+    let cloud = PlanarCloud::new(&particles, &domain, &kernel.reach(&ell)).unwrap();
+    let mut pairs = build_planar_pairs(&cloud, &kernel, &ell).unwrap();
+    let err = correct_planar_weights(&cloud, &mut pairs).unwrap_err();
+    let text = err.to_string();
+    assert!(text.contains("particle 0 at (0.5, 0.5)"), "{text}");
+}
+
+/// Bad input gets named errors: coincident particles, a particle on a wall, a jitter out
+/// of range, a periodic side shorter than three supports.
+#[test]
+fn bad_geometry_is_named() {
+    let domain = unit_square::<f64>([AxisBoundary::Walls; 2]);
+    let on_wall = PlanarParticles::new(vec![Vector2::new(0.0, 0.5)], vec![1.0], &domain);
+    assert!(on_wall
+        .unwrap_err()
+        .to_string()
+        .contains("particle 0 at (0, 0.5)"));
+    let same = vec![Vector2::new(0.5, 0.5), Vector2::new(0.5, 0.5)];
+    let particles = PlanarParticles::new(same, vec![0.1, 0.1], &domain).unwrap();
+    let kernel = PlanarKernel::<f64, _>::new(CubicSpline);
+    let cloud = PlanarCloud::new(&particles, &domain, &0.2).unwrap();
+    let err = build_planar_pairs(&cloud, &kernel, &0.1).unwrap_err();
+    assert!(err.to_string().contains("particles 0 and 1"), "{err}");
+    let jitter = PlanarParticles::lattice(&domain, 4, 4, Lattice::Square, &0.5, 1);
+    assert!(jitter.unwrap_err().to_string().contains("jitter = 0.5"));
+    let periodic = unit_square::<f64>([AxisBoundary::Periodic; 2]);
+    let p = PlanarParticles::lattice(&periodic, 4, 4, Lattice::Square, &0.0, 1).unwrap();
+    let short = PlanarCloud::new(&p, &periodic, &0.5).unwrap_err();
+    assert!(short.to_string().contains("along x"), "{short}");
+}

@@ -1,0 +1,351 @@
+//! Corrected pair weights in the plane (TWO-D.md): the positive weights closest to the
+//! kernel's in the Kullback–Leibler sense whose vector row sums vanish.
+
+use super::cloud::PlanarCloud;
+use super::pairs::{planar_row_sums, PlanarPair};
+use thiserror::Error;
+use wbsph_real::Real;
+
+/// Why the planar corrected weights could not be computed.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum PlanarWeightError {
+    /// The directions to a particle's neighbours leave a gap of at least π: no positive
+    /// weights can make Σ_j c_ij n_ij = 0 there.
+    #[error("corrected weights: particle {particle} at ({x}, {y}) is not surrounded by its neighbours (their directions leave a gap of {gap_degrees}° ≥ 180°): no positive weights balance it; use walls or periodic sides, a larger smoothing ratio, or less jitter")]
+    NotSurrounded {
+        /// The particle.
+        particle: usize,
+        /// Its x.
+        x: String,
+        /// Its y.
+        y: String,
+        /// The widest angular gap between neighbour directions.
+        gap_degrees: String,
+    },
+    /// Newton's method did not reach zero row sums.
+    #[error("corrected weights: Newton did not converge in {iterations} iterations (largest relative row sum {residual} at particle {particle}); try a larger smoothing ratio or less jitter")]
+    NotConverged {
+        /// Newton iterations done.
+        iterations: usize,
+        /// max_i |S_i| / Σ_j c_ij.
+        residual: String,
+        /// Where it is largest.
+        particle: usize,
+    },
+}
+
+/// What [`correct_planar_weights`] reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarCorrection<T> {
+    /// Newton iterations.
+    pub iterations: usize,
+    /// Conjugate-gradient iterations, all Newton steps together.
+    pub linear_iterations: usize,
+    /// max_i |S_i| / Σ_j c_ij with the kernel weights (before).
+    pub initial_residual: T,
+    /// The same with the corrected weights.
+    pub row_residual: T,
+    /// The smallest and largest ratio c_ij / c⁰_ij.
+    pub ratio_range: (T, T),
+}
+
+/// The real unknown a pair's right end carries, and the mirror flips of a ghost.
+#[derive(Debug, Clone, Copy)]
+struct RightEnd {
+    unknown: usize,
+    /// (±1, ±1): λ of a mirror ghost is F λ_source, F = diag(±1, ±1).
+    flip: [bool; 2],
+    ghost: bool,
+}
+
+fn flipped<T: Real>(v: &[T; 2], flip: [bool; 2]) -> [T; 2] {
+    core::array::from_fn(|a| if flip[a] { -v[a].clone() } else { v[a].clone() })
+}
+
+fn dot<T: Real>(a: &[T; 2], b: &[T; 2]) -> T {
+    a[0].clone() * &b[0] + b[1].clone() * &a[1]
+}
+
+/// max_i |S_i|/Σ_j c_ij and where, over the real particles.
+fn relative_residual<T: Real>(
+    cloud: &PlanarCloud<T>,
+    pairs: &[PlanarPair<T>],
+    sums: &[[T; 2]],
+) -> (T, usize) {
+    let mut total = vec![T::zero(); cloud.real_len()];
+    for p in pairs {
+        total[p.left] += &p.weight;
+        if cloud.is_real(p.right) {
+            total[p.right] += &p.weight;
+        }
+    }
+    let mut worst = (T::zero(), 0);
+    for (i, (s, t)) in sums.iter().zip(&total).enumerate() {
+        let r = (s[0].square() + s[1].square()).sqrt() / t;
+        if !(r <= worst.0) {
+            worst = (r, i);
+        }
+    }
+    worst
+}
+
+/// Checks that every real particle is surrounded: the widest gap between the directions to
+/// its neighbours (ghosts included) is below π.
+pub fn check_surrounded<T: Real>(
+    cloud: &PlanarCloud<T>,
+    pairs: &[PlanarPair<T>],
+) -> Result<(), PlanarWeightError> {
+    let mut angles: Vec<Vec<f64>> = vec![Vec::new(); cloud.real_len()];
+    for p in pairs {
+        let (nx, ny) = (p.normal.x.as_f64(), p.normal.y.as_f64());
+        angles[p.left].push(ny.atan2(nx));
+        if cloud.is_real(p.right) {
+            angles[p.right].push((-ny).atan2(-nx));
+        }
+    }
+    for (i, a) in angles.iter_mut().enumerate() {
+        a.sort_by(f64::total_cmp);
+        let gap = match (a.first(), a.last()) {
+            (Some(first), Some(last)) => {
+                let wrap = first + core::f64::consts::TAU - last;
+                a.windows(2).map(|w| w[1] - w[0]).fold(wrap, f64::max)
+            }
+            _ => core::f64::consts::TAU,
+        };
+        // A margin of 1e-9 rad: a gap of π up to rounding (a particle on a straight edge)
+        // has no positive balance either.
+        if gap >= core::f64::consts::PI - 1e-9 {
+            let p = &cloud.positions()[i];
+            return Err(PlanarWeightError::NotSurrounded {
+                particle: i,
+                x: p.x.to_string(),
+                y: p.y.to_string(),
+                gap_degrees: format!("{:.1}", gap.to_degrees()),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Replaces the weights c_LR of `pairs` (from [`build_planar_pairs`](super::build_planar_pairs)
+/// on `cloud`) by the corrected weights of TWO-D.md: the positive weights closest to
+/// c⁰_LR in the Kullback–Leibler sense with Σ_j c_ij n_ij = 0 at every real particle.
+///
+/// The minimiser is c_LR = c⁰_LR exp((λ_R − λ_L)·n_LR) with one λ_i ∈ ℝ² per real particle
+/// and λ of a mirror ghost = F λ_source (F flips the mirrored components), so that a pair
+/// (i, ghost of k) and its mirror partner (k, ghost of i) get the same weight. λ solves
+/// S(λ) = 0, the gradient of the convex dual Σ c(λ); Newton's method needs the SPD system
+/// −J δ = S with −J = Σ_pairs c n nᵀ (2 × 2 blocks, a weighted graph Laplacian), solved by
+/// conjugate gradients preconditioned by its 2 × 2 diagonal blocks, in `T`, so the solve
+/// converges at any precision. The constant shift of λ (its null space on a periodic
+/// rectangle) is harmless: CG stays in the range. Steps are damped until the residual
+/// decreases. A solution exists iff every particle is surrounded by its neighbours
+/// ([`check_surrounded`], checked first).
+pub fn correct_planar_weights<T: Real>(
+    cloud: &PlanarCloud<T>,
+    pairs: &mut [PlanarPair<T>],
+) -> Result<PlanarCorrection<T>, PlanarWeightError> {
+    check_surrounded(cloud, pairs)?;
+    let n = cloud.real_len();
+    let ends: Vec<RightEnd> = pairs
+        .iter()
+        .map(|p| {
+            if cloud.is_real(p.right) {
+                RightEnd {
+                    unknown: p.right,
+                    flip: [false, false],
+                    ghost: false,
+                }
+            } else {
+                let image = cloud.images()[p.right - n];
+                RightEnd {
+                    unknown: image.source,
+                    flip: image.flip,
+                    ghost: true,
+                }
+            }
+        })
+        .collect();
+    let base: Vec<T> = pairs.iter().map(|p| p.weight.clone()).collect();
+    let normals: Vec<[T; 2]> = pairs
+        .iter()
+        .map(|p| [p.normal.x.clone(), p.normal.y.clone()])
+        .collect();
+    let zero2 = || [T::zero(), T::zero()];
+    let mut lambda = vec![zero2(); n];
+    let set_weights = |lambda: &[[T; 2]], pairs: &mut [PlanarPair<T>]| {
+        for (k, p) in pairs.iter_mut().enumerate() {
+            let e = ends[k];
+            let right = flipped(&lambda[e.unknown], e.flip);
+            let difference = [
+                right[0].clone() - &lambda[p.left][0],
+                right[1].clone() - &lambda[p.left][1],
+            ];
+            p.weight = base[k].clone() * dot(&difference, &normals[k]).exp();
+        }
+    };
+    let norm = |v: &[[T; 2]]| {
+        v.iter()
+            .fold(T::zero(), |acc, s| acc + s[0].square() + s[1].square())
+            .sqrt()
+    };
+    let mut sums = planar_row_sums(cloud, pairs);
+    let (initial_residual, _) = relative_residual(cloud, pairs, &sums);
+    let tolerance = T::epsilon() * T::from_int(32);
+    let max_iterations = 60;
+    let mut linear_iterations = 0;
+    let mut iterations = 0;
+    let mut stalled = 0;
+    loop {
+        let (residual, particle) = relative_residual(cloud, pairs, &sums);
+        if residual <= tolerance || (stalled >= 3 && residual <= tolerance.clone() * T::from_int(8))
+        {
+            let mut low: Option<T> = None;
+            let mut high: Option<T> = None;
+            for (p, c0) in pairs.iter().zip(&base) {
+                let r = p.weight.clone() / c0;
+                low = Some(low.map_or(r.clone(), |l| l.min(r.clone())));
+                high = Some(high.map_or(r.clone(), |h| h.max(r)));
+            }
+            return Ok(PlanarCorrection {
+                iterations,
+                linear_iterations,
+                initial_residual,
+                row_residual: residual,
+                ratio_range: (low.unwrap_or_else(T::one), high.unwrap_or_else(T::one)),
+            });
+        }
+        if iterations == max_iterations || !residual.is_finite() {
+            return Err(PlanarWeightError::NotConverged {
+                iterations,
+                residual: residual.to_string(),
+                particle,
+            });
+        }
+        iterations += 1;
+        // The operator A = −J at the current weights, applied to v.
+        let apply = |v: &[[T; 2]], out: &mut [[T; 2]]| {
+            for o in out.iter_mut() {
+                *o = zero2();
+            }
+            for (k, p) in pairs.iter().enumerate() {
+                let e = ends[k];
+                let nk = &normals[k];
+                let w = dot(nk, &v[p.left]);
+                let u = dot(nk, &flipped(&v[e.unknown], e.flip));
+                let scale = p.weight.clone() * (w - &u);
+                for a in 0..2 {
+                    let t = scale.clone() * &nk[a];
+                    out[p.left][a] += &t;
+                    if !e.ghost {
+                        out[e.unknown][a] -= &t;
+                    }
+                }
+            }
+        };
+        // Block-Jacobi preconditioner: the inverse of each 2 × 2 diagonal block of A.
+        let mut blocks = vec![[T::zero(), T::zero(), T::zero()]; n];
+        for (k, p) in pairs.iter().enumerate() {
+            let e = ends[k];
+            let nk = &normals[k];
+            let mut add = |i: usize, scale: T| {
+                let c = p.weight.clone() * scale;
+                blocks[i][0] += &(c.clone() * &nk[0] * &nk[0]);
+                blocks[i][1] += &(c.clone() * &nk[0] * &nk[1]);
+                blocks[i][2] += &(c * &nk[1] * &nk[1]);
+            };
+            add(p.left, T::one());
+            if !e.ghost {
+                add(e.unknown, T::one());
+            }
+        }
+        let precondition = |r: &[[T; 2]], out: &mut [[T; 2]]| {
+            for (i, b) in blocks.iter().enumerate() {
+                let det = b[0].clone() * &b[2] - b[1].clone() * &b[1];
+                out[i] = [
+                    (b[2].clone() * &r[i][0] - b[1].clone() * &r[i][1]) / &det,
+                    (b[0].clone() * &r[i][1] - b[1].clone() * &r[i][0]) / &det,
+                ];
+            }
+        };
+        // CG on A δ = S to a relative residual of 1e-6 (inexact Newton), or a few ε.
+        let mut delta = vec![zero2(); n];
+        let mut r = sums.clone();
+        let mut z = vec![zero2(); n];
+        precondition(&r, &mut z);
+        let mut d = z.clone();
+        let mut ad = vec![zero2(); n];
+        let dotv =
+            |a: &[[T; 2]], b: &[[T; 2]]| a.iter().zip(b).fold(T::zero(), |s, (x, y)| s + dot(x, y));
+        let mut rz = dotv(&r, &z);
+        let target = norm(&sums) * T::from_ratio(1, 1_000_000);
+        for _ in 0..20 * n.max(50) {
+            if norm(&r) <= target {
+                break;
+            }
+            linear_iterations += 1;
+            apply(&d, &mut ad);
+            let curvature = dotv(&d, &ad);
+            if !curvature.gt_zero() {
+                break;
+            }
+            let alpha = rz.clone() / &curvature;
+            for i in 0..n {
+                for a in 0..2 {
+                    delta[i][a] += &(alpha.clone() * &d[i][a]);
+                    r[i][a] -= &(alpha.clone() * &ad[i][a]);
+                }
+            }
+            precondition(&r, &mut z);
+            let rz_next = dotv(&r, &z);
+            let beta = rz_next.clone() / &rz;
+            rz = rz_next;
+            for i in 0..n {
+                for a in 0..2 {
+                    d[i][a] = z[i][a].clone() + beta.clone() * &d[i][a];
+                }
+            }
+        }
+        // Damped step: halve until ‖S‖ decreases.
+        let current = norm(&sums);
+        let mut step = T::one();
+        let mut accepted = false;
+        for _ in 0..40 {
+            let trial: Vec<[T; 2]> = lambda
+                .iter()
+                .zip(&delta)
+                .map(|(l, dl)| {
+                    [
+                        l[0].clone() + step.clone() * &dl[0],
+                        l[1].clone() + step.clone() * &dl[1],
+                    ]
+                })
+                .collect();
+            set_weights(&trial, pairs);
+            let trial_sums = planar_row_sums(cloud, pairs);
+            if norm(&trial_sums) < current {
+                lambda = trial;
+                sums = trial_sums;
+                accepted = true;
+                break;
+            }
+            step.halve();
+        }
+        if !accepted {
+            set_weights(&lambda, pairs);
+            stalled += 1;
+        } else {
+            stalled = 0;
+        }
+        if stalled >= 3 {
+            let (residual, particle) = relative_residual(cloud, pairs, &sums);
+            if !(residual <= tolerance.clone() * T::from_int(8)) {
+                return Err(PlanarWeightError::NotConverged {
+                    iterations,
+                    residual: residual.to_string(),
+                    particle,
+                });
+            }
+        }
+    }
+}
