@@ -19,6 +19,15 @@ pub enum ModelError {
     /// Jitter asked of particles that are given explicitly.
     #[error("jitter applies to uniform particle counts, not to given particle sets: perturb the positions of the set itself, or lay out uniform particles")]
     JitterGiven,
+    /// A planar cloud could not be laid out (positions, volumes, rectangle, pairs).
+    #[error("planar cloud: {0}")]
+    PlanarGeometry(#[from] wbsph_sph::plane::GeometryError),
+    /// The planar corrected weights do not exist or did not converge.
+    #[error("planar weights: {0}")]
+    PlanarWeights(#[from] wbsph_sph::plane::PlanarWeightError),
+    /// The planar operator rejected its pairs.
+    #[error("planar operator: {0}")]
+    PlanarOperator(#[from] wbsph_sph::plane::PlanarOperatorError),
     /// Another space discretization rejected the cloud (see its own error type).
     #[error("scheme: {0}")]
     Scheme(String),

@@ -41,6 +41,7 @@ pub mod exact;
 mod integrator;
 mod model;
 pub mod plane;
+mod plane_case;
 mod simulation;
 mod topography;
 
@@ -49,6 +50,7 @@ pub use cases::{ExactCase, PaperCase};
 pub use error::{ModelError, ShortSupport, SimulationError};
 pub use integrator::Integrator;
 pub use model::{ModelSpec, ShallowWater};
+pub use plane_case::{PlanarCase, PlanarModel, PlanarSpec};
 pub use simulation::{Diagnostics, Simulation};
 pub use topography::Topography;
 

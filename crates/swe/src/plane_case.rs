@@ -1,0 +1,148 @@
+//! Built-in planar cases and the one-call set-up of a planar model: cloud, ghosts, pairs,
+//! weights and operator.
+
+use crate::ModelError;
+use nalgebra::Vector2;
+use wbsph_kernels::{Kernel, PlanarKernel};
+use wbsph_real::Real;
+use wbsph_riemann::NumericalFlux;
+use wbsph_sph::plane::{
+    build_planar_pairs, correct_planar_weights, AxisBoundary, Lattice, PlanarCloud,
+    PlanarCorrection, PlanarParticles, PlanarSphHu, Rectangle,
+};
+use wbsph_sph::WeightKind;
+
+/// The built-in planar cases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PlanarCase {
+    /// `lake-at-rest-2d`: still water at H = 1 m in the square [0, 10 m]² with walls, over a
+    /// rough bottom: a smooth hump 0.3 exp(−((x − 5)² + (y − 4)²)/4) and a 0.2 m step for
+    /// x > 7 m. Must stay at rest.
+    LakeAtRest,
+}
+
+impl PlanarCase {
+    /// Every built-in planar case.
+    pub const ALL: [PlanarCase; 1] = [PlanarCase::LakeAtRest];
+
+    /// The name the CLI takes.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PlanarCase::LakeAtRest => "lake-at-rest-2d",
+        }
+    }
+
+    /// From its name.
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    /// The rectangle and its boundaries.
+    pub fn domain<T: Real>(&self) -> Rectangle<T> {
+        let ten = T::from_int(10);
+        Rectangle::new(
+            [T::zero(), T::zero()],
+            [ten.clone(), ten],
+            [AxisBoundary::Walls; 2],
+        )
+        .expect("a valid rectangle")
+    }
+
+    /// The bottom Z at a point.
+    pub fn bottom<T: Real>(&self, p: &Vector2<T>) -> T {
+        match self {
+            PlanarCase::LakeAtRest => {
+                let dx = p.x.clone() - T::from_int(5);
+                let dy = p.y.clone() - T::from_int(4);
+                let exponent = -(dx.square() + dy.square()) / T::from_int(4);
+                let hump = T::from_ratio(3, 10) * exponent.exp();
+                let step = if p.x > T::from_int(7) {
+                    T::from_ratio(1, 5)
+                } else {
+                    T::zero()
+                };
+                hump + step
+            }
+        }
+    }
+
+    /// The initial free surface H(x, 0) (the case starts at rest).
+    pub fn initial_level<T: Real>(&self) -> T {
+        T::one()
+    }
+
+    /// The end time in seconds.
+    pub fn t_end(&self) -> i64 {
+        10
+    }
+}
+
+/// How to lay out and weight a planar model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarSpec<T> {
+    /// Particles along x and y.
+    pub counts: (usize, usize),
+    /// Square or hexagonal.
+    pub lattice: Lattice,
+    /// Jitter, in spacings, [0, ½).
+    pub jitter: T,
+    /// Seed of the jitter.
+    pub seed: u64,
+    /// ℓ over the spacing Δx along x.
+    pub smoothing_ratio: T,
+    /// Kernel or corrected weights.
+    pub weights: WeightKind,
+    /// g.
+    pub gravity: T,
+}
+
+/// A built planar model: the operator, Z at the real particles, and the weight correction's
+/// report (if corrected).
+#[derive(Debug, Clone)]
+pub struct PlanarModel<T: Real, F> {
+    /// The operator.
+    pub operator: PlanarSphHu<T, F>,
+    /// Z at the real particles.
+    pub bottom: Vec<T>,
+    /// What the weight correction reported.
+    pub correction: Option<PlanarCorrection<T>>,
+}
+
+impl<T: Real> PlanarSpec<T> {
+    /// Builds the particles, ghosts, pairs (kernel `kernel`, ℓ = ratio · Δx) and weights of
+    /// `case`, and sph-hu with `flux`.
+    pub fn build<K: Kernel, F: NumericalFlux>(
+        &self,
+        case: PlanarCase,
+        kernel: K,
+        flux: F,
+    ) -> Result<PlanarModel<T, F>, ModelError> {
+        if !(self.smoothing_ratio.is_finite() && self.smoothing_ratio.gt_zero()) {
+            return Err(ModelError::SmoothingRatio(self.smoothing_ratio.to_string()));
+        }
+        let domain = case.domain::<T>();
+        let (nx, ny) = self.counts;
+        let particles =
+            PlanarParticles::lattice(&domain, nx, ny, self.lattice, &self.jitter, self.seed)?;
+        let planar = PlanarKernel::<T, K>::new(kernel);
+        let dx = domain.length(0) / T::from_int(nx as i64);
+        let ell = self.smoothing_ratio.clone() * dx;
+        let cloud = PlanarCloud::new(&particles, &domain, &planar.reach(&ell))?;
+        let mut pairs = build_planar_pairs(&cloud, &planar, &ell)?;
+        let correction = match self.weights {
+            WeightKind::Kernel => None,
+            WeightKind::Corrected => Some(correct_planar_weights(&cloud, &mut pairs)?),
+        };
+        let bottom = particles
+            .positions()
+            .iter()
+            .map(|p| case.bottom(p))
+            .collect();
+        let operator = PlanarSphHu::with_pairs(cloud, pairs, flux, self.gravity.clone())?;
+        Ok(PlanarModel {
+            operator,
+            bottom,
+            correction,
+        })
+    }
+}
