@@ -17,6 +17,8 @@ pub mod driver;
 pub mod error;
 /// Files written whole or not at all.
 pub mod output;
+/// Planar runs: options, the engine, files.
+pub mod planar;
 /// `--precision` and the dispatch onto float types.
 pub mod precision;
 /// `wbsph reproduce`: the paper's table and figures.

@@ -75,9 +75,14 @@ struct RunArgs {
     /// Float type: f32, f64 or mpN (MPFR, N bits, 24 ≤ N ≤ 4096) [default: f64].
     #[arg(long)]
     precision: Option<precision::Precision>,
-    /// Number of uniform particles (cells for hr and hu) [default: 200, or the case file's].
+    /// Number of uniform particles (cells for hr and hu) [default: 200, or the case file's];
+    /// for a planar case NXxNY (or N for N × N) [default: 48x48].
     #[arg(long)]
-    particles: Option<usize>,
+    particles: Option<String>,
+    /// Planar cases: the lattice the cloud starts from, square or hex (rows shifted by half
+    /// a spacing) [default: square].
+    #[arg(long)]
+    lattice: Option<wbsph::sph::plane::Lattice>,
     /// End time in seconds [default: the case's, 600 (6 for dam-break)].
     #[arg(long, allow_negative_numbers = true)]
     t_end: Option<String>,
@@ -287,7 +292,19 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
             .precision
             .or(parse("precision", from_file("precision"))?)
             .unwrap_or(defaults.precision),
-        particles: args.particles,
+        particles: args
+            .particles
+            .as_deref()
+            .map(|t| {
+                t.parse::<usize>().map_err(|_| {
+                    error::CliError::option(
+                        "particles",
+                        t,
+                        "must be a whole number of particles (NXxNY is for planar cases)",
+                    )
+                })
+            })
+            .transpose()?,
         t_end: args.t_end.clone().or(from_file("t-end")),
         kernel: args
             .kernel
@@ -375,7 +392,89 @@ fn check_command(args: RunArgs) -> Result<(), error::CliError> {
     Ok(())
 }
 
+/// The options of a planar case, or an error naming an option that does not apply to it.
+fn planar_options(
+    case: wbsph::swe::PlanarCase,
+    args: &RunArgs,
+) -> Result<wbsph_cli::planar::PlanarOptions, error::CliError> {
+    let not_planar = |option: &'static str, value: String, reason: &str| {
+        Err(error::CliError::option(option, &value, reason))
+    };
+    if let Some(scheme) = args.scheme {
+        if scheme != scheme::Scheme::SphHu {
+            return not_planar(
+                "scheme",
+                scheme.to_string(),
+                "planar cases run sph-hu (the division-free pairwise source) only, so far",
+            );
+        }
+    }
+    if let Some(v) = args.volumes {
+        return not_planar("volumes", v.to_string(), "planar clouds have the uniform volumes Δx Δy of their lattice, so far (Voronoi volumes are not built yet)");
+    }
+    let unsupported = [
+        ("series-every", args.series_every.map(|v| v.to_string())),
+        ("checkpoint-every", args.checkpoint_every.clone()),
+        ("until-steady", args.until_steady.map(|v| v.to_string())),
+    ];
+    if let Some((option, Some(value))) = unsupported.into_iter().find(|(_, v)| v.is_some()) {
+        return not_planar(option, value, "is not available for planar cases yet");
+    }
+    if args.initial != "case" {
+        return not_planar(
+            "initial",
+            args.initial.clone(),
+            "planar cases start from their own initial state",
+        );
+    }
+    let name = format!(
+        "results/{}-sph-hu-{}",
+        case.name(),
+        args.precision.unwrap_or(precision::Precision::F64)
+    );
+    Ok(wbsph_cli::planar::PlanarOptions {
+        case,
+        precision: args.precision.unwrap_or(precision::Precision::F64),
+        counts: match &args.particles {
+            Some(text) => wbsph_cli::planar::parse_counts(text)?,
+            None => (48, 48),
+        },
+        lattice: args.lattice.unwrap_or_default(),
+        jitter: args.jitter.clone().unwrap_or_else(|| "0".to_owned()),
+        seed: args.seed.unwrap_or(1),
+        weights: args.weights.unwrap_or(wbsph::sph::WeightKind::Kernel),
+        kernel: args.kernel.unwrap_or(KernelKind::Cubic),
+        smoothing_ratio: args
+            .smoothing_ratio
+            .clone()
+            .unwrap_or_else(|| "1.3".to_owned()),
+        flux: args.flux.unwrap_or(FluxKind::Hll),
+        cfl: args.cfl.clone().unwrap_or_else(|| "0.5".to_owned()),
+        integrator: args.integrator.unwrap_or_default(),
+        t_end: args.t_end.clone(),
+        snapshot_every: args.snapshot_every.clone(),
+        threads: args.threads,
+        out: args.out.clone().unwrap_or_else(|| PathBuf::from(name)),
+    })
+}
+
+fn planar_run(options: &wbsph_cli::planar::PlanarOptions) -> Result<(), error::CliError> {
+    let outcome = wbsph_cli::planar::simulate_planar(options)?;
+    wbsph_cli::planar::write_planar_outcome(&outcome, &options.out)?;
+    let s = &outcome.summary;
+    println!(
+        "{} sph-hu {} ({} bits), {} particles ({}x{} {}, jitter {}, {} weights), {} pairs: {} steps to t = {} in {:.2} s ({:.2} s in the steps, {} thread(s)); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, relative mass change {:.2e}, steady residual {:.2e}; wrote {}",
+        s.case, s.precision, s.precision_bits, s.particles, s.lattice_counts[0], s.lattice_counts[1], s.lattice, s.jitter, s.weights, s.pairs,
+        s.steps, s.t_end, s.wall_seconds, s.loop_seconds, s.threads, s.max_abs_u, s.max_abs_free_surface_deviation,
+        s.relative_mass_change, s.steady_residual, options.out.display()
+    );
+    Ok(())
+}
+
 fn run_command(args: RunArgs) -> Result<(), error::CliError> {
+    if let Some(case) = wbsph::swe::PlanarCase::parse(&args.case) {
+        return planar_run(&planar_options(case, &args)?);
+    }
     let mut options = run_options(&args)?;
     let out = args.out.clone().unwrap_or_else(|| {
         PathBuf::from(format!(

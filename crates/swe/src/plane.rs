@@ -224,6 +224,23 @@ impl<T: Real, O: PlanarOperator<T>> PlanarSimulation<T, O> {
         }
     }
 
+    /// max_i |dh_i/dt| and max_i |dq_i/dt| (the Euclidean norm) at the current state: 0 at
+    /// a discrete steady state.
+    pub fn residual(&mut self) -> (T, T) {
+        let [h, qx, qy] = &mut self.state;
+        fill_ghosts(&self.operator, h, qx, qy);
+        self.operator
+            .evaluate(h, qx, qy, &self.bottom, &mut self.eval);
+        let n = self.operator.cloud().real_len();
+        let (mut dh, mut dq) = (T::zero(), T::zero());
+        for i in 0..n {
+            dh = dh.max(self.eval.dh()[i].abs());
+            let norm = (self.eval.dqx()[i].square() + self.eval.dqy()[i].square()).sqrt();
+            dq = dq.max(norm);
+        }
+        (dh, dq)
+    }
+
     /// One step, shortened to land on `t_end`; Δt is [`last_dt`](Self::last_dt).
     pub fn advance(&mut self, t_end: &T) -> Result<(), SimulationError> {
         if !(t_end.is_finite() && *t_end > self.time) {

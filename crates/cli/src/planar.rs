@@ -1,0 +1,460 @@
+//! `wbsph run lake-at-rest-2d ...`: planar runs at any precision, their files (solution.csv,
+//! summary.json, VTU snapshots with a PVD series) and the CLI's view of their options.
+
+use crate::error::CliError;
+use crate::output::{csv_bytes, write_atomically};
+use crate::precision::Precision;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use wbsph::kernels::KernelKind;
+use wbsph::real::Real;
+use wbsph::riemann::{FluxKind, NumericalFlux};
+use wbsph::sph::plane::{Lattice, PlanarOperator};
+use wbsph::sph::WeightKind;
+use wbsph::swe::plane::PlanarSimulation;
+use wbsph::swe::{Integrator, PlanarCase, PlanarSpec};
+
+/// The solution CSV's header for planar runs.
+pub const PLANAR_SOLUTION_HEADER: [&str; 9] = ["x", "y", "z", "h", "u", "v", "qx", "qy", "H"];
+
+/// Every option of a planar run, parsed once.
+#[derive(Debug, Clone)]
+pub struct PlanarOptions {
+    /// The case.
+    pub case: PlanarCase,
+    /// Float type.
+    pub precision: Precision,
+    /// Particles along x and y.
+    pub counts: (usize, usize),
+    /// Square or hexagonal lattice.
+    pub lattice: Lattice,
+    /// Jitter in spacings, as given.
+    pub jitter: String,
+    /// Seed of the jitter.
+    pub seed: u64,
+    /// Kernel or corrected weights.
+    pub weights: WeightKind,
+    /// Kernel.
+    pub kernel: KernelKind,
+    /// ℓ/Δx, as given.
+    pub smoothing_ratio: String,
+    /// Flux.
+    pub flux: FluxKind,
+    /// CFL number, as given.
+    pub cfl: String,
+    /// Integrator.
+    pub integrator: Integrator,
+    /// End time, as given (default: the case's).
+    pub t_end: Option<String>,
+    /// Snapshot interval in simulated seconds (VTU files and a PVD series).
+    pub snapshot_every: Option<String>,
+    /// Threads.
+    pub threads: usize,
+    /// Output directory.
+    pub out: PathBuf,
+}
+
+/// `--particles` for a planar case: `NXxNY` or `N` (N × N).
+pub fn parse_counts(text: &str) -> Result<(usize, usize), CliError> {
+    let bad = |reason: &str| CliError::option("particles", text, reason);
+    let parse = |t: &str| {
+        t.trim()
+            .parse::<usize>()
+            .map_err(|_| bad("expected NXxNY (e.g. 48x48) or N for N × N particles"))
+    };
+    let (nx, ny) = match text.split_once(['x', '×']) {
+        Some((a, b)) => (parse(a)?, parse(b)?),
+        None => {
+            let n = parse(text)?;
+            (n, n)
+        }
+    };
+    if nx < 2 || ny < 2 {
+        return Err(bad(
+            "a planar cloud needs at least 2 particles along each axis",
+        ));
+    }
+    match nx.checked_mul(ny) {
+        Some(total) if total <= u32::MAX as usize => Ok((nx, ny)),
+        _ => Err(bad(
+            "more particles than the pair loop's 32-bit indices reach",
+        )),
+    }
+}
+
+/// Conserved quantities and the largest speed with every digit.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlanarFullPrecision {
+    /// Σ ω_i h_i at t = 0.
+    pub mass_initial: String,
+    /// Σ ω_i h_i at t_end.
+    pub mass_final: String,
+    /// Σ ω_i q_i at t = 0.
+    pub momentum_initial: [String; 2],
+    /// Σ ω_i q_i at t_end.
+    pub momentum_final: [String; 2],
+    /// max_i |u_i| at t_end.
+    pub max_abs_u: String,
+}
+
+/// `summary.json` of a planar run: the 1D keys (momentum as a vector, |u| the Euclidean
+/// norm), plus the cloud's description and the weight correction's report.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlanarSummary {
+    /// Case name.
+    pub case: String,
+    /// 2.
+    pub dimension: u32,
+    /// Scheme name.
+    pub scheme: String,
+    /// Float type name.
+    pub precision: String,
+    /// Significand bits.
+    pub precision_bits: u32,
+    /// Real particles.
+    pub particles: usize,
+    /// [nx, ny].
+    pub lattice_counts: [usize; 2],
+    /// `square` or `hex`.
+    pub lattice: String,
+    /// Jitter in spacings.
+    pub jitter: f64,
+    /// Seed of the jitter.
+    pub seed: u64,
+    /// `kernel` or `corrected`.
+    pub weights: String,
+    /// Pairs (ghost pairs included).
+    pub pairs: usize,
+    /// Kernel name.
+    pub kernel: String,
+    /// ℓ/Δx.
+    pub smoothing_ratio: f64,
+    /// Flux name.
+    pub flux: String,
+    /// Integrator name.
+    pub integrator: String,
+    /// CFL number.
+    pub cfl: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// End time.
+    pub t_end: f64,
+    /// Seconds of the whole run (cloud, pairs, weights, steps, diagnostics).
+    pub wall_seconds: f64,
+    /// Seconds of the time steps alone.
+    pub loop_seconds: f64,
+    /// Threads of the run.
+    pub threads: usize,
+    /// max_i |u_i| at t_end.
+    pub max_abs_u: f64,
+    /// max_i |H_i − H_i(0)| at t_end.
+    pub max_abs_free_surface_deviation: f64,
+    /// Σ ω_i h_i at t = 0.
+    pub mass_initial: f64,
+    /// Σ ω_i h_i at t_end.
+    pub mass_final: f64,
+    /// |Δ mass| / mass, at the run's precision.
+    pub relative_mass_change: f64,
+    /// Σ ω_i q_i at t = 0.
+    pub momentum_initial: [f64; 2],
+    /// Σ ω_i q_i at t_end.
+    pub momentum_final: [f64; 2],
+    /// max_i |dq_i/dt| at t_end.
+    pub steady_residual: f64,
+    /// Relative vector row sum max_i |S_i| / Σ_j c_ij before the correction (kernel weights).
+    pub row_residual_kernel: Option<f64>,
+    /// The same with the corrected weights.
+    pub row_residual_corrected: Option<f64>,
+    /// Newton iterations of the correction.
+    pub newton_iterations: Option<usize>,
+    /// Conjugate-gradient iterations of the correction.
+    pub cg_iterations: Option<usize>,
+    /// Smallest and largest c/c⁰.
+    pub weight_ratio_range: Option<[f64; 2]>,
+    /// Mass, momentum and max|u| with every digit.
+    pub full_precision: PlanarFullPrecision,
+}
+
+/// A finished planar run.
+#[derive(Debug, Clone)]
+pub struct PlanarOutcome {
+    /// Rows of solution.csv.
+    pub rows: Vec<Vec<String>>,
+    /// The summary.
+    pub summary: PlanarSummary,
+    /// (x, y, H − H(0), |u|) per particle in f64, for maps.
+    pub fields: Vec<[f64; 4]>,
+}
+
+fn decimal<T: Real>(option: &'static str, text: &str) -> Result<T, CliError> {
+    T::parse_decimal(text).map_err(|e| CliError::option(option, text, &e.to_string()))
+}
+
+/// One VTU file (ASCII, points as vertices) of the real particles' state.
+fn vtu_bytes(rows: &[Vec<String>]) -> Vec<u8> {
+    let n = rows.len();
+    let mut s = String::new();
+    s.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n");
+    s.push_str(&format!("<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">\n<PointData Scalars=\"h\" Vectors=\"velocity\">\n"));
+    let column = |name: &str, k: usize| {
+        let values: Vec<&str> = rows.iter().map(|r| r[k].as_str()).collect();
+        format!(
+            "<DataArray type=\"Float64\" Name=\"{name}\" format=\"ascii\">{}</DataArray>\n",
+            values.join(" ")
+        )
+    };
+    for (name, k) in [("z", 2), ("h", 3), ("H", 8)] {
+        s.push_str(&column(name, k));
+    }
+    for (name, a, b) in [("velocity", 4, 5), ("discharge", 6, 7)] {
+        let values: Vec<String> = rows
+            .iter()
+            .map(|r| format!("{} {} 0", r[a], r[b]))
+            .collect();
+        s.push_str(&format!("<DataArray type=\"Float64\" Name=\"{name}\" NumberOfComponents=\"3\" format=\"ascii\">{}</DataArray>\n", values.join(" ")));
+    }
+    s.push_str("</PointData>\n<Points>\n");
+    let points: Vec<String> = rows
+        .iter()
+        .map(|r| format!("{} {} 0", r[0], r[1]))
+        .collect();
+    s.push_str(&format!("<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">{}</DataArray>\n</Points>\n<Cells>\n", points.join(" ")));
+    let ids: Vec<String> = (0..n).map(|i| i.to_string()).collect();
+    let offsets: Vec<String> = (1..=n).map(|i| i.to_string()).collect();
+    s.push_str(&format!(
+        "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">{}</DataArray>\n",
+        ids.join(" ")
+    ));
+    s.push_str(&format!(
+        "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">{}</DataArray>\n",
+        offsets.join(" ")
+    ));
+    s.push_str(&format!(
+        "<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">{}</DataArray>\n",
+        vec!["1"; n].join(" ")
+    ));
+    s.push_str("</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
+    s.into_bytes()
+}
+
+fn state_rows<T: Real, O: PlanarOperator<T>>(sim: &PlanarSimulation<T, O>) -> Vec<Vec<String>> {
+    let cloud = sim.operator().cloud();
+    let [u, v] = sim.velocity();
+    let [qx, qy] = sim.discharge();
+    let (h, z) = (sim.depth(), sim.bottom());
+    (0..cloud.real_len())
+        .map(|i| {
+            let p = &cloud.positions()[i];
+            vec![
+                p.x.to_string(),
+                p.y.to_string(),
+                z[i].to_string(),
+                h[i].to_string(),
+                u[i].to_string(),
+                v[i].to_string(),
+                qx[i].to_string(),
+                qy[i].to_string(),
+                (h[i].clone() + &z[i]).to_string(),
+            ]
+        })
+        .collect()
+}
+
+fn simulate_in<T: Real, F: NumericalFlux>(
+    options: &PlanarOptions,
+    flux: F,
+) -> Result<PlanarOutcome, CliError> {
+    let started = Instant::now();
+    let case = options.case;
+    let jitter: T = decimal("jitter", &options.jitter)?;
+    let ratio: T = decimal("smoothing-ratio", &options.smoothing_ratio)?;
+    let cfl: T = decimal("cfl", &options.cfl)?;
+    let t_end: T = match &options.t_end {
+        Some(t) => decimal("t-end", t)?,
+        None => T::from_int(case.t_end()),
+    };
+    if !(t_end.is_finite() && t_end.gt_zero()) {
+        return Err(CliError::option(
+            "t-end",
+            &t_end.to_string(),
+            "must be positive and finite",
+        ));
+    }
+    let snapshot_every: Option<T> = match &options.snapshot_every {
+        Some(t) => {
+            let v: T = decimal("snapshot-every", t)?;
+            if !(v.is_finite() && v.gt_zero()) {
+                return Err(CliError::option(
+                    "snapshot-every",
+                    t,
+                    "must be positive and finite",
+                ));
+            }
+            Some(v)
+        }
+        None => None,
+    };
+    let spec = PlanarSpec {
+        counts: options.counts,
+        lattice: options.lattice,
+        jitter,
+        seed: options.seed,
+        smoothing_ratio: ratio,
+        weights: options.weights,
+        gravity: T::from_ratio(981, 100),
+    };
+    let model = spec.build(case, options.kernel, flux)?;
+    let pairs = model.operator.pairs().len();
+    let correction = model.correction.clone();
+    let level = case.initial_level::<T>();
+    let h: Vec<T> = model.bottom.iter().map(|z| level.clone() - z).collect();
+    let mut sim = PlanarSimulation::new(
+        model.operator,
+        model.bottom,
+        h,
+        None,
+        cfl,
+        options.integrator,
+    )?;
+    let d0 = sim.diagnostics();
+    let mut loop_seconds = 0.0;
+    let mut snapshots: Vec<(f64, String)> = Vec::new();
+    let mut write_snapshot = |sim: &PlanarSimulation<T, _>, k: usize| -> Result<(), CliError> {
+        let name = format!("snapshot-{k:05}.vtu");
+        write_atomically(&options.out.join(&name), &vtu_bytes(&state_rows(sim)))?;
+        snapshots.push((sim.time().as_f64(), name));
+        Ok(())
+    };
+    if snapshot_every.is_some() {
+        write_snapshot(&sim, 0)?;
+    }
+    let mut k = 1;
+    while *sim.time() < t_end {
+        let target = match &snapshot_every {
+            Some(every) => {
+                let next = every.clone() * T::from_int(k as i64);
+                if next < t_end {
+                    next
+                } else {
+                    t_end.clone()
+                }
+            }
+            None => t_end.clone(),
+        };
+        let start = Instant::now();
+        while *sim.time() < target {
+            sim.advance(&target)?;
+        }
+        loop_seconds += start.elapsed().as_secs_f64();
+        if snapshot_every.is_some() {
+            write_snapshot(&sim, k)?;
+        }
+        k += 1;
+    }
+    if !snapshots.is_empty() {
+        let mut pvd = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n");
+        for (t, name) in &snapshots {
+            pvd.push_str(&format!("<DataSet timestep=\"{t}\" file=\"{name}\"/>\n"));
+        }
+        pvd.push_str("</Collection>\n</VTKFile>\n");
+        write_atomically(&options.out.join("snapshots.pvd"), pvd.as_bytes())?;
+    }
+    let d = sim.diagnostics();
+    let (_, steady) = sim.residual();
+    let rows = state_rows(&sim);
+    let [u, v] = sim.velocity();
+    let cloud = sim.operator().cloud();
+    let fields = (0..cloud.real_len())
+        .map(|i| {
+            let p = &cloud.positions()[i];
+            let dev = sim.depth()[i].clone() + &sim.bottom()[i] - &sim.initial_free_surface()[i];
+            let speed = (u[i].square() + v[i].square()).sqrt();
+            [p.x.as_f64(), p.y.as_f64(), dev.as_f64(), speed.as_f64()]
+        })
+        .collect();
+    let summary = PlanarSummary {
+        case: case.name().to_owned(),
+        dimension: 2,
+        scheme: "sph-hu".to_owned(),
+        precision: options.precision.to_string(),
+        precision_bits: T::precision(),
+        particles: cloud.real_len(),
+        lattice_counts: [options.counts.0, options.counts.1],
+        lattice: options.lattice.name().to_owned(),
+        jitter: spec.jitter.as_f64(),
+        seed: options.seed,
+        weights: options.weights.name().to_owned(),
+        pairs,
+        kernel: options.kernel.to_string(),
+        smoothing_ratio: spec.smoothing_ratio.as_f64(),
+        flux: options.flux.to_string(),
+        integrator: options.integrator.to_string(),
+        cfl: f64::parse_decimal(&options.cfl).unwrap_or(f64::NAN),
+        steps: sim.steps(),
+        t_end: sim.time().as_f64(),
+        wall_seconds: started.elapsed().as_secs_f64(),
+        loop_seconds,
+        threads: rayon::current_num_threads(),
+        max_abs_u: d.max_abs_velocity.as_f64(),
+        max_abs_free_surface_deviation: d.max_free_surface_deviation.as_f64(),
+        mass_initial: d0.mass.as_f64(),
+        mass_final: d.mass.as_f64(),
+        relative_mass_change: ((d.mass.clone() - &d0.mass) / &d0.mass).abs().as_f64(),
+        momentum_initial: [d0.momentum[0].as_f64(), d0.momentum[1].as_f64()],
+        momentum_final: [d.momentum[0].as_f64(), d.momentum[1].as_f64()],
+        steady_residual: steady.as_f64(),
+        row_residual_kernel: correction.as_ref().map(|c| c.initial_residual.as_f64()),
+        row_residual_corrected: correction.as_ref().map(|c| c.row_residual.as_f64()),
+        newton_iterations: correction.as_ref().map(|c| c.iterations),
+        cg_iterations: correction.as_ref().map(|c| c.linear_iterations),
+        weight_ratio_range: correction
+            .as_ref()
+            .map(|c| [c.ratio_range.0.as_f64(), c.ratio_range.1.as_f64()]),
+        full_precision: PlanarFullPrecision {
+            mass_initial: d0.mass.to_string(),
+            mass_final: d.mass.to_string(),
+            momentum_initial: [d0.momentum[0].to_string(), d0.momentum[1].to_string()],
+            momentum_final: [d.momentum[0].to_string(), d.momentum[1].to_string()],
+            max_abs_u: d.max_abs_velocity.to_string(),
+        },
+    };
+    Ok(PlanarOutcome {
+        rows,
+        summary,
+        fields,
+    })
+}
+
+/// Runs a planar case at its precision and flux, in a pool of exactly `threads` threads.
+pub fn simulate_planar(options: &PlanarOptions) -> Result<PlanarOutcome, CliError> {
+    if options.threads == 0 {
+        return Err(CliError::option("threads", "0", "must be at least 1"));
+    }
+    let bits = match options.precision {
+        Precision::Mp(bits) => Some(bits),
+        _ => None,
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .start_handler(move |_| {
+            if let Some(bits) = bits {
+                wbsph::real::set_thread_precision(bits).expect("validated precision");
+            }
+        })
+        .build()
+        .map_err(|e| CliError::option("threads", &options.threads.to_string(), &e.to_string()))?;
+    pool.install(|| {
+        crate::with_precision_type!(options.precision, T => {
+            wbsph::riemann::with_flux!(options.flux, f => simulate_in::<T, _>(options, f))
+        })
+    })
+}
+
+/// Writes solution.csv and summary.json into `out`, each whole or not at all.
+pub fn write_planar_outcome(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError> {
+    let csv = csv_bytes(&PLANAR_SOLUTION_HEADER, &outcome.rows);
+    write_atomically(&out.join("solution.csv"), &csv)?;
+    let json = serde_json::to_vec_pretty(&outcome.summary).expect("serializable summary");
+    write_atomically(&out.join("summary.json"), &json)
+}
