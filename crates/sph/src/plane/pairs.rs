@@ -17,6 +17,8 @@ pub struct PlanarPair<T: Real> {
     pub right: usize,
     /// The unit vector n_LR = (x_R − x_L)/r_LR (minimum image across periodic sides).
     pub normal: Vector2<T>,
+    /// The offset x_R − x_L (minimum image), exactly as computed: r and n derive from it.
+    pub offset: Vector2<T>,
     /// r_LR = |x_R − x_L|.
     pub distance: T,
     /// The scalar weight c_LR = ω_L ω_R |∂W₂/∂r (r_LR)| ≥ 0 (TWO-D.md), or corrected.
@@ -118,11 +120,12 @@ pub fn build_planar_pairs<T: Real, K: Kernel>(
             if !weight.gt_zero() {
                 continue;
             }
-            let normal = Vector2::new(dx / &distance, dy / &distance);
+            let normal = Vector2::new(dx.clone() / &distance, dy.clone() / &distance);
             pairs.push(PlanarPair {
                 left: i,
                 right: j,
                 normal,
+                offset: Vector2::new(dx, dy),
                 distance,
                 weight,
             });

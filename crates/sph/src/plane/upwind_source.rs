@@ -52,17 +52,125 @@ pub enum PlanarOperatorError {
 ///   g c Σ_pairs c_ij n_ij (h_j − h_i) = −g c Σ_i h_i S_i, exactly zero for c = 0 and zero
 ///   to round-off wherever the row sums vanish.
 /// - the same bits for any number of threads: each pair's terms are computed once into a
-///   buffer, then every particle adds its pairs' terms in the order of the pair list.
+///   buffer, then every particle adds its pairs' terms in a fixed order;
+/// - **rotation by 90°** gives the rotated result bit for bit (a cloud whose positions rotate
+///   exactly, listed in the same order): the fluxes are quarter-turn invariant bit for bit
+///   and the gather order is (see [`GatherGroup`]).
 #[derive(Debug, Clone)]
 pub struct PlanarSphHu<T: Real, F> {
     cloud: PlanarCloud<T>,
     pairs: Vec<PlanarPair<T>>,
-    /// For each real particle, its pairs (index, whether it is the pair's left particle), in
-    /// the order of the pair list: the gather order.
-    adjacency: Vec<Vec<(u32, bool)>>,
+    /// For each real particle, its pairs grouped and ordered for the gather
+    /// ([`GatherGroup`]).
+    plan: Vec<Vec<GatherGroup>>,
     cfl_length: T,
     flux: F,
     gravity: T,
+}
+
+/// A pair seen from one of its particles: (pair index, whether the particle is its left one).
+type Side = (u32, bool);
+
+/// The pairs of one particle whose offsets d = x_j − x_i are the same vector up to quarter
+/// turns: d = R^k d₀ with d₀ in the quadrant x > 0, y ≥ 0 and R the rotation by 90°. `even`
+/// holds the k = 0, 2 members (d₀ and −d₀), `odd` the k = 1, 3 ones.
+///
+/// A particle adds its terms group by group, in the order of d₀ (lexicographic), each group
+/// as (Σ even) + (Σ odd), every sum of at most two terms. Rotating the whole cloud by 90°
+/// leaves every d₀ (so the group order) unchanged and swaps `even` and `odd`, and a sum of two
+/// floats is commutative: the rotated run adds the same values in an equivalent order, and
+/// gives the rotated result bit for bit. On a disordered cloud each group has one member and
+/// the order is a fixed order of the offsets.
+#[derive(Debug, Clone, PartialEq, Eq)]
+struct GatherGroup {
+    even: Vec<Side>,
+    odd: Vec<Side>,
+}
+
+/// d₀ and k of an offset d = R^k d₀ (see [`GatherGroup`]); exact: only negations and swaps.
+fn quarter_turn_class<T: Real>(d: &Vector2<T>) -> ([T; 2], usize) {
+    let (a, b) = (&d.x, &d.y);
+    let zero = T::zero();
+    if *a > zero && *b >= zero {
+        ([a.clone(), b.clone()], 0)
+    } else if *a <= zero && *b > zero {
+        ([b.clone(), -a.clone()], 1)
+    } else if *a < zero && *b <= zero {
+        ([-a.clone(), -b.clone()], 2)
+    } else {
+        ([-b.clone(), a.clone()], 3)
+    }
+}
+
+/// The gather plan of every real particle.
+fn gather_plan<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T>]) -> Vec<Vec<GatherGroup>> {
+    let n = cloud.real_len();
+    let mut classes: Vec<Vec<([T; 2], usize, Side)>> = vec![Vec::new(); n];
+    for (k, p) in pairs.iter().enumerate() {
+        let (d0, turn) = quarter_turn_class(&p.offset);
+        classes[p.left].push((d0, turn, (k as u32, true)));
+        if cloud.is_real(p.right) {
+            // Seen from R the offset is −d: the same d₀, two quarter turns further.
+            let (d0, turn) = quarter_turn_class(&(-p.offset.clone()));
+            classes[p.right].push((d0, turn, (k as u32, false)));
+        }
+    }
+    classes
+        .into_iter()
+        .map(|mut list| {
+            list.sort_by(|a, b| {
+                (a.0[0].partial_cmp(&b.0[0]))
+                    .unwrap_or(core::cmp::Ordering::Equal)
+                    .then(
+                        a.0[1]
+                            .partial_cmp(&b.0[1])
+                            .unwrap_or(core::cmp::Ordering::Equal),
+                    )
+                    .then(a.1.cmp(&b.1))
+            });
+            let mut groups: Vec<GatherGroup> = Vec::new();
+            let mut last: Option<[T; 2]> = None;
+            for (d0, turn, side) in list {
+                if last.as_ref() != Some(&d0) {
+                    groups.push(GatherGroup {
+                        even: Vec::new(),
+                        odd: Vec::new(),
+                    });
+                    last = Some(d0);
+                }
+                let group = groups.last_mut().expect("pushed above");
+                if turn % 2 == 0 {
+                    group.even.push(side);
+                } else {
+                    group.odd.push(side);
+                }
+            }
+            groups
+        })
+        .collect()
+}
+
+/// Σ over `plan` of value(side), in the plan's order and grouping; value(side) is the term
+/// as the particle sees it (signed).
+fn gather_sum<T: Real>(plan: &[GatherGroup], value: impl Fn(Side) -> T) -> T {
+    let half = |sides: &[Side]| -> Option<T> {
+        let mut iter = sides.iter();
+        let mut sum = value(*iter.next()?);
+        for &s in iter {
+            sum += &value(s);
+        }
+        Some(sum)
+    };
+    let mut total = T::zero();
+    for g in plan {
+        let group = match (half(&g.even), half(&g.odd)) {
+            (Some(a), Some(b)) => a + &b,
+            (Some(a), None) | (None, Some(a)) => a,
+            (None, None) => continue,
+        };
+        total += &group;
+    }
+    total
 }
 
 /// One pair's terms: computed once, gathered by both particles.
@@ -143,8 +251,6 @@ impl<T: Real, F: NumericalFlux> PlanarSphHu<T, F> {
             return Err(OperatorError::TooManyParticles(cloud.len()).into());
         }
         let n = cloud.real_len();
-        let mut adjacency = vec![Vec::new(); n];
-        let mut reach_sum = vec![T::zero(); n];
         for (k, p) in pairs.iter().enumerate() {
             let bad = p.left >= n || p.right >= cloud.len() || p.left >= p.right;
             if bad || !(p.weight.is_finite() && p.weight.ge_zero()) {
@@ -156,13 +262,13 @@ impl<T: Real, F: NumericalFlux> PlanarSphHu<T, F> {
                 }
                 .into());
             }
-            adjacency[p.left].push((k as u32, true));
-            reach_sum[p.left] += &p.weight;
-            if cloud.is_real(p.right) {
-                adjacency[p.right].push((k as u32, false));
-                reach_sum[p.right] += &p.weight;
-            }
         }
+        let plan = gather_plan(&cloud, &pairs);
+        // Σ_j c_ij in the gather order, so that δ (and Δt) are rotation invariant too.
+        let reach_sum: Vec<T> = plan
+            .iter()
+            .map(|groups| gather_sum(groups, |(k, _)| pairs[k as usize].weight.clone()))
+            .collect();
         let mut cfl_length: Option<T> = None;
         for (i, sum) in reach_sum.iter().enumerate() {
             if !sum.gt_zero() {
@@ -184,7 +290,7 @@ impl<T: Real, F: NumericalFlux> PlanarSphHu<T, F> {
             cfl_length: cfl_length.expect("a cloud has real particles"),
             cloud,
             pairs,
-            adjacency,
+            plan,
             flux,
             gravity,
         })
@@ -274,24 +380,26 @@ impl<T: Real, F: NumericalFlux> PlanarSphHu<T, F> {
         let g = &self.gravity;
         let volumes = self.cloud.volumes();
         let gather = |i: usize, dh: &mut T, dqx: &mut T, dqy: &mut T| {
-            let (mut mass, mut mx, mut my) = (T::zero(), T::zero(), T::zero());
-            let (mut sx, mut sy) = (T::zero(), T::zero());
-            for &(k, left) in &self.adjacency[i] {
-                let t = &terms[k as usize];
-                if left {
-                    mass += &t.mass;
-                    mx += &t.momentum[0];
-                    my += &t.momentum[1];
-                    sx += &t.source_left[0];
-                    sy += &t.source_left[1];
-                } else {
-                    mass -= &t.mass;
-                    mx -= &t.momentum[0];
-                    my -= &t.momentum[1];
-                    sx -= &t.source_right[0];
-                    sy -= &t.source_right[1];
-                }
-            }
+            let plan = &self.plan[i];
+            let signed = |value: &T, left: bool| if left { value.clone() } else { -value.clone() };
+            let mass = gather_sum(plan, |(k, left)| signed(&terms[k as usize].mass, left));
+            let momentum: [T; 2] = core::array::from_fn(|a| {
+                gather_sum(plan, |(k, left)| {
+                    signed(&terms[k as usize].momentum[a], left)
+                })
+            });
+            let source: [T; 2] = core::array::from_fn(|a| {
+                gather_sum(plan, |(k, left)| {
+                    let t = &terms[k as usize];
+                    if left {
+                        t.source_left[a].clone()
+                    } else {
+                        -t.source_right[a].clone()
+                    }
+                })
+            });
+            let [mx, my] = momentum;
+            let [sx, sy] = source;
             let w = &volumes[i];
             *dh = -(mass / w);
             *dqx = (g.clone() * sx - mx) / w;
