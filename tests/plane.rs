@@ -40,8 +40,7 @@ fn lake<T: Real>(n: usize, jitter: (i64, i64), weights: WeightKind) -> (T, T, u6
     )
     .unwrap();
     let mass0 = sim.diagnostics().mass;
-    sim.run_until(&T::from_int(case.t_end()), |_| Ok(()))
-        .unwrap();
+    sim.run_until(&case.t_end::<T>(), |_| Ok(())).unwrap();
     let d = sim.diagnostics();
     let drift = (d.mass - &mass0).abs() / mass0;
     (d.max_abs_velocity, drift, sim.steps())

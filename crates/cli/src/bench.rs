@@ -20,6 +20,62 @@ pub struct Measurement {
     pub steps: u64,
     /// Particle updates (one particle, one Euler step) per second.
     pub updates_per_second: f64,
+    /// Pair evaluations (one flux and its terms) per second.
+    pub pairs_per_second: f64,
+}
+
+/// Times Euler steps of LeVeque's perturbed lake in the plane (planar sph-hu, square
+/// lattice, cubic spline, ℓ = 1.3 Δx, HLL) on a (2n) × n lattice.
+fn measure_planar<T: Real>(
+    label: &str,
+    n: usize,
+    budget: Duration,
+) -> Result<Measurement, CliError> {
+    use wbsph::sph::plane::{Lattice, PlanarOperator};
+    use wbsph::swe::plane::PlanarSimulation;
+    use wbsph::swe::{PlanarCase, PlanarSpec};
+    let case = PlanarCase::PerturbedLake;
+    let spec = PlanarSpec {
+        counts: (2 * n, n),
+        lattice: Lattice::Square,
+        jitter: T::zero(),
+        seed: 1,
+        smoothing_ratio: T::from_ratio(13, 10),
+        weights: wbsph::sph::WeightKind::Kernel,
+        gravity: T::from_ratio(981, 100),
+    };
+    let model = spec.build(case, KernelKind::Cubic, HllDavis)?;
+    let h = model.initial_depth(case)?;
+    let pairs = model.operator.pairs().len();
+    let particles = model.operator.cloud().real_len();
+    let mut sim = PlanarSimulation::new(
+        model.operator,
+        model.bottom,
+        h,
+        None,
+        T::from_ratio(1, 2),
+        Integrator::Euler,
+    )?;
+    let end = T::from_int(1_000_000_000);
+    sim.advance(&end)?;
+    let clock = Instant::now();
+    let mut steps = 0u64;
+    while steps < 3 || clock.elapsed() < budget {
+        sim.advance(&end)?;
+        steps += 1;
+    }
+    let seconds = clock.elapsed().as_secs_f64();
+    Ok(Measurement {
+        label: label.to_owned(),
+        particles,
+        steps,
+        updates_per_second: steps as f64 * particles as f64 / seconds,
+        pairs_per_second: steps as f64 * pairs as f64 / seconds,
+    })
+}
+
+fn planar_config(label: String, n: usize, threads: usize) -> Config {
+    Box::new(move |budget| in_pool(threads, || measure_planar::<f64>(&label, n, budget)))
 }
 
 /// Times Euler steps of G3 (from rest: a moving flow) with `particles` particles until
@@ -45,6 +101,7 @@ fn measure<T: Real>(
         })
     })?;
     let (h, q) = case.initial_state(model.particles().positions(), model.bottom());
+    let pairs = model.operator().pairs().len();
     let mut sim = Simulation::new(model, h, Some(q), T::from_ratio(1, 2), Integrator::Euler)?;
     let end = T::from_int(1_000_000_000); // never reached: the budget stops the loop
     sim.advance(&end)?; // warm-up
@@ -60,6 +117,7 @@ fn measure<T: Real>(
         particles,
         steps,
         updates_per_second: steps as f64 * particles as f64 / seconds,
+        pairs_per_second: steps as f64 * pairs as f64 / seconds,
     })
 }
 
@@ -117,6 +175,21 @@ pub fn bench(
         let label = format!("f64, cubic, l = dx, HLL, {threads} thread(s)");
         configs.push(f64_config(label, 100_000, 1.0, threads));
     }
+    // The plane: N = 2n² particles, 10⁴ up to `largest`.
+    let planar_first = configs.len();
+    for n in [71usize, 224, 707] {
+        if 2 * n * n <= largest.max(10_000) {
+            configs.push(planar_config("2D f64, cubic, l = 1.3 dx, HLL".into(), n, 1));
+        }
+    }
+    configs.push(Box::new(|budget| {
+        let label = "2D 113 bits (Quad), cubic, l = 1.3 dx, HLL";
+        measure_planar::<wbsph::real::Quad>(label, 71, budget)
+    }));
+    for threads in [1, 2] {
+        let label = format!("2D f64, cubic, l = 1.3 dx, HLL, {threads} thread(s)");
+        configs.push(planar_config(label, 224, threads));
+    }
     let mut best: Vec<Option<Measurement>> = vec![None; configs.len()];
     for _ in 0..rounds {
         for (config, best) in configs.iter().zip(&mut best) {
@@ -133,8 +206,8 @@ pub fn bench(
     println!("best of {rounds} rounds, {budget:?} each:");
     for m in &all {
         println!(
-            "{:<48} N = {:>8}  {:>8} steps  {:>10.3e} particle-updates/s",
-            m.label, m.particles, m.steps, m.updates_per_second
+            "{:<48} N = {:>8}  {:>8} steps  {:>10.3e} particle-updates/s  {:>10.3e} pairs/s",
+            m.label, m.particles, m.steps, m.updates_per_second, m.pairs_per_second
         );
     }
     let f64_200 = all[0].updates_per_second;
@@ -143,8 +216,14 @@ pub fn bench(
         "113-bit / f64 cost per particle update at N = 200: {:.1}",
         f64_200 / quad_200
     );
-    let t1 = all[all.len() - 2].updates_per_second;
-    let t2 = all[all.len() - 1].updates_per_second;
+    let t1 = all[planar_first - 2].updates_per_second;
+    let t2 = all[planar_first - 1].updates_per_second;
     println!("2 threads / 1 thread at N = 100000: {:.2}", t2 / t1);
+    let n = all.len();
+    println!(
+        "2D: 113-bit / f64 cost per particle update at N = 10082: {:.1}; 2 threads / 1 thread at N = 100352: {:.2}",
+        all[planar_first].updates_per_second / all[n - 3].updates_per_second,
+        all[n - 1].updates_per_second / all[n - 2].updates_per_second
+    );
     Ok(all)
 }

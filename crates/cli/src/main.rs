@@ -60,8 +60,9 @@ struct BenchArgs {
 #[derive(clap::Args)]
 struct RunArgs {
     /// A built-in case (lake-at-rest: Figure 1; g1, g2, g3: Goutal–Maurel, Table 1;
-    /// dam-break; with dry land, for hr, hr2 and sph-hr: ritter, stoker, thacker, lake-emerged) or a
-    /// case file (`*.toml`, see data/cases/).
+    /// dam-break; with dry land, for hr, hr2 and sph-hr: ritter, stoker, thacker, lake-emerged;
+    /// in the plane, for sph-hu: lake-at-rest-2d, perturbed-lake-2d) or a case file (`*.toml`,
+    /// see data/cases/).
     case: String,
     /// Space discretization: sph (the paper's), hr (hydrostatic reconstruction), hu
     /// (hydrostatic upwind), sph-hu (SPH with a division-free pairwise source), sph-fwb
@@ -76,7 +77,8 @@ struct RunArgs {
     #[arg(long)]
     precision: Option<precision::Precision>,
     /// Number of uniform particles (cells for hr and hu) [default: 200, or the case file's];
-    /// for a planar case NXxNY (or N for N × N) [default: 48x48].
+    /// for a planar case NXxNY (or N for N × N) [default: 48x48 for lake-at-rest-2d, 200x100 for
+    /// perturbed-lake-2d].
     #[arg(long)]
     particles: Option<String>,
     /// Planar cases: the lattice the cloud starts from, square or hex (rows shifted by half
@@ -185,7 +187,7 @@ struct ExactArgs {
 
 #[derive(clap::Args)]
 struct ReproduceArgs {
-    /// What: table1, fig1, fig2, precision, convergence, disorder, moving, all.
+    /// What: table1, fig1, fig2, precision, convergence, disorder, moving, wetdry, twod, all.
     what: reproduce::Target,
     /// Output directory.
     #[arg(long, default_value = "results")]
@@ -437,7 +439,7 @@ fn planar_options(
         precision: args.precision.unwrap_or(precision::Precision::F64),
         counts: match &args.particles {
             Some(text) => wbsph_cli::planar::parse_counts(text)?,
-            None => (48, 48),
+            None => case.default_counts(),
         },
         lattice: args.lattice.unwrap_or_default(),
         jitter: args.jitter.clone().unwrap_or_else(|| "0".to_owned()),

@@ -185,6 +185,22 @@ pub struct PlanarOutcome {
     pub summary: PlanarSummary,
     /// (x, y, H − H(0), |u|) per particle in f64, for maps.
     pub fields: Vec<[f64; 4]>,
+    /// (t, fields) at every snapshot (`snapshot_every`), t = 0 included.
+    pub snapshot_fields: Vec<(f64, Vec<[f64; 4]>)>,
+}
+
+/// (x, y, H − H(0), |u|) per real particle, in f64.
+fn fields_of<T: Real, O: PlanarOperator<T>>(sim: &PlanarSimulation<T, O>) -> Vec<[f64; 4]> {
+    let cloud = sim.operator().cloud();
+    let [u, v] = sim.velocity();
+    (0..cloud.real_len())
+        .map(|i| {
+            let p = &cloud.positions()[i];
+            let dev = sim.depth()[i].clone() + &sim.bottom()[i] - &sim.initial_free_surface()[i];
+            let speed = (u[i].square() + v[i].square()).sqrt();
+            [p.x.as_f64(), p.y.as_f64(), dev.as_f64(), speed.as_f64()]
+        })
+        .collect()
 }
 
 fn decimal<T: Real>(option: &'static str, text: &str) -> Result<T, CliError> {
@@ -272,7 +288,7 @@ fn simulate_in<T: Real, F: NumericalFlux>(
     let cfl: T = decimal("cfl", &options.cfl)?;
     let t_end: T = match &options.t_end {
         Some(t) => decimal("t-end", t)?,
-        None => T::from_int(case.t_end()),
+        None => case.t_end::<T>(),
     };
     if !(t_end.is_finite() && t_end.gt_zero()) {
         return Err(CliError::option(
@@ -307,8 +323,7 @@ fn simulate_in<T: Real, F: NumericalFlux>(
     let model = spec.build(case, options.kernel, flux)?;
     let pairs = model.operator.pairs().len();
     let correction = model.correction.clone();
-    let level = case.initial_level::<T>();
-    let h: Vec<T> = model.bottom.iter().map(|z| level.clone() - z).collect();
+    let h = model.initial_depth(case)?;
     let mut sim = PlanarSimulation::new(
         model.operator,
         model.bottom,
@@ -320,10 +335,12 @@ fn simulate_in<T: Real, F: NumericalFlux>(
     let d0 = sim.diagnostics();
     let mut loop_seconds = 0.0;
     let mut snapshots: Vec<(f64, String)> = Vec::new();
+    let mut snapshot_fields = Vec::new();
     let mut write_snapshot = |sim: &PlanarSimulation<T, _>, k: usize| -> Result<(), CliError> {
         let name = format!("snapshot-{k:05}.vtu");
         write_atomically(&options.out.join(&name), &vtu_bytes(&state_rows(sim)))?;
         snapshots.push((sim.time().as_f64(), name));
+        snapshot_fields.push((sim.time().as_f64(), fields_of(sim)));
         Ok(())
     };
     if snapshot_every.is_some() {
@@ -363,16 +380,8 @@ fn simulate_in<T: Real, F: NumericalFlux>(
     let d = sim.diagnostics();
     let (_, steady) = sim.residual();
     let rows = state_rows(&sim);
-    let [u, v] = sim.velocity();
     let cloud = sim.operator().cloud();
-    let fields = (0..cloud.real_len())
-        .map(|i| {
-            let p = &cloud.positions()[i];
-            let dev = sim.depth()[i].clone() + &sim.bottom()[i] - &sim.initial_free_surface()[i];
-            let speed = (u[i].square() + v[i].square()).sqrt();
-            [p.x.as_f64(), p.y.as_f64(), dev.as_f64(), speed.as_f64()]
-        })
-        .collect();
+    let fields = fields_of(&sim);
     let summary = PlanarSummary {
         case: case.name().to_owned(),
         dimension: 2,
@@ -423,6 +432,7 @@ fn simulate_in<T: Real, F: NumericalFlux>(
         rows,
         summary,
         fields,
+        snapshot_fields,
     })
 }
 

@@ -71,6 +71,18 @@
 //! reformulation works with X = h/H and needs H = h + Z > 0, and none of them has a
 //! positivity proof (sph-fwb divides by h_L² h_R²).
 
+//!
+//! # The plane
+//!
+//! [`plane`] has the scheme on particle clouds in a rectangle (`shared/paper/TWO-D.md`):
+//! pairs carry a scalar weight c_ij = ω_i ω_j |∂W₂/∂r| and a unit vector n_ij, the flux is
+//! any 1D flux by rotation ([`wbsph_riemann::flux_rotated`]), and
+//! [`plane::PlanarSphHu`] is sph-hu in the plane: the lake at rest is exact where the
+//! **vector** row sums Σ_j c_ij n_ij vanish, which holds on a square lattice with mirror
+//! ghosts or periodic sides, and on any cloud with [`plane::correct_planar_weights`]. The
+//! paper's (8)–(9) is not carried to the plane: a scalar X̄_i cannot cancel the two
+//! components of its residual (TWO-D.md), and a per-axis X̄ would tie the scheme to the axes.
+
 #![warn(missing_docs)]
 // `!(x > y)` is deliberate throughout: unlike `x <= y` it is true when x is NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

@@ -365,7 +365,7 @@ impl<T: Real, O: PlanarOperator<T>> PlanarSimulation<T, O> {
     }
 }
 
-/// Ghost states from their images: h copied, the mirrored components of q negated.
+/// Ghost states from their images: h copied, the components of q reflected at walls negated.
 fn fill_ghosts<T: Real, O: PlanarOperator<T>>(
     operator: &O,
     h: &mut [T],
@@ -378,7 +378,7 @@ fn fill_ghosts<T: Real, O: PlanarOperator<T>>(
         let (g, s) = (n + k, image.source);
         let depth = h[s].clone();
         h[g] = depth;
-        for (q, flip) in [(&mut *qx, image.flip[0]), (&mut *qy, image.flip[1])] {
+        for (q, flip) in [(&mut *qx, image.reflect[0]), (&mut *qy, image.reflect[1])] {
             let v = q[s].clone();
             q[g] = if flip { -v } else { v };
         }

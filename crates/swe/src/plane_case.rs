@@ -8,7 +8,7 @@ use wbsph_real::Real;
 use wbsph_riemann::NumericalFlux;
 use wbsph_sph::plane::{
     build_planar_pairs, correct_planar_weights, AxisBoundary, Lattice, PlanarCloud,
-    PlanarCorrection, PlanarParticles, PlanarSphHu, Rectangle,
+    PlanarCorrection, PlanarOperator, PlanarParticles, PlanarSphHu, Rectangle,
 };
 use wbsph_sph::WeightKind;
 
@@ -19,16 +19,23 @@ pub enum PlanarCase {
     /// rough bottom: a smooth hump 0.3 exp(−((x − 5)² + (y − 4)²)/4) and a 0.2 m step for
     /// x > 7 m. Must stay at rest.
     LakeAtRest,
+    /// `perturbed-lake-2d`: LeVeque's small perturbation of a lake at rest (LeVeque, JCP 146,
+    /// 1998, §7; Clawpack's and Trixi's examples): [0, 2] × [0, 1] with open sides, the
+    /// elliptical hump Z = 0.8 exp(−5 (x − 0.9)² − 50 (y − 0.5)²), H = 1 + 0.01 on
+    /// 0.05 < x < 0.15 and 1 elsewhere, at rest. The 0.01 pulse travels right and is scattered
+    /// by the hump; a scheme that is not well balanced shows spurious waves of that size.
+    PerturbedLake,
 }
 
 impl PlanarCase {
     /// Every built-in planar case.
-    pub const ALL: [PlanarCase; 1] = [PlanarCase::LakeAtRest];
+    pub const ALL: [PlanarCase; 2] = [PlanarCase::LakeAtRest, PlanarCase::PerturbedLake];
 
     /// The name the CLI takes.
     pub fn name(&self) -> &'static str {
         match self {
             PlanarCase::LakeAtRest => "lake-at-rest-2d",
+            PlanarCase::PerturbedLake => "perturbed-lake-2d",
         }
     }
 
@@ -39,13 +46,21 @@ impl PlanarCase {
 
     /// The rectangle and its boundaries.
     pub fn domain<T: Real>(&self) -> Rectangle<T> {
-        let ten = T::from_int(10);
-        Rectangle::new(
-            [T::zero(), T::zero()],
-            [ten.clone(), ten],
-            [AxisBoundary::Walls; 2],
-        )
-        .expect("a valid rectangle")
+        let (upper, boundaries) = match self {
+            PlanarCase::LakeAtRest => {
+                ([T::from_int(10), T::from_int(10)], [AxisBoundary::Walls; 2])
+            }
+            PlanarCase::PerturbedLake => ([T::from_int(2), T::one()], [AxisBoundary::Open; 2]),
+        };
+        Rectangle::new([T::zero(), T::zero()], upper, boundaries).expect("a valid rectangle")
+    }
+
+    /// The default particle counts (Δx = Δy).
+    pub fn default_counts(&self) -> (usize, usize) {
+        match self {
+            PlanarCase::LakeAtRest => (48, 48),
+            PlanarCase::PerturbedLake => (200, 100),
+        }
     }
 
     /// The bottom Z at a point.
@@ -63,17 +78,40 @@ impl PlanarCase {
                 };
                 hump + step
             }
+            PlanarCase::PerturbedLake => {
+                let dx = p.x.clone() - T::from_ratio(9, 10);
+                let dy = p.y.clone() - T::from_ratio(1, 2);
+                let exponent = -(dx.square() * T::from_int(5)) - dy.square() * T::from_int(50);
+                T::from_ratio(4, 5) * exponent.exp()
+            }
         }
     }
 
-    /// The initial free surface H(x, 0) (the case starts at rest).
+    /// The free surface at rest, H₀ (the level the case perturbs, if it does).
     pub fn initial_level<T: Real>(&self) -> T {
         T::one()
     }
 
+    /// The initial free surface H(x, 0) at a point; the case starts at rest.
+    pub fn initial_free_surface<T: Real>(&self, p: &Vector2<T>) -> T {
+        match self {
+            PlanarCase::LakeAtRest => T::one(),
+            PlanarCase::PerturbedLake => {
+                if p.x > T::from_ratio(1, 20) && p.x < T::from_ratio(3, 20) {
+                    T::from_ratio(101, 100)
+                } else {
+                    T::one()
+                }
+            }
+        }
+    }
+
     /// The end time in seconds.
-    pub fn t_end(&self) -> i64 {
-        10
+    pub fn t_end<T: Real>(&self) -> T {
+        match self {
+            PlanarCase::LakeAtRest => T::from_int(10),
+            PlanarCase::PerturbedLake => T::from_ratio(12, 25),
+        }
     }
 }
 
@@ -106,6 +144,34 @@ pub struct PlanarModel<T: Real, F> {
     pub bottom: Vec<T>,
     /// What the weight correction reported.
     pub correction: Option<PlanarCorrection<T>>,
+}
+
+impl<T: Real, F: NumericalFlux> PlanarModel<T, F> {
+    /// h = H(x, 0) − Z at the real particles, for `case`'s initial free surface; a particle
+    /// where that is not positive is an error naming it (planar runs take no dry particles).
+    pub fn initial_depth(&self, case: PlanarCase) -> Result<Vec<T>, ModelError> {
+        let cloud = self.operator.cloud();
+        let positions = &cloud.positions()[..cloud.real_len()];
+        positions
+            .iter()
+            .zip(&self.bottom)
+            .enumerate()
+            .map(|(index, (p, z))| {
+                let h = case.initial_free_surface(p) - z;
+                if h.gt_zero() {
+                    Ok(h)
+                } else {
+                    Err(ModelError::InvalidValue {
+                        field: "h",
+                        index,
+                        x: format!("({}, {})", p.x, p.y),
+                        value: h.to_string(),
+                        requirement: "must be positive: planar runs take no dry particles yet",
+                    })
+                }
+            })
+            .collect()
+    }
 }
 
 impl<T: Real> PlanarSpec<T> {

@@ -1,17 +1,19 @@
-//! `wbsph reproduce`: the paper's Table 1 and Figures 1–2, and five studies past it (a
+//! `wbsph reproduce`: the paper's Table 1 and Figures 1–2, and six studies past it (a
 //! precision sweep, convergence orders, disordered particles, moving steady states, dry
-//! land). Each target writes CSV data, a Markdown summary
+//! land, the plane). Each target writes CSV data, a Markdown summary
 //! and plots (SVG and PNG) into its own directory under the output directory.
 
 mod convergence;
 mod disorder;
 mod figures;
+mod map;
 mod markdown;
 mod moving;
 mod paper;
 pub mod plot;
 mod precision_sweep;
 mod table1;
+mod twod;
 mod wetdry;
 
 use crate::error::CliError;
@@ -78,12 +80,14 @@ pub enum Target {
     Moving,
     /// Dry land: the emerged-bump lake, Ritter, Stoker, Thacker, for hr and sph-hr.
     WetDry,
+    /// The plane: the lake at rest on lattices and jittered clouds, LeVeque's perturbed lake.
+    TwoD,
     /// Everything above.
     All,
 }
 
 impl Target {
-    const EACH: [Target; 8] = [
+    const EACH: [Target; 9] = [
         Target::Table1,
         Target::Fig1,
         Target::Fig2,
@@ -92,6 +96,7 @@ impl Target {
         Target::Disorder,
         Target::Moving,
         Target::WetDry,
+        Target::TwoD,
     ];
 
     fn name(&self) -> &'static str {
@@ -104,6 +109,7 @@ impl Target {
             Target::Disorder => "disorder",
             Target::Moving => "moving",
             Target::WetDry => "wetdry",
+            Target::TwoD => "twod",
             Target::All => "all",
         }
     }
@@ -116,7 +122,7 @@ impl FromStr for Target {
             .into_iter()
             .chain([Target::All])
             .find(|t| t.name() == text)
-            .ok_or_else(|| format!("unknown target `{text}` (expected one of: table1, fig1, fig2, precision, convergence, disorder, moving, wetdry, all)"))
+            .ok_or_else(|| format!("unknown target `{text}` (expected one of: table1, fig1, fig2, precision, convergence, disorder, moving, wetdry, twod, all)"))
     }
 }
 
@@ -133,6 +139,7 @@ fn run_one(target: Target, out: &Path) -> Result<String, CliError> {
         Target::Disorder => disorder::reproduce(&dir)?,
         Target::Moving => moving::reproduce(&dir)?,
         Target::WetDry => wetdry::reproduce(&dir)?,
+        Target::TwoD => twod::reproduce(&dir)?,
         Target::All => unreachable!("expanded by the caller"),
     };
     let markdown = format!(

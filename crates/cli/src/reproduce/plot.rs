@@ -70,7 +70,7 @@ const COLORS: [RGBColor; 6] = [
     RGBColor(0, 0, 0),
 ];
 
-fn font_ready() -> Result<(), String> {
+pub(crate) fn font_ready() -> Result<(), String> {
     static FONT: OnceLock<Result<(), String>> = OnceLock::new();
     FONT.get_or_init(|| {
         let candidates: Vec<PathBuf> = std::env::var_os("WBSPH_FONT")

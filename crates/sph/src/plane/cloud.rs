@@ -5,15 +5,19 @@ use super::geometry::{AxisBoundary, GeometryError, PlanarParticles, Rectangle, A
 use nalgebra::Vector2;
 use wbsph_real::Real;
 
-/// How a ghost is made from the real particle it copies: mirrored across the walls of the
-/// axes flagged (both at a corner). Its velocity is the source's with those components
-/// negated; depth, bottom and volume are the source's.
+/// How a ghost is made from the real particle it copies: mirrored across the sides of the
+/// axes flagged (both at a corner). Depth, bottom and volume are the source's; its velocity
+/// is the source's with the components of the mirrored wall axes negated (`reflect`), and
+/// copied across open sides.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PlanarImage {
     /// Index of the real particle.
     pub source: usize,
-    /// Mirrored across a wall of x (the x component flips), of y.
+    /// Position mirrored across a side of x, of y (the geometry: corrected weights mirror λ
+    /// with it).
     pub flip: [bool; 2],
+    /// Velocity component negated (mirrored across a wall, not an open side).
+    pub reflect: [bool; 2],
 }
 
 /// Real particles (indices 0..N) followed by their wall ghosts, in a [`Rectangle`].
@@ -28,7 +32,7 @@ pub struct PlanarCloud<T: Real> {
 
 impl<T: Real> PlanarCloud<T> {
     /// The real particles with the mirror ghosts of every particle closer than `reach` (the
-    /// kernel support κℓ) to a wall: x_g = 2a − x_k across a wall at a, and across both walls
+    /// kernel support κℓ) to a wall or an open side: x_g = 2a − x_k across a wall at a, and across both walls
     /// near a corner. Periodic axes need no ghosts (pairs take the minimum image), but must be
     /// at least 3 supports long.
     pub fn new(
@@ -55,7 +59,7 @@ impl<T: Real> PlanarCloud<T> {
             // the rectangle is narrower than two supports).
             let mirrors: [Vec<T>; 2] = core::array::from_fn(|axis| {
                 let mut out = Vec::new();
-                if domain.boundaries[axis] == AxisBoundary::Walls {
+                if domain.boundaries[axis] != AxisBoundary::Periodic {
                     let (a, b, v) = (&domain.lower[axis], &domain.upper[axis], &p[axis]);
                     if v.clone() - a < *reach {
                         out.push(a.clone() * T::from_int(2) - v);
@@ -78,6 +82,10 @@ impl<T: Real> PlanarCloud<T> {
                         images.push(PlanarImage {
                             source: k,
                             flip: [flip_x, flip_y],
+                            reflect: [
+                                flip_x && domain.boundaries[0] == AxisBoundary::Walls,
+                                flip_y && domain.boundaries[1] == AxisBoundary::Walls,
+                            ],
                         });
                     }
                 }

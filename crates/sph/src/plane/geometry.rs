@@ -12,6 +12,10 @@ pub enum AxisBoundary {
     Periodic,
     /// Solid walls at both sides: mirror ghosts (velocity reflected across the wall).
     Walls,
+    /// Open (transmissive) sides: mirror ghosts that copy the state unreflected, so the
+    /// ghost continues the flow with zero normal gradient (zero-order extrapolation); waves
+    /// leave with little reflection. Mass is not conserved through open sides.
+    Open,
 }
 
 impl AxisBoundary {
@@ -20,6 +24,7 @@ impl AxisBoundary {
         match self {
             AxisBoundary::Periodic => "periodic",
             AxisBoundary::Walls => "walls",
+            AxisBoundary::Open => "open",
         }
     }
 }
@@ -245,12 +250,14 @@ impl<T: Real> PlanarParticles<T> {
             for axis in 0..2 {
                 let (a, b, v) = (&domain.lower[axis], &domain.upper[axis], &p[axis]);
                 let inside = match domain.boundaries[axis] {
-                    AxisBoundary::Walls => v > a && v < b,
+                    AxisBoundary::Walls | AxisBoundary::Open => v > a && v < b,
                     AxisBoundary::Periodic => v >= a && v < b,
                 };
                 if !inside {
                     return Err(error(match domain.boundaries[axis] {
-                        AxisBoundary::Walls => "outside the rectangle (or on a wall)",
+                        AxisBoundary::Walls | AxisBoundary::Open => {
+                            "outside the rectangle (or on its side)"
+                        }
                         AxisBoundary::Periodic => "outside the periodic rectangle [lower, upper)",
                     }));
                 }
@@ -305,7 +312,7 @@ impl<T: Real> PlanarParticles<T> {
                 let (rx, ry) = (random.symmetric::<T>(), random.symmetric::<T>());
                 let mut jitter_x = jitter.clone();
                 if lattice == Lattice::Hexagonal
-                    && domain.boundaries[0] == AxisBoundary::Walls
+                    && domain.boundaries[0] != AxisBoundary::Periodic
                     && (i == 0 || i + 1 == nx)
                 {
                     jitter_x = jitter_x.min(T::from_ratio(1, 4) - T::epsilon());

@@ -81,10 +81,21 @@ type Side = (u32, bool);
 /// floats is commutative: the rotated run adds the same values in an equivalent order, and
 /// gives the rotated result bit for bit. On a disordered cloud each group has one member and
 /// the order is a fixed order of the offsets.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// Each half holds at most two pairs (offsets d₀ and −d₀, or R d₀ and −R d₀: distinct
+/// particles have distinct offsets), so the group is a fixed-size value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct GatherGroup {
-    even: Vec<Side>,
-    odd: Vec<Side>,
+    even: [Option<Side>; 2],
+    odd: [Option<Side>; 2],
+}
+
+/// Puts `side` in the first free slot of `half`.
+fn push_side(half: &mut [Option<Side>; 2], side: Side) {
+    let slot = half
+        .iter_mut()
+        .find(|s| s.is_none())
+        .expect("at most two pairs of one particle share an offset up to a half turn");
+    *slot = Some(side);
 }
 
 /// d₀ and k of an offset d = R^k d₀ (see [`GatherGroup`]); exact: only negations and swaps.
@@ -133,18 +144,19 @@ fn gather_plan<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T>]) -> Vec<
             for (d0, turn, side) in list {
                 if last.as_ref() != Some(&d0) {
                     groups.push(GatherGroup {
-                        even: Vec::new(),
-                        odd: Vec::new(),
+                        even: [None, None],
+                        odd: [None, None],
                     });
                     last = Some(d0);
                 }
                 let group = groups.last_mut().expect("pushed above");
                 if turn % 2 == 0 {
-                    group.even.push(side);
+                    push_side(&mut group.even, side);
                 } else {
-                    group.odd.push(side);
+                    push_side(&mut group.odd, side);
                 }
             }
+            groups.shrink_to_fit();
             groups
         })
         .collect()
@@ -153,13 +165,12 @@ fn gather_plan<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T>]) -> Vec<
 /// Σ over `plan` of value(side), in the plan's order and grouping; value(side) is the term
 /// as the particle sees it (signed).
 fn gather_sum<T: Real>(plan: &[GatherGroup], value: impl Fn(Side) -> T) -> T {
-    let half = |sides: &[Side]| -> Option<T> {
-        let mut iter = sides.iter();
-        let mut sum = value(*iter.next()?);
-        for &s in iter {
-            sum += &value(s);
+    let half = |sides: &[Option<Side>; 2]| -> Option<T> {
+        match sides {
+            [Some(a), Some(b)] => Some(value(*a) + &value(*b)),
+            [Some(a), None] | [None, Some(a)] => Some(value(*a)),
+            [None, None] => None,
         }
-        Some(sum)
     };
     let mut total = T::zero();
     for g in plan {

@@ -1,0 +1,93 @@
+//! Criterion benchmarks of the planar pair loop (#15): one evaluation of planar sph-hu on
+//! LeVeque's perturbed lake (a square lattice, cubic spline, ℓ = 1.3 Δx, HLL), per particle,
+//! in f64 and at 113 bits, and on 1 and 2 threads. Run: `cargo bench --bench plane`.
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use std::hint::black_box;
+use wbsph::prelude::*;
+use wbsph::sph::plane::{Lattice, PlanarOperator, PlanarSphHu};
+use wbsph::sph::WeightKind;
+use wbsph::swe::{PlanarCase, PlanarSpec};
+
+struct Setup<T: Real> {
+    op: PlanarSphHu<T, HllDavis>,
+    h: Vec<T>,
+    q: Vec<T>,
+    z: Vec<T>,
+}
+
+fn setup<T: Real>(n: usize) -> Setup<T> {
+    let case = PlanarCase::PerturbedLake;
+    let spec = PlanarSpec {
+        counts: (2 * n, n),
+        lattice: Lattice::Square,
+        jitter: T::zero(),
+        seed: 1,
+        smoothing_ratio: T::from_ratio(13, 10),
+        weights: WeightKind::Kernel,
+        gravity: T::from_ratio(981, 100),
+    };
+    let model = spec.build(case, CubicSpline, HllDavis).unwrap();
+    let h_real = model.initial_depth(case).unwrap();
+    let cloud = model.operator.cloud();
+    let images = cloud.images();
+    let extend = |v: &[T]| {
+        let mut all = v.to_vec();
+        all.extend(images.iter().map(|g| v[g.source].clone()));
+        all
+    };
+    let h = extend(&h_real);
+    let z = extend(&model.bottom);
+    // A moving state: u = 0.1 everywhere (q = 0.1 h), so every flux has work to do.
+    let q = h.iter().map(|h| h.clone() * T::from_ratio(1, 10)).collect();
+    Setup {
+        op: model.operator,
+        h,
+        q,
+        z,
+    }
+}
+
+fn evaluation<T: Real>(c: &mut Criterion, name: &str, n: usize) {
+    let s = setup::<T>(n);
+    let particles = s.op.cloud().real_len();
+    let mut ws = s.op.workspace();
+    let mut group = c.benchmark_group(format!("planar_evaluate/{name}"));
+    group.throughput(Throughput::Elements(particles as u64));
+    group.bench_function(
+        format!("N={particles}, pairs={}", s.op.pairs().len()),
+        |b| b.iter(|| s.op.evaluate(black_box(&s.h), &s.q, &s.q, &s.z, &mut ws)),
+    );
+    group.finish();
+}
+
+fn threads(c: &mut Criterion) {
+    let s = setup::<f64>(224);
+    let particles = s.op.cloud().real_len();
+    let mut group = c.benchmark_group("planar_evaluate/threads");
+    group.throughput(Throughput::Elements(particles as u64));
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut ws = s.op.workspace();
+        group.bench_function(format!("N={particles}, {threads} thread(s)"), |b| {
+            pool.install(|| b.iter(|| s.op.evaluate(black_box(&s.h), &s.q, &s.q, &s.z, &mut ws)))
+        });
+    }
+    group.finish();
+}
+
+fn benches(c: &mut Criterion) {
+    evaluation::<f64>(c, "f64", 71);
+    evaluation::<wbsph::real::Quad>(c, "quad", 22);
+    threads(c);
+}
+
+criterion_group! {
+    name = plane;
+    config = Criterion::default().sample_size(10);
+    targets = benches
+}
+criterion_main!(plane);

@@ -1,0 +1,391 @@
+//! `reproduce twod`: the planar scheme (#15). The lake at rest over a hump and a step on
+//! square and hexagonal lattices, plain and jittered by ±30 %, with kernel and corrected
+//! weights, in f64 and at 113 bits; LeVeque's perturbed lake with maps of the free surface.
+
+use super::map::{draw_maps, MapPanel};
+use super::markdown::{sci, table};
+use super::par_map;
+use crate::error::CliError;
+use crate::output::{csv_bytes, write_atomically};
+use crate::planar::{simulate_planar, write_planar_outcome, PlanarOptions, PlanarOutcome};
+use crate::precision::Precision;
+use std::path::Path;
+use wbsph::kernels::KernelKind;
+use wbsph::riemann::FluxKind;
+use wbsph::sph::plane::Lattice;
+use wbsph::sph::WeightKind;
+use wbsph::swe::{Integrator, PlanarCase};
+
+const SEED: u64 = 7;
+
+#[allow(clippy::too_many_arguments)]
+fn options(
+    dir: &Path,
+    case: PlanarCase,
+    counts: (usize, usize),
+    lattice: Lattice,
+    jitter: &str,
+    weights: WeightKind,
+    precision: Precision,
+    integrator: Integrator,
+    snapshot_every: Option<&str>,
+) -> PlanarOptions {
+    let name = format!(
+        "{}-{}x{}-{}-jitter{}-{}-{}",
+        case.name(),
+        counts.0,
+        counts.1,
+        lattice.name(),
+        jitter,
+        weights.name(),
+        precision
+    );
+    PlanarOptions {
+        case,
+        precision,
+        counts,
+        lattice,
+        jitter: jitter.to_owned(),
+        seed: SEED,
+        weights,
+        kernel: KernelKind::Cubic,
+        smoothing_ratio: "1.3".to_owned(),
+        flux: FluxKind::Hll,
+        cfl: "0.5".to_owned(),
+        integrator,
+        t_end: None,
+        snapshot_every: snapshot_every.map(str::to_owned),
+        threads: 1,
+        out: dir.join("runs").join(name),
+    }
+}
+
+fn cloud_label(o: &PlanarOptions) -> String {
+    let jitter = if o.jitter == "0" {
+        "lattice".to_owned()
+    } else {
+        format!("±{} jitter", o.jitter)
+    };
+    format!("{} {}, {}", o.lattice.name(), jitter, o.counts.0)
+}
+
+fn run_all(jobs: &[PlanarOptions]) -> Result<Vec<PlanarOutcome>, CliError> {
+    let outcomes = par_map(jobs, |o| {
+        let outcome = simulate_planar(o)?;
+        write_planar_outcome(&outcome, &o.out)?;
+        Ok::<_, CliError>(outcome)
+    });
+    outcomes.into_iter().collect()
+}
+
+/// Runs the study.
+pub fn reproduce(dir: &Path) -> Result<String, CliError> {
+    let mut md = String::from("## The plane: the hybrid SPH scheme on particle clouds\n\n");
+    md.push_str("sph-hu (the division-free pairwise source) on rotated HLL fluxes, cubic spline with its 2D normalisation 15/(7π), ℓ = 1.3 Δx, CFL 0.5; uniform volumes Δx Δy; jitter ±30 % of the spacing per axis, seed 7. Corrected weights: the positive weights closest to the kernel's (Kullback–Leibler) with zero vector row sums Σ_j c_ij n_ij (TWO-D.md), by Newton with a block-Jacobi CG in the run's type. Every run is also in `runs/` (solution.csv, summary.json; the perturbed lake's VTU snapshots with a PVD series for ParaView).\n\n");
+
+    // 1. The lake at rest.
+    let lake = PlanarCase::LakeAtRest;
+    let mut jobs = Vec::new();
+    let f64_ = Precision::F64;
+    let quad = Precision::Mp(113);
+    let euler = Integrator::Euler;
+    for lattice in [Lattice::Square, Lattice::Hexagonal] {
+        for jitter in ["0", "0.3"] {
+            for weights in WeightKind::ALL {
+                jobs.push(options(
+                    dir,
+                    lake,
+                    (48, 48),
+                    lattice,
+                    jitter,
+                    weights,
+                    f64_,
+                    euler,
+                    None,
+                ));
+            }
+        }
+    }
+    // At 113 bits: the 48 × 48 jittered cloud with corrected weights, and 24 × 24
+    // lattice and jittered clouds with kernel weights (cheaper: 8× fewer particle-steps).
+    jobs.push(options(
+        dir,
+        lake,
+        (48, 48),
+        Lattice::Square,
+        "0.3",
+        WeightKind::Corrected,
+        quad,
+        euler,
+        None,
+    ));
+    jobs.push(options(
+        dir,
+        lake,
+        (24, 24),
+        Lattice::Square,
+        "0",
+        WeightKind::Kernel,
+        quad,
+        euler,
+        None,
+    ));
+    jobs.push(options(
+        dir,
+        lake,
+        (24, 24),
+        Lattice::Square,
+        "0.3",
+        WeightKind::Kernel,
+        quad,
+        euler,
+        None,
+    ));
+    // LeVeque's perturbed lake, in the same pool: the 113-bit lake takes one core for most
+    // of the study, the other runs everything else.
+    let perturbed = PlanarCase::PerturbedLake;
+    let rk2 = Integrator::SspRk2;
+    let counts = perturbed.default_counts();
+    let lake_jobs = jobs.len();
+    jobs.push(options(
+        dir,
+        perturbed,
+        counts,
+        Lattice::Square,
+        "0",
+        WeightKind::Kernel,
+        f64_,
+        rk2,
+        Some("0.12"),
+    ));
+    jobs.push(options(
+        dir,
+        perturbed,
+        counts,
+        Lattice::Square,
+        "0.3",
+        WeightKind::Corrected,
+        f64_,
+        rk2,
+        Some("0.12"),
+    ));
+    // The 113-bit 48 × 48 lake (job 8) first, so that it starts at once.
+    let order: Vec<usize> = core::iter::once(8)
+        .chain((0..jobs.len()).filter(|&k| k != 8))
+        .collect();
+    let ordered: Vec<PlanarOptions> = order.iter().map(|&k| jobs[k].clone()).collect();
+    let mut slots: Vec<Option<PlanarOutcome>> = vec![None; jobs.len()];
+    for (k, outcome) in order.into_iter().zip(run_all(&ordered)?) {
+        slots[k] = Some(outcome);
+    }
+    let mut all: Vec<PlanarOutcome> = slots
+        .into_iter()
+        .map(|o| o.expect("every job ran"))
+        .collect();
+    let perturbed_jobs = jobs.split_off(lake_jobs);
+    let perturbed_outcomes = all.split_off(lake_jobs);
+    let outcomes = all;
+    md.push_str("### Lake at rest over a hump and a step, t = 10 s\n\n");
+    md.push_str("`lake-at-rest-2d`: H = 1 m in the walled square [0, 10 m]², Z = 0.3 exp(−((x − 5)² + (y − 4)²)/4) + 0.2 [x > 7]. The issue's bounds: max|u| ≤ 1e-13 in f64 and ≤ 1e-30 at 113 bits for the jittered 48 × 48 cloud with corrected weights; kernel weights on that cloud visibly not at rest.\n\n");
+    let mut rows = Vec::new();
+    let mut csv_rows = Vec::new();
+    for (o, out) in jobs.iter().zip(&outcomes) {
+        let s = &out.summary;
+        let range = s
+            .weight_ratio_range
+            .map_or("1".to_owned(), |[a, b]| format!("{a:.2} … {b:.2}"));
+        let rows_before = s.row_residual_kernel.map_or("".to_owned(), sci);
+        let rows_after = s.row_residual_corrected.map_or("".to_owned(), sci);
+        rows.push(vec![
+            cloud_label(o),
+            s.weights.clone(),
+            s.precision.clone(),
+            s.pairs.to_string(),
+            s.newton_iterations.map_or("".to_owned(), |n| n.to_string()),
+            range,
+            rows_before,
+            rows_after,
+            s.steps.to_string(),
+            sci(s.max_abs_u),
+            sci(s.max_abs_free_surface_deviation),
+            sci(s.relative_mass_change),
+            format!("{:.1}", s.wall_seconds),
+        ]);
+        csv_rows.push(vec![
+            o.lattice.name().to_owned(),
+            o.jitter.clone(),
+            o.counts.0.to_string(),
+            s.weights.clone(),
+            s.precision.clone(),
+            s.pairs.to_string(),
+            s.steps.to_string(),
+            s.max_abs_u.to_string(),
+            s.max_abs_free_surface_deviation.to_string(),
+            s.relative_mass_change.to_string(),
+            s.full_precision.max_abs_u.clone(),
+            s.wall_seconds.to_string(),
+        ]);
+    }
+    md.push_str(&table(
+        &[
+            "cloud",
+            "weights",
+            "precision",
+            "pairs",
+            "Newton",
+            "c/c⁰",
+            "row sums before",
+            "after",
+            "steps",
+            "max\\|u\\|",
+            "max\\|H − H₀\\|",
+            "mass change",
+            "s",
+        ],
+        &rows,
+    ));
+    write_atomically(
+        &dir.join("lake_at_rest_2d.csv"),
+        &csv_bytes(
+            &[
+                "lattice",
+                "jitter",
+                "n",
+                "weights",
+                "precision",
+                "pairs",
+                "steps",
+                "max_abs_u",
+                "max_abs_free_surface_deviation",
+                "relative_mass_change",
+                "max_abs_u_full",
+                "wall_seconds",
+            ],
+            &csv_rows,
+        ),
+    )?;
+    md.push_str("\nRow sums are max_i |Σ_j c_ij n_ij| / Σ_j c_ij. On the square lattice they vanish by symmetry (mirror ghosts included), so kernel weights already balance the lake; on the staggered hexagonal lattice the mirror ghosts of the shifted rows break the symmetry next to the side walls, and on jittered clouds everywhere: there only the corrected weights keep the lake at rest.\n\n");
+    // Maps of |u| at t = 10 s on the jittered square cloud, kernel against corrected weights.
+    let jittered: Vec<MapPanel> = jobs
+        .iter()
+        .zip(&outcomes)
+        .filter(|(o, _)| o.jitter == "0.3" && o.lattice == Lattice::Square && o.precision == f64_)
+        .map(|(o, out)| MapPanel {
+            title: format!("|u| at t = 10 s, {} weights", o.weights.name()),
+            points: out.fields.iter().map(|f| [f[0], f[1], f[3]]).collect(),
+        })
+        .collect();
+    let extent = ([0.0, 0.0], [10.0, 10.0]);
+    for panel in &jittered {
+        let stem = dir.join(format!(
+            "lake_speed_{}",
+            panel
+                .title
+                .split(", ")
+                .last()
+                .unwrap_or("")
+                .replace(' ', "_")
+        ));
+        draw_maps(
+            &stem,
+            std::slice::from_ref(panel),
+            extent,
+            10.0 / 48.0,
+            false,
+        )?;
+    }
+    md.push_str("Maps: `lake_speed_kernel_weights.png` and `lake_speed_corrected_weights.png` (|u| at t = 10 s on the jittered square cloud, each on its own scale).\n\n");
+
+    // 2. LeVeque's perturbed lake.
+    let (jobs, outcomes) = (perturbed_jobs, perturbed_outcomes);
+    md.push_str("### LeVeque's perturbed lake\n\n");
+    md.push_str("`perturbed-lake-2d` (LeVeque, JCP 146, 1998): [0, 2] × [0, 1] with open sides, Z = 0.8 exp(−5 (x − 0.9)² − 50 (y − 0.5)²), H = 1.01 on 0.05 < x < 0.15 and 1 elsewhere, at rest; 200 × 100 particles, SSP-RK2, t = 0.48 s. The pulse of 0.01 m runs right and is slowed over the hump; a scheme that is not well balanced adds waves of the size of its lake-at-rest error.\n\n");
+    let mut rows = Vec::new();
+    for (o, out) in jobs.iter().zip(&outcomes) {
+        let s = &out.summary;
+        // Ahead of the pulse (x > 1.7 at t = 0.48: the front has not arrived), the lake must
+        // still be at rest: max |H − 1| there is the spurious motion.
+        let ahead = out
+            .fields
+            .iter()
+            .filter(|f| f[0] > 1.7)
+            .map(|f| f[2].abs())
+            .fold(0.0f64, f64::max);
+        rows.push(vec![
+            cloud_label(o),
+            s.weights.clone(),
+            s.steps.to_string(),
+            sci(s.max_abs_free_surface_deviation),
+            sci(ahead),
+            format!("{:.1}", s.wall_seconds),
+        ]);
+    }
+    md.push_str(&table(
+        &[
+            "cloud",
+            "weights",
+            "steps",
+            "max\\|H − H₀\\|",
+            "max\\|H − 1\\| for x > 1.7",
+            "s",
+        ],
+        &rows,
+    ));
+    let extent = ([0.0, 0.0], [2.0, 1.0]);
+    let spacing = 0.01;
+    let lattice_run = &outcomes[0];
+    let panels: Vec<MapPanel> = lattice_run
+        .snapshot_fields
+        .iter()
+        .filter(|(t, _)| *t > 0.0)
+        .map(|(t, fields)| MapPanel {
+            title: format!("H − 1 at t = {t:.2} s"),
+            points: fields
+                .iter()
+                .map(|f| [f[0], f[1], f[2] + initial_offset(f)])
+                .collect(),
+        })
+        .collect();
+    draw_maps(
+        &dir.join("perturbed_lake_lattice"),
+        &panels,
+        extent,
+        spacing,
+        true,
+    )?;
+    let panels: Vec<MapPanel> = jobs
+        .iter()
+        .zip(&outcomes)
+        .map(|(o, out)| MapPanel {
+            title: format!(
+                "{}, {} weights: H − 1, t = 0.48 s",
+                cloud_label(o),
+                o.weights.name()
+            ),
+            points: out
+                .fields
+                .iter()
+                .map(|f| [f[0], f[1], f[2] + initial_offset(f)])
+                .collect(),
+        })
+        .collect();
+    draw_maps(
+        &dir.join("perturbed_lake_clouds"),
+        &panels,
+        extent,
+        spacing,
+        true,
+    )?;
+    md.push_str("\nKernel weights on the jittered cloud are not in the table: with open sides that run blows up (tried: `wbsph run perturbed-lake-2d --jitter 0.3 --seed 7 --weights kernel --integrator ssp-rk2` stops at step 7919, t = 0.028 s, at the corner particle (1.997, 0.987), its time steps having collapsed): the unbalanced row sums drive a flow that the open ghosts copy back. Maps: `perturbed_lake_lattice.png` (H − 1 at t = 0.12, 0.24, 0.36, 0.48 s on the lattice) and `perturbed_lake_clouds.png` (t = 0.48 s: the lattice with kernel weights and the jittered cloud with corrected weights).\n");
+    Ok(md)
+}
+
+/// The fields hold H − H(0); H(0) − 1 is 0.01 in the initial strip 0.05 < x < 0.15 (the
+/// strip of jittered particles is decided by their positions, as the case does).
+fn initial_offset(f: &[f64; 4]) -> f64 {
+    if f[0] > 0.05 && f[0] < 0.15 {
+        0.01
+    } else {
+        0.0
+    }
+}
