@@ -175,10 +175,10 @@ pub fn bench(
         let label = format!("f64, cubic, l = dx, HLL, {threads} thread(s)");
         configs.push(f64_config(label, 100_000, 1.0, threads));
     }
-    // The plane: N = 2n² particles, 10⁴ up to `largest`.
+    // The plane: N = 2n² particles, 10⁴ (always, for the ratios) up to `largest`.
     let planar_first = configs.len();
     for n in [71usize, 224, 707] {
-        if 2 * n * n <= largest.max(10_000) {
+        if n == 71 || 2 * n * n <= largest {
             configs.push(planar_config("2D f64, cubic, l = 1.3 dx, HLL".into(), n, 1));
         }
     }

@@ -388,6 +388,11 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
 }
 
 fn check_command(args: RunArgs) -> Result<(), error::CliError> {
+    if let Some(case) = wbsph::swe::PlanarCase::parse(&args.case) {
+        let report = wbsph_cli::planar::check_planar(&planar_options(case, &args)?)?;
+        println!("{}: ok ({report})", args.case);
+        return Ok(());
+    }
     let options = run_options(&args)?;
     let report = simulate::check(&options)?;
     println!("{}: ok ({report})", args.case);

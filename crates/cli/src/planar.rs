@@ -436,6 +436,46 @@ fn simulate_in<T: Real, F: NumericalFlux>(
     })
 }
 
+/// Builds a planar case's cloud, pairs, weights and initial state at its precision without
+/// running it; returns a one-line report.
+pub fn check_planar(options: &PlanarOptions) -> Result<String, CliError> {
+    crate::with_precision_type!(options.precision, T => {
+        wbsph::riemann::with_flux!(options.flux, f => check_in::<T, _>(options, f))
+    })
+}
+
+fn check_in<T: Real, F: NumericalFlux>(
+    options: &PlanarOptions,
+    flux: F,
+) -> Result<String, CliError> {
+    let spec = PlanarSpec {
+        counts: options.counts,
+        lattice: options.lattice,
+        jitter: decimal("jitter", &options.jitter)?,
+        seed: options.seed,
+        smoothing_ratio: decimal("smoothing-ratio", &options.smoothing_ratio)?,
+        weights: options.weights,
+        gravity: T::from_ratio(981, 100),
+    };
+    let model = spec.build(options.case, options.kernel, flux)?;
+    let h = model.initial_depth(options.case)?;
+    let cfl: T = decimal("cfl", &options.cfl)?;
+    let pairs = model.operator.pairs().len();
+    let particles = h.len();
+    PlanarSimulation::new(
+        model.operator,
+        model.bottom,
+        h,
+        None,
+        cfl,
+        options.integrator,
+    )?;
+    Ok(format!(
+        "{particles} particles, {pairs} pairs, {} weights",
+        options.weights.name()
+    ))
+}
+
 /// Runs a planar case at its precision and flux, in a pool of exactly `threads` threads.
 pub fn simulate_planar(options: &PlanarOptions) -> Result<PlanarOutcome, CliError> {
     if options.threads == 0 {

@@ -310,8 +310,90 @@ fn bench_prints_rates_and_the_precision_ratio() {
         "{stdout}"
     );
     assert!(stdout.contains("best of 2 rounds"), "{stdout}");
+    assert!(
+        stdout.contains("2D: 113-bit / f64 cost") && stdout.contains("pairs/s"),
+        "{stdout}"
+    );
     let (ok, _, stderr) = wbsph(&["bench", "--seconds", "-1"]);
     assert!(!ok && stderr.contains("--seconds"), "{stderr}");
     let (ok, _, stderr) = wbsph(&["bench", "--rounds", "0"]);
     assert!(!ok && stderr.contains("--rounds"), "{stderr}");
+}
+
+#[test]
+fn planar_run_writes_solution_summary_and_snapshots() {
+    let dir = scratch("planar");
+    let (ok, stdout, stderr) = wbsph(&[
+        "run",
+        "lake-at-rest-2d",
+        "--particles",
+        "10x8",
+        "--jitter",
+        "0.3",
+        "--seed",
+        "3",
+        "--weights",
+        "corrected",
+        "--t-end",
+        "1",
+        "--snapshot-every",
+        "0.5",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("80 particles (10x8 square"), "{stdout}");
+    let csv = std::fs::read_to_string(dir.join("solution.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("x,y,z,h,u,v,qx,qy,H"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 80);
+    for row in &rows {
+        assert!((row[2] + row[3] - row[8]).abs() < 1e-15, "H = z + h");
+        assert!(
+            row[4].abs() < 1e-13 && row[5].abs() < 1e-13,
+            "at rest: {row:?}"
+        );
+    }
+    let s = summary(&dir);
+    for key in [
+        "case",
+        "dimension",
+        "max_abs_u",
+        "relative_mass_change",
+        "momentum_final",
+        "row_residual_corrected",
+        "wall_seconds",
+        "loop_seconds",
+        "threads",
+    ] {
+        assert!(s.get(key).is_some(), "summary lacks {key}");
+    }
+    assert_eq!(s["dimension"], 2);
+    assert_eq!(s["t_end"], 1.0);
+    let pvd = std::fs::read_to_string(dir.join("snapshots.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 3, "{pvd}");
+    let vtu = std::fs::read_to_string(dir.join("snapshot-00002.vtu")).unwrap();
+    assert!(vtu.contains("NumberOfPoints=\"80\""), "{vtu}");
+}
+
+#[test]
+fn planar_options_that_do_not_apply_are_named() {
+    for (args, expected) in [
+        (vec!["--scheme", "sph"], "--scheme"),
+        (vec!["--particles", "1x5"], "--particles"),
+        (vec!["--particles", "abc"], "--particles"),
+        (vec!["--volumes", "random", "--jitter", "0.1"], "--volumes"),
+        (vec!["--checkpoint-every", "1"], "--checkpoint-every"),
+        (vec!["--jitter", "0.7"], "jitter = 0.7"),
+        (vec!["--cfl", "2"], "CFL"),
+    ] {
+        let mut all = vec!["run", "lake-at-rest-2d", "--t-end", "0.1"];
+        all.extend(args.iter());
+        let (ok, _, stderr) = wbsph(&all);
+        assert!(!ok && stderr.contains(expected), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
 }

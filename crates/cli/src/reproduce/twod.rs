@@ -264,7 +264,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             &csv_rows,
         ),
     )?;
-    md.push_str("\nRow sums are max_i |Σ_j c_ij n_ij| / Σ_j c_ij. On the square lattice they vanish by symmetry (mirror ghosts included), so kernel weights already balance the lake; on the staggered hexagonal lattice the mirror ghosts of the shifted rows break the symmetry next to the side walls, and on jittered clouds everywhere: there only the corrected weights keep the lake at rest.\n\n");
+    md.push_str("\nRow sums are max_i |Σ_j c_ij n_ij| / Σ_j c_ij. On the square lattice they vanish by symmetry (mirror ghosts included), so kernel weights already balance the lake. On the staggered hexagonal lattice the interior is centrally symmetric, but the mirror ghosts of the shifted rows are not a continuation of the lattice: with kernel weights the largest speeds are at the corners (0.50 m/s at t = 10 s, 5e-3 m/s away from the walls, the waves they sent). On jittered clouds the row sums are off everywhere. In every case the corrected weights keep the lake at rest to round-off.\n\n");
     // Maps of |u| at t = 10 s on the jittered square cloud, kernel against corrected weights.
     let jittered: Vec<MapPanel> = jobs
         .iter()
@@ -303,20 +303,21 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
     let mut rows = Vec::new();
     for (o, out) in jobs.iter().zip(&outcomes) {
         let s = &out.summary;
-        // Ahead of the pulse (x > 1.7 at t = 0.48: the front has not arrived), the lake must
-        // still be at rest: max |H − 1| there is the spurious motion.
-        let ahead = out
+        // H − 1 (the fields hold H − H(0); H(0) = 1.01 in the initial strip).
+        let surface: Vec<f64> = out
             .fields
             .iter()
-            .filter(|f| f[0] > 1.7)
-            .map(|f| f[2].abs())
-            .fold(0.0f64, f64::max);
+            .map(|f| f[2] + initial_offset(f))
+            .collect();
+        let high = surface.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let low = surface.iter().cloned().fold(f64::INFINITY, f64::min);
         rows.push(vec![
             cloud_label(o),
             s.weights.clone(),
             s.steps.to_string(),
-            sci(s.max_abs_free_surface_deviation),
-            sci(ahead),
+            sci(high),
+            sci(low),
+            sci(s.relative_mass_change),
             format!("{:.1}", s.wall_seconds),
         ]);
     }
@@ -325,8 +326,9 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             "cloud",
             "weights",
             "steps",
-            "max\\|H − H₀\\|",
-            "max\\|H − 1\\| for x > 1.7",
+            "max (H − 1)",
+            "min (H − 1)",
+            "mass change (open sides)",
             "s",
         ],
         &rows,

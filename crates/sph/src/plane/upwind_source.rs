@@ -55,7 +55,7 @@ pub enum PlanarOperatorError {
 ///   buffer, then every particle adds its pairs' terms in a fixed order;
 /// - **rotation by 90°** gives the rotated result bit for bit (a cloud whose positions rotate
 ///   exactly, listed in the same order): the fluxes are quarter-turn invariant bit for bit
-///   and the gather order is (see [`GatherGroup`]).
+///   and so is the gather order (pairs grouped by their offset up to quarter turns).
 #[derive(Debug, Clone)]
 pub struct PlanarSphHu<T: Real, F> {
     cloud: PlanarCloud<T>,
