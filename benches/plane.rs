@@ -26,6 +26,7 @@ fn setup<T: Real>(n: usize) -> Setup<T> {
         smoothing_ratio: T::from_ratio(13, 10),
         weights: WeightKind::Kernel,
         gravity: T::from_ratio(981, 100),
+        given: None,
     };
     let model = spec.build(case, CubicSpline, HllDavis).unwrap();
     let h_real = model.initial_depth(case).unwrap();

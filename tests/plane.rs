@@ -26,6 +26,7 @@ fn lake<T: Real>(n: usize, jitter: (i64, i64), weights: WeightKind) -> (T, T, u6
         smoothing_ratio: T::from_ratio(13, 10),
         weights,
         gravity: T::from_ratio(981, 100),
+        given: None,
     };
     let model = spec.build(case, CubicSpline, HllDavis).unwrap();
     let level = case.initial_level::<T>();

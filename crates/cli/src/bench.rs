@@ -43,6 +43,7 @@ fn measure_planar<T: Real>(
         smoothing_ratio: T::from_ratio(13, 10),
         weights: wbsph::sph::WeightKind::Kernel,
         gravity: T::from_ratio(981, 100),
+        given: None,
     };
     let model = spec.build(case, KernelKind::Cubic, HllDavis)?;
     let h = model.initial_depth(case)?;

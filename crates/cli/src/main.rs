@@ -85,6 +85,10 @@ struct RunArgs {
     /// a spacing) [default: square].
     #[arg(long)]
     lattice: Option<wbsph::sph::plane::Lattice>,
+    /// Planar cases: a cloud file with the header x,y,volume (one particle a row, inside the
+    /// case's rectangle) instead of the lattice; ℓ = ratio · √(area/N).
+    #[arg(long, value_name = "FILE")]
+    cloud: Option<PathBuf>,
     /// End time in seconds [default: the case's, 600 (6 for dam-break)].
     #[arg(long, allow_negative_numbers = true)]
     t_end: Option<String>,
@@ -434,6 +438,20 @@ fn planar_options(
             "planar cases start from their own initial state",
         );
     }
+    if let Some(cloud) = &args.cloud {
+        let laid_out = [
+            ("particles", args.particles.clone()),
+            ("jitter", args.jitter.clone()),
+            ("lattice", args.lattice.map(|l| l.name().to_owned())),
+        ];
+        if let Some((option, Some(value))) = laid_out.into_iter().find(|(_, v)| v.is_some()) {
+            let reason = format!(
+                "lays out a lattice, but --cloud {} gives the particles",
+                cloud.display()
+            );
+            return not_planar(option, value, &reason);
+        }
+    }
     let name = format!(
         "results/{}-sph-hu-{}",
         case.name(),
@@ -462,6 +480,7 @@ fn planar_options(
         snapshot_every: args.snapshot_every.clone(),
         threads: args.threads,
         out: args.out.clone().unwrap_or_else(|| PathBuf::from(name)),
+        cloud: args.cloud.clone(),
     })
 }
 
@@ -470,8 +489,8 @@ fn planar_run(options: &wbsph_cli::planar::PlanarOptions) -> Result<(), error::C
     wbsph_cli::planar::write_planar_outcome(&outcome, &options.out)?;
     let s = &outcome.summary;
     println!(
-        "{} sph-hu {} ({} bits), {} particles ({}x{} {}, jitter {}, {} weights), {} pairs: {} steps to t = {} in {:.2} s ({:.2} s in the steps, {} thread(s)); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, relative mass change {:.2e}, steady residual {:.2e}; wrote {}",
-        s.case, s.precision, s.precision_bits, s.particles, s.lattice_counts[0], s.lattice_counts[1], s.lattice, s.jitter, s.weights, s.pairs,
+        "{} sph-hu {} ({} bits), {} particles ({}, {} weights), {} pairs: {} steps to t = {} in {:.2} s ({:.2} s in the steps, {} thread(s)); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, relative mass change {:.2e}, steady residual {:.2e}; wrote {}",
+        s.case, s.precision, s.precision_bits, s.particles, s.cloud, s.weights, s.pairs,
         s.steps, s.t_end, s.wall_seconds, s.loop_seconds, s.threads, s.max_abs_u, s.max_abs_free_surface_deviation,
         s.relative_mass_change, s.steady_residual, options.out.display()
     );
@@ -481,6 +500,9 @@ fn planar_run(options: &wbsph_cli::planar::PlanarOptions) -> Result<(), error::C
 fn run_command(args: RunArgs) -> Result<(), error::CliError> {
     if let Some(case) = wbsph::swe::PlanarCase::parse(&args.case) {
         return planar_run(&planar_options(case, &args)?);
+    }
+    if let Some(cloud) = &args.cloud {
+        return Err(error::CliError::option("cloud", &cloud.display().to_string(), "applies to the planar cases (lake-at-rest-2d, perturbed-lake-2d); a 1D particle set goes in a case file"));
     }
     let mut options = run_options(&args)?;
     let out = args.out.clone().unwrap_or_else(|| {

@@ -53,6 +53,43 @@ pub struct PlanarOptions {
     pub threads: usize,
     /// Output directory.
     pub out: PathBuf,
+    /// A cloud file (`x,y,volume` rows with a header) instead of the lattice.
+    pub cloud: Option<PathBuf>,
+}
+
+/// Reads a cloud file: a CSV with the header `x,y,volume` and one row per particle, the
+/// values parsed at the run's precision. Errors name the file, the line and the value.
+pub fn read_cloud<T: Real>(path: &Path) -> Result<(Vec<nalgebra::Vector2<T>>, Vec<T>), CliError> {
+    let fail = |what: String| CliError::Case(format!("{}: {what}", path.display()));
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| fail(format!("cannot read the cloud file: {e}")))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let header = reader.headers().map_err(|e| fail(e.to_string()))?.clone();
+    let columns: Vec<&str> = header.iter().collect();
+    if columns != ["x", "y", "volume"] {
+        return Err(fail(format!(
+            "the header must be x,y,volume, not {}",
+            columns.join(",")
+        )));
+    }
+    let (mut positions, mut volumes) = (Vec::new(), Vec::new());
+    for (k, record) in reader.records().enumerate() {
+        let line = k + 2;
+        let record = record.map_err(|e| fail(format!("line {line}: {e}")))?;
+        let value = |i: usize| -> Result<T, CliError> {
+            let text = record.get(i).unwrap_or("");
+            T::parse_decimal(text)
+                .map_err(|e| fail(format!("line {line}: {} = `{text}`: {e}", columns[i])))
+        };
+        positions.push(nalgebra::Vector2::new(value(0)?, value(1)?));
+        volumes.push(value(2)?);
+    }
+    if positions.is_empty() {
+        return Err(fail("no particles".to_owned()));
+    }
+    Ok((positions, volumes))
 }
 
 /// `--particles` for a planar case: `NXxNY` or `N` (N × N).
@@ -114,7 +151,9 @@ pub struct PlanarSummary {
     pub precision_bits: u32,
     /// Real particles.
     pub particles: usize,
-    /// [nx, ny].
+    /// The cloud in words: `48x48 square, jitter 0.3` or `from FILE`.
+    pub cloud: String,
+    /// [nx, ny] (of the lattice; unused with a cloud file).
     pub lattice_counts: [usize; 2],
     /// `square` or `hex`.
     pub lattice: String,
@@ -319,6 +358,7 @@ fn simulate_in<T: Real, F: NumericalFlux>(
         smoothing_ratio: ratio,
         weights: options.weights,
         gravity: T::from_ratio(981, 100),
+        given: given_cloud::<T>(options)?,
     };
     let model = spec.build(case, options.kernel, flux)?;
     let pairs = model.operator.pairs().len();
@@ -389,6 +429,16 @@ fn simulate_in<T: Real, F: NumericalFlux>(
         precision: options.precision.to_string(),
         precision_bits: T::precision(),
         particles: cloud.real_len(),
+        cloud: match &options.cloud {
+            Some(path) => format!("from {}", path.display()),
+            None => format!(
+                "{}x{} {}, jitter {}",
+                options.counts.0,
+                options.counts.1,
+                options.lattice.name(),
+                options.jitter
+            ),
+        },
         lattice_counts: [options.counts.0, options.counts.1],
         lattice: options.lattice.name().to_owned(),
         jitter: spec.jitter.as_f64(),
@@ -436,6 +486,20 @@ fn simulate_in<T: Real, F: NumericalFlux>(
     })
 }
 
+/// The cloud of `--cloud FILE`, checked against the case's rectangle.
+fn given_cloud<T: Real>(
+    options: &PlanarOptions,
+) -> Result<Option<wbsph::sph::plane::PlanarParticles<T>>, CliError> {
+    let Some(path) = &options.cloud else {
+        return Ok(None);
+    };
+    let (positions, volumes) = read_cloud::<T>(path)?;
+    let domain = options.case.domain::<T>();
+    wbsph::sph::plane::PlanarParticles::new(positions, volumes, &domain)
+        .map(Some)
+        .map_err(|e| CliError::Case(format!("{}: {e}", path.display())))
+}
+
 /// Builds a planar case's cloud, pairs, weights and initial state at its precision without
 /// running it; returns a one-line report.
 pub fn check_planar(options: &PlanarOptions) -> Result<String, CliError> {
@@ -456,6 +520,7 @@ fn check_in<T: Real, F: NumericalFlux>(
         smoothing_ratio: decimal("smoothing-ratio", &options.smoothing_ratio)?,
         weights: options.weights,
         gravity: T::from_ratio(981, 100),
+        given: given_cloud::<T>(options)?,
     };
     let model = spec.build(options.case, options.kernel, flux)?;
     let h = model.initial_depth(options.case)?;

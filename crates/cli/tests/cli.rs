@@ -342,7 +342,10 @@ fn planar_run_writes_solution_summary_and_snapshots() {
         dir.to_str().unwrap(),
     ]);
     assert!(ok, "{stderr}");
-    assert!(stdout.contains("80 particles (10x8 square"), "{stdout}");
+    assert!(
+        stdout.contains("80 particles (10x8 square, jitter 0.3"),
+        "{stdout}"
+    );
     let csv = std::fs::read_to_string(dir.join("solution.csv")).unwrap();
     let mut lines = csv.lines();
     assert_eq!(lines.next(), Some("x,y,z,h,u,v,qx,qy,H"));
@@ -396,4 +399,73 @@ fn planar_options_that_do_not_apply_are_named() {
         assert!(!ok && stderr.contains(expected), "{args:?}: {stderr}");
         assert!(!stderr.contains("panicked"), "{stderr}");
     }
+}
+
+#[test]
+fn planar_cloud_files_run_and_bad_ones_are_named() {
+    let dir = scratch("cloud");
+    std::fs::create_dir_all(&dir).unwrap();
+    // A 6 × 6 cloud of the walled 10 m square, volumes (10/6)².
+    let mut text = String::from("x,y,volume\n");
+    for j in 0..6 {
+        for i in 0..6 {
+            let (x, y) = (
+                (i as f64 + 0.5 + 0.1 * ((i + j) % 3) as f64) * 10.0 / 6.0,
+                (j as f64 + 0.5) * 10.0 / 6.0,
+            );
+            text.push_str(&format!("{x},{y},{}\n", 100.0 / 36.0));
+        }
+    }
+    let cloud = dir.join("cloud.csv");
+    std::fs::write(&cloud, text).unwrap();
+    let out = dir.join("run");
+    let (ok, stdout, stderr) = wbsph(&[
+        "run",
+        "lake-at-rest-2d",
+        "--cloud",
+        cloud.to_str().unwrap(),
+        "--weights",
+        "corrected",
+        "--t-end",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("36 particles (from"), "{stdout}");
+    assert!(summary(&out)["max_abs_u"].as_f64().unwrap() < 1e-13);
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "x,y,volume\n1,2,0.1\n3,abc,0.1\n").unwrap();
+    let (ok, _, stderr) = wbsph(&["run", "lake-at-rest-2d", "--cloud", bad.to_str().unwrap()]);
+    assert!(!ok && stderr.contains("line 3: y = `abc`"), "{stderr}");
+    let outside = dir.join("outside.csv");
+    std::fs::write(&outside, "x,y,volume\n1,2,0.1\n11,2,0.1\n").unwrap();
+    let (ok, _, stderr) = wbsph(&[
+        "run",
+        "lake-at-rest-2d",
+        "--cloud",
+        outside.to_str().unwrap(),
+    ]);
+    assert!(!ok && stderr.contains("particle 1 at (11, 2)"), "{stderr}");
+    let (ok, _, stderr) = wbsph(&[
+        "run",
+        "lake-at-rest-2d",
+        "--cloud",
+        "/nonexistent/cloud.csv",
+    ]);
+    assert!(
+        !ok && stderr.contains("cannot read the cloud file"),
+        "{stderr}"
+    );
+    let (ok, _, stderr) = wbsph(&[
+        "run",
+        "lake-at-rest-2d",
+        "--cloud",
+        cloud.to_str().unwrap(),
+        "--jitter",
+        "0.1",
+    ]);
+    assert!(!ok && stderr.contains("--jitter"), "{stderr}");
+    let (ok, _, stderr) = wbsph(&["run", "g3", "--cloud", cloud.to_str().unwrap()]);
+    assert!(!ok && stderr.contains("--cloud"), "{stderr}");
 }

@@ -117,7 +117,7 @@ impl PlanarCase {
 
 /// How to lay out and weight a planar model.
 #[derive(Debug, Clone, PartialEq)]
-pub struct PlanarSpec<T> {
+pub struct PlanarSpec<T: Real> {
     /// Particles along x and y.
     pub counts: (usize, usize),
     /// Square or hexagonal.
@@ -132,6 +132,9 @@ pub struct PlanarSpec<T> {
     pub weights: WeightKind,
     /// g.
     pub gravity: T,
+    /// A given cloud (e.g. read from a file) instead of the lattice: `counts`, `lattice`,
+    /// `jitter` and `seed` are then unused, and ℓ = ratio · √(area / N).
+    pub given: Option<PlanarParticles<T>>,
 }
 
 /// A built planar model: the operator, Z at the real particles, and the weight correction's
@@ -188,11 +191,31 @@ impl<T: Real> PlanarSpec<T> {
         }
         let domain = case.domain::<T>();
         let (nx, ny) = self.counts;
-        let particles =
-            PlanarParticles::lattice(&domain, nx, ny, self.lattice, &self.jitter, self.seed)?;
+        let (particles, spacing) = match &self.given {
+            Some(given) => {
+                // Checked against this case's rectangle (a file's cloud may not fit it).
+                let checked = PlanarParticles::new(
+                    given.positions().to_vec(),
+                    given.volumes().to_vec(),
+                    &domain,
+                )?;
+                let mean = (domain.area() / T::from_int(checked.len() as i64)).sqrt();
+                (checked, mean)
+            }
+            None => {
+                let lattice = PlanarParticles::lattice(
+                    &domain,
+                    nx,
+                    ny,
+                    self.lattice,
+                    &self.jitter,
+                    self.seed,
+                )?;
+                (lattice, domain.length(0) / T::from_int(nx as i64))
+            }
+        };
         let planar = PlanarKernel::<T, K>::new(kernel);
-        let dx = domain.length(0) / T::from_int(nx as i64);
-        let ell = self.smoothing_ratio.clone() * dx;
+        let ell = self.smoothing_ratio.clone() * spacing;
         let cloud = PlanarCloud::new(&particles, &domain, &planar.reach(&ell))?;
         let mut pairs = build_planar_pairs(&cloud, &planar, &ell)?;
         let correction = match self.weights {

@@ -57,6 +57,7 @@ fn options(
         snapshot_every: snapshot_every.map(str::to_owned),
         threads: 1,
         out: dir.join("runs").join(name),
+        cloud: None,
     }
 }
 
