@@ -182,6 +182,12 @@ pub enum GeometryError {
         /// Where.
         y: String,
     },
+    /// The Voronoi tessellation failed (see the reason).
+    #[error("Voronoi volumes: {reason}")]
+    Tessellation {
+        /// What went wrong.
+        reason: String,
+    },
     /// A periodic direction shorter than three kernel supports: the minimum image would
     /// not be unique.
     #[error("along {axis} the periodic length {length} must be at least 3 kernel supports κℓ = {reach}: take more particles or a smaller smoothing ratio")]

@@ -9,6 +9,7 @@ mod geometry;
 mod pairs;
 mod spatial;
 mod upwind_source;
+mod voronoi;
 mod weights;
 
 pub use cloud::{PlanarCloud, PlanarImage};
@@ -16,6 +17,7 @@ pub use geometry::{AxisBoundary, GeometryError, Lattice, PlanarParticles, Rectan
 pub use pairs::{build_planar_pairs, planar_row_sums, PlanarPair};
 pub use spatial::{PlanarOperator, PlanarRates};
 pub use upwind_source::{PlanarOperatorError, PlanarSphHu, PlanarUpwindEvaluation};
+pub use voronoi::{voronoi_volumes, PlanarVolumes};
 pub use weights::{check_surrounded, correct_planar_weights, PlanarCorrection, PlanarWeightError};
 
 #[cfg(test)]

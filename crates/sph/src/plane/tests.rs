@@ -269,3 +269,138 @@ fn bad_geometry_is_named() {
     let short = PlanarCloud::new(&p, &periodic, &0.5).unwrap_err();
     assert!(short.to_string().contains("along x"), "{short}");
 }
+
+/// The Voronoi cell of particle `i` clipped to the rectangle, by brute force: the rectangle
+/// cut by the half-plane {x : |x − x_i| ≤ |x − x_j|} of every other particle j (and, across
+/// periodic sides, of its shifted copies). Independent of the Delaunay route.
+fn brute_force_cell_area(
+    points: &[[f64; 2]],
+    i: usize,
+    lower: [f64; 2],
+    upper: [f64; 2],
+    periodic: [bool; 2],
+) -> f64 {
+    let mut polygon = vec![
+        [lower[0], lower[1]],
+        [upper[0], lower[1]],
+        [upper[0], upper[1]],
+        [lower[0], upper[1]],
+    ];
+    let p = points[i];
+    // Across a periodic side the cell is the clipped cell of the site in the unrolled plane:
+    // start from a rectangle centred on the site instead.
+    for axis in 0..2 {
+        if periodic[axis] {
+            let half = (upper[axis] - lower[axis]) / 2.0;
+            for corner in &mut polygon {
+                corner[axis] += p[axis] - (lower[axis] + half);
+            }
+        }
+    }
+    let shifts = |axis: usize| -> Vec<f64> {
+        if periodic[axis] {
+            let l = upper[axis] - lower[axis];
+            vec![-l, 0.0, l]
+        } else {
+            vec![0.0]
+        }
+    };
+    for (j, q) in points.iter().enumerate() {
+        for sx in shifts(0) {
+            for sy in shifts(1) {
+                if j == i && sx == 0.0 && sy == 0.0 {
+                    continue;
+                }
+                let q = [q[0] + sx, q[1] + sy];
+                // Keep x with (x − m)·d ≤ 0, m the midpoint, d = q − p.
+                let d = [q[0] - p[0], q[1] - p[1]];
+                let m = [(p[0] + q[0]) / 2.0, (p[1] + q[1]) / 2.0];
+                let side = |x: &[f64; 2]| (x[0] - m[0]) * d[0] + (x[1] - m[1]) * d[1];
+                let mut clipped = Vec::new();
+                for k in 0..polygon.len() {
+                    let (a, b) = (polygon[k], polygon[(k + 1) % polygon.len()]);
+                    let (sa, sb) = (side(&a), side(&b));
+                    if sa <= 0.0 {
+                        clipped.push(a);
+                    }
+                    if (sa < 0.0 && sb > 0.0) || (sa > 0.0 && sb < 0.0) {
+                        let t = sa / (sa - sb);
+                        clipped.push([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]);
+                    }
+                }
+                polygon = clipped;
+            }
+        }
+    }
+    let mut twice = 0.0;
+    for k in 0..polygon.len() {
+        let (a, b) = (polygon[k], polygon[(k + 1) % polygon.len()]);
+        twice += a[0] * b[1] - b[0] * a[1];
+    }
+    twice / 2.0
+}
+
+/// Voronoi volumes against the brute-force clipped cells, on jittered clouds with walls, open
+/// sides and periodic sides (a ±45 % jitter leaves large gaps): equal to 1e-12 of a cell
+/// (f64 round-off of circumcentres and clipped corners, a few ε of the coordinates squared).
+#[test]
+fn voronoi_volumes_are_the_clipped_cells() {
+    use AxisBoundary::*;
+    for boundaries in [
+        [Walls, Walls],
+        [Open, Walls],
+        [Periodic, Walls],
+        [Periodic, Periodic],
+    ] {
+        for (lattice, jitter) in [(Lattice::Square, 0.45), (Lattice::Hexagonal, 0.2)] {
+            let domain = Rectangle::new([0.0, -1.0], [3.0, 1.0], boundaries).unwrap();
+            let particles = PlanarParticles::lattice(&domain, 12, 9, lattice, &jitter, 11).unwrap();
+            let volumes = voronoi_volumes(&particles, &domain).unwrap();
+            let points: Vec<[f64; 2]> = particles.positions().iter().map(|p| [p.x, p.y]).collect();
+            let periodic = boundaries.map(|b| b == Periodic);
+            let cell = 6.0 / (12.0 * 9.0);
+            let mut worst: f64 = 0.0;
+            for (i, w) in volumes.iter().enumerate() {
+                let exact = brute_force_cell_area(&points, i, [0.0, -1.0], [3.0, 1.0], periodic);
+                worst = worst.max((w - exact).abs());
+            }
+            assert!(
+                worst <= 1e-12 * cell,
+                "{boundaries:?} {lattice:?}: worst {worst:e} of a cell {cell}"
+            );
+            let total: f64 = volumes.iter().sum();
+            assert!((total - 6.0).abs() <= 1e-12, "sum {total}");
+        }
+    }
+}
+
+/// On a square lattice every cell is Δx Δy (walls: the mirror images close the boundary
+/// cells), at 113 bits too (the volumes are f64 values held exactly); coincident particles
+/// are named.
+#[test]
+fn voronoi_volumes_of_a_lattice_and_named_errors() {
+    fn lattice<T: Real>() {
+        let domain = unit_square::<T>([AxisBoundary::Walls; 2]);
+        let particles =
+            PlanarParticles::lattice(&domain, 8, 5, Lattice::Square, &T::zero(), 1).unwrap();
+        let volumes = voronoi_volumes(&particles, &domain).unwrap();
+        let cell = 1.0 / 40.0;
+        for (i, w) in volumes.iter().enumerate() {
+            assert!((w.as_f64() - cell).abs() <= 1e-15, "particle {i}: {w}");
+        }
+    }
+    lattice::<f64>();
+    lattice::<wbsph_real::Quad>();
+    let domain = unit_square::<f64>([AxisBoundary::Walls; 2]);
+    let positions = vec![
+        Vector2::new(0.25, 0.25),
+        Vector2::new(0.75, 0.25),
+        Vector2::new(0.5, 0.75),
+        Vector2::new(0.75, 0.25),
+    ];
+    let particles = PlanarParticles::new(positions, vec![0.25; 4], &domain).unwrap();
+    let message = voronoi_volumes(&particles, &domain)
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("particles 1 and 3"), "{message}");
+}
