@@ -5,7 +5,7 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 use wbsph::prelude::*;
-use wbsph::sph::plane::{Lattice, PlanarOperator, PlanarSphHu};
+use wbsph::sph::plane::{PlanarOperator, PlanarSphHu};
 use wbsph::sph::WeightKind;
 use wbsph::swe::{PlanarCase, PlanarSpec};
 
@@ -18,16 +18,7 @@ struct Setup<T: Real> {
 
 fn setup<T: Real>(n: usize) -> Setup<T> {
     let case = PlanarCase::PerturbedLake;
-    let spec = PlanarSpec {
-        counts: (2 * n, n),
-        lattice: Lattice::Square,
-        jitter: T::zero(),
-        seed: 1,
-        smoothing_ratio: T::from_ratio(13, 10),
-        weights: WeightKind::Kernel,
-        gravity: T::from_ratio(981, 100),
-        given: None,
-    };
+    let spec = PlanarSpec::lattice((2 * n, n), T::from_ratio(13, 10), WeightKind::Kernel);
     let model = spec.build(case, CubicSpline, HllDavis).unwrap();
     let h_real = model.initial_depth(case).unwrap();
     let cloud = model.operator.cloud();

@@ -9,24 +9,22 @@
 //! - mass: relative change ≤ 1e-13 (f64) and 1e-30 (113 bits) after ~10³ steps (a few ε per
 //!   step).
 
+mod support;
+
+use support::rates;
 use wbsph::prelude::*;
 use wbsph::sph::plane::Lattice;
 use wbsph::sph::WeightKind;
 use wbsph::swe::plane::PlanarSimulation;
-use wbsph::swe::{PlanarCase, PlanarSpec};
+use wbsph::swe::{PaperCase, PlanarCase, PlanarSpec};
 
 /// Runs the lake to t = 10 s; returns (max|u|, relative mass change, steps).
 fn lake<T: Real>(n: usize, jitter: (i64, i64), weights: WeightKind) -> (T, T, u64) {
     let case = PlanarCase::LakeAtRest;
     let spec = PlanarSpec {
-        counts: (n, n),
-        lattice: Lattice::Square,
         jitter: T::from_ratio(jitter.0, jitter.1),
         seed: 7,
-        smoothing_ratio: T::from_ratio(13, 10),
-        weights,
-        gravity: T::from_ratio(981, 100),
-        given: None,
+        ..PlanarSpec::lattice((n, n), T::from_ratio(13, 10), weights)
     };
     let model = spec.build(case, CubicSpline, HllDavis).unwrap();
     let level = case.initial_level::<T>();
@@ -170,4 +168,162 @@ fn quarter_turn_gives_the_rotated_bits() {
         quarter_turn_run([AxisBoundary::Walls; 2], flux);
     }
     quarter_turn_run([AxisBoundary::Periodic; 2], FluxKind::Hll);
+}
+
+/// 1D G3 with sph-hu (HLL, cubic spline, ℓ = Δx: nearest neighbours only) on `n` particles.
+fn g3_line(n: usize) -> ShallowWater<f64, wbsph::sph::SphHu<f64, HllDavis>> {
+    let spec = PaperCase::G3.spec::<f64>(n);
+    let bottom = spec
+        .bottom_at_particles(&PaperCase::G3.topography())
+        .unwrap();
+    spec.build_pairwise(bottom, &CubicSpline, |c, p, g| {
+        Ok(wbsph::sph::SphHu::with_pairs(c, p, HllDavis, g)?)
+    })
+    .unwrap()
+}
+
+/// `channel-g3-2d` on an n × 2 lattice (Δy = Δx = 25/n, ℓ = 0.7 Δx), starting from the 1D
+/// state (h, q) copied into every row.
+fn g3_channel(
+    n: usize,
+    h: &[f64],
+    q: &[f64],
+) -> PlanarSimulation<f64, wbsph::sph::plane::PlanarSphHu<f64, HllDavis>> {
+    let case = PlanarCase::ChannelG3;
+    let model = PlanarSpec::lattice((n, 2), 0.7, WeightKind::Kernel)
+        .build(case, CubicSpline, HllDavis)
+        .unwrap();
+    let rows = |v: &[f64]| [v, v].concat();
+    let (axis, lower, upper) = case.side_conditions().unwrap();
+    PlanarSimulation::new(
+        model.operator,
+        model.bottom,
+        rows(h),
+        Some([rows(q), vec![0.0; 2 * n]]),
+        0.5,
+        Integrator::Euler,
+    )
+    .unwrap()
+    .with_side_conditions(axis, lower, upper)
+    .unwrap()
+}
+
+/// On a lattice with ℓ = 0.7 Δx < Δx/√2 a particle reaches its four axis neighbours only.
+/// For a state that does not vary across the channel the two pairs across cancel (equal
+/// states, opposite normals: the flux is antisymmetric bit for bit), and the two along it
+/// are the 1D pairs through n = (1, 0) (the 1D flux bit for bit) with weights that differ
+/// from the 1D ones by one common factor κ. So the planar rates are κ times the 1D rates:
+/// checked on a moving state (a bump on the surface, varying discharge, inflow and outflow
+/// ghosts) to 16 ε of the largest term g H²/(2Δx) (κ rounds differently per term); the
+/// across rates are exactly 0.
+#[test]
+fn channel_rates_are_the_1d_rates_times_one_factor() {
+    let n = 100;
+    let line = g3_line(n);
+    let x = line.particles().positions().to_vec();
+    let bottom = line.bottom().to_vec();
+    let h: Vec<f64> = x
+        .iter()
+        .zip(&bottom)
+        .map(|(x, z)| 2.0 + 0.2 * (-(x - 7.0) * (x - 7.0)).exp() - z)
+        .collect();
+    let q: Vec<f64> = x.iter().map(|x| 4.0 + 0.3 * (0.4 * x).sin()).collect();
+    let (dh1, dq1) = rates(&line, &h, &q);
+    let mut channel = g3_channel(n, &h, &q);
+    let [dh2, dqx2, dqy2] = channel.rates();
+    let top = (0..n)
+        .max_by(|&a, &b| dq1[a].abs().total_cmp(&dq1[b].abs()))
+        .unwrap();
+    let kappa = dqx2[top] / dq1[top];
+    let scale = 9.81 * 2.2 * 2.2 / 2.0 / (25.0 / n as f64);
+    let mut worst: f64 = 0.0;
+    for row in 0..2 {
+        for i in 0..n {
+            let k = row * n + i;
+            worst = worst
+                .max((dh2[k] - kappa * dh1[i]).abs())
+                .max((dqx2[k] - kappa * dq1[i]).abs());
+            assert_eq!(dqy2[k], 0.0, "across rate at particle {k}");
+        }
+    }
+    eprintln!(
+        "κ = {kappa}, worst {:.2} ε × κ g H²/(2Δx)",
+        worst / (kappa * scale * f64::EPSILON)
+    );
+    assert!(
+        worst <= 16.0 * f64::EPSILON * kappa * scale,
+        "planar rates differ from κ × 1D by {worst:e} (κ = {kappa})"
+    );
+}
+
+/// So both runs tend to the same discrete steady state: 100 (× 2) particles from rest to
+/// t = 600 s. They take different steps (different weights and CFL lengths) and stop within
+/// their steady residuals of it; bound 1e-10 on h and q, from the measured 5e-13 (h) and
+/// 3e-12 (q) at 200 particles with residuals of 5e-13 (`wbsph reproduce twod`).
+#[test]
+fn channel_g3_2d_reaches_the_1d_steady_state() {
+    let n = 100;
+    let line = g3_line(n);
+    let level = 2.0;
+    let h: Vec<f64> = line.bottom().iter().map(|z| level - z).collect();
+    let mut one = Simulation::new(line, h.clone(), None, 0.5, Integrator::Euler).unwrap();
+    one.run_until(&600.0, |_| Ok(())).unwrap();
+    let mut two = g3_channel(n, &h, &vec![0.0; n]);
+    two.run_until(&600.0, |_| Ok(())).unwrap();
+    let [qx, qy] = two.discharge();
+    let (mut dh, mut dq): (f64, f64) = (0.0, 0.0);
+    for k in 0..2 * n {
+        let i = k % n;
+        dh = dh.max((two.depth()[k] - one.depth()[i]).abs());
+        dq = dq.max((qx[k] - one.discharge()[i]).abs());
+        assert_eq!(qy[k], 0.0, "across discharge at particle {k}");
+    }
+    eprintln!("max |Δh| {dh:e}, max |Δq| {dq:e}");
+    assert!(
+        dh <= 1e-10 && dq <= 1e-10,
+        "max |Δh| {dh:e}, max |Δq| {dq:e}"
+    );
+}
+
+/// Inflow and outflow need an open axis, and walls or periodicity are the rectangle's, not
+/// side conditions: named errors.
+#[test]
+fn side_conditions_are_checked() {
+    let case = PlanarCase::ChannelG3;
+    let model = PlanarSpec::lattice((50, 2), 0.7, WeightKind::Kernel)
+        .build(case, CubicSpline, HllDavis)
+        .unwrap();
+    let h = model.initial_depth(case).unwrap();
+    let sim = PlanarSimulation::new(
+        model.operator,
+        model.bottom,
+        h,
+        None,
+        0.5,
+        Integrator::Euler,
+    )
+    .unwrap();
+    let inflow = Boundary::Inflow { discharge: 1.0 };
+    let across = sim
+        .clone()
+        .with_side_conditions(1, inflow.clone(), Boundary::Transmissive);
+    let message = across.unwrap_err().to_string();
+    assert!(
+        message.contains("planar side y lower") && message.contains("open side, not walls"),
+        "{message}"
+    );
+    let wall = sim
+        .clone()
+        .with_side_conditions(0, Boundary::Wall, Boundary::Transmissive);
+    let message = wall.unwrap_err().to_string();
+    assert!(
+        message.contains("x lower") && message.contains("wall is set by the cloud"),
+        "{message}"
+    );
+    let bad = sim.with_side_conditions(0, inflow, Boundary::Outflow { depth: -1.0 });
+    let message = bad.unwrap_err().to_string();
+    assert!(
+        message.contains("x upper") && message.contains("outflow depth -1"),
+        "{message}"
+    );
 }

@@ -5,32 +5,13 @@
 //! round-off: 2 ε times the size of the largest term, g H²/2 / Δx (measured 0.34 ε; the
 //! paper’s scheme differs from HU by up to 1e12 ε there).
 
+mod support;
+
+use support::rates;
 use wbsph::fv::HydrostaticUpwind;
 use wbsph::prelude::*;
-use wbsph::sph::{SpatialOperator, SphHu};
+use wbsph::sph::SphHu;
 use wbsph::swe::PaperCase;
-
-fn rates<T: Real, O: SpatialOperator<T>>(
-    model: &ShallowWater<T, O>,
-    h: &[T],
-    q: &[T],
-) -> (Vec<T>, Vec<T>) {
-    let cloud = model.operator().cloud();
-    let real = cloud.real();
-    let mut hc = vec![T::zero(); cloud.len()];
-    let mut qc = vec![T::zero(); cloud.len()];
-    for (k, i) in real.clone().enumerate() {
-        hc[i] = h[k].clone();
-        qc[i] = q[k].clone();
-    }
-    model.fill_ghosts(&mut hc, &mut qc);
-    let mut ws = model.operator().workspace();
-    model
-        .operator()
-        .evaluate(&hc, &qc, model.cloud_bottom(), &mut ws);
-    use wbsph::sph::Rates;
-    (ws.dh()[real.clone()].to_vec(), ws.dq()[real].to_vec())
-}
 
 #[test]
 fn sph_hu_is_the_finite_volume_hu_scheme_on_uniform_particles() {

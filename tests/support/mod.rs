@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use wbsph::prelude::*;
-use wbsph::sph::{FwbParameters, SpatialOperator, SphFwb, SphHu, VolumeKind, WeightKind};
+use wbsph::sph::{FwbParameters, Rates, SpatialOperator, SphFwb, SphHu, VolumeKind, WeightKind};
 use wbsph::swe::{ModelError, PaperCase, SimulationError};
 
 /// The particle schemes.
@@ -184,4 +184,27 @@ pub fn discharge_l2<T: Real>(run: &Run<T>, exact_q: &T) -> T {
         .iter()
         .fold(T::zero(), |s, q| s + (q.clone() - exact_q).square())
         .sqrt()
+}
+
+/// The operator's rates (dh/dt, dq/dt) at the real particles for the real state (h, q),
+/// ghosts filled from the model's boundary conditions.
+pub fn rates<T: Real, O: SpatialOperator<T>>(
+    model: &ShallowWater<T, O>,
+    h: &[T],
+    q: &[T],
+) -> (Vec<T>, Vec<T>) {
+    let cloud = model.operator().cloud();
+    let real = cloud.real();
+    let mut hc = vec![T::zero(); cloud.len()];
+    let mut qc = vec![T::zero(); cloud.len()];
+    for (k, i) in real.clone().enumerate() {
+        hc[i] = h[k].clone();
+        qc[i] = q[k].clone();
+    }
+    model.fill_ghosts(&mut hc, &mut qc);
+    let mut ws = model.operator().workspace();
+    model
+        .operator()
+        .evaluate(&hc, &qc, model.cloud_bottom(), &mut ws);
+    (ws.dh()[real.clone()].to_vec(), ws.dq()[real].to_vec())
 }

@@ -79,9 +79,51 @@ impl<T: fmt::Display> fmt::Display for Boundary<T> {
     }
 }
 
+/// The state (h_b, q_b) that an inflow or a subcritical outflow side imposes on its ghosts,
+/// from the state (h_n, q_n) of the real particle nearest to it; q is the discharge along the
+/// side's normal axis, in the global frame (positive towards +x). `None` where the ghosts
+/// copy their source instead: other conditions, a dry nearest particle, a supercritical
+/// outflow, or an inflow whose invariant has no subsonic depth.
+///
+/// - Inflow q_b: h_b solves q_b/h_b ∓ 2√(g h_b) = u_n ∓ 2√(g h_n) (− on the left), the
+///   outgoing Riemann invariant carried from the domain.
+/// - Outflow h_b while |u_n| < √(g h_n): u_b = u_n ± 2(√(g h_n) − √(g h_b)) (+ on the right).
+pub(crate) fn imposed_state<T: Real>(
+    boundary: &Boundary<T>,
+    side: Side,
+    g: &T,
+    h_n: &T,
+    q_n: &T,
+) -> Option<(T, T)> {
+    if !matches!(boundary, Boundary::Inflow { .. } | Boundary::Outflow { .. }) {
+        return None;
+    }
+    let zero = T::zero();
+    if *h_n <= zero {
+        return None;
+    }
+    let u = q_n.clone() / h_n;
+    let c = (g.clone() * h_n).sqrt();
+    let s = T::from_int(side.outward());
+    let two = T::from_int(2);
+    match boundary {
+        Boundary::Inflow { discharge } => {
+            let invariant = u + s * &two * &c;
+            depth_from_invariant(discharge, &invariant, side.outward(), g, h_n)
+                .map(|hb| (hb, discharge.clone()))
+        }
+        Boundary::Outflow { depth } if u.abs() < c => {
+            let cb = (g.clone() * depth).sqrt();
+            let ub = u + s * two * (c - cb);
+            Some((depth.clone(), depth.clone() * ub))
+        }
+        _ => None,
+    }
+}
+
 /// h_b solving q_b/h + 2s√(g h) = invariant (s = ±1) by safeguarded Newton from `start`;
 /// `None` if it does not converge (no root: the imposed discharge flows outwards).
-pub(crate) fn depth_from_invariant<T: Real>(
+fn depth_from_invariant<T: Real>(
     discharge: &T,
     invariant: &T,
     outward: i64,

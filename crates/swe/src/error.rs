@@ -28,6 +28,17 @@ pub enum ModelError {
     /// The planar operator rejected its pairs.
     #[error("planar operator: {0}")]
     PlanarOperator(#[from] wbsph_sph::plane::PlanarOperatorError),
+    /// An inflow or outflow condition asked of a side whose axis is not open, or a
+    /// condition that the cloud's geometry sets (wall, periodic) given as a side condition.
+    #[error("planar side {axis} {side}: {reason}")]
+    PlanarSide {
+        /// `x` or `y`.
+        axis: &'static str,
+        /// `lower` or `upper`.
+        side: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
     /// Another space discretization rejected the cloud (see its own error type).
     #[error("scheme: {0}")]
     Scheme(String),

@@ -42,6 +42,7 @@ mod integrator;
 mod model;
 pub mod plane;
 mod plane_case;
+pub mod radial;
 mod simulation;
 mod topography;
 

@@ -1,4 +1,4 @@
-use crate::boundary::depth_from_invariant;
+use crate::boundary::imposed_state;
 use crate::error::ShortSupport;
 use crate::{Boundary, ModelError, Side, Topography};
 use wbsph_kernels::Kernel;
@@ -589,34 +589,7 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
     /// The imposed (h_b, q_b) of an inflow or subcritical outflow side, from the state of
     /// the nearest real particle `n`; `None` where ghosts copy their source.
     fn boundary_state(&self, side: Side, n: usize, h: &[T], q: &[T]) -> Option<(T, T)> {
-        if !matches!(
-            self.boundary(side),
-            Boundary::Inflow { .. } | Boundary::Outflow { .. }
-        ) {
-            return None;
-        }
-        let g = self.gravity();
-        let zero = T::zero();
-        if h[n] <= zero {
-            return None;
-        }
-        let u = q[n].clone() / &h[n];
-        let c = (g.clone() * &h[n]).sqrt();
-        let s = T::from_int(side.outward());
-        let two = T::from_int(2);
-        match self.boundary(side) {
-            Boundary::Inflow { discharge } => {
-                let invariant = u + s * &two * &c;
-                depth_from_invariant(discharge, &invariant, side.outward(), g, &h[n])
-                    .map(|hb| (hb, discharge.clone()))
-            }
-            Boundary::Outflow { depth } if u.abs() < c => {
-                let cb = (g.clone() * depth).sqrt();
-                let ub = u + s * two * (c - cb);
-                Some((depth.clone(), depth.clone() * ub))
-            }
-            _ => None,
-        }
+        imposed_state(self.boundary(side), side, self.gravity(), &h[n], &q[n])
     }
 }
 

@@ -2,10 +2,11 @@
 //! (the same integrators and the same stage update as in 1D) and diagnostics, for any
 //! [`PlanarOperator`].
 
+use crate::boundary::imposed_state;
 use crate::simulation::{Check, StageUpdate};
-use crate::{Integrator, ModelError, SimulationError};
+use crate::{Boundary, Integrator, ModelError, Side, SimulationError};
 use wbsph_real::Real;
-use wbsph_sph::plane::{PlanarOperator, PlanarRates};
+use wbsph_sph::plane::{AxisBoundary, PlanarOperator, PlanarRates};
 
 /// Global diagnostics of the real particles in the plane.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,6 +44,25 @@ pub struct PlanarSimulation<T: Real, O: PlanarOperator<T>> {
     integrator: Integrator,
     stage_weights: Vec<(T, T)>,
     zero: T,
+    imposed: Vec<ImposedGhost<T>>,
+}
+
+/// A ghost across an open side with an inflow or outflow condition: its state is the one the
+/// condition imposes from the state of its anchor, the real particle nearest to the ghost's
+/// foot on the side (on a lattice, the first particle of the ghost's row: the 1D rule).
+#[derive(Debug, Clone)]
+struct ImposedGhost<T> {
+    /// Cloud index of the ghost.
+    ghost: usize,
+    /// Its anchor (a real particle).
+    anchor: usize,
+    /// The side's normal axis (0 for x).
+    axis: usize,
+    /// Lower (`Left`) or upper (`Right`) side.
+    side: Side,
+    /// The tangential velocity is negated (a corner ghost also mirrored across a wall).
+    reflect_tangential: bool,
+    boundary: Boundary<T>,
 }
 
 impl<T: Real, O: PlanarOperator<T>> PlanarSimulation<T, O> {
@@ -129,10 +149,124 @@ impl<T: Real, O: PlanarOperator<T>> PlanarSimulation<T, O> {
             integrator,
             stage_weights,
             zero: T::zero(),
+            imposed: Vec::new(),
         };
-        let [h, qx, qy] = &mut sim.state;
-        fill_ghosts(&sim.operator, h, qx, qy);
+        sim.refresh_ghosts();
         Ok(sim)
+    }
+
+    /// Imposes `lower` and `upper` on the two sides of the open axis `axis` (0 for x, 1 for
+    /// y) through their ghosts, as in 1D ([`Boundary::Inflow`], [`Boundary::Outflow`], or
+    /// [`Boundary::Transmissive`], the open sides' default). The discharge of an inflow is
+    /// the component of q along the axis (positive towards +x or +y); the tangential
+    /// component is 0 at an inflow and copied from the anchor at an outflow. Each ghost takes
+    /// the state imposed from its anchor, the real particle nearest to the ghost's foot on
+    /// the side: on a lattice, the row's first particle, so a channel whose state does not
+    /// vary across it sees exactly the 1D condition.
+    pub fn with_side_conditions(
+        mut self,
+        axis: usize,
+        lower: Boundary<T>,
+        upper: Boundary<T>,
+    ) -> Result<Self, ModelError> {
+        const AXIS_NAMES: [&str; 2] = ["x", "y"];
+        let axis_name = AXIS_NAMES[axis.min(1)];
+        let cloud = self.operator.cloud();
+        let domain = cloud.domain();
+        for (condition, side) in [(&lower, "lower"), (&upper, "upper")] {
+            let error = |reason: String| ModelError::PlanarSide {
+                axis: axis_name,
+                side,
+                reason,
+            };
+            if axis > 1 {
+                return Err(error(format!("axis {axis}: must be 0 (x) or 1 (y)")));
+            }
+            if domain.boundaries[axis] != AxisBoundary::Open {
+                return Err(error(format!(
+                    "an {} condition needs an open side, not {}",
+                    condition.name(),
+                    domain.boundaries[axis].name()
+                )));
+            }
+            match condition {
+                Boundary::Inflow { discharge } if !discharge.is_finite() => {
+                    return Err(error(format!(
+                        "inflow discharge {discharge} must be finite"
+                    )));
+                }
+                Boundary::Outflow { depth } if !(depth.is_finite() && depth.gt_zero()) => {
+                    return Err(error(format!(
+                        "outflow depth {depth} must be positive and finite"
+                    )));
+                }
+                Boundary::Inflow { .. } | Boundary::Outflow { .. } | Boundary::Transmissive => {}
+                Boundary::Wall | Boundary::Periodic => {
+                    return Err(error(format!(
+                        "{} is set by the cloud's rectangle (AxisBoundary), not as a side condition",
+                        condition.name()
+                    )));
+                }
+            }
+        }
+        let n = cloud.real_len();
+        let other = 1 - axis;
+        let mut imposed = Vec::new();
+        for (side, condition) in [(Side::Left, &lower), (Side::Right, &upper)] {
+            if matches!(condition, Boundary::Transmissive) {
+                continue;
+            }
+            let wall = match side {
+                Side::Left => &domain.lower[axis],
+                Side::Right => &domain.upper[axis],
+            };
+            let beyond = |v: &T| match side {
+                Side::Left => v < wall,
+                Side::Right => v > wall,
+            };
+            let ghosts: Vec<(usize, usize)> = (cloud.images().iter().enumerate())
+                .filter(|(k, image)| image.flip[axis] && beyond(&cloud.positions()[n + k][axis]))
+                .map(|(k, image)| (n + k, image.source))
+                .collect();
+            // The anchors are among the sources of this side's ghosts (the particles within
+            // a support of it); f64 distances suffice to pick the nearest.
+            let sources: Vec<usize> = ghosts.iter().map(|&(_, s)| s).collect();
+            let wall_f64 = wall.as_f64();
+            for &(ghost, source) in &ghosts {
+                let foot = cloud.positions()[source][other].as_f64();
+                let anchor = sources
+                    .iter()
+                    .copied()
+                    .min_by(|&a, &b| {
+                        let distance = |k: usize| {
+                            let p = &cloud.positions()[k];
+                            (p[axis].as_f64() - wall_f64).hypot(p[other].as_f64() - foot)
+                        };
+                        distance(a).total_cmp(&distance(b)).then(a.cmp(&b))
+                    })
+                    .expect("a ghost has a source");
+                let image = &cloud.images()[ghost - n];
+                imposed.push(ImposedGhost {
+                    ghost,
+                    anchor,
+                    axis,
+                    side,
+                    reflect_tangential: image.reflect[other],
+                    boundary: condition.clone(),
+                });
+            }
+        }
+        self.imposed.retain(|g| g.axis != axis);
+        self.imposed.extend(imposed);
+        self.refresh_ghosts();
+        Ok(self)
+    }
+
+    /// Sets every ghost's state from the real particles (mirror images, then the imposed
+    /// states of inflow and outflow sides).
+    fn refresh_ghosts(&mut self) {
+        let [h, qx, qy] = &mut self.state;
+        fill_ghosts(&self.operator, &self.imposed, h, qx, qy);
     }
 
     /// The operator.
@@ -224,21 +358,32 @@ impl<T: Real, O: PlanarOperator<T>> PlanarSimulation<T, O> {
         }
     }
 
-    /// max_i |dh_i/dt| and max_i |dq_i/dt| (the Euclidean norm) at the current state: 0 at
-    /// a discrete steady state.
-    pub fn residual(&mut self) -> (T, T) {
-        let [h, qx, qy] = &mut self.state;
-        fill_ghosts(&self.operator, h, qx, qy);
+    /// The operator's rates (dh/dt, dq_x/dt, dq_y/dt) at the real particles in the current
+    /// state, ghosts set from the boundary conditions first.
+    pub fn rates(&mut self) -> [&[T]; 3] {
+        self.refresh_ghosts();
+        let [h, qx, qy] = &self.state;
         self.operator
             .evaluate(h, qx, qy, &self.bottom, &mut self.eval);
         let n = self.operator.cloud().real_len();
-        let (mut dh, mut dq) = (T::zero(), T::zero());
-        for i in 0..n {
-            dh = dh.max(self.eval.dh()[i].abs());
-            let norm = (self.eval.dqx()[i].square() + self.eval.dqy()[i].square()).sqrt();
-            dq = dq.max(norm);
+        [
+            &self.eval.dh()[..n],
+            &self.eval.dqx()[..n],
+            &self.eval.dqy()[..n],
+        ]
+    }
+
+    /// max_i |dh_i/dt| and max_i |dq_i/dt| (the Euclidean norm) at the current state: 0 at
+    /// a discrete steady state.
+    pub fn residual(&mut self) -> (T, T) {
+        let [dh, dqx, dqy] = self.rates();
+        let (mut dh_max, mut dq_max) = (T::zero(), T::zero());
+        for i in 0..dh.len() {
+            dh_max = dh_max.max(dh[i].abs());
+            let norm = (dqx[i].square() + dqy[i].square()).sqrt();
+            dq_max = dq_max.max(norm);
         }
-        (dh, dq)
+        (dh_max, dq_max)
     }
 
     /// One step, shortened to land on `t_end`; Δt is [`last_dt`](Self::last_dt).
@@ -264,7 +409,7 @@ impl<T: Real, O: PlanarOperator<T>> PlanarSimulation<T, O> {
             };
             {
                 let [h, qx, qy] = current;
-                fill_ghosts(&self.operator, h, qx, qy);
+                fill_ghosts(&self.operator, &self.imposed, h, qx, qy);
             }
             let [h, qx, qy] = &*current;
             self.operator
@@ -365,9 +510,12 @@ impl<T: Real, O: PlanarOperator<T>> PlanarSimulation<T, O> {
     }
 }
 
-/// Ghost states from their images: h copied, the components of q reflected at walls negated.
+/// Ghost states from their images (h copied, the components of q reflected at walls
+/// negated), then the states imposed by inflow and outflow sides from their anchors (a ghost
+/// whose condition imposes nothing, e.g. a supercritical outflow, keeps its image's state).
 fn fill_ghosts<T: Real, O: PlanarOperator<T>>(
     operator: &O,
+    imposed: &[ImposedGhost<T>],
     h: &mut [T],
     qx: &mut [T],
     qy: &mut [T],
@@ -381,6 +529,30 @@ fn fill_ghosts<T: Real, O: PlanarOperator<T>>(
         for (q, flip) in [(&mut *qx, image.reflect[0]), (&mut *qy, image.reflect[1])] {
             let v = q[s].clone();
             q[g] = if flip { -v } else { v };
+        }
+    }
+    for ghost in imposed {
+        let a = ghost.anchor;
+        let (normal, tangential) = if ghost.axis == 0 {
+            (&mut *qx, &mut *qy)
+        } else {
+            (&mut *qy, &mut *qx)
+        };
+        let state = imposed_state(
+            &ghost.boundary,
+            ghost.side,
+            operator.gravity(),
+            &h[a],
+            &normal[a],
+        );
+        if let Some((hb, qb)) = state {
+            h[ghost.ghost] = hb;
+            normal[ghost.ghost] = qb;
+            tangential[ghost.ghost] = match ghost.boundary {
+                Boundary::Inflow { .. } => T::zero(),
+                _ if ghost.reflect_tangential => -tangential[a].clone(),
+                _ => tangential[a].clone(),
+            };
         }
     }
 }

@@ -1,14 +1,17 @@
 //! Built-in planar cases and the one-call set-up of a planar model: cloud, ghosts, pairs,
 //! weights and operator.
 
-use crate::ModelError;
+use crate::plane::PlanarSimulation;
+use crate::radial::RadialDamBreak;
+use crate::{Boundary, Integrator, ModelError, PaperCase, Topography};
 use nalgebra::Vector2;
 use wbsph_kernels::{Kernel, PlanarKernel};
 use wbsph_real::Real;
 use wbsph_riemann::NumericalFlux;
 use wbsph_sph::plane::{
-    build_planar_pairs, correct_planar_weights, AxisBoundary, Lattice, PlanarCloud,
-    PlanarCorrection, PlanarOperator, PlanarParticles, PlanarSphHu, Rectangle,
+    build_planar_pairs, correct_planar_weights, voronoi_volumes, AxisBoundary, Lattice,
+    PlanarCloud, PlanarCorrection, PlanarOperator, PlanarParticles, PlanarSphHu, PlanarVolumes,
+    Rectangle,
 };
 use wbsph_sph::WeightKind;
 
@@ -25,17 +28,40 @@ pub enum PlanarCase {
     /// 0.05 < x < 0.15 and 1 elsewhere, at rest. The 0.01 pulse travels right and is scattered
     /// by the hump; a scheme that is not well balanced shows spurious waves of that size.
     PerturbedLake,
+    /// `channel-g3-2d`: the paper's G3 (Goutal–Maurel subcritical flow over the bump,
+    /// q = 4.42 m²/s in, h = 2 m out, t = 600 s) in the channel [0, 25] × [0, 0.5] with walls
+    /// across: inflow and outflow conditions on the open ends x = 0, 25, imposed per row from
+    /// the row's end particle as in 1D. Default 200 × 4 particles (Δx = Δy = 0.125, the 1D
+    /// spacing) and smoothing ratio 0.7: below 1/√2 only the four axis neighbours of a
+    /// lattice particle interact, and then a state that does not vary across the channel
+    /// satisfies exactly the 1D scheme's steady equations (the pairs across it cancel in
+    /// antisymmetric pairs; those along it are the 1D pairs up to one common factor of
+    /// their weights), so the steady state is the 1D one (ratio 1, whose support also holds
+    /// only the nearest neighbours).
+    ChannelG3,
+    /// `radial-dam-break`: a circular dam of radius 0.5 m at the centre of the walled square
+    /// [−2, 2]² on a flat bottom, h = 2 m inside and 1 m outside, at rest, t = 0.2 s (the
+    /// shock is then at r ≈ 1.2 m, far from the walls). Compared with the fine 1D radial
+    /// solution of [`RadialDamBreak`](crate::radial::RadialDamBreak).
+    RadialDamBreak,
 }
 
 impl PlanarCase {
     /// Every built-in planar case.
-    pub const ALL: [PlanarCase; 2] = [PlanarCase::LakeAtRest, PlanarCase::PerturbedLake];
+    pub const ALL: [PlanarCase; 4] = [
+        PlanarCase::LakeAtRest,
+        PlanarCase::PerturbedLake,
+        PlanarCase::ChannelG3,
+        PlanarCase::RadialDamBreak,
+    ];
 
     /// The name the CLI takes.
     pub fn name(&self) -> &'static str {
         match self {
             PlanarCase::LakeAtRest => "lake-at-rest-2d",
             PlanarCase::PerturbedLake => "perturbed-lake-2d",
+            PlanarCase::ChannelG3 => "channel-g3-2d",
+            PlanarCase::RadialDamBreak => "radial-dam-break",
         }
     }
 
@@ -51,6 +77,19 @@ impl PlanarCase {
                 ([T::from_int(10), T::from_int(10)], [AxisBoundary::Walls; 2])
             }
             PlanarCase::PerturbedLake => ([T::from_int(2), T::one()], [AxisBoundary::Open; 2]),
+            PlanarCase::ChannelG3 => (
+                [T::from_int(25), T::from_ratio(1, 2)],
+                [AxisBoundary::Open, AxisBoundary::Walls],
+            ),
+            PlanarCase::RadialDamBreak => {
+                let two = T::from_int(2);
+                return Rectangle::new(
+                    [-two.clone(), -two.clone()],
+                    [two.clone(), two],
+                    [AxisBoundary::Walls; 2],
+                )
+                .expect("a valid rectangle");
+            }
         };
         Rectangle::new([T::zero(), T::zero()], upper, boundaries).expect("a valid rectangle")
     }
@@ -60,6 +99,57 @@ impl PlanarCase {
         match self {
             PlanarCase::LakeAtRest => (48, 48),
             PlanarCase::PerturbedLake => (200, 100),
+            PlanarCase::ChannelG3 => (200, 4),
+            PlanarCase::RadialDamBreak => (100, 100),
+        }
+    }
+
+    /// The default smoothing ratio ℓ/Δx, as a decimal: 1.3, or 0.7 for the channel (see
+    /// [`PlanarCase::ChannelG3`]).
+    pub fn default_smoothing_ratio(&self) -> &'static str {
+        match self {
+            PlanarCase::ChannelG3 => "0.7",
+            _ => "1.3",
+        }
+    }
+
+    /// The inflow and outflow conditions of the case's open sides, as (axis, lower, upper)
+    /// for [`PlanarSimulation::with_side_conditions`](crate::plane::PlanarSimulation::with_side_conditions);
+    /// `None` where open sides are transmissive.
+    pub fn side_conditions<T: Real>(&self) -> Option<(usize, Boundary<T>, Boundary<T>)> {
+        match self {
+            PlanarCase::ChannelG3 => Some((
+                0,
+                Boundary::Inflow {
+                    discharge: T::from_ratio(442, 100),
+                },
+                Boundary::Outflow {
+                    depth: T::from_int(2),
+                },
+            )),
+            _ => None,
+        }
+    }
+
+    /// The radial dam of `radial-dam-break` (g = `gravity`), whose 1D radial solution is
+    /// its reference.
+    pub fn radial_dam<T: Real>(&self, gravity: &T) -> Option<RadialDamBreak<T>> {
+        match self {
+            PlanarCase::RadialDamBreak => Some(RadialDamBreak {
+                radius: T::from_ratio(1, 2),
+                inside: T::from_int(2),
+                outside: T::one(),
+                gravity: gravity.clone(),
+            }),
+            _ => None,
+        }
+    }
+
+    /// The 1D case a planar one reproduces across its width (`g3` for the channel).
+    pub fn line_case(&self) -> Option<PaperCase> {
+        match self {
+            PlanarCase::ChannelG3 => Some(PaperCase::G3),
+            _ => None,
         }
     }
 
@@ -84,18 +174,28 @@ impl PlanarCase {
                 let exponent = -(dx.square() * T::from_int(5)) - dy.square() * T::from_int(50);
                 T::from_ratio(4, 5) * exponent.exp()
             }
+            PlanarCase::ChannelG3 => Topography::goutal_maurel_bump().elevation(&p.x),
+            PlanarCase::RadialDamBreak => T::zero(),
         }
     }
 
     /// The free surface at rest, H₀ (the level the case perturbs, if it does).
     pub fn initial_level<T: Real>(&self) -> T {
-        T::one()
+        match self {
+            PlanarCase::ChannelG3 => T::from_int(2),
+            _ => T::one(),
+        }
     }
 
     /// The initial free surface H(x, 0) at a point; the case starts at rest.
     pub fn initial_free_surface<T: Real>(&self, p: &Vector2<T>) -> T {
         match self {
             PlanarCase::LakeAtRest => T::one(),
+            PlanarCase::ChannelG3 => T::from_int(2),
+            PlanarCase::RadialDamBreak => {
+                let inside = p.x.square() + p.y.square() < T::from_ratio(1, 4);
+                T::from_int(if inside { 2 } else { 1 })
+            }
             PlanarCase::PerturbedLake => {
                 if p.x > T::from_ratio(1, 20) && p.x < T::from_ratio(3, 20) {
                     T::from_ratio(101, 100)
@@ -111,6 +211,8 @@ impl PlanarCase {
         match self {
             PlanarCase::LakeAtRest => T::from_int(10),
             PlanarCase::PerturbedLake => T::from_ratio(12, 25),
+            PlanarCase::ChannelG3 => T::from_int(600),
+            PlanarCase::RadialDamBreak => T::from_ratio(1, 5),
         }
     }
 }
@@ -135,6 +237,9 @@ pub struct PlanarSpec<T: Real> {
     /// A given cloud (e.g. read from a file) instead of the lattice: `counts`, `lattice`,
     /// `jitter` and `seed` are then unused, and ℓ = ratio · √(area / N).
     pub given: Option<PlanarParticles<T>>,
+    /// Uniform volumes (the lattice's Δx Δy, or the given cloud's own) or the Voronoi cells
+    /// of the positions clipped to the rectangle ([`voronoi_volumes`]).
+    pub volumes: PlanarVolumes,
 }
 
 /// A built planar model: the operator, Z at the real particles, and the weight correction's
@@ -150,6 +255,22 @@ pub struct PlanarModel<T: Real, F> {
 }
 
 impl<T: Real, F: NumericalFlux> PlanarModel<T, F> {
+    /// The case's simulation on this model: h from its initial free surface, at rest, and
+    /// its side conditions (inflow and outflow) imposed.
+    pub fn into_simulation(
+        self,
+        case: PlanarCase,
+        cfl: T,
+        integrator: Integrator,
+    ) -> Result<PlanarSimulation<T, PlanarSphHu<T, F>>, ModelError> {
+        let h = self.initial_depth(case)?;
+        let sim = PlanarSimulation::new(self.operator, self.bottom, h, None, cfl, integrator)?;
+        match case.side_conditions::<T>() {
+            Some((axis, lower, upper)) => sim.with_side_conditions(axis, lower, upper),
+            None => Ok(sim),
+        }
+    }
+
     /// h = H(x, 0) − Z at the real particles, for `case`'s initial free surface; a particle
     /// where that is not positive is an error naming it (planar runs take no dry particles).
     pub fn initial_depth(&self, case: PlanarCase) -> Result<Vec<T>, ModelError> {
@@ -178,6 +299,23 @@ impl<T: Real, F: NumericalFlux> PlanarModel<T, F> {
 }
 
 impl<T: Real> PlanarSpec<T> {
+    /// An nx × ny square lattice without jitter (seed 1), smoothing ratio `smoothing_ratio`,
+    /// `weights`, g = 9.81: change the public fields for the rest
+    /// (`PlanarSpec { jitter, ..PlanarSpec::lattice(...) }`).
+    pub fn lattice(counts: (usize, usize), smoothing_ratio: T, weights: WeightKind) -> Self {
+        Self {
+            counts,
+            lattice: Lattice::Square,
+            jitter: T::zero(),
+            seed: 1,
+            smoothing_ratio,
+            weights,
+            gravity: T::from_ratio(981, 100),
+            given: None,
+            volumes: PlanarVolumes::Uniform,
+        }
+    }
+
     /// Builds the particles, ghosts, pairs (kernel `kernel`, ℓ = ratio · Δx) and weights of
     /// `case`, and sph-hu with `flux`.
     pub fn build<K: Kernel, F: NumericalFlux>(
@@ -212,6 +350,13 @@ impl<T: Real> PlanarSpec<T> {
                     self.seed,
                 )?;
                 (lattice, domain.length(0) / T::from_int(nx as i64))
+            }
+        };
+        let particles = match self.volumes {
+            PlanarVolumes::Uniform => particles,
+            PlanarVolumes::Voronoi => {
+                let volumes = voronoi_volumes(&particles, &domain)?;
+                particles.with_volumes(volumes)?
             }
         };
         let planar = PlanarKernel::<T, K>::new(kernel);
