@@ -31,20 +31,15 @@ fn measure_planar<T: Real>(
     n: usize,
     budget: Duration,
 ) -> Result<Measurement, CliError> {
-    use wbsph::sph::plane::{Lattice, PlanarOperator};
+    use wbsph::sph::plane::PlanarOperator;
     use wbsph::swe::plane::PlanarSimulation;
     use wbsph::swe::{PlanarCase, PlanarSpec};
     let case = PlanarCase::PerturbedLake;
-    let spec = PlanarSpec {
-        counts: (2 * n, n),
-        lattice: Lattice::Square,
-        jitter: T::zero(),
-        seed: 1,
-        smoothing_ratio: T::from_ratio(13, 10),
-        weights: wbsph::sph::WeightKind::Kernel,
-        gravity: T::from_ratio(981, 100),
-        given: None,
-    };
+    let spec = PlanarSpec::lattice(
+        (2 * n, n),
+        T::from_ratio(13, 10),
+        wbsph::sph::WeightKind::Kernel,
+    );
     let model = spec.build(case, KernelKind::Cubic, HllDavis)?;
     let h = model.initial_depth(case)?;
     let pairs = model.operator.pairs().len();

@@ -105,10 +105,12 @@ struct RunArgs {
     /// Seed of the jitter (the same seed gives the same particles at every precision).
     #[arg(long, requires = "jitter")]
     seed: Option<u64>,
-    /// Volumes of jittered particles: voronoi (the cells of the positions) or random
-    /// (Δx (1 ± F), independent of the positions) [default: voronoi].
-    #[arg(long, requires = "jitter")]
-    volumes: Option<wbsph::sph::VolumeKind>,
+    /// Volumes. 1D jittered particles: voronoi (the cells of the positions) or random
+    /// (Δx (1 ± F), independent of the positions) [default: voronoi]. Planar clouds: uniform
+    /// (Δx Δy) or voronoi (the cells clipped to the rectangle) [default: uniform; a cloud
+    /// file's own volumes with --cloud].
+    #[arg(long)]
+    volumes: Option<String>,
     /// Smoothing length over mean spacing, ℓ/Δx [default: 1].
     #[arg(long, allow_negative_numbers = true)]
     smoothing_ratio: Option<String>,
@@ -289,6 +291,14 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
         .transpose()
     }
     let defaults = simulate::RunOptions::paper(PaperCase::LakeAtRest);
+    let volumes = args.volumes.clone().or(from_file("volumes"));
+    if let (Some(v), None) = (&volumes, args.jitter.clone().or(from_file("jitter"))) {
+        return Err(error::CliError::option(
+            "volumes",
+            v,
+            "applies to jittered particles (1D): add --jitter F",
+        ));
+    }
     let options = simulate::RunOptions {
         scheme: args
             .scheme
@@ -345,10 +355,7 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
                     Some(seed) => seed,
                     None => parse("seed", from_file("seed"))?.unwrap_or(1),
                 },
-                volumes: args
-                    .volumes
-                    .or(parse("volumes", from_file("volumes"))?)
-                    .unwrap_or_default(),
+                volumes: parse::<wbsph::sph::VolumeKind>("volumes", volumes)?.unwrap_or_default(),
             }),
             None => None,
         },
@@ -420,8 +427,18 @@ fn planar_options(
             );
         }
     }
-    if let Some(v) = args.volumes {
-        return not_planar("volumes", v.to_string(), "planar clouds have the uniform volumes Δx Δy of their lattice, so far (Voronoi volumes are not built yet)");
+    let volumes = match &args.volumes {
+        Some(text) => text
+            .parse::<wbsph::sph::plane::PlanarVolumes>()
+            .map_err(|e| error::CliError::option("volumes", text, &e))?,
+        None => wbsph::sph::plane::PlanarVolumes::Uniform,
+    };
+    if args.cloud.is_some() && args.volumes.as_deref() == Some("uniform") {
+        return not_planar(
+            "volumes",
+            "uniform".to_owned(),
+            "a cloud file gives its own volumes; --volumes voronoi replaces them by the Voronoi cells",
+        );
     }
     let unsupported = [
         ("series-every", args.series_every.map(|v| v.to_string())),
@@ -472,7 +489,7 @@ fn planar_options(
         smoothing_ratio: args
             .smoothing_ratio
             .clone()
-            .unwrap_or_else(|| "1.3".to_owned()),
+            .unwrap_or_else(|| case.default_smoothing_ratio().to_owned()),
         flux: args.flux.unwrap_or(FluxKind::Hll),
         cfl: args.cfl.clone().unwrap_or_else(|| "0.5".to_owned()),
         integrator: args.integrator.unwrap_or_default(),
@@ -481,6 +498,7 @@ fn planar_options(
         threads: args.threads,
         out: args.out.clone().unwrap_or_else(|| PathBuf::from(name)),
         cloud: args.cloud.clone(),
+        volumes,
     })
 }
 

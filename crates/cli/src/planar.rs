@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use wbsph::kernels::KernelKind;
 use wbsph::real::Real;
-use wbsph::riemann::{FluxKind, NumericalFlux};
-use wbsph::sph::plane::{Lattice, PlanarOperator};
+use wbsph::riemann::{FluxKind, HllDavis, NumericalFlux};
+use wbsph::sph::plane::{Lattice, PlanarCorrection, PlanarOperator, PlanarSphHu, PlanarVolumes};
 use wbsph::sph::WeightKind;
 use wbsph::swe::plane::PlanarSimulation;
 use wbsph::swe::{Integrator, PlanarCase, PlanarSpec};
@@ -55,6 +55,8 @@ pub struct PlanarOptions {
     pub out: PathBuf,
     /// A cloud file (`x,y,volume` rows with a header) instead of the lattice.
     pub cloud: Option<PathBuf>,
+    /// Uniform (the lattice's Δx Δy, or the cloud file's) or Voronoi volumes.
+    pub volumes: PlanarVolumes,
 }
 
 /// Reads a cloud file: a CSV with the header `x,y,volume` and one row per particle, the
@@ -161,6 +163,8 @@ pub struct PlanarSummary {
     pub jitter: f64,
     /// Seed of the jitter.
     pub seed: u64,
+    /// `uniform` (the lattice's Δx Δy, or the cloud file's) or `voronoi`.
+    pub volumes: String,
     /// `kernel` or `corrected`.
     pub weights: String,
     /// Pairs (ghost pairs included).
@@ -201,6 +205,19 @@ pub struct PlanarSummary {
     pub momentum_final: [f64; 2],
     /// max_i |dq_i/dt| at t_end.
     pub steady_residual: f64,
+    /// For `radial-dam-break`, the error against the radial reference (see
+    /// `radial_errors`: ω-weighted norms over the plane). For a case that reproduces a 1D
+    /// one across its width (`channel-g3-2d`), the 1D norms of the error against that case's
+    /// exact solution, made width-independent:
+    /// √(Σ_i (ω_i / (W Δx̄)) (q_x,i − q(x_i))²) with W the width and Δx̄ = √(area/N), which on
+    /// a lattice of identical rows is the 1D √(Σ_i (q_i − q(x_i))²) of one row.
+    pub discharge_l2: Option<f64>,
+    /// max_i |q_x,i − q(x_i)|.
+    pub discharge_linf: Option<f64>,
+    /// Σ_i (ω_i / W) |h_i − h(x_i)|, the 1D Σ ω_i |h_i − h(x_i)| of one row.
+    pub depth_l1: Option<f64>,
+    /// max_i |h_i − h(x_i)|.
+    pub depth_linf: Option<f64>,
     /// Relative vector row sum max_i |S_i| / Σ_j c_ij before the correction (kernel weights).
     pub row_residual_kernel: Option<f64>,
     /// The same with the corrected weights.
@@ -322,8 +339,6 @@ fn simulate_in<T: Real, F: NumericalFlux>(
 ) -> Result<PlanarOutcome, CliError> {
     let started = Instant::now();
     let case = options.case;
-    let jitter: T = decimal("jitter", &options.jitter)?;
-    let ratio: T = decimal("smoothing-ratio", &options.smoothing_ratio)?;
     let cfl: T = decimal("cfl", &options.cfl)?;
     let t_end: T = match &options.t_end {
         Some(t) => decimal("t-end", t)?,
@@ -350,28 +365,12 @@ fn simulate_in<T: Real, F: NumericalFlux>(
         }
         None => None,
     };
-    let spec = PlanarSpec {
-        counts: options.counts,
-        lattice: options.lattice,
-        jitter,
-        seed: options.seed,
-        smoothing_ratio: ratio,
-        weights: options.weights,
-        gravity: T::from_ratio(981, 100),
-        given: given_cloud::<T>(options)?,
-    };
-    let model = spec.build(case, options.kernel, flux)?;
-    let pairs = model.operator.pairs().len();
-    let correction = model.correction.clone();
-    let h = model.initial_depth(case)?;
-    let mut sim = PlanarSimulation::new(
-        model.operator,
-        model.bottom,
-        h,
-        None,
-        cfl,
-        options.integrator,
-    )?;
+    let Started {
+        mut sim,
+        spec,
+        pairs,
+        correction,
+    } = start::<T, F>(options, flux, cfl)?;
     let d0 = sim.diagnostics();
     let mut loop_seconds = 0.0;
     let mut snapshots: Vec<(f64, String)> = Vec::new();
@@ -419,6 +418,10 @@ fn simulate_in<T: Real, F: NumericalFlux>(
     }
     let d = sim.diagnostics();
     let (_, steady) = sim.residual();
+    let line_errors = match case.radial_dam(&9.81) {
+        Some(dam) => Some(radial_errors(&sim, &dam)?),
+        None => line_case_errors(&sim, case, &spec.gravity),
+    };
     let rows = state_rows(&sim);
     let cloud = sim.operator().cloud();
     let fields = fields_of(&sim);
@@ -443,6 +446,7 @@ fn simulate_in<T: Real, F: NumericalFlux>(
         lattice: options.lattice.name().to_owned(),
         jitter: spec.jitter.as_f64(),
         seed: options.seed,
+        volumes: options.volumes.name().to_owned(),
         weights: options.weights.name().to_owned(),
         pairs,
         kernel: options.kernel.to_string(),
@@ -463,6 +467,10 @@ fn simulate_in<T: Real, F: NumericalFlux>(
         momentum_initial: [d0.momentum[0].as_f64(), d0.momentum[1].as_f64()],
         momentum_final: [d.momentum[0].as_f64(), d.momentum[1].as_f64()],
         steady_residual: steady.as_f64(),
+        discharge_l2: line_errors.as_ref().map(|e| e[0]),
+        discharge_linf: line_errors.as_ref().map(|e| e[1]),
+        depth_l1: line_errors.as_ref().map(|e| e[2]),
+        depth_linf: line_errors.as_ref().map(|e| e[3]),
         row_residual_kernel: correction.as_ref().map(|c| c.initial_residual.as_f64()),
         row_residual_corrected: correction.as_ref().map(|c| c.row_residual.as_f64()),
         newton_iterations: correction.as_ref().map(|c| c.iterations),
@@ -486,6 +494,80 @@ fn simulate_in<T: Real, F: NumericalFlux>(
     })
 }
 
+/// [discharge L2, discharge L∞, depth L1, depth L∞] of a case that reproduces a 1D one across
+/// its width, against that case's exact solution (see [`PlanarSummary::discharge_l2`]).
+fn line_case_errors<T: Real, O: PlanarOperator<T>>(
+    sim: &PlanarSimulation<T, O>,
+    case: PlanarCase,
+    gravity: &T,
+) -> Option<[f64; 4]> {
+    let exact = case.line_case()?.exact::<T>(gravity);
+    let cloud = sim.operator().cloud();
+    let domain = cloud.domain();
+    let n = cloud.real_len();
+    let width = domain.length(1);
+    let spacing = (domain.area() / T::from_int(n as i64)).sqrt();
+    let (h, [qx, _], z) = (sim.depth(), sim.discharge(), sim.bottom());
+    let (mut q_sq, mut q_max, mut h_l1, mut h_max) = (T::zero(), T::zero(), T::zero(), T::zero());
+    for i in 0..n {
+        let share = cloud.volumes()[i].clone() / &width;
+        let (h_ex, q_ex) = exact.at(&cloud.positions()[i].x, &z[i], sim.time());
+        let dq = (qx[i].clone() - &q_ex).abs();
+        let dh = (h[i].clone() - &h_ex).abs();
+        q_sq += dq.square() * &share / &spacing;
+        h_l1 += dh.clone() * &share;
+        q_max = q_max.max(dq);
+        h_max = h_max.max(dh);
+    }
+    Some([
+        q_sq.sqrt().as_f64(),
+        q_max.as_f64(),
+        h_l1.as_f64(),
+        h_max.as_f64(),
+    ])
+}
+
+/// Cells of the 1D radial reference on [0, 3 m] (Δr = 0.375 mm, 1/53 of the 200 × 200
+/// cloud's spacing).
+pub const RADIAL_REFERENCE_CELLS: usize = 8000;
+
+/// The radial dam break's reference in f64 at `time`: RADIAL_REFERENCE_CELLS cells, HLL,
+/// CFL ½ (an f64 reference for every precision: the error norms are reported in f64).
+pub fn radial_reference(
+    dam: &wbsph::swe::radial::RadialDamBreak<f64>,
+    time: f64,
+) -> Result<wbsph::swe::radial::RadialSolution<f64>, CliError> {
+    Ok(dam.solve(&3.0, RADIAL_REFERENCE_CELLS, &time, &0.5, HllDavis)?)
+}
+
+/// [discharge L2, discharge L∞, depth L1, depth L∞] of the radial dam break against its
+/// radial reference: √(Σ_i ω_i |q_i − q(r_i) r̂_i|²), max_i |q_i − q(r_i) r̂_i|,
+/// Σ_i ω_i |h_i − h(r_i)|, max_i |h_i − h(r_i)|, in f64.
+fn radial_errors<T: Real, O: PlanarOperator<T>>(
+    sim: &PlanarSimulation<T, O>,
+    dam: &wbsph::swe::radial::RadialDamBreak<f64>,
+) -> Result<[f64; 4], CliError> {
+    let reference = radial_reference(dam, sim.time().as_f64())?;
+    let cloud = sim.operator().cloud();
+    let (h, [qx, qy]) = (sim.depth(), sim.discharge());
+    let (mut q_sq, mut q_max, mut h_l1, mut h_max) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for i in 0..cloud.real_len() {
+        let p = &cloud.positions()[i];
+        let (x, y) = (p.x.as_f64(), p.y.as_f64());
+        let r = x.hypot(y);
+        let (h_ref, q_ref) = reference.at(&r);
+        let (ex, ey) = if r > 0.0 { (x / r, y / r) } else { (0.0, 0.0) };
+        let w = cloud.volumes()[i].as_f64();
+        let dq = (qx[i].as_f64() - q_ref * ex).hypot(qy[i].as_f64() - q_ref * ey);
+        let dh = (h[i].as_f64() - h_ref).abs();
+        q_sq += w * dq * dq;
+        q_max = q_max.max(dq);
+        h_l1 += w * dh;
+        h_max = h_max.max(dh);
+    }
+    Ok([q_sq.sqrt(), q_max, h_l1, h_max])
+}
+
 /// The cloud of `--cloud FILE`, checked against the case's rectangle.
 fn given_cloud<T: Real>(
     options: &PlanarOptions,
@@ -500,6 +582,45 @@ fn given_cloud<T: Real>(
         .map_err(|e| CliError::Case(format!("{}: {e}", path.display())))
 }
 
+/// A planar run set up: the simulation at t = 0, the spec it was built from, its pair count
+/// and the weight correction's report.
+struct Started<T: Real, F: NumericalFlux> {
+    sim: PlanarSimulation<T, PlanarSphHu<T, F>>,
+    spec: PlanarSpec<T>,
+    pairs: usize,
+    correction: Option<PlanarCorrection<T>>,
+}
+
+/// Parses the options at the run's precision and builds the case's model and simulation.
+fn start<T: Real, F: NumericalFlux>(
+    options: &PlanarOptions,
+    flux: F,
+    cfl: T,
+) -> Result<Started<T, F>, CliError> {
+    let spec = PlanarSpec {
+        lattice: options.lattice,
+        jitter: decimal("jitter", &options.jitter)?,
+        seed: options.seed,
+        given: given_cloud::<T>(options)?,
+        volumes: options.volumes,
+        ..PlanarSpec::lattice(
+            options.counts,
+            decimal("smoothing-ratio", &options.smoothing_ratio)?,
+            options.weights,
+        )
+    };
+    let model = spec.build(options.case, options.kernel, flux)?;
+    let pairs = model.operator.pairs().len();
+    let correction = model.correction.clone();
+    let sim = model.into_simulation(options.case, cfl, options.integrator)?;
+    Ok(Started {
+        sim,
+        spec,
+        pairs,
+        correction,
+    })
+}
+
 /// Builds a planar case's cloud, pairs, weights and initial state at its precision without
 /// running it; returns a one-line report.
 pub fn check_planar(options: &PlanarOptions) -> Result<String, CliError> {
@@ -512,29 +633,9 @@ fn check_in<T: Real, F: NumericalFlux>(
     options: &PlanarOptions,
     flux: F,
 ) -> Result<String, CliError> {
-    let spec = PlanarSpec {
-        counts: options.counts,
-        lattice: options.lattice,
-        jitter: decimal("jitter", &options.jitter)?,
-        seed: options.seed,
-        smoothing_ratio: decimal("smoothing-ratio", &options.smoothing_ratio)?,
-        weights: options.weights,
-        gravity: T::from_ratio(981, 100),
-        given: given_cloud::<T>(options)?,
-    };
-    let model = spec.build(options.case, options.kernel, flux)?;
-    let h = model.initial_depth(options.case)?;
     let cfl: T = decimal("cfl", &options.cfl)?;
-    let pairs = model.operator.pairs().len();
-    let particles = h.len();
-    PlanarSimulation::new(
-        model.operator,
-        model.bottom,
-        h,
-        None,
-        cfl,
-        options.integrator,
-    )?;
+    let started = start::<T, F>(options, flux, cfl)?;
+    let (particles, pairs) = (started.sim.depth().len(), started.pairs);
     Ok(format!(
         "{particles} particles, {pairs} pairs, {} weights",
         options.weights.name()

@@ -107,6 +107,7 @@ fn bad_options_past_the_paper_are_errors() {
             "unknown volumes `cubes`",
         ),
         (vec!["g1", "--seed", "3"], "--jitter"),
+        (vec!["g1", "--volumes", "random"], "add --jitter"),
         (vec!["g1", "--scheme", "sph-x"], "sph-fwb"),
     ] {
         let mut all = vec!["run"];

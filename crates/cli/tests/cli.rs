@@ -469,3 +469,67 @@ fn planar_cloud_files_run_and_bad_ones_are_named() {
     let (ok, _, stderr) = wbsph(&["run", "g3", "--cloud", cloud.to_str().unwrap()]);
     assert!(!ok && stderr.contains("--cloud"), "{stderr}");
 }
+
+/// Voronoi volumes on a planar cloud (they tile the square: mass = Σ ω h with H = 1 over the
+/// case's bottom), the channel's 1D error norms, and the radial dam break's errors against
+/// its reference, each in summary.json.
+#[test]
+fn planar_voronoi_channel_and_radial_runs() {
+    let dir = scratch("planar-more");
+    let voronoi = dir.join("voronoi");
+    let (ok, _, stderr) = wbsph(&[
+        "run",
+        "lake-at-rest-2d",
+        "--particles",
+        "12x12",
+        "--jitter",
+        "0.3",
+        "--volumes",
+        "voronoi",
+        "--weights",
+        "corrected",
+        "--t-end",
+        "0.5",
+        "--out",
+        voronoi.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let s = summary(&voronoi);
+    assert_eq!(s["volumes"], "voronoi");
+    assert!(s["max_abs_u"].as_f64().unwrap() < 1e-13, "{s}");
+    let (ok, _, stderr) = wbsph(&["run", "lake-at-rest-2d", "--volumes", "random"]);
+    assert!(
+        !ok && stderr.contains("unknown planar volumes `random`"),
+        "{stderr}"
+    );
+    let channel = dir.join("channel");
+    let (ok, _, stderr) = wbsph(&[
+        "run",
+        "channel-g3-2d",
+        "--particles",
+        "50x2",
+        "--t-end",
+        "5",
+        "--out",
+        channel.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let s = summary(&channel);
+    assert_eq!(s["smoothing_ratio"], 0.7);
+    assert!(s["discharge_l2"].as_f64().unwrap() > 0.0, "{s}");
+    let radial = dir.join("radial");
+    let (ok, _, stderr) = wbsph(&[
+        "run",
+        "radial-dam-break",
+        "--particles",
+        "20",
+        "--t-end",
+        "0.05",
+        "--out",
+        radial.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let s = summary(&radial);
+    let l1 = s["depth_l1"].as_f64().unwrap();
+    assert!(l1 > 0.0 && l1 < 1.0, "{s}");
+}

@@ -5,16 +5,19 @@
 use super::map::{draw_maps, MapPanel};
 use super::markdown::{sci, table};
 use super::par_map;
+use super::plot::{draw, Mark, Panel, Series};
 use crate::error::CliError;
 use crate::output::{csv_bytes, write_atomically};
 use crate::planar::{simulate_planar, write_planar_outcome, PlanarOptions, PlanarOutcome};
 use crate::precision::Precision;
+use crate::scheme::Scheme;
+use crate::simulate::{simulate, RunOptions};
 use std::path::Path;
 use wbsph::kernels::KernelKind;
 use wbsph::riemann::FluxKind;
-use wbsph::sph::plane::Lattice;
+use wbsph::sph::plane::{Lattice, PlanarVolumes};
 use wbsph::sph::WeightKind;
-use wbsph::swe::{Integrator, PlanarCase};
+use wbsph::swe::{Integrator, PaperCase, PlanarCase};
 
 const SEED: u64 = 7;
 
@@ -49,7 +52,7 @@ fn options(
         seed: SEED,
         weights,
         kernel: KernelKind::Cubic,
-        smoothing_ratio: "1.3".to_owned(),
+        smoothing_ratio: case.default_smoothing_ratio().to_owned(),
         flux: FluxKind::Hll,
         cfl: "0.5".to_owned(),
         integrator,
@@ -58,7 +61,19 @@ fn options(
         threads: 1,
         out: dir.join("runs").join(name),
         cloud: None,
+        volumes: PlanarVolumes::Uniform,
     }
+}
+
+/// The same run with Voronoi volumes (its own directory).
+fn with_voronoi(mut o: PlanarOptions) -> PlanarOptions {
+    o.volumes = PlanarVolumes::Voronoi;
+    let name = format!(
+        "{}-voronoi",
+        o.out.file_name().and_then(|n| n.to_str()).unwrap_or("run")
+    );
+    o.out.set_file_name(name);
+    o
 }
 
 fn cloud_label(o: &PlanarOptions) -> String {
@@ -67,7 +82,11 @@ fn cloud_label(o: &PlanarOptions) -> String {
     } else {
         format!("±{} jitter", o.jitter)
     };
-    format!("{} {}, {}", o.lattice.name(), jitter, o.counts.0)
+    let volumes = match o.volumes {
+        PlanarVolumes::Uniform => "",
+        PlanarVolumes::Voronoi => ", Voronoi volumes",
+    };
+    format!("{} {}, {}{volumes}", o.lattice.name(), jitter, o.counts.0)
 }
 
 fn run_all(jobs: &[PlanarOptions]) -> Result<Vec<PlanarOutcome>, CliError> {
@@ -106,6 +125,20 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
                 ));
             }
         }
+    }
+    // Voronoi volumes on the jittered square lattice.
+    for weights in WeightKind::ALL {
+        jobs.push(with_voronoi(options(
+            dir,
+            lake,
+            (48, 48),
+            Lattice::Square,
+            "0.3",
+            weights,
+            f64_,
+            euler,
+            None,
+        )));
     }
     // At 113 bits: the 48 × 48 jittered cloud with corrected weights, and 24 × 24
     // lattice and jittered clouds with kernel weights (cheaper: 8× fewer particle-steps).
@@ -170,9 +203,48 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         rk2,
         Some("0.12"),
     ));
-    // The 113-bit 48 × 48 lake (job 8) first, so that it starts at once.
-    let order: Vec<usize> = core::iter::once(8)
-        .chain((0..jobs.len()).filter(|&k| k != 8))
+    // The channel and the radial dam break at three resolutions.
+    let perturbed_end = jobs.len();
+    let channel = PlanarCase::ChannelG3;
+    jobs.push(options(
+        dir,
+        channel,
+        channel.default_counts(),
+        Lattice::Square,
+        "0",
+        WeightKind::Kernel,
+        f64_,
+        euler,
+        None,
+    ));
+    let radial = PlanarCase::RadialDamBreak;
+    for n in RADIAL_COUNTS {
+        jobs.push(options(
+            dir,
+            radial,
+            (n, n),
+            Lattice::Square,
+            "0",
+            WeightKind::Kernel,
+            f64_,
+            rk2,
+            None,
+        ));
+    }
+    // The longest runs first, so that they start at once: the 113-bit 48 × 48 lake, then the
+    // finest radial dam break and the channel.
+    let first: Vec<usize> = (0..jobs.len())
+        .filter(|&k| {
+            let o = &jobs[k];
+            (o.precision == quad && o.counts == (48, 48) && o.case == lake)
+                || (o.case == radial && o.counts.0 == RADIAL_COUNTS[2])
+                || o.case == channel
+        })
+        .collect();
+    let order: Vec<usize> = first
+        .iter()
+        .copied()
+        .chain((0..jobs.len()).filter(|k| !first.contains(k)))
         .collect();
     let ordered: Vec<PlanarOptions> = order.iter().map(|&k| jobs[k].clone()).collect();
     let mut slots: Vec<Option<PlanarOutcome>> = vec![None; jobs.len()];
@@ -183,6 +255,10 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         .into_iter()
         .map(|o| o.expect("every job ran"))
         .collect();
+    let radial_jobs = jobs.split_off(perturbed_end + 1);
+    let radial_outcomes = all.split_off(perturbed_end + 1);
+    let channel_outcome = all.pop().expect("the channel ran");
+    jobs.pop();
     let perturbed_jobs = jobs.split_off(lake_jobs);
     let perturbed_outcomes = all.split_off(lake_jobs);
     let outcomes = all;
@@ -216,6 +292,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             o.lattice.name().to_owned(),
             o.jitter.clone(),
             o.counts.0.to_string(),
+            o.volumes.name().to_owned(),
             s.weights.clone(),
             s.precision.clone(),
             s.pairs.to_string(),
@@ -252,6 +329,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
                 "lattice",
                 "jitter",
                 "n",
+                "volumes",
                 "weights",
                 "precision",
                 "pairs",
@@ -270,7 +348,12 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
     let jittered: Vec<MapPanel> = jobs
         .iter()
         .zip(&outcomes)
-        .filter(|(o, _)| o.jitter == "0.3" && o.lattice == Lattice::Square && o.precision == f64_)
+        .filter(|(o, _)| {
+            o.jitter == "0.3"
+                && o.lattice == Lattice::Square
+                && o.precision == f64_
+                && o.volumes == PlanarVolumes::Uniform
+        })
         .map(|(o, out)| MapPanel {
             title: format!("|u| at t = 10 s, {} weights", o.weights.name()),
             points: out.fields.iter().map(|f| [f[0], f[1], f[3]]).collect(),
@@ -379,7 +462,207 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         spacing,
         true,
     )?;
-    md.push_str("\nKernel weights on the jittered cloud are not in the table: with open sides that run blows up (tried: `wbsph run perturbed-lake-2d --jitter 0.3 --seed 7 --weights kernel --integrator ssp-rk2` stops at step 7919, t = 0.028 s, at the corner particle (1.997, 0.987), its time steps having collapsed): the unbalanced row sums drive a flow that the open ghosts copy back. Maps: `perturbed_lake_lattice.png` (H − 1 at t = 0.12, 0.24, 0.36, 0.48 s on the lattice) and `perturbed_lake_clouds.png` (t = 0.48 s: the lattice with kernel weights and the jittered cloud with corrected weights).\n");
+    md.push_str(&perturbed_note());
+    md.push_str(&channel_section(dir, &channel_outcome)?);
+    md.push_str(&radial_section(dir, &radial_jobs, &radial_outcomes)?);
+    Ok(md)
+}
+
+fn perturbed_note() -> String {
+    String::from("\nKernel weights on the jittered cloud are not in the table: with open sides that run blows up (tried: `wbsph run perturbed-lake-2d --jitter 0.3 --seed 7 --weights kernel --integrator ssp-rk2` stops at step 7919, t = 0.028 s, at the corner particle (1.997, 0.987), its time steps having collapsed): the unbalanced row sums drive a flow that the open ghosts copy back. Maps: `perturbed_lake_lattice.png` (H − 1 at t = 0.12, 0.24, 0.36, 0.48 s on the lattice) and `perturbed_lake_clouds.png` (t = 0.48 s: the lattice with kernel weights and the jittered cloud with corrected weights).\n\n")
+}
+
+/// Lattice sizes n × n of the radial dam break.
+const RADIAL_COUNTS: [usize; 3] = [50, 100, 200];
+
+/// `channel-g3-2d` against the 1D G3 on sph-hu with the same spacing, kernel and flux.
+fn channel_section(dir: &Path, planar: &PlanarOutcome) -> Result<String, CliError> {
+    let line = simulate(&RunOptions {
+        scheme: Scheme::SphHu,
+        ..RunOptions::paper(PaperCase::G3)
+    })?;
+    let s2 = &planar.summary;
+    let s1 = &line.summary;
+    let field = |row: &[String], k: usize| row[k].parse::<f64>().unwrap_or(f64::NAN);
+    let nx = s2.lattice_counts[0];
+    let (mut dh, mut dq, mut across) = (0.0f64, 0.0f64, 0.0f64);
+    for (k, row) in planar.rows.iter().enumerate() {
+        let one = &line.rows[k % nx];
+        dh = dh.max((field(row, 3) - field(one, 2)).abs());
+        dq = dq.max((field(row, 6) - field(one, 4)).abs());
+        across = across.max(field(row, 7).abs());
+    }
+    let mut md = String::from("### G3 in a channel against 1D\n\n");
+    md.push_str(&format!("`channel-g3-2d`: the paper's G3 (q = 4.42 m²/s in, h = 2 m out, from rest to t = 600 s) in the channel [0, 25] × [0, 0.5] with walls across, {}×{} particles (Δx = Δy = 0.125 m, the 1D spacing), ℓ = 0.7 Δx, inflow and outflow imposed per row from the row's end particle as in 1D; against the 1D sph-hu on 200 particles, ℓ = Δx, same kernel, flux, CFL and integrator. With ℓ below Δx/√2 a lattice particle reaches its four axis neighbours only, and for a state that does not vary across the channel the planar rates are the 1D rates times one factor κ (`tests/plane.rs` checks it to 1.4 ε on a moving state; κ ≈ 0.65): the two runs take different steps towards the same discrete steady state, and differ by their distance from it.\n\n", s2.lattice_counts[0], s2.lattice_counts[1]));
+    let norm = |v: Option<f64>| v.map_or("".to_owned(), sci);
+    md.push_str(&table(
+        &[
+            "run",
+            "steps",
+            "discharge L2",
+            "discharge L∞",
+            "depth L1",
+            "steady residual",
+            "s",
+        ],
+        &[
+            vec![
+                "1D sph-hu, 200".to_owned(),
+                s1.steps.to_string(),
+                norm(s1.discharge_l2),
+                norm(s1.discharge_linf),
+                norm(s1.depth_l1),
+                sci(s1.steady_residual),
+                format!("{:.1}", s1.wall_seconds),
+            ],
+            vec![
+                format!("channel {}×{}", s2.lattice_counts[0], s2.lattice_counts[1]),
+                s2.steps.to_string(),
+                norm(s2.discharge_l2),
+                norm(s2.discharge_linf),
+                norm(s2.depth_l1),
+                sci(s2.steady_residual),
+                format!("{:.1}", s2.wall_seconds),
+            ],
+        ],
+    ));
+    md.push_str(&format!("\nParticle by particle, channel against 1D: max|Δh| = {}, max|Δq_x| = {}, max|q_y| = {} (the pairs across cancel exactly). The errors against the exact solution are the 1D ones (the channel's norms are per row). At ℓ = 1.3 Δx, diagonal neighbours enter, and the channel is a different (still consistent) scheme: its steady state then differs from the 1D one at the discretization error's size.\n\n", sci(dh), sci(dq), sci(across)));
+    write_atomically(
+        &dir.join("channel_g3_2d.csv"),
+        &csv_bytes(
+            &[
+                "max_abs_dh",
+                "max_abs_dqx",
+                "max_abs_qy",
+                "discharge_l2_1d",
+                "discharge_l2_2d",
+                "steady_residual_1d",
+                "steady_residual_2d",
+            ],
+            &[vec![
+                dh.to_string(),
+                dq.to_string(),
+                across.to_string(),
+                s1.discharge_l2.unwrap_or(f64::NAN).to_string(),
+                s2.discharge_l2.unwrap_or(f64::NAN).to_string(),
+                s1.steady_residual.to_string(),
+                s2.steady_residual.to_string(),
+            ]],
+        ),
+    )?;
+    Ok(md)
+}
+
+/// `radial-dam-break` against the 1D radial reference at three resolutions, with the
+/// observed orders and a profile picture.
+fn radial_section(
+    dir: &Path,
+    jobs: &[PlanarOptions],
+    outcomes: &[PlanarOutcome],
+) -> Result<String, CliError> {
+    let case = PlanarCase::RadialDamBreak;
+    let dam = case.radial_dam(&9.81).expect("a radial case");
+    let t_end: f64 = case.t_end();
+    let reference = crate::planar::radial_reference(&dam, t_end)?;
+    let mut md = String::from("### Radial dam break against the 1D radial reference\n\n");
+    md.push_str(&format!("`radial-dam-break`: h = 2 m for r < 0.5 m and 1 m beyond, at rest, flat bottom, walled square [−2, 2]², t = 0.2 s; square lattices, kernel weights, ℓ = 1.3 Δx, SSP-RK2. The reference solves the radial equations ∂_t(rh) + ∂_r(rhu) = 0, ∂_t(rhu) + ∂_r(r(hu² + gh²/2)) = gh²/2 on {} cells of [0, 3 m] (MUSCL-minmod, HLL, SSP-RK2, CFL 0.5; `wbsph::swe::radial`). Errors are ω-weighted over the plane: depth L1 = Σ_i ω_i |h_i − h(r_i)| (m³), discharge L2 = √(Σ_i ω_i |q_i − q(r_i) r̂_i|²); the order is log₂ of the ratio of successive errors.\n\n", crate::planar::RADIAL_REFERENCE_CELLS));
+    let mut rows = Vec::new();
+    let mut csv_rows = Vec::new();
+    let mut previous: Option<(f64, f64)> = None;
+    for (o, out) in jobs.iter().zip(outcomes) {
+        let s = &out.summary;
+        let (l1, l2) = (
+            s.depth_l1.unwrap_or(f64::NAN),
+            s.discharge_l2.unwrap_or(f64::NAN),
+        );
+        let order = |now: f64, before: f64| format!("{:.2}", (before / now).log2());
+        let (o1, o2) = match previous {
+            Some((p1, p2)) => (order(l1, p1), order(l2, p2)),
+            None => (String::new(), String::new()),
+        };
+        previous = Some((l1, l2));
+        rows.push(vec![
+            format!("{}×{}", o.counts.0, o.counts.1),
+            s.pairs.to_string(),
+            s.steps.to_string(),
+            sci(l1),
+            o1,
+            sci(s.depth_linf.unwrap_or(f64::NAN)),
+            sci(l2),
+            o2,
+            sci(s.relative_mass_change),
+            format!("{:.1}", s.wall_seconds),
+        ]);
+        csv_rows.push(vec![
+            o.counts.0.to_string(),
+            s.steps.to_string(),
+            l1.to_string(),
+            s.depth_linf.unwrap_or(f64::NAN).to_string(),
+            l2.to_string(),
+            s.relative_mass_change.to_string(),
+        ]);
+    }
+    md.push_str(&table(
+        &[
+            "lattice",
+            "pairs",
+            "steps",
+            "depth L1",
+            "order",
+            "depth L∞",
+            "discharge L2",
+            "order",
+            "mass change",
+            "s",
+        ],
+        &rows,
+    ));
+    write_atomically(
+        &dir.join("radial_dam_break.csv"),
+        &csv_bytes(
+            &[
+                "n",
+                "steps",
+                "depth_l1",
+                "depth_linf",
+                "discharge_l2",
+                "relative_mass_change",
+            ],
+            &csv_rows,
+        ),
+    )?;
+    // h against r: every particle of the two finest clouds, and the reference.
+    let mut series = Vec::new();
+    for (o, out) in jobs.iter().zip(outcomes).skip(1) {
+        let points: Vec<(f64, f64)> = out
+            .rows
+            .iter()
+            .map(|row| {
+                let v = |k: usize| row[k].parse::<f64>().unwrap_or(f64::NAN);
+                (v(0).hypot(v(1)), v(3))
+            })
+            .collect();
+        series.push(Series {
+            label: format!("{}×{} particles", o.counts.0, o.counts.1),
+            points,
+            mark: Mark::Points,
+        });
+    }
+    let radii: Vec<f64> = (0..=600).map(|k| k as f64 * 2.9 / 600.0).collect();
+    let depths: Vec<f64> = radii.iter().map(|r| reference.at(r).0).collect();
+    series.push(Series::new("radial reference", &radii, &depths, Mark::Line));
+    draw(
+        &dir.join("radial_dam_break"),
+        &[Panel {
+            title: "radial dam break: h against r at t = 0.2 s".into(),
+            x_label: "r (m)".into(),
+            y_label: "h (m)".into(),
+            log_x: false,
+            log_y: false,
+            series,
+        }],
+    )?;
+    md.push_str("\nPicture: `radial_dam_break.png` (h against r of every particle of the 100 × 100 and 200 × 200 clouds, and the reference). The scheme is first order, and the solution has a shock: the L1 order is expected near 1 for smooth parts and ½ to 1 overall.\n\n");
     Ok(md)
 }
 
