@@ -120,7 +120,7 @@ pub fn state_rows<T: Real, O: SpatialOperator<T>>(sim: &Simulation<T, O>) -> Vec
 }
 
 /// The next multiple of `every` after `time` (None without an interval).
-fn next_mark<T: Real>(time: &T, every: &Option<T>) -> Option<T> {
+pub(crate) fn next_mark<T: Real>(time: &T, every: &Option<T>) -> Option<T> {
     let every = every.as_ref()?;
     let mut k = (time.as_f64() / every.as_f64()).floor().max(0.0) as i64;
     loop {
@@ -132,7 +132,7 @@ fn next_mark<T: Real>(time: &T, every: &Option<T>) -> Option<T> {
     }
 }
 
-fn parse_interval<T: Real>(
+pub(crate) fn parse_interval<T: Real>(
     option: &'static str,
     text: &Option<String>,
 ) -> Result<Option<T>, CliError> {
@@ -323,8 +323,9 @@ fn progress_bar(plan: &OutputPlan, t0: f64, t_end: f64) -> Option<indicatif::Pro
     Some(bar)
 }
 
-/// Reads `DIR/checkpoint.json`: the run's options and its saved state.
-pub fn read_checkpoint(dir: &Path) -> Result<(serde_json::Value, SavedState), CliError> {
+/// Reads `DIR/checkpoint.json` as a JSON document of a known version: `{"version": 1,
+/// "run": options, "state": saved state}`.
+pub fn read_checkpoint_document(dir: &Path) -> Result<serde_json::Value, CliError> {
     let path = dir.join("checkpoint.json");
     let bytes = std::fs::read(&path).map_err(|e| {
         CliError::Case(format!(
@@ -341,7 +342,17 @@ pub fn read_checkpoint(dir: &Path) -> Result<(serde_json::Value, SavedState), Cl
             document["version"]
         )));
     }
-    let state: SavedState = serde_json::from_value(document["state"].clone())
-        .map_err(|e| CliError::Case(format!("{}: bad state: {e}", path.display())))?;
+    Ok(document)
+}
+
+/// Reads `DIR/checkpoint.json` of a 1D run: the run's options and its saved state.
+pub fn read_checkpoint(dir: &Path) -> Result<(serde_json::Value, SavedState), CliError> {
+    let document = read_checkpoint_document(dir)?;
+    let state: SavedState = serde_json::from_value(document["state"].clone()).map_err(|e| {
+        CliError::Case(format!(
+            "{}: bad state: {e}",
+            dir.join("checkpoint.json").display()
+        ))
+    })?;
     Ok((document["run"].clone(), state))
 }

@@ -442,7 +442,6 @@ fn planar_options(
     }
     let unsupported = [
         ("series-every", args.series_every.map(|v| v.to_string())),
-        ("checkpoint-every", args.checkpoint_every.clone()),
         ("until-steady", args.until_steady.map(|v| v.to_string())),
     ];
     if let Some((option, Some(value))) = unsupported.into_iter().find(|(_, v)| v.is_some()) {
@@ -499,6 +498,9 @@ fn planar_options(
         out: args.out.clone().unwrap_or_else(|| PathBuf::from(name)),
         cloud: args.cloud.clone(),
         volumes,
+        checkpoint_every: args.checkpoint_every.clone(),
+        interrupt_after_steps: args.interrupt_after_steps,
+        resume: None,
     })
 }
 
@@ -536,8 +538,28 @@ fn run_command(args: RunArgs) -> Result<(), error::CliError> {
 }
 
 fn resume_command(args: ResumeArgs) -> Result<(), error::CliError> {
-    let (record, state) = driver::read_checkpoint(&args.dir)?;
     let checkpoint = args.dir.join("checkpoint.json");
+    let document = driver::read_checkpoint_document(&args.dir)?;
+    if document["run"]["dimension"] == 2 {
+        let bad = |e: serde_json::Error| {
+            error::CliError::Case(format!(
+                "{}: bad planar checkpoint: {e}",
+                checkpoint.display()
+            ))
+        };
+        let record: wbsph_cli::planar::PlanarRecord =
+            serde_json::from_value(document["run"].clone()).map_err(bad)?;
+        let saved: wbsph_cli::planar::PlanarSaved =
+            serde_json::from_value(document["state"].clone()).map_err(bad)?;
+        let mut options =
+            wbsph_cli::planar::PlanarOptions::from_record(&record, args.dir.clone(), saved)?;
+        if let Some(t) = &args.t_end {
+            options.t_end = Some(t.clone());
+        }
+        options.interrupt_after_steps = args.interrupt_after_steps;
+        return planar_run(&options);
+    }
+    let (record, state) = driver::read_checkpoint(&args.dir)?;
     let record: simulate::RunRecord = serde_json::from_value(record).map_err(|e| {
         error::CliError::Case(format!("{}: bad run record: {e}", checkpoint.display()))
     })?;

@@ -4,7 +4,7 @@
 use crate::error::CliError;
 use crate::output::{csv_bytes, write_atomically};
 use crate::precision::Precision;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use wbsph::kernels::KernelKind;
@@ -57,6 +57,152 @@ pub struct PlanarOptions {
     pub cloud: Option<PathBuf>,
     /// Uniform (the lattice's Δx Δy, or the cloud file's) or Voronoi volumes.
     pub volumes: PlanarVolumes,
+    /// Checkpoint interval in simulated seconds (DIR/checkpoint.json, every digit).
+    pub checkpoint_every: Option<String>,
+    /// Behave as if Ctrl-C came after this many steps (tests of the interrupt path).
+    pub interrupt_after_steps: Option<u64>,
+    /// The saved state to continue from (`wbsph resume`).
+    pub resume: Option<PlanarSaved>,
+}
+
+/// A planar run's options as its checkpoint stores them: text, parsed again on resume.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanarRecord {
+    /// 2 (tells a planar checkpoint from a 1D one).
+    pub dimension: u32,
+    /// Case name.
+    pub case: String,
+    /// Precision name.
+    pub precision: String,
+    /// [nx, ny].
+    pub counts: [usize; 2],
+    /// Lattice name.
+    pub lattice: String,
+    /// Jitter, as given.
+    pub jitter: String,
+    /// Seed.
+    pub seed: u64,
+    /// Weights name.
+    pub weights: String,
+    /// Kernel name.
+    pub kernel: String,
+    /// ℓ/Δx, as given.
+    pub smoothing_ratio: String,
+    /// Flux name.
+    pub flux: String,
+    /// CFL, as given.
+    pub cfl: String,
+    /// Integrator name.
+    pub integrator: String,
+    /// End time, as given.
+    pub t_end: Option<String>,
+    /// Snapshot interval, as given.
+    pub snapshot_every: Option<String>,
+    /// Checkpoint interval, as given.
+    pub checkpoint_every: Option<String>,
+    /// Threads.
+    pub threads: usize,
+    /// The cloud file (read again on resume).
+    pub cloud: Option<PathBuf>,
+    /// Volumes name.
+    pub volumes: String,
+}
+
+/// A planar run's state at a checkpoint, every digit at the run's precision.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanarSaved {
+    /// Time reached.
+    pub time: String,
+    /// Steps taken.
+    pub steps: u64,
+    /// h at the real particles.
+    pub h: Vec<String>,
+    /// q_x.
+    pub qx: Vec<String>,
+    /// q_y.
+    pub qy: Vec<String>,
+    /// H(0).
+    pub initial_free_surface: Vec<String>,
+    /// Σ ω h at t = 0.
+    pub mass_initial: String,
+    /// Σ ω q at t = 0.
+    pub momentum_initial: [String; 2],
+    /// Snapshots written so far: (t, file).
+    pub snapshots: Vec<(f64, String)>,
+}
+
+impl PlanarOptions {
+    /// What a checkpoint stores of these options.
+    pub fn record(&self) -> PlanarRecord {
+        PlanarRecord {
+            dimension: 2,
+            case: self.case.name().to_owned(),
+            precision: self.precision.to_string(),
+            counts: [self.counts.0, self.counts.1],
+            lattice: self.lattice.name().to_owned(),
+            jitter: self.jitter.clone(),
+            seed: self.seed,
+            weights: self.weights.name().to_owned(),
+            kernel: self.kernel.to_string(),
+            smoothing_ratio: self.smoothing_ratio.clone(),
+            flux: self.flux.to_string(),
+            cfl: self.cfl.clone(),
+            integrator: self.integrator.to_string(),
+            t_end: self.t_end.clone(),
+            snapshot_every: self.snapshot_every.clone(),
+            checkpoint_every: self.checkpoint_every.clone(),
+            threads: self.threads,
+            cloud: self.cloud.clone(),
+            volumes: self.volumes.name().to_owned(),
+        }
+    }
+
+    /// The options of a stored record, to continue in `out` from `saved`.
+    pub fn from_record(
+        record: &PlanarRecord,
+        out: PathBuf,
+        saved: PlanarSaved,
+    ) -> Result<Self, CliError> {
+        fn parse<V: std::str::FromStr>(field: &'static str, text: &str) -> Result<V, CliError>
+        where
+            V::Err: std::fmt::Display,
+        {
+            text.parse::<V>()
+                .map_err(|e| CliError::Case(format!("checkpoint: {field} = `{text}`: {e}")))
+        }
+        let case = PlanarCase::parse(&record.case).ok_or_else(|| {
+            CliError::Case(format!("checkpoint: unknown planar case `{}`", record.case))
+        })?;
+        Ok(Self {
+            case,
+            precision: parse("precision", &record.precision)?,
+            counts: (record.counts[0], record.counts[1]),
+            lattice: parse("lattice", &record.lattice)?,
+            jitter: record.jitter.clone(),
+            seed: record.seed,
+            weights: parse("weights", &record.weights)?,
+            kernel: parse("kernel", &record.kernel)?,
+            smoothing_ratio: record.smoothing_ratio.clone(),
+            flux: parse("flux", &record.flux)?,
+            cfl: record.cfl.clone(),
+            integrator: parse("integrator", &record.integrator)?,
+            t_end: record.t_end.clone(),
+            snapshot_every: record.snapshot_every.clone(),
+            threads: record.threads,
+            out,
+            cloud: record.cloud.clone(),
+            volumes: parse("volumes", &record.volumes)?,
+            checkpoint_every: record.checkpoint_every.clone(),
+            interrupt_after_steps: None,
+            resume: Some(saved),
+        })
+    }
+}
+
+/// A checkpoint's decimal value at the run's precision.
+fn decimal_field<T: Real>(field: &str, text: &str) -> Result<T, CliError> {
+    T::parse_decimal(text)
+        .map_err(|e| CliError::Case(format!("checkpoint: {field} = `{text}`: {e}")))
 }
 
 /// Reads a cloud file: a CSV with the header `x,y,volume` and one row per particle, the
@@ -371,21 +517,80 @@ fn simulate_in<T: Real, F: NumericalFlux>(
         pairs,
         correction,
     } = start::<T, F>(options, flux, cfl)?;
-    let d0 = sim.diagnostics();
-    let mut loop_seconds = 0.0;
+    let mut d0 = sim.diagnostics();
     let mut snapshots: Vec<(f64, String)> = Vec::new();
+    if let Some(saved) = &options.resume {
+        let values = |field: &str, v: &[String]| -> Result<Vec<T>, CliError> {
+            v.iter().map(|t| decimal_field(field, t)).collect()
+        };
+        sim.restore(
+            decimal_field("time", &saved.time)?,
+            saved.steps,
+            values("h", &saved.h)?,
+            [values("qx", &saved.qx)?, values("qy", &saved.qy)?],
+            values("initial_free_surface", &saved.initial_free_surface)?,
+        )?;
+        d0.mass = decimal_field("mass_initial", &saved.mass_initial)?;
+        d0.momentum = [
+            decimal_field("momentum_initial", &saved.momentum_initial[0])?,
+            decimal_field("momentum_initial", &saved.momentum_initial[1])?,
+        ];
+        snapshots = saved.snapshots.clone();
+        if *sim.time() >= t_end {
+            return Err(CliError::Case(format!(
+                "the run in {} is complete: it reached t = {}, its end time. To extend it, give a later end time: `wbsph resume {} --t-end T`",
+                options.out.display(),
+                sim.time(),
+                options.out.display()
+            )));
+        }
+    }
+    let checkpoint_every: Option<T> =
+        crate::driver::parse_interval("checkpoint-every", &options.checkpoint_every)?;
+    let mut next_checkpoint = crate::driver::next_mark(sim.time(), &checkpoint_every);
+    let write_checkpoint = |sim: &PlanarSimulation<T, PlanarSphHu<T, F>>,
+                            snapshots: &[(f64, String)]|
+     -> Result<PathBuf, CliError> {
+        let text = |v: &[T]| v.iter().map(|x| x.to_string()).collect();
+        let [qx, qy] = sim.discharge();
+        let state = PlanarSaved {
+            time: sim.time().to_string(),
+            steps: sim.steps(),
+            h: text(sim.depth()),
+            qx: text(qx),
+            qy: text(qy),
+            initial_free_surface: text(sim.initial_free_surface()),
+            mass_initial: d0.mass.to_string(),
+            momentum_initial: [d0.momentum[0].to_string(), d0.momentum[1].to_string()],
+            snapshots: snapshots.to_vec(),
+        };
+        let document = serde_json::json!({ "version": 1, "run": options.record(), "state": state });
+        let path = options.out.join("checkpoint.json");
+        write_atomically(
+            &path,
+            &serde_json::to_vec_pretty(&document).expect("serializable"),
+        )?;
+        Ok(path)
+    };
+    let mut loop_seconds = 0.0;
     let mut snapshot_fields = Vec::new();
-    let mut write_snapshot = |sim: &PlanarSimulation<T, _>, k: usize| -> Result<(), CliError> {
+    let write_snapshot = |sim: &PlanarSimulation<T, _>,
+                          k: usize,
+                          snapshots: &mut Vec<(f64, String)>,
+                          fields: &mut Vec<(f64, Vec<[f64; 4]>)>|
+     -> Result<(), CliError> {
         let name = format!("snapshot-{k:05}.vtu");
         write_atomically(&options.out.join(&name), &vtu_bytes(&state_rows(sim)))?;
         snapshots.push((sim.time().as_f64(), name));
-        snapshot_fields.push((sim.time().as_f64(), fields_of(sim)));
+        fields.push((sim.time().as_f64(), fields_of(sim)));
         Ok(())
     };
-    if snapshot_every.is_some() {
-        write_snapshot(&sim, 0)?;
+    if snapshot_every.is_some() && options.resume.is_none() {
+        write_snapshot(&sim, 0, &mut snapshots, &mut snapshot_fields)?;
     }
-    let mut k = 1;
+    // The next snapshot's index: a resumed run continues the series.
+    let mut k = snapshots.len().max(1);
+    let steps_at_start = sim.steps();
     while *sim.time() < t_end {
         let target = match &snapshot_every {
             Some(every) => {
@@ -398,15 +603,35 @@ fn simulate_in<T: Real, F: NumericalFlux>(
             }
             None => t_end.clone(),
         };
-        let start = Instant::now();
         while *sim.time() < target {
+            let start = Instant::now();
             sim.advance(&target)?;
+            loop_seconds += start.elapsed().as_secs_f64();
+            // Checkpoints never shorten a step: taken at the first step at or past each
+            // multiple, so that a run with them is the run without them, bit for bit.
+            if next_checkpoint.as_ref().is_some_and(|m| *sim.time() >= *m) {
+                write_checkpoint(&sim, &snapshots)?;
+                next_checkpoint = crate::driver::next_mark(sim.time(), &checkpoint_every);
+            }
+            let asked = options
+                .interrupt_after_steps
+                .is_some_and(|n| sim.steps() - steps_at_start >= n);
+            if crate::driver::INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst) || asked {
+                let checkpoint = write_checkpoint(&sim, &snapshots)?;
+                return Err(CliError::Interrupted {
+                    time: sim.time().to_string(),
+                    steps: sim.steps(),
+                    checkpoint,
+                });
+            }
         }
-        loop_seconds += start.elapsed().as_secs_f64();
         if snapshot_every.is_some() {
-            write_snapshot(&sim, k)?;
+            write_snapshot(&sim, k, &mut snapshots, &mut snapshot_fields)?;
         }
         k += 1;
+    }
+    if checkpoint_every.is_some() {
+        write_checkpoint(&sim, &snapshots)?;
     }
     if !snapshots.is_empty() {
         let mut pvd = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n");

@@ -389,7 +389,7 @@ fn planar_options_that_do_not_apply_are_named() {
         (vec!["--particles", "1x5"], "--particles"),
         (vec!["--particles", "abc"], "--particles"),
         (vec!["--volumes", "random", "--jitter", "0.1"], "--volumes"),
-        (vec!["--checkpoint-every", "1"], "--checkpoint-every"),
+        (vec!["--checkpoint-every", "0"], "--checkpoint-every"),
         (vec!["--jitter", "0.7"], "jitter = 0.7"),
         (vec!["--cfl", "2"], "CFL"),
     ] {
@@ -532,4 +532,76 @@ fn planar_voronoi_channel_and_radial_runs() {
     let s = summary(&radial);
     let l1 = s["depth_l1"].as_f64().unwrap();
     assert!(l1 > 0.0 && l1 < 1.0, "{s}");
+}
+
+/// A planar run interrupted (as Ctrl-C would) and resumed ends bit for bit where the
+/// uninterrupted one does, snapshots continued; checkpoints do not change a bit.
+#[test]
+fn planar_resume_is_bit_for_bit() {
+    let full = scratch("planar-full");
+    let part = scratch("planar-part");
+    let common = [
+        "run",
+        "lake-at-rest-2d",
+        "--particles",
+        "12x10",
+        "--jitter",
+        "0.3",
+        "--seed",
+        "5",
+        "--weights",
+        "corrected",
+        "--integrator",
+        "ssp-rk2",
+        "--t-end",
+        "2",
+        "--snapshot-every",
+        "1",
+        "--checkpoint-every",
+        "0.5",
+    ];
+    let with_out = |dir: &std::path::Path, extra: &[&str]| {
+        let mut all: Vec<&str> = common.to_vec();
+        all.extend(["--out", dir.to_str().unwrap()]);
+        all.extend(extra);
+        wbsph(&all)
+    };
+    let (ok, _, stderr) = with_out(&full, &[]);
+    assert!(ok, "{stderr}");
+    let (ok, _, stderr) = with_out(&part, &["--interrupt-after-steps", "10"]);
+    assert!(!ok && stderr.contains("checkpoint"), "{stderr}");
+    assert!(part.join("checkpoint.json").exists());
+    // The resumed run must start from the saved state: the same checkpoint with one depth
+    // changed ends elsewhere.
+    let edited = scratch("planar-edited");
+    std::fs::create_dir_all(&edited).unwrap();
+    let mut document: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(part.join("checkpoint.json")).unwrap()).unwrap();
+    let h0: f64 = document["state"]["h"][0].as_str().unwrap().parse().unwrap();
+    document["state"]["h"][0] = serde_json::Value::String((h0 + 1e-3).to_string());
+    std::fs::write(edited.join("checkpoint.json"), document.to_string()).unwrap();
+    let (ok, _, stderr) = wbsph(&["resume", edited.to_str().unwrap(), "--quiet"]);
+    assert!(ok, "{stderr}");
+    assert!(
+        std::fs::read(edited.join("solution.csv")).unwrap()
+            != std::fs::read(full.join("solution.csv")).unwrap(),
+        "the resumed run ignored its saved state"
+    );
+    let (ok, _, stderr) = wbsph(&["resume", part.to_str().unwrap(), "--quiet"]);
+    assert!(ok, "{stderr}");
+    for file in ["solution.csv", "snapshot-00002.vtu", "snapshots.pvd"] {
+        let a = std::fs::read(full.join(file)).unwrap();
+        let b = std::fs::read(part.join(file)).unwrap();
+        assert!(a == b, "{file} differs after resume");
+    }
+    let plain = scratch("planar-plain");
+    let mut all: Vec<&str> = common[..common.len() - 2].to_vec();
+    all.extend(["--out", plain.to_str().unwrap()]);
+    let (ok, _, stderr) = wbsph(&all);
+    assert!(ok, "{stderr}");
+    assert!(
+        std::fs::read(plain.join("solution.csv")).unwrap()
+            == std::fs::read(full.join("solution.csv")).unwrap(),
+        "checkpoints changed the run"
+    );
 }

@@ -262,6 +262,84 @@ impl<T: Real, O: PlanarOperator<T>> PlanarSimulation<T, O> {
         Ok(self)
     }
 
+    /// Continues from a saved state (a checkpoint): time, steps, h and (q_x, q_y) at the real
+    /// particles, and the initial free surface H(0) the diagnostics compare with. Values are
+    /// checked as in [`new`](Self::new); the ghosts are set from them. A state saved with
+    /// every digit continues the run bit for bit.
+    pub fn restore(
+        &mut self,
+        time: T,
+        steps: u64,
+        h: Vec<T>,
+        q: [Vec<T>; 2],
+        initial_free_surface: Vec<T>,
+    ) -> Result<(), ModelError> {
+        let n = self.operator.cloud().real_len();
+        let [qx, qy] = q;
+        for (field, v) in [
+            ("h", &h),
+            ("qx", &qx),
+            ("qy", &qy),
+            ("initial free surface", &initial_free_surface),
+        ] {
+            if v.len() != n {
+                return Err(ModelError::Length {
+                    field,
+                    got: v.len(),
+                    expected: n,
+                });
+            }
+        }
+        if !(time.is_finite() && time.ge_zero()) {
+            return Err(ModelError::InvalidValue {
+                field: "time",
+                index: 0,
+                x: String::new(),
+                value: time.to_string(),
+                requirement: "must be finite and not negative",
+            });
+        }
+        let cloud = self.operator.cloud();
+        for i in 0..n {
+            let checks = [
+                (
+                    "h",
+                    &h[i],
+                    h[i].is_finite()
+                        && h[i].ge_zero()
+                        && (h[i].clone() + &self.bottom[i]).gt_zero(),
+                ),
+                ("qx", &qx[i], qx[i].is_finite()),
+                ("qy", &qy[i], qy[i].is_finite()),
+                (
+                    "initial free surface",
+                    &initial_free_surface[i],
+                    initial_free_surface[i].is_finite(),
+                ),
+            ];
+            if let Some((field, value, _)) = checks.into_iter().find(|c| !c.2) {
+                let p = &cloud.positions()[i];
+                return Err(ModelError::InvalidValue {
+                    field,
+                    index: i,
+                    x: format!("({}, {})", p.x, p.y),
+                    value: value.to_string(),
+                    requirement: "must be finite (h not negative, with H = h + z positive)",
+                });
+            }
+        }
+        for (k, real) in [h, qx, qy].into_iter().enumerate() {
+            for (i, v) in real.into_iter().enumerate() {
+                self.state[k][i] = v;
+            }
+        }
+        self.initial_free_surface = initial_free_surface;
+        self.time = time;
+        self.steps = steps;
+        self.refresh_ghosts();
+        Ok(())
+    }
+
     /// Sets every ghost's state from the real particles (mirror images, then the imposed
     /// states of inflow and outflow sides).
     fn refresh_ghosts(&mut self) {

@@ -62,6 +62,9 @@ fn options(
         out: dir.join("runs").join(name),
         cloud: None,
         volumes: PlanarVolumes::Uniform,
+        checkpoint_every: None,
+        interrupt_after_steps: None,
+        resume: None,
     }
 }
 
