@@ -77,6 +77,8 @@ impl std::error::Error for CaseError {}
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FileDoc {
+    /// 1 if given (planar files have 2 and are read by [`read_planar_file`]).
+    dimension: Option<Spanned<i64>>,
     name: Option<String>,
     precision: Option<Spanned<String>>,
     scheme: Option<Spanned<String>>,
@@ -441,6 +443,15 @@ pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
         let span = e.span();
         r.error(span, "", e.message().trim().to_owned())
     })?;
+    if let Some(d) = &doc.dimension {
+        if *d.get_ref() != 1 {
+            return Err(r.error(
+                Some(d.span()),
+                "dimension",
+                format!("dimension = {}: must be 1 or 2", d.get_ref()),
+            ));
+        }
+    }
     let mut options = Vec::new();
     for (key, value) in [
         ("precision", &doc.precision),
@@ -752,4 +763,162 @@ impl BoundarySource {
             BoundarySource::Outflow(h) => Boundary::Outflow { depth: at(h)? },
         })
     }
+}
+
+/// A planar case file: `dimension = 2`, the built-in planar case it runs (its rectangle,
+/// bottom, initial state and side conditions) and the options of the run, every number as
+/// written. The command line's options win over the file's.
+///
+/// ```toml
+/// dimension = 2
+/// case = "lake-at-rest-2d"    # lake-at-rest-2d, perturbed-lake-2d, channel-g3-2d, radial-dam-break
+/// precision = "mp113"         # optional; also: weights, kernel, smoothing_ratio, flux,
+/// t_end = 10                  # integrator, cfl
+/// [particles]                 # optional
+/// counts = [48, 48]           # a lattice of nx × ny (or file = "cloud.csv": x,y,volume)
+/// lattice = "hex"             # square or hex
+/// jitter = 0.3                # with seed
+/// seed = 7
+/// volumes = "voronoi"         # uniform or voronoi
+/// [output]                    # optional
+/// snapshot_every = 1          # VTU snapshots and a PVD series
+/// checkpoint_every = 5
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarFile {
+    /// The file.
+    pub path: PathBuf,
+    /// The built-in planar case.
+    pub case: String,
+    /// (option name as on the command line, value as written).
+    pub options: Vec<(&'static str, String)>,
+    /// The cloud file, relative to the case file's directory.
+    pub cloud: Option<PathBuf>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlanarDoc {
+    dimension: Spanned<i64>,
+    case: Spanned<String>,
+    name: Option<String>,
+    precision: Option<Spanned<String>>,
+    kernel: Option<Spanned<String>>,
+    weights: Option<Spanned<String>>,
+    smoothing_ratio: Option<Raw>,
+    flux: Option<Spanned<String>>,
+    integrator: Option<Spanned<String>>,
+    cfl: Option<Raw>,
+    t_end: Option<Raw>,
+    #[serde(default)]
+    particles: PlanarParticlesDoc,
+    #[serde(default)]
+    output: PlanarOutputDoc,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlanarParticlesDoc {
+    counts: Option<Spanned<[i64; 2]>>,
+    lattice: Option<Spanned<String>>,
+    jitter: Option<Raw>,
+    seed: Option<Spanned<i64>>,
+    volumes: Option<Spanned<String>>,
+    file: Option<Spanned<String>>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlanarOutputDoc {
+    snapshot_every: Option<Raw>,
+    checkpoint_every: Option<Raw>,
+}
+
+/// Reads `path` as a planar case file if it says `dimension = 2`; `None` for a 1D file
+/// (no `dimension`, or 1), which [`read_case_file`] reads.
+pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
+    let text = std::fs::read_to_string(path).map_err(|e| CaseError {
+        file: path.to_path_buf(),
+        place: String::new(),
+        message: format!("cannot read: {e}"),
+    })?;
+    let r = Reader { path, text: &text };
+    let value: toml::Table = toml::from_str(&text).map_err(|e| {
+        let span = e.span();
+        r.error(span, "", e.message().trim().to_owned())
+    })?;
+    match value.get("dimension") {
+        None => return Ok(None),
+        Some(d) if d.as_integer() == Some(1) => return Ok(None),
+        Some(d) if d.as_integer() == Some(2) => {}
+        Some(d) => {
+            return Err(r.error(
+                None,
+                "dimension",
+                format!("dimension = {d}: must be 1 or 2"),
+            ))
+        }
+    }
+    let doc: PlanarDoc = toml::from_str(&text).map_err(|e| {
+        let span = e.span();
+        r.error(span, "", e.message().trim().to_owned())
+    })?;
+    let _ = (&doc.dimension, &doc.name);
+    let mut options = Vec::new();
+    for (key, value) in [
+        ("precision", &doc.precision),
+        ("kernel", &doc.kernel),
+        ("weights", &doc.weights),
+        ("flux", &doc.flux),
+        ("integrator", &doc.integrator),
+        ("lattice", &doc.particles.lattice),
+        ("volumes", &doc.particles.volumes),
+    ] {
+        if let Some(v) = value {
+            options.push((key, v.get_ref().clone()));
+        }
+    }
+    for (key, value) in [
+        ("smoothing-ratio", &doc.smoothing_ratio),
+        ("cfl", &doc.cfl),
+        ("t-end", &doc.t_end),
+        ("jitter", &doc.particles.jitter),
+        ("snapshot-every", &doc.output.snapshot_every),
+        ("checkpoint-every", &doc.output.checkpoint_every),
+    ] {
+        if let Some(v) = value {
+            options.push((key, r.decimal(v, &key.replace('-', "_"))?.text));
+        }
+    }
+    if let Some(seed) = &doc.particles.seed {
+        if *seed.get_ref() < 0 {
+            return Err(r.error(
+                Some(seed.span()),
+                "seed",
+                format!("seed = {}: must not be negative", seed.get_ref()),
+            ));
+        }
+        options.push(("seed", seed.get_ref().to_string()));
+    }
+    if let Some(counts) = &doc.particles.counts {
+        let [nx, ny] = *counts.get_ref();
+        if nx < 2 || ny < 2 {
+            return Err(r.error(
+                Some(counts.span()),
+                "counts",
+                format!("counts = [{nx}, {ny}]: at least 2 particles along each axis"),
+            ));
+        }
+        options.push(("particles", format!("{nx}x{ny}")));
+    }
+    let cloud = doc.particles.file.as_ref().map(|f| {
+        let base = path.parent().unwrap_or(Path::new("."));
+        base.join(f.get_ref())
+    });
+    Ok(Some(PlanarFile {
+        path: path.to_path_buf(),
+        case: doc.case.get_ref().clone(),
+        options,
+        cloud,
+    }))
 }

@@ -57,7 +57,7 @@ struct BenchArgs {
     rounds: usize,
 }
 
-#[derive(clap::Args)]
+#[derive(clap::Args, Clone)]
 struct RunArgs {
     /// A built-in case (lake-at-rest: Figure 1; g1, g2, g3: Goutal–Maurel, Table 1;
     /// dam-break; with dry land, for hr, hr2 and sph-hr: ritter, stoker, thacker, lake-emerged;
@@ -399,7 +399,7 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
 }
 
 fn check_command(args: RunArgs) -> Result<(), error::CliError> {
-    if let Some(case) = wbsph::swe::PlanarCase::parse(&args.case) {
+    if let Some((case, args)) = planar_case(&args)? {
         let report = wbsph_cli::planar::check_planar(&planar_options(case, &args)?)?;
         println!("{}: ok ({report})", args.case);
         return Ok(());
@@ -504,6 +504,96 @@ fn planar_options(
     })
 }
 
+/// The planar case named by `args.case`, built in or a case file with `dimension = 2`, and the
+/// arguments with the file's options filled in where the command line has none.
+fn planar_case(
+    args: &RunArgs,
+) -> Result<Option<(wbsph::swe::PlanarCase, RunArgs)>, error::CliError> {
+    if let Some(case) = wbsph::swe::PlanarCase::parse(&args.case) {
+        return Ok(Some((case, args.clone())));
+    }
+    let path = PathBuf::from(&args.case);
+    if !(args.case.ends_with(".toml") && path.exists()) {
+        return Ok(None);
+    }
+    let Some(file) =
+        case_file::read_planar_file(&path).map_err(|e| error::CliError::Case(e.to_string()))?
+    else {
+        return Ok(None);
+    };
+    let in_file =
+        |message: String| error::CliError::Case(format!("{}: {message}", file.path.display()));
+    let case = wbsph::swe::PlanarCase::parse(&file.case).ok_or_else(|| {
+        in_file(format!(
+            "case = `{}`: not a built-in planar case (lake-at-rest-2d, perturbed-lake-2d, channel-g3-2d, radial-dam-break)",
+            file.case
+        ))
+    })?;
+    fn parse<V: std::str::FromStr>(
+        key: &str,
+        text: &str,
+        in_file: impl Fn(String) -> error::CliError,
+    ) -> Result<V, error::CliError>
+    where
+        V::Err: std::fmt::Display,
+    {
+        text.parse::<V>()
+            .map_err(|e| in_file(format!("{key} = `{text}`: {e}")))
+    }
+    let mut merged = args.clone();
+    for (key, value) in &file.options {
+        let value = value.clone();
+        match *key {
+            "precision" if merged.precision.is_none() => {
+                merged.precision = Some(parse(key, &value, in_file)?)
+            }
+            "kernel" if merged.kernel.is_none() => {
+                merged.kernel = Some(parse(key, &value, in_file)?)
+            }
+            "weights" if merged.weights.is_none() => {
+                merged.weights = Some(parse(key, &value, in_file)?)
+            }
+            "flux" if merged.flux.is_none() => merged.flux = Some(parse(key, &value, in_file)?),
+            "integrator" if merged.integrator.is_none() => {
+                merged.integrator = Some(parse(key, &value, in_file)?)
+            }
+            "lattice" if merged.lattice.is_none() => {
+                merged.lattice = Some(parse(key, &value, in_file)?)
+            }
+            "seed" if merged.seed.is_none() => merged.seed = Some(parse(key, &value, in_file)?),
+            "volumes" => {
+                merged.volumes.get_or_insert(value);
+            }
+            "smoothing-ratio" => {
+                merged.smoothing_ratio.get_or_insert(value);
+            }
+            "cfl" => {
+                merged.cfl.get_or_insert(value);
+            }
+            "t-end" => {
+                merged.t_end.get_or_insert(value);
+            }
+            "jitter" => {
+                merged.jitter.get_or_insert(value);
+            }
+            "snapshot-every" => {
+                merged.snapshot_every.get_or_insert(value);
+            }
+            "checkpoint-every" => {
+                merged.checkpoint_every.get_or_insert(value);
+            }
+            "particles" => {
+                merged.particles.get_or_insert(value);
+            }
+            _ => {}
+        }
+    }
+    if merged.cloud.is_none() {
+        merged.cloud = file.cloud.clone();
+    }
+    Ok(Some((case, merged)))
+}
+
 fn planar_run(options: &wbsph_cli::planar::PlanarOptions) -> Result<(), error::CliError> {
     let outcome = wbsph_cli::planar::simulate_planar(options)?;
     wbsph_cli::planar::write_planar_outcome(&outcome, &options.out)?;
@@ -518,7 +608,7 @@ fn planar_run(options: &wbsph_cli::planar::PlanarOptions) -> Result<(), error::C
 }
 
 fn run_command(args: RunArgs) -> Result<(), error::CliError> {
-    if let Some(case) = wbsph::swe::PlanarCase::parse(&args.case) {
+    if let Some((case, args)) = planar_case(&args)? {
         return planar_run(&planar_options(case, &args)?);
     }
     if let Some(cloud) = &args.cloud {

@@ -752,9 +752,10 @@ fn line_case_errors<T: Real, O: PlanarOperator<T>>(
     ])
 }
 
-/// Cells of the 1D radial reference on [0, 3 m] (Δr = 0.375 mm, 1/53 of the 200 × 200
-/// cloud's spacing).
-pub const RADIAL_REFERENCE_CELLS: usize = 8000;
+/// Cells of the 1D radial reference on [0, 3 m] (Δr = 0.75 mm, 1/27 of the 200 × 200
+/// cloud's spacing; its L1 distance to an 8000-cell solution is 2e-3 m³ where the planar
+/// errors are 0.28 … 0.64 m³: `wbsph_swe::radial`'s tests).
+pub const RADIAL_REFERENCE_CELLS: usize = 4000;
 
 /// The radial dam break's reference in f64 at `time`: RADIAL_REFERENCE_CELLS cells, HLL,
 /// CFL ½ (an f64 reference for every precision: the error norms are reported in f64).

@@ -443,3 +443,69 @@ fn dry_case_file_refused_by_the_paper_scheme() {
         "{err}"
     );
 }
+
+/// data/cases/lake-at-rest-2d.toml is the built-in planar case with the same options, bit
+/// for bit; planar files with an unknown key, an unknown case or a bad value are errors
+/// naming the file and the key.
+#[test]
+fn planar_case_files_reproduce_the_built_in_case() {
+    let file = cases_dir().join("lake-at-rest-2d.toml");
+    let from_file = scratch("planar-file");
+    let built_in = scratch("planar-built-in");
+    let (ok, err) = wbsph(&[
+        "run",
+        file.to_str().unwrap(),
+        "--t-end",
+        "0.5",
+        "--out",
+        from_file.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let (ok, err) = wbsph(&[
+        "run",
+        "lake-at-rest-2d",
+        "--particles",
+        "48x48",
+        "--jitter",
+        "0.3",
+        "--seed",
+        "7",
+        "--weights",
+        "corrected",
+        "--t-end",
+        "0.5",
+        "--out",
+        built_in.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let a = std::fs::read(from_file.join("solution.csv")).unwrap();
+    let b = std::fs::read(built_in.join("solution.csv")).unwrap();
+    assert!(a == b, "the case file differs from the built-in case");
+    let dir = scratch("planar-bad");
+    std::fs::create_dir_all(&dir).unwrap();
+    for (text, needle) in [
+        (
+            "dimension = 2\ncase = \"lake-at-rest-2d\"\ncolour = 1\n",
+            "colour",
+        ),
+        ("dimension = 2\ncase = \"pond\"\n", "case = `pond`"),
+        (
+            "dimension = 2\ncase = \"lake-at-rest-2d\"\n[particles]\ncounts = [1, 5]\n",
+            "counts = [1, 5]",
+        ),
+        (
+            "dimension = 2\ncase = \"lake-at-rest-2d\"\nweights = \"heavy\"\n",
+            "weights = `heavy`",
+        ),
+        (
+            "dimension = 3\ncase = \"lake-at-rest-2d\"\n",
+            "dimension = 3",
+        ),
+    ] {
+        let path = dir.join("bad.toml");
+        std::fs::write(&path, text).unwrap();
+        let (ok, err) = wbsph(&["check", path.to_str().unwrap()]);
+        assert!(!ok && err.contains(needle), "{text}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}

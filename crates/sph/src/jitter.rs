@@ -49,10 +49,10 @@ impl FromStr for VolumeKind {
 /// SplitMix64 (Steele, Lea & Flood 2014): a tiny generator whose sequence is fixed by this
 /// code, not by a dependency's version, so a seed names the same particle set forever.
 #[derive(Debug, Clone)]
-struct SplitMix64(u64);
+pub(crate) struct SplitMix64(pub(crate) u64);
 
 impl SplitMix64 {
-    fn next(&mut self) -> u64 {
+    pub(crate) fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -61,7 +61,7 @@ impl SplitMix64 {
     }
 
     /// Uniform in [−1, 1) as k/2⁵² − 1 with k < 2⁵³: exact in any type of ≥ 53 bits.
-    fn symmetric<T: Real>(&mut self) -> T {
+    pub(crate) fn symmetric<T: Real>(&mut self) -> T {
         let k = (self.next() >> 11) as i64;
         T::from_ratio(k - (1 << 52), 1 << 52)
     }

@@ -283,7 +283,7 @@ mod tests {
     /// The plane's L1 distance Σ 2π r Δr |h_N(r) − h_8000(r)| (m³, as the planar errors are
     /// measured) on [0, 2√2] at t = 0.2 s falls by a factor ≥ 1.4 per doubling of N
     /// (measured factors 2.2 … 2.6, orders 1.1 … 1.4), and is below 3e-3 at 4000 cells
-    /// (measured 2.0e-3): the 8000-cell reference the CLI uses is far finer than the planar
+    /// (measured 2.0e-3): a 4000-cell reference, the CLI's, is far finer than the planar
     /// clouds' errors (0.28 m³ at 200 × 200).
     #[test]
     fn radial_reference_converges() {

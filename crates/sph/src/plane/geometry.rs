@@ -1,6 +1,7 @@
 //! Particle clouds in the plane: the rectangle they fill, its boundaries, lattices and
 //! seeded jitter.
 
+use crate::jitter::SplitMix64;
 use nalgebra::Vector2;
 use thiserror::Error;
 use wbsph_real::Real;
@@ -206,26 +207,6 @@ pub enum GeometryError {
 pub struct PlanarParticles<T: Real> {
     positions: Vec<Vector2<T>>,
     volumes: Vec<T>,
-}
-
-/// SplitMix64 (Steele, Lea & Flood 2014): a tiny seeded generator, so that a seed gives the
-/// same cloud on every platform and at every precision.
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [−1, 1) as k/2⁵² − 1, k < 2⁵³: exact in any type of ≥ 53 bits.
-    fn symmetric<T: Real>(&mut self) -> T {
-        let k = (self.next() >> 11) as i64;
-        T::from_ratio(k - (1 << 52), 1 << 52)
-    }
 }
 
 impl<T: Real> PlanarParticles<T> {

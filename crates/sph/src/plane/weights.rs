@@ -136,7 +136,9 @@ pub fn check_surrounded<T: Real>(
 /// (i, ghost of k) and its mirror partner (k, ghost of i) get the same weight. λ solves
 /// S(λ) = 0, the gradient of the convex dual Σ c(λ); Newton's method needs the SPD system
 /// −J δ = S with −J = Σ_pairs c n nᵀ (2 × 2 blocks, a weighted graph Laplacian), solved by
-/// conjugate gradients preconditioned by its 2 × 2 diagonal blocks, in `T`, so the solve
+/// conjugate gradients preconditioned block-Jacobi (per particle, Σ c n nᵀ over its pairs:
+/// the 2 × 2 diagonal block of −J without the −c n (F n)ᵀ term of a pair with its own mirror
+/// ghost, which keeps it SPD and cheap), in `T`, so the solve
 /// converges at any precision. The constant shift of λ (its null space on a periodic
 /// rectangle) is harmless: CG stays in the range. Steps are damped until the residual
 /// decreases. A solution exists iff every particle is surrounded by its neighbours
@@ -243,7 +245,8 @@ pub fn correct_planar_weights<T: Real>(
                 }
             }
         };
-        // Block-Jacobi preconditioner: the inverse of each 2 × 2 diagonal block of A.
+        // Block-Jacobi preconditioner: the inverse of each particle's Σ c n nᵀ (its diagonal
+        // block of A, less the own-ghost coupling −c n (F n)ᵀ; still SPD).
         let mut blocks = vec![[T::zero(), T::zero(), T::zero()]; n];
         for (k, p) in pairs.iter().enumerate() {
             let e = ends[k];
