@@ -1,16 +1,17 @@
 //! Criterion benchmarks of the planar pair loop (#15): one evaluation of planar sph-hu on
 //! LeVeque's perturbed lake (a square lattice, cubic spline, ℓ = 1.3 Δx, HLL), per particle,
-//! in f64 and at 113 bits, and on 1 and 2 threads. Run: `cargo bench --bench plane`.
+//! in f64 and at 113 bits, and on 1 and 2 threads; and planar sph (the paper's source per
+//! axis) against sph-hu on the same cloud. Run: `cargo bench --bench plane`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 use wbsph::prelude::*;
-use wbsph::sph::plane::{PlanarOperator, PlanarSphHu};
+use wbsph::sph::plane::{PlanarHybridSph, PlanarOperator, PlanarSource};
 use wbsph::sph::WeightKind;
 use wbsph::swe::{PlanarCase, PlanarSpec};
 
 struct Setup<T: Real> {
-    op: PlanarSphHu<T, HllDavis>,
+    op: PlanarHybridSph<T, HllDavis>,
     h: Vec<T>,
     q: Vec<T>,
     z: Vec<T>,
@@ -71,7 +72,24 @@ fn threads(c: &mut Criterion) {
     group.finish();
 }
 
+/// The two topography sources on one cloud: what the paper's per-axis X̄ costs.
+fn sources(c: &mut Criterion) {
+    let s = setup::<f64>(71);
+    let particles = s.op.cloud().real_len();
+    let mut group = c.benchmark_group("planar_evaluate/source");
+    group.throughput(Throughput::Elements(particles as u64));
+    for source in [PlanarSource::Pairwise, PlanarSource::PaperPerAxis] {
+        let op = s.op.clone().with_source(source);
+        let mut ws = op.workspace();
+        group.bench_function(format!("N={particles}, {source}"), |b| {
+            b.iter(|| op.evaluate(black_box(&s.h), &s.q, &s.q, &s.z, &mut ws))
+        });
+    }
+    group.finish();
+}
+
 fn benches(c: &mut Criterion) {
+    sources(c);
     evaluation::<f64>(c, "f64", 71);
     evaluation::<wbsph::real::Quad>(c, "quad", 22);
     threads(c);

@@ -83,12 +83,17 @@ fn lake_at_rest_2d_corrected_weights_quad() {
 /// The cloud of a 32 × 32 square lattice on [−8, 8]² (spacing ½, every position exact) and
 /// its copy rotated by 90° about the origin, (x, y) ↦ (−y, x), listed in the same order;
 /// a moving state over an asymmetric bottom, and its rotation. Both run 40 SSP-RK2 steps:
-/// the rotated run's h is the same bits and its q is the rotated q, bit for bit.
-fn quarter_turn_run(boundaries: [wbsph::sph::plane::AxisBoundary; 2], flux: FluxKind) {
+/// the rotated run's h is the same bits and its q is the rotated q, bit for bit. For `sph`
+/// (one X̄ per axis) the quarter turn swaps the axes exactly.
+fn quarter_turn_run(
+    boundaries: [wbsph::sph::plane::AxisBoundary; 2],
+    flux: FluxKind,
+    source: wbsph::sph::plane::PlanarSource,
+) {
     use nalgebra::Vector2;
     use wbsph::kernels::PlanarKernel;
     use wbsph::sph::plane::{
-        build_planar_pairs, PlanarCloud, PlanarParticles, PlanarSphHu, Rectangle,
+        build_planar_pairs, PlanarCloud, PlanarHybridSph, PlanarParticles, Rectangle,
     };
     let domain = Rectangle::new([-8.0, -8.0], [8.0, 8.0], boundaries).unwrap();
     let lattice = PlanarParticles::lattice(&domain, 32, 32, Lattice::Square, &0.0, 1).unwrap();
@@ -115,7 +120,9 @@ fn quarter_turn_run(boundaries: [wbsph::sph::plane::AxisBoundary; 2], flux: Flux
     let run = |particles: &PlanarParticles<f64>, q: [Vec<f64>; 2]| {
         let cloud = PlanarCloud::new(particles, &domain, &kernel.reach(&ell)).unwrap();
         let pairs = build_planar_pairs(&cloud, &kernel, &ell).unwrap();
-        let op = PlanarSphHu::with_pairs(cloud, pairs, flux, 9.81).unwrap();
+        let op = PlanarHybridSph::with_pairs(cloud, pairs, flux, 9.81)
+            .unwrap()
+            .with_source(source);
         let mut sim =
             PlanarSimulation::new(op, z.clone(), h.clone(), Some(q), 0.5, Integrator::SspRk2)
                 .unwrap();
@@ -158,16 +165,30 @@ fn quarter_turn_run(boundaries: [wbsph::sph::plane::AxisBoundary; 2], flux: Flux
 
 #[test]
 fn quarter_turn_gives_the_rotated_bits() {
-    use wbsph::sph::plane::AxisBoundary;
+    use wbsph::sph::plane::{AxisBoundary, PlanarSource};
     for flux in [
         FluxKind::Hll,
         FluxKind::Rusanov,
         FluxKind::HllEinfeldt,
         FluxKind::Roe,
     ] {
-        quarter_turn_run([AxisBoundary::Walls; 2], flux);
+        quarter_turn_run([AxisBoundary::Walls; 2], flux, PlanarSource::Pairwise);
     }
-    quarter_turn_run([AxisBoundary::Periodic; 2], FluxKind::Hll);
+    quarter_turn_run(
+        [AxisBoundary::Periodic; 2],
+        FluxKind::Hll,
+        PlanarSource::Pairwise,
+    );
+    quarter_turn_run(
+        [AxisBoundary::Walls; 2],
+        FluxKind::Hll,
+        PlanarSource::PaperPerAxis,
+    );
+    quarter_turn_run(
+        [AxisBoundary::Periodic; 2],
+        FluxKind::Roe,
+        PlanarSource::PaperPerAxis,
+    );
 }
 
 /// 1D G3 with sph-hu (HLL, cubic spline, ℓ = Δx: nearest neighbours only) on `n` particles.
@@ -182,17 +203,32 @@ fn g3_line(n: usize) -> ShallowWater<f64, wbsph::sph::SphHu<f64, HllDavis>> {
     .unwrap()
 }
 
-/// `channel-g3-2d` on an n × 2 lattice (Δy = Δx = 25/n, ℓ = 0.7 Δx), starting from the 1D
-/// state (h, q) copied into every row.
+/// 1D G3 with the paper's scheme, otherwise as [`g3_line`].
+fn g3_line_paper(n: usize) -> ShallowWater<f64, wbsph::sph::HybridSph<f64, HllDavis>> {
+    let spec = PaperCase::G3.spec::<f64>(n);
+    let bottom = spec
+        .bottom_at_particles(&PaperCase::G3.topography())
+        .unwrap();
+    spec.build_pairwise(bottom, &CubicSpline, |c, p, g| {
+        Ok(wbsph::sph::HybridSph::with_pairs(c, p, HllDavis, g)?)
+    })
+    .unwrap()
+}
+
+/// `channel-g3-2d` on an n × 2 lattice (Δy = Δx = 25/n, ℓ = 0.7 Δx) with `source`, starting
+/// from the 1D state (h, q) copied into every row.
 fn g3_channel(
     n: usize,
     h: &[f64],
     q: &[f64],
-) -> PlanarSimulation<f64, wbsph::sph::plane::PlanarSphHu<f64, HllDavis>> {
+    source: wbsph::sph::plane::PlanarSource,
+) -> PlanarSimulation<f64, wbsph::sph::plane::PlanarHybridSph<f64, HllDavis>> {
     let case = PlanarCase::ChannelG3;
-    let model = PlanarSpec::lattice((n, 2), 0.7, WeightKind::Kernel)
-        .build(case, CubicSpline, HllDavis)
-        .unwrap();
+    let spec = PlanarSpec {
+        source,
+        ..PlanarSpec::lattice((n, 2), 0.7, WeightKind::Kernel)
+    };
+    let model = spec.build(case, CubicSpline, HllDavis).unwrap();
     let rows = |v: &[f64]| [v, v].concat();
     let (axis, lower, upper) = case.side_conditions().unwrap();
     PlanarSimulation::new(
@@ -215,12 +251,15 @@ fn g3_channel(
 /// from the 1D ones by one common factor κ. So the planar rates are κ times the 1D rates:
 /// checked on a moving state (a bump on the surface, varying discharge, inflow and outflow
 /// ghosts) to 16 ε of the largest term g H²/(2Δx) (κ rounds differently per term); the
-/// across rates are exactly 0.
-#[test]
-fn channel_rates_are_the_1d_rates_times_one_factor() {
-    let n = 100;
-    let line = g3_line(n);
+/// across rates are exactly 0. For sph-hu against 1D sph-hu, and for `sph` against the
+/// paper's 1D scheme: across the channel (9)'s y denominator and Σ (Z_ij − Z_i) n^y are
+/// exactly 0, and along it X̄^x is the 1D X̄ (κ cancels in its quotient).
+fn channel_rates_match<O: wbsph::sph::SpatialOperator<f64>>(
+    line: &ShallowWater<f64, O>,
+    source: wbsph::sph::plane::PlanarSource,
+) {
     let x = line.particles().positions().to_vec();
+    let n = x.len();
     let bottom = line.bottom().to_vec();
     let h: Vec<f64> = x
         .iter()
@@ -228,8 +267,8 @@ fn channel_rates_are_the_1d_rates_times_one_factor() {
         .map(|(x, z)| 2.0 + 0.2 * (-(x - 7.0) * (x - 7.0)).exp() - z)
         .collect();
     let q: Vec<f64> = x.iter().map(|x| 4.0 + 0.3 * (0.4 * x).sin()).collect();
-    let (dh1, dq1) = rates(&line, &h, &q);
-    let mut channel = g3_channel(n, &h, &q);
+    let (dh1, dq1) = rates(line, &h, &q);
+    let mut channel = g3_channel(n, &h, &q, source);
     let [dh2, dqx2, dqy2] = channel.rates();
     let top = (0..n)
         .max_by(|&a, &b| dq1[a].abs().total_cmp(&dq1[b].abs()))
@@ -243,17 +282,24 @@ fn channel_rates_are_the_1d_rates_times_one_factor() {
             worst = worst
                 .max((dh2[k] - kappa * dh1[i]).abs())
                 .max((dqx2[k] - kappa * dq1[i]).abs());
-            assert_eq!(dqy2[k], 0.0, "across rate at particle {k}");
+            assert_eq!(dqy2[k], 0.0, "{source}: across rate at particle {k}");
         }
     }
     eprintln!(
-        "κ = {kappa}, worst {:.2} ε × κ g H²/(2Δx)",
+        "{source}: κ = {kappa}, worst {:.2} ε × κ g H²/(2Δx)",
         worst / (kappa * scale * f64::EPSILON)
     );
     assert!(
         worst <= 16.0 * f64::EPSILON * kappa * scale,
-        "planar rates differ from κ × 1D by {worst:e} (κ = {kappa})"
+        "{source}: planar rates differ from κ × 1D by {worst:e} (κ = {kappa})"
     );
+}
+
+#[test]
+fn channel_rates_are_the_1d_rates_times_one_factor() {
+    use wbsph::sph::plane::PlanarSource;
+    channel_rates_match(&g3_line(100), PlanarSource::Pairwise);
+    channel_rates_match(&g3_line_paper(100), PlanarSource::PaperPerAxis);
 }
 
 /// So both runs tend to the same discrete steady state: 100 (× 2) particles from rest to
@@ -268,7 +314,8 @@ fn channel_g3_2d_reaches_the_1d_steady_state() {
     let h: Vec<f64> = line.bottom().iter().map(|z| level - z).collect();
     let mut one = Simulation::new(line, h.clone(), None, 0.5, Integrator::Euler).unwrap();
     one.run_until(&600.0, |_| Ok(())).unwrap();
-    let mut two = g3_channel(n, &h, &vec![0.0; n]);
+    let source = wbsph::sph::plane::PlanarSource::Pairwise;
+    let mut two = g3_channel(n, &h, &vec![0.0; n], source);
     two.run_until(&600.0, |_| Ok(())).unwrap();
     let [qx, qy] = two.discharge();
     let (mut dh, mut dq): (f64, f64) = (0.0, 0.0);

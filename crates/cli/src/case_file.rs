@@ -772,8 +772,8 @@ impl BoundarySource {
 /// ```toml
 /// dimension = 2
 /// case = "lake-at-rest-2d"    # lake-at-rest-2d, perturbed-lake-2d, channel-g3-2d, radial-dam-break
-/// precision = "mp113"         # optional; also: weights, kernel, smoothing_ratio, flux,
-/// t_end = 10                  # integrator, cfl
+/// precision = "mp113"         # optional; also: scheme (sph-hu or sph), weights, kernel,
+/// t_end = 10                  # smoothing_ratio, flux, integrator, cfl
 /// [particles]                 # optional
 /// counts = [48, 48]           # a lattice of nx × ny (or file = "cloud.csv": x,y,volume)
 /// lattice = "hex"             # square or hex
@@ -803,6 +803,7 @@ struct PlanarDoc {
     case: Spanned<String>,
     name: Option<String>,
     precision: Option<Spanned<String>>,
+    scheme: Option<Spanned<String>>,
     kernel: Option<Spanned<String>>,
     weights: Option<Spanned<String>>,
     smoothing_ratio: Option<Raw>,
@@ -867,6 +868,7 @@ pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
     let mut options = Vec::new();
     for (key, value) in [
         ("precision", &doc.precision),
+        ("scheme", &doc.scheme),
         ("kernel", &doc.kernel),
         ("weights", &doc.weights),
         ("flux", &doc.flux),

@@ -418,15 +418,17 @@ fn planar_options(
     let not_planar = |option: &'static str, value: String, reason: &str| {
         Err(error::CliError::option(option, &value, reason))
     };
-    if let Some(scheme) = args.scheme {
-        if scheme != scheme::Scheme::SphHu {
+    let source = match args.scheme {
+        None | Some(scheme::Scheme::SphHu) => wbsph::sph::plane::PlanarSource::Pairwise,
+        Some(scheme::Scheme::Sph) => wbsph::sph::plane::PlanarSource::PaperPerAxis,
+        Some(other) => {
             return not_planar(
                 "scheme",
-                scheme.to_string(),
-                "planar cases run sph-hu (the division-free pairwise source) only, so far",
-            );
+                other.to_string(),
+                "planar cases run sph-hu (the division-free pairwise source, the default) or sph (the paper's (8)–(9) with one X̄ per axis)",
+            )
         }
-    }
+    };
     let volumes = match &args.volumes {
         Some(text) => text
             .parse::<wbsph::sph::plane::PlanarVolumes>()
@@ -476,6 +478,7 @@ fn planar_options(
     Ok(wbsph_cli::planar::PlanarOptions {
         case,
         precision: args.precision.unwrap_or(precision::Precision::F64),
+        source,
         counts: match &args.particles {
             Some(text) => wbsph_cli::planar::parse_counts(text)?,
             None => case.default_counts(),
@@ -554,6 +557,9 @@ fn planar_case(
                 merged.weights = Some(parse(key, &value, in_file)?)
             }
             "flux" if merged.flux.is_none() => merged.flux = Some(parse(key, &value, in_file)?),
+            "scheme" if merged.scheme.is_none() => {
+                merged.scheme = Some(parse(key, &value, in_file)?)
+            }
             "integrator" if merged.integrator.is_none() => {
                 merged.integrator = Some(parse(key, &value, in_file)?)
             }
@@ -597,10 +603,11 @@ fn planar_case(
 fn planar_run(options: &wbsph_cli::planar::PlanarOptions) -> Result<(), error::CliError> {
     let outcome = wbsph_cli::planar::simulate_planar(options)?;
     wbsph_cli::planar::write_planar_outcome(&outcome, &options.out)?;
+    wbsph_cli::planar::draw_end_maps(&outcome, options.case, &options.out)?;
     let s = &outcome.summary;
     println!(
-        "{} sph-hu {} ({} bits), {} particles ({}, {} weights), {} pairs: {} steps to t = {} in {:.2} s ({:.2} s in the steps, {} thread(s)); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, relative mass change {:.2e}, steady residual {:.2e}; wrote {}",
-        s.case, s.precision, s.precision_bits, s.particles, s.cloud, s.weights, s.pairs,
+        "{} {} {} ({} bits), {} particles ({}, {} weights), {} pairs: {} steps to t = {} in {:.2} s ({:.2} s in the steps, {} thread(s)); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, relative mass change {:.2e}, steady residual {:.2e}; wrote {}",
+        s.case, s.scheme, s.precision, s.precision_bits, s.particles, s.cloud, s.weights, s.pairs,
         s.steps, s.t_end, s.wall_seconds, s.loop_seconds, s.threads, s.max_abs_u, s.max_abs_free_surface_deviation,
         s.relative_mass_change, s.steady_residual, options.out.display()
     );

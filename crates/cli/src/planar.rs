@@ -10,7 +10,9 @@ use std::time::Instant;
 use wbsph::kernels::KernelKind;
 use wbsph::real::Real;
 use wbsph::riemann::{FluxKind, HllDavis, NumericalFlux};
-use wbsph::sph::plane::{Lattice, PlanarCorrection, PlanarOperator, PlanarSphHu, PlanarVolumes};
+use wbsph::sph::plane::{
+    Lattice, PlanarCorrection, PlanarHybridSph, PlanarOperator, PlanarSource, PlanarVolumes,
+};
 use wbsph::sph::WeightKind;
 use wbsph::swe::plane::PlanarSimulation;
 use wbsph::swe::{Integrator, PlanarCase, PlanarSpec};
@@ -25,6 +27,8 @@ pub struct PlanarOptions {
     pub case: PlanarCase,
     /// Float type.
     pub precision: Precision,
+    /// The scheme: sph-hu (the pairwise source) or sph (the paper's, per axis).
+    pub source: PlanarSource,
     /// Particles along x and y.
     pub counts: (usize, usize),
     /// Square or hexagonal lattice.
@@ -74,6 +78,9 @@ pub struct PlanarRecord {
     pub case: String,
     /// Precision name.
     pub precision: String,
+    /// Scheme name (checkpoints from before `sph` in the plane have none: sph-hu).
+    #[serde(default = "sph_hu")]
+    pub scheme: String,
     /// [nx, ny].
     pub counts: [usize; 2],
     /// Lattice name.
@@ -108,6 +115,11 @@ pub struct PlanarRecord {
     pub volumes: String,
 }
 
+/// The scheme of a checkpoint that names none.
+fn sph_hu() -> String {
+    PlanarSource::Pairwise.scheme_name().to_owned()
+}
+
 /// A planar run's state at a checkpoint, every digit at the run's precision.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlanarSaved {
@@ -138,6 +150,7 @@ impl PlanarOptions {
             dimension: 2,
             case: self.case.name().to_owned(),
             precision: self.precision.to_string(),
+            scheme: self.source.scheme_name().to_owned(),
             counts: [self.counts.0, self.counts.1],
             lattice: self.lattice.name().to_owned(),
             jitter: self.jitter.clone(),
@@ -176,6 +189,7 @@ impl PlanarOptions {
         Ok(Self {
             case,
             precision: parse("precision", &record.precision)?,
+            source: parse("scheme", &record.scheme)?,
             counts: (record.counts[0], record.counts[1]),
             lattice: parse("lattice", &record.lattice)?,
             jitter: record.jitter.clone(),
@@ -548,7 +562,7 @@ fn simulate_in<T: Real, F: NumericalFlux>(
     let checkpoint_every: Option<T> =
         crate::driver::parse_interval("checkpoint-every", &options.checkpoint_every)?;
     let mut next_checkpoint = crate::driver::next_mark(sim.time(), &checkpoint_every);
-    let write_checkpoint = |sim: &PlanarSimulation<T, PlanarSphHu<T, F>>,
+    let write_checkpoint = |sim: &PlanarSimulation<T, PlanarHybridSph<T, F>>,
                             snapshots: &[(f64, String)]|
      -> Result<PathBuf, CliError> {
         let text = |v: &[T]| v.iter().map(|x| x.to_string()).collect();
@@ -653,7 +667,7 @@ fn simulate_in<T: Real, F: NumericalFlux>(
     let summary = PlanarSummary {
         case: case.name().to_owned(),
         dimension: 2,
-        scheme: "sph-hu".to_owned(),
+        scheme: options.source.scheme_name().to_owned(),
         precision: options.precision.to_string(),
         precision_bits: T::precision(),
         particles: cloud.real_len(),
@@ -811,7 +825,7 @@ fn given_cloud<T: Real>(
 /// A planar run set up: the simulation at t = 0, the spec it was built from, its pair count
 /// and the weight correction's report.
 struct Started<T: Real, F: NumericalFlux> {
-    sim: PlanarSimulation<T, PlanarSphHu<T, F>>,
+    sim: PlanarSimulation<T, PlanarHybridSph<T, F>>,
     spec: PlanarSpec<T>,
     pairs: usize,
     correction: Option<PlanarCorrection<T>>,
@@ -829,6 +843,7 @@ fn start<T: Real, F: NumericalFlux>(
         seed: options.seed,
         given: given_cloud::<T>(options)?,
         volumes: options.volumes,
+        source: options.source,
         ..PlanarSpec::lattice(
             options.counts,
             decimal("smoothing-ratio", &options.smoothing_ratio)?,
@@ -891,6 +906,32 @@ pub fn simulate_planar(options: &PlanarOptions) -> Result<PlanarOutcome, CliErro
             wbsph::riemann::with_flux!(options.flux, f => simulate_in::<T, _>(options, f))
         })
     })
+}
+
+/// Maps of H − H(0) (diverging scale) and |u| at the end, one square per particle, into
+/// `out/map_free_surface.png` and `out/map_speed.png` (each whole or not at all): what a
+/// planar `wbsph run` draws beside its solution.
+pub fn draw_end_maps(
+    outcome: &PlanarOutcome,
+    case: PlanarCase,
+    out: &Path,
+) -> Result<(), CliError> {
+    use crate::reproduce::map::{draw_maps, MapPanel};
+    let domain = case.domain::<f64>();
+    let extent = (domain.lower, domain.upper);
+    let spacing = (domain.area() / outcome.fields.len().max(1) as f64).sqrt();
+    let t = outcome.summary.t_end;
+    for (stem, title, k, diverging) in [
+        ("map_free_surface", "H − H(0)", 2, true),
+        ("map_speed", "|u|", 3, false),
+    ] {
+        let panel = MapPanel {
+            title: format!("{title} at t = {t} s"),
+            points: outcome.fields.iter().map(|f| [f[0], f[1], f[k]]).collect(),
+        };
+        draw_maps(&out.join(stem), &[panel], extent, spacing, diverging)?;
+    }
+    Ok(())
 }
 
 /// Writes solution.csv and summary.json into `out`, each whole or not at all.

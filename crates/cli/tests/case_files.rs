@@ -501,6 +501,14 @@ fn planar_case_files_reproduce_the_built_in_case() {
             "dimension = 3\ncase = \"lake-at-rest-2d\"\n",
             "dimension = 3",
         ),
+        (
+            "dimension = 2\ncase = \"lake-at-rest-2d\"\nscheme = \"hr\"\n",
+            "planar cases run sph-hu",
+        ),
+        (
+            "dimension = 2\ncase = \"lake-at-rest-2d\"\nscheme = \"sph-x\"\n",
+            "scheme = `sph-x`",
+        ),
     ] {
         let path = dir.join("bad.toml");
         std::fs::write(&path, text).unwrap();
@@ -508,4 +516,19 @@ fn planar_case_files_reproduce_the_built_in_case() {
         assert!(!ok && err.contains(needle), "{text}: {err}");
         assert!(!err.contains("panicked"), "{err}");
     }
+    // The file's scheme is the run's.
+    let path = dir.join("sph.toml");
+    let text = "dimension = 2\ncase = \"lake-at-rest-2d\"\nscheme = \"sph\"\nt_end = 0.2\n[particles]\ncounts = [8, 8]\n";
+    std::fs::write(&path, text).unwrap();
+    let out = scratch("planar-sph-file");
+    let (ok, err) = wbsph(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["scheme"], "sph");
 }

@@ -380,12 +380,43 @@ fn planar_run_writes_solution_summary_and_snapshots() {
     assert_eq!(pvd.matches("<DataSet").count(), 3, "{pvd}");
     let vtu = std::fs::read_to_string(dir.join("snapshot-00002.vtu")).unwrap();
     assert!(vtu.contains("NumberOfPoints=\"80\""), "{vtu}");
+    for map in ["map_free_surface.png", "map_speed.png"] {
+        let bytes = std::fs::read(dir.join(map)).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG") && bytes.len() > 1000, "{map}");
+    }
+}
+
+/// `--scheme sph` in the plane: the paper's source per axis keeps the lake at rest on a
+/// lattice (max|u| ≤ 1e-13, the f64 bound) and says so in summary.json.
+#[test]
+fn planar_sph_scheme_runs() {
+    let dir = scratch("planar-sph");
+    let (ok, _, stderr) = wbsph(&[
+        "run",
+        "lake-at-rest-2d",
+        "--scheme",
+        "sph",
+        "--particles",
+        "16x16",
+        "--t-end",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let s = summary(&dir);
+    assert_eq!(s["scheme"], "sph");
+    let u = s["max_abs_u"].as_f64().unwrap();
+    assert!(u <= 1e-13, "max|u| = {u}");
 }
 
 #[test]
 fn planar_options_that_do_not_apply_are_named() {
     for (args, expected) in [
-        (vec!["--scheme", "sph"], "--scheme"),
+        (
+            vec!["--scheme", "hr"],
+            "sph-hu (the division-free pairwise source, the default) or sph",
+        ),
         (vec!["--particles", "1x5"], "--particles"),
         (vec!["--particles", "abc"], "--particles"),
         (vec!["--volumes", "random", "--jitter", "0.1"], "--volumes"),
@@ -543,6 +574,8 @@ fn planar_resume_is_bit_for_bit() {
     let common = [
         "run",
         "lake-at-rest-2d",
+        "--scheme",
+        "sph",
         "--particles",
         "12x10",
         "--jitter",
@@ -577,6 +610,10 @@ fn planar_resume_is_bit_for_bit() {
     std::fs::create_dir_all(&edited).unwrap();
     let mut document: serde_json::Value =
         serde_json::from_slice(&std::fs::read(part.join("checkpoint.json")).unwrap()).unwrap();
+    assert_eq!(
+        document["run"]["scheme"], "sph",
+        "the checkpoint keeps the scheme"
+    );
     let h0: f64 = document["state"]["h"][0].as_str().unwrap().parse().unwrap();
     document["state"]["h"][0] = serde_json::Value::String((h0 + 1e-3).to_string());
     std::fs::write(edited.join("checkpoint.json"), document.to_string()).unwrap();

@@ -77,11 +77,15 @@
 //! [`plane`] has the scheme on particle clouds in a rectangle (`shared/paper/TWO-D.md`):
 //! pairs carry a scalar weight c_ij = ω_i ω_j |∂W₂/∂r| and a unit vector n_ij, the flux is
 //! any 1D flux by rotation ([`wbsph_riemann::flux_rotated`]), and
-//! [`plane::PlanarSphHu`] is sph-hu in the plane: the lake at rest is exact where the
-//! **vector** row sums Σ_j c_ij n_ij vanish, which holds on a square lattice with mirror
-//! ghosts or periodic sides, and on any cloud with [`plane::correct_planar_weights`]. The
-//! paper's (8)–(9) is not carried to the plane: a scalar X̄_i cannot cancel the two
-//! components of its residual (TWO-D.md), and a per-axis X̄ would tie the scheme to the axes.
+//! [`plane::PlanarHybridSph`] is the operator in the plane, with two sources
+//! ([`plane::PlanarSource`]):
+//! - `sph-hu`: the lake at rest is exact where the **vector** row sums Σ_j c_ij n_ij vanish,
+//!   which holds on a square lattice with mirror ghosts or periodic sides, and on any cloud
+//!   with [`plane::correct_planar_weights`];
+//! - `sph`: the paper's (8)–(9) with one X̄ per axis. A scalar X̄_i cannot cancel the two
+//!   components of its residual (TWO-D.md); one per axis does, wherever (9)'s two
+//!   denominators are not zero, but ties the scheme to the axes (invariant under quarter
+//!   turns only).
 
 #![warn(missing_docs)]
 // `!(x > y)` is deliberate throughout: unlike `x <= y` it is true when x is NaN.

@@ -110,7 +110,7 @@ impl<T: Real, O: PlanarOperator<T>> PlanarSimulation<T, O> {
                 return Err(invalid("h", i, &h[i], "must be finite and not negative"));
             }
             if !(h[i].clone() + &bottom[i]).gt_zero() {
-                let reason = "must make H = h + z positive: the planar sph-hu divides by H (dry particles are not supported in 2D yet)";
+                let reason = "must make H = h + z positive: the planar schemes (sph-hu, sph) divide by H (dry particles are not supported in 2D yet)";
                 return Err(invalid("h", i, &h[i], reason));
             }
             for (field, v) in [("qx", &qx[i]), ("qy", &qy[i])] {

@@ -10,8 +10,8 @@ use wbsph_real::Real;
 use wbsph_riemann::NumericalFlux;
 use wbsph_sph::plane::{
     build_planar_pairs, correct_planar_weights, voronoi_volumes, AxisBoundary, Lattice,
-    PlanarCloud, PlanarCorrection, PlanarOperator, PlanarParticles, PlanarSphHu, PlanarVolumes,
-    Rectangle,
+    PlanarCloud, PlanarCorrection, PlanarHybridSph, PlanarOperator, PlanarParticles, PlanarSource,
+    PlanarVolumes, Rectangle,
 };
 use wbsph_sph::WeightKind;
 
@@ -240,6 +240,8 @@ pub struct PlanarSpec<T: Real> {
     /// Uniform volumes (the lattice's Δx Δy, or the given cloud's own) or the Voronoi cells
     /// of the positions clipped to the rectangle ([`voronoi_volumes`]).
     pub volumes: PlanarVolumes,
+    /// The operator's topography source: sph-hu's pairwise one, or the paper's per axis.
+    pub source: PlanarSource,
 }
 
 /// A built planar model: the operator, Z at the real particles, and the weight correction's
@@ -247,7 +249,7 @@ pub struct PlanarSpec<T: Real> {
 #[derive(Debug, Clone)]
 pub struct PlanarModel<T: Real, F> {
     /// The operator.
-    pub operator: PlanarSphHu<T, F>,
+    pub operator: PlanarHybridSph<T, F>,
     /// Z at the real particles.
     pub bottom: Vec<T>,
     /// What the weight correction reported.
@@ -262,7 +264,7 @@ impl<T: Real, F: NumericalFlux> PlanarModel<T, F> {
         case: PlanarCase,
         cfl: T,
         integrator: Integrator,
-    ) -> Result<PlanarSimulation<T, PlanarSphHu<T, F>>, ModelError> {
+    ) -> Result<PlanarSimulation<T, PlanarHybridSph<T, F>>, ModelError> {
         let h = self.initial_depth(case)?;
         let sim = PlanarSimulation::new(self.operator, self.bottom, h, None, cfl, integrator)?;
         match case.side_conditions::<T>() {
@@ -300,7 +302,7 @@ impl<T: Real, F: NumericalFlux> PlanarModel<T, F> {
 
 impl<T: Real> PlanarSpec<T> {
     /// An nx × ny square lattice without jitter (seed 1), smoothing ratio `smoothing_ratio`,
-    /// `weights`, g = 9.81: change the public fields for the rest
+    /// `weights`, sph-hu, g = 9.81: change the public fields for the rest
     /// (`PlanarSpec { jitter, ..PlanarSpec::lattice(...) }`).
     pub fn lattice(counts: (usize, usize), smoothing_ratio: T, weights: WeightKind) -> Self {
         Self {
@@ -313,11 +315,12 @@ impl<T: Real> PlanarSpec<T> {
             gravity: T::from_ratio(981, 100),
             given: None,
             volumes: PlanarVolumes::Uniform,
+            source: PlanarSource::Pairwise,
         }
     }
 
     /// Builds the particles, ghosts, pairs (kernel `kernel`, ℓ = ratio · Δx) and weights of
-    /// `case`, and sph-hu with `flux`.
+    /// `case`, and the operator with `flux` and the spec's source (sph-hu or sph).
     pub fn build<K: Kernel, F: NumericalFlux>(
         &self,
         case: PlanarCase,
@@ -372,7 +375,8 @@ impl<T: Real> PlanarSpec<T> {
             .iter()
             .map(|p| case.bottom(p))
             .collect();
-        let operator = PlanarSphHu::with_pairs(cloud, pairs, flux, self.gravity.clone())?;
+        let operator = PlanarHybridSph::with_pairs(cloud, pairs, flux, self.gravity.clone())?
+            .with_source(self.source);
         Ok(PlanarModel {
             operator,
             bottom,

@@ -6,7 +6,7 @@
 mod convergence;
 mod disorder;
 mod figures;
-mod map;
+pub mod map;
 mod markdown;
 mod moving;
 mod paper;

@@ -15,7 +15,7 @@ use crate::simulate::{simulate, RunOptions};
 use std::path::Path;
 use wbsph::kernels::KernelKind;
 use wbsph::riemann::FluxKind;
-use wbsph::sph::plane::{Lattice, PlanarVolumes};
+use wbsph::sph::plane::{Lattice, PlanarSource, PlanarVolumes};
 use wbsph::sph::WeightKind;
 use wbsph::swe::{Integrator, PaperCase, PlanarCase};
 
@@ -46,6 +46,7 @@ fn options(
     PlanarOptions {
         case,
         precision,
+        source: PlanarSource::Pairwise,
         counts,
         lattice,
         jitter: jitter.to_owned(),
@@ -73,6 +74,17 @@ fn with_voronoi(mut o: PlanarOptions) -> PlanarOptions {
     o.volumes = PlanarVolumes::Voronoi;
     let name = format!(
         "{}-voronoi",
+        o.out.file_name().and_then(|n| n.to_str()).unwrap_or("run")
+    );
+    o.out.set_file_name(name);
+    o
+}
+
+/// The same run with the paper's source per axis, `sph` (its own directory).
+fn with_paper(mut o: PlanarOptions) -> PlanarOptions {
+    o.source = PlanarSource::PaperPerAxis;
+    let name = format!(
+        "{}-sph",
         o.out.file_name().and_then(|n| n.to_str()).unwrap_or("run")
     );
     o.out.set_file_name(name);
@@ -234,14 +246,47 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             None,
         ));
     }
+    // The paper's (8)–(9) per axis (`sph`): the lake on the lattice (f64 and 113 bits) and
+    // on the jittered cloud with both weights, and the channel.
+    let paper_start = jobs.len();
+    for (counts, jitter, weights, precision) in [
+        ((48, 48), "0", WeightKind::Kernel, f64_),
+        ((48, 48), "0.3", WeightKind::Kernel, f64_),
+        ((48, 48), "0.3", WeightKind::Corrected, f64_),
+        ((24, 24), "0", WeightKind::Kernel, quad),
+    ] {
+        jobs.push(with_paper(options(
+            dir,
+            lake,
+            counts,
+            Lattice::Square,
+            jitter,
+            weights,
+            precision,
+            euler,
+            None,
+        )));
+    }
+    jobs.push(with_paper(options(
+        dir,
+        channel,
+        channel.default_counts(),
+        Lattice::Square,
+        "0",
+        WeightKind::Kernel,
+        f64_,
+        euler,
+        None,
+    )));
     // The longest runs first, so that they start at once: the 113-bit 48 × 48 lake, then the
-    // finest radial dam break and the channel.
+    // finest radial dam break and the channels.
     let first: Vec<usize> = (0..jobs.len())
         .filter(|&k| {
             let o = &jobs[k];
             (o.precision == quad && o.counts == (48, 48) && o.case == lake)
                 || (o.case == radial && o.counts.0 == RADIAL_COUNTS[2])
                 || o.case == channel
+                || (o.precision == quad && o.source == PlanarSource::PaperPerAxis)
         })
         .collect();
     let order: Vec<usize> = first
@@ -258,6 +303,8 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         .into_iter()
         .map(|o| o.expect("every job ran"))
         .collect();
+    let paper_jobs = jobs.split_off(paper_start);
+    let paper_outcomes = all.split_off(paper_start);
     let radial_jobs = jobs.split_off(perturbed_end + 1);
     let radial_outcomes = all.split_off(perturbed_end + 1);
     let channel_outcome = all.pop().expect("the channel ran");
@@ -468,6 +515,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
     md.push_str(&perturbed_note());
     md.push_str(&channel_section(dir, &channel_outcome)?);
     md.push_str(&radial_section(dir, &radial_jobs, &radial_outcomes)?);
+    md.push_str(&paper_section(dir, &paper_jobs, &paper_outcomes)?);
     Ok(md)
 }
 
@@ -478,6 +526,107 @@ fn perturbed_note() -> String {
 /// Lattice sizes n × n of the radial dam break.
 const RADIAL_COUNTS: [usize; 3] = [50, 100, 200];
 
+/// max|Δh|, max|Δq_x| between a channel run and the 1D run of its rows' spacing, particle
+/// by particle, and max|q_y|.
+fn channel_differences(planar: &PlanarOutcome, line: &crate::simulate::Outcome) -> [f64; 3] {
+    let field = |row: &[String], k: usize| row[k].parse::<f64>().unwrap_or(f64::NAN);
+    let nx = planar.summary.lattice_counts[0];
+    let (mut dh, mut dq, mut across) = (0.0f64, 0.0f64, 0.0f64);
+    for (k, row) in planar.rows.iter().enumerate() {
+        let one = &line.rows[k % nx];
+        dh = dh.max((field(row, 3) - field(one, 2)).abs());
+        dq = dq.max((field(row, 6) - field(one, 4)).abs());
+        across = across.max(field(row, 7).abs());
+    }
+    [dh, dq, across]
+}
+
+/// `sph` in the plane: the paper's (8)–(9) with one X̄ per axis, on the lake at rest and in
+/// the channel against the paper's 1D scheme.
+fn paper_section(
+    dir: &Path,
+    jobs: &[PlanarOptions],
+    outcomes: &[PlanarOutcome],
+) -> Result<String, CliError> {
+    let mut md = String::from(
+        "### The paper's (8)–(9) in the plane: `sph`, one X̄ per axis
+
+",
+    );
+    md.push_str("`--scheme sph` in the plane: the paper's source (8) component by component, with the corrected (9) per axis, X̄_i^a = ½ Σ_j c_ij X_ij² n_ij^a / Σ_j c_ij (X_ij − X̃_i) n_ij^a (TWO-D.md: a scalar X̄_i cannot cancel both components of the lake-at-rest residual). X̄_i^a cancels the residual of its axis wherever that denominator is not zero, on any cloud. Where it is exactly zero (X constant on the stencil, or a particle upwind of all its pairs, which at rest some particles are) the residual is the row sum's, so the lake is kept where the vector row sums vanish: on lattices and with corrected weights. The scheme is tied to the axes: a quarter turn gives the rotated bits (`tests/plane.rs`); invariance under other rotations is not claimed, since X̄ is defined per axis. Same set-up as above.\n\n");
+    let mut rows = Vec::new();
+    let mut csv_rows = Vec::new();
+    let mut channel = None;
+    for (o, out) in jobs.iter().zip(outcomes) {
+        let s = &out.summary;
+        if o.case == PlanarCase::ChannelG3 {
+            channel = Some(out);
+            continue;
+        }
+        rows.push(vec![
+            cloud_label(o),
+            s.weights.clone(),
+            s.precision.clone(),
+            s.steps.to_string(),
+            sci(s.max_abs_u),
+            sci(s.max_abs_free_surface_deviation),
+            sci(s.relative_mass_change),
+            format!("{:.1}", s.wall_seconds),
+        ]);
+        csv_rows.push(vec![
+            o.lattice.name().to_owned(),
+            o.jitter.clone(),
+            o.counts.0.to_string(),
+            s.weights.clone(),
+            s.precision.clone(),
+            s.steps.to_string(),
+            s.max_abs_u.to_string(),
+            s.max_abs_free_surface_deviation.to_string(),
+            s.relative_mass_change.to_string(),
+            s.full_precision.max_abs_u.clone(),
+        ]);
+    }
+    md.push_str("Lake at rest over the hump and the step, t = 10 s:\n\n");
+    md.push_str(&table(
+        &[
+            "cloud",
+            "weights",
+            "precision",
+            "steps",
+            "max\\|u\\|",
+            "max\\|H − H₀\\|",
+            "mass change",
+            "s",
+        ],
+        &rows,
+    ));
+    write_atomically(
+        &dir.join("lake_at_rest_2d_sph.csv"),
+        &csv_bytes(
+            &[
+                "lattice",
+                "jitter",
+                "n",
+                "weights",
+                "precision",
+                "steps",
+                "max_abs_u",
+                "max_abs_free_surface_deviation",
+                "relative_mass_change",
+                "max_abs_u_full",
+            ],
+            &csv_rows,
+        ),
+    )?;
+    let planar = channel.expect("the sph channel ran");
+    let line = simulate(&RunOptions::paper(PaperCase::G3))?;
+    let [dh, dq, across] = channel_differences(planar, &line);
+    let (s1, s2) = (&line.summary, &planar.summary);
+    let norm = |v: Option<f64>| v.map_or("".to_owned(), sci);
+    md.push_str(&format!("\n`channel-g3-2d` with `sph` ({}×{}, ℓ = 0.7 Δx) against the paper's 1D scheme on 200 particles (Table 1's set-up), t = 600 s: discharge L2 {} (1D: {}), steady residual {} (1D: {}); particle by particle max|Δh| = {}, max|Δq_x| = {}, max|q_y| = {}. Across the channel (9)'s y denominator and Σ (Z_ij − Z_i) n^y are exactly 0, and along it X̄^x is the 1D X̄: the planar rates are κ times the 1D ones (`tests/plane.rs`, to 1.2 ε).\n\n", s2.lattice_counts[0], s2.lattice_counts[1], norm(s2.discharge_l2), norm(s1.discharge_l2), sci(s2.steady_residual), sci(s1.steady_residual), sci(dh), sci(dq), sci(across)));
+    Ok(md)
+}
+
 /// `channel-g3-2d` against the 1D G3 on sph-hu with the same spacing, kernel and flux.
 fn channel_section(dir: &Path, planar: &PlanarOutcome) -> Result<String, CliError> {
     let line = simulate(&RunOptions {
@@ -486,15 +635,7 @@ fn channel_section(dir: &Path, planar: &PlanarOutcome) -> Result<String, CliErro
     })?;
     let s2 = &planar.summary;
     let s1 = &line.summary;
-    let field = |row: &[String], k: usize| row[k].parse::<f64>().unwrap_or(f64::NAN);
-    let nx = s2.lattice_counts[0];
-    let (mut dh, mut dq, mut across) = (0.0f64, 0.0f64, 0.0f64);
-    for (k, row) in planar.rows.iter().enumerate() {
-        let one = &line.rows[k % nx];
-        dh = dh.max((field(row, 3) - field(one, 2)).abs());
-        dq = dq.max((field(row, 6) - field(one, 4)).abs());
-        across = across.max(field(row, 7).abs());
-    }
+    let [dh, dq, across] = channel_differences(planar, &line);
     let mut md = String::from("### G3 in a channel against 1D\n\n");
     md.push_str(&format!("`channel-g3-2d`: the paper's G3 (q = 4.42 m²/s in, h = 2 m out, from rest to t = 600 s) in the channel [0, 25] × [0, 0.5] with walls across, {}×{} particles (Δx = Δy = 0.125 m, the 1D spacing), ℓ = 0.7 Δx, inflow and outflow imposed per row from the row's end particle as in 1D; against the 1D sph-hu on 200 particles, ℓ = Δx, same kernel, flux, CFL and integrator. With ℓ below Δx/√2 a lattice particle reaches its four axis neighbours only, and for a state that does not vary across the channel the planar rates are the 1D rates times one factor κ (`tests/plane.rs` checks it to 1.4 ε on a moving state; κ ≈ 0.65): the two runs take different steps towards the same discrete steady state, and differ by their distance from it.\n\n", s2.lattice_counts[0], s2.lattice_counts[1]));
     let norm = |v: Option<f64>| v.map_or("".to_owned(), sci);

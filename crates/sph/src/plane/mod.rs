@@ -5,18 +5,19 @@
 //! alone runs on f64 positions.
 
 mod cloud;
+mod gather;
 mod geometry;
+mod operator;
 mod pairs;
 mod spatial;
-mod upwind_source;
 mod voronoi;
 mod weights;
 
 pub use cloud::{PlanarCloud, PlanarImage};
 pub use geometry::{AxisBoundary, GeometryError, Lattice, PlanarParticles, Rectangle};
+pub use operator::{PlanarEvaluation, PlanarHybridSph, PlanarOperatorError, PlanarSource};
 pub use pairs::{build_planar_pairs, planar_row_sums, PlanarPair};
 pub use spatial::{PlanarOperator, PlanarRates};
-pub use upwind_source::{PlanarOperatorError, PlanarSphHu, PlanarUpwindEvaluation};
 pub use voronoi::{voronoi_volumes, PlanarVolumes};
 pub use weights::{check_surrounded, correct_planar_weights, PlanarCorrection, PlanarWeightError};
 

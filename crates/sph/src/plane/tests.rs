@@ -32,7 +32,7 @@ fn rough_bottom<T: Real>(positions: &[Vector2<T>]) -> Vec<T> {
 }
 
 struct Setup<T: Real> {
-    op: PlanarSphHu<T, FluxKind>,
+    op: PlanarHybridSph<T, FluxKind>,
     z: Vec<T>,
 }
 
@@ -64,8 +64,18 @@ fn setup<T: Real>(
     let z_real = rough_bottom(particles.positions());
     let mut z = z_real.clone();
     z.extend(cloud.images().iter().map(|g| z_real[g.source].clone()));
-    let op = PlanarSphHu::with_pairs(cloud, pairs, flux, T::from_ratio(981, 100)).unwrap();
+    let op = PlanarHybridSph::with_pairs(cloud, pairs, flux, T::from_ratio(981, 100)).unwrap();
     Setup { op, z }
+}
+
+impl<T: Real> Setup<T> {
+    /// The same set-up with the topography source `source`.
+    fn with(self, source: PlanarSource) -> Self {
+        Setup {
+            op: self.op.with_source(source),
+            z: self.z,
+        }
+    }
 }
 
 /// max_i |dq_i/dt| at rest (H = 1), over the scale g H Σ_j c_ij/ω_i of the terms that cancel.
@@ -140,6 +150,99 @@ fn conservation<T: Real>(flux: FluxKind) {
     }
 }
 
+/// The paper's source per axis (`sph`). Its X̄_i^a cancels the lake-at-rest residual of each
+/// axis wherever (9)'s denominator Σ_j c_ij (X_ij − X̃_i) n_ij^a is not zero, whatever the
+/// row sums. Where it is exactly zero (X constant on the stencil: a flat bottom; or a
+/// particle upwind of all its pairs, which at rest, where the mass fluxes are round-off or
+/// ties to the left, happens) the residual is −g H² X̃_i² 2 S_i^a / ω_i, zero only where
+/// the vector row sum S_i vanishes. So the lake is kept to round-off on the lattice (rough
+/// and flat bottoms) and with corrected weights, and not on the ±30 % jittered cloud with
+/// kernel weights (relative residual ≥ 1e-2; measured 0.12 rough and 0.21 flat in f64, 0.10
+/// and 0.18 at 113 bits).
+/// Tolerances as in [`lake_at_rest`].
+fn paper_lake_at_rest<T: Real>(n: usize) {
+    let walls = [AxisBoundary::Walls; 2];
+    let paper = PlanarSource::PaperPerAxis;
+    let tol = T::epsilon() * T::from_int(64);
+    let flat = |s: Setup<T>| Setup {
+        z: vec![T::zero(); s.z.len()],
+        op: s.op,
+    };
+    for (bottom, shape) in [("rough", false), ("flat", true)] {
+        let shaped = |s: Setup<T>| if shape { flat(s) } else { s };
+        let lattice = setup::<T>(n, 0.0, (13, 10), walls, false, FluxKind::Hll).with(paper);
+        let (r, dh) = rest_residual(&shaped(lattice));
+        assert!(r <= tol && dh <= tol, "{bottom} lattice: {r}, dh {dh}");
+        let kernel = setup::<T>(n, 0.3, (13, 10), walls, false, FluxKind::Hll).with(paper);
+        let (r, _) = rest_residual(&shaped(kernel));
+        assert!(r >= T::from_ratio(1, 100), "{bottom} jittered, kernel: {r}");
+        let corrected = setup::<T>(n, 0.3, (13, 10), walls, true, FluxKind::Hll).with(paper);
+        let (r, dh) = rest_residual(&shaped(corrected));
+        assert!(
+            r <= tol && dh <= tol,
+            "{bottom} jittered, corrected: {r}, dh {dh}"
+        );
+    }
+}
+
+/// `sph` conserves mass on any cloud, and momentum on a flat periodic one even with kernel
+/// weights on a jittered cloud and Z ≡ ¼ (the X̄ part is exactly zero there and the rest
+/// is antisymmetric pair by pair); sph-hu does not (its source sums to −g Z Σ h_i S_i).
+/// Tolerance as in [`conservation`].
+fn paper_conservation<T: Real>(flux: FluxKind) {
+    let periodic = [AxisBoundary::Periodic; 2];
+    let base = setup::<T>(12, 0.3, (3, 2), periodic, false, flux);
+    let z = vec![T::from_ratio(1, 4); base.op.cloud().len()];
+    let n = base.op.cloud().real_len();
+    let wave = |i: usize, k: i64| T::from_ratio(((i as i64 * k) % 17) - 8, 40);
+    let h: Vec<T> = (0..n).map(|i| T::one() + wave(i, 5)).collect();
+    let qx: Vec<T> = (0..n).map(|i| wave(i, 3)).collect();
+    let qy: Vec<T> = (0..n).map(|i| wave(i, 11)).collect();
+    let totals = |op: &PlanarHybridSph<T, FluxKind>| {
+        let mut eval = op.workspace();
+        op.evaluate(&h, &qx, &qy, &z, &mut eval);
+        let w = &op.cloud().volumes()[..n];
+        [eval.dh(), eval.dqx(), eval.dqy()].map(|rate| {
+            let total = (0..n).fold(T::zero(), |acc, i| acc + rate[i].clone() * &w[i]);
+            let scale = (0..n).fold(T::zero(), |acc, i| acc + (rate[i].clone() * &w[i]).abs());
+            (total.abs(), scale * T::epsilon() * T::from_int(16))
+        })
+    };
+    let paper = base.op.clone().with_source(PlanarSource::PaperPerAxis);
+    for (name, (total, tol)) in ["mass", "qx", "qy"].iter().zip(totals(&paper)) {
+        assert!(total <= tol, "{flux} sph {name}: {total} > {tol}");
+    }
+    let [_, (qx_total, tol), _] = totals(&base.op);
+    assert!(
+        qx_total > tol,
+        "sph-hu would conserve too: the test shows nothing"
+    );
+}
+
+#[test]
+fn paper_lake_at_rest_f64() {
+    paper_lake_at_rest::<f64>(16);
+}
+
+#[cfg(feature = "mpfr")]
+#[test]
+fn paper_lake_at_rest_quad() {
+    paper_lake_at_rest::<wbsph_real::Quad>(10);
+}
+
+#[test]
+fn paper_conservation_f64() {
+    for flux in FluxKind::ALL {
+        paper_conservation::<f64>(flux);
+    }
+}
+
+#[cfg(feature = "mpfr")]
+#[test]
+fn paper_conservation_quad() {
+    paper_conservation::<wbsph_real::Quad>(FluxKind::Hll);
+}
+
 #[test]
 fn lake_at_rest_f64() {
     lake_at_rest::<f64>(16);
@@ -191,7 +294,8 @@ fn corrected_weights_converge_at_113_bits() {
     assert!(c.initial_residual > Quad::from_ratio(1, 100), "{c:?}");
 }
 
-/// 1 and 2 threads give the same bits (the pair terms are gathered in a fixed order).
+/// 1 and 2 threads give the same bits (the pair terms are gathered in a fixed order), for
+/// both sources.
 #[test]
 fn threads_give_the_same_bits() {
     let s = setup::<f64>(
@@ -209,22 +313,25 @@ fn threads_give_the_same_bits() {
         .collect();
     let qx: Vec<f64> = (0..n).map(|i| 0.1 * ((i % 5) as f64 - 2.0)).collect();
     let qy: Vec<f64> = (0..n).map(|i| 0.1 * ((i % 3) as f64 - 1.0)).collect();
-    let run = |threads: usize| {
+    let run = |threads: usize, source: PlanarSource| {
+        let op = s.op.clone().with_source(source);
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
         pool.install(|| {
-            let mut eval = s.op.workspace();
-            s.op.evaluate(&h, &qx, &qy, &s.z, &mut eval);
+            let mut eval = op.workspace();
+            op.evaluate(&h, &qx, &qy, &s.z, &mut eval);
             (eval.dh().to_vec(), eval.dqx().to_vec(), eval.dqy().to_vec())
         })
     };
-    let (one, two) = (run(1), run(2));
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-    assert_eq!(bits(&one.0), bits(&two.0));
-    assert_eq!(bits(&one.1), bits(&two.1));
-    assert_eq!(bits(&one.2), bits(&two.2));
+    for source in [PlanarSource::Pairwise, PlanarSource::PaperPerAxis] {
+        let (one, two) = (run(1, source), run(2, source));
+        assert_eq!(bits(&one.0), bits(&two.0), "{source}");
+        assert_eq!(bits(&one.1), bits(&two.1), "{source}");
+        assert_eq!(bits(&one.2), bits(&two.2), "{source}");
+    }
 }
 
 /// A particle whose neighbours all lie on one side cannot be balanced: the error names it.
