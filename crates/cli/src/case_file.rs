@@ -295,6 +295,47 @@ impl Reader<'_> {
         }
     }
 
+    /// The document, or the TOML error at its line.
+    fn parse<D: serde::de::DeserializeOwned>(&self) -> Result<D, CaseError> {
+        toml::from_str(self.text).map_err(|e| {
+            let span = e.span();
+            self.error(span, "", e.message().trim().to_owned())
+        })
+    }
+
+    /// The run options a file gives, as (command-line name, text): the named strings as
+    /// written, the named numbers as their decimal text (checked to be numbers), and
+    /// `[particles] seed` (checked not negative).
+    fn options(
+        &self,
+        strings: &[(&'static str, &Option<Spanned<String>>)],
+        decimals: &[(&'static str, &Option<Raw>)],
+        seed: &Option<Spanned<i64>>,
+    ) -> Result<Vec<(&'static str, String)>, CaseError> {
+        let mut options = Vec::new();
+        for (key, value) in strings {
+            if let Some(v) = value {
+                options.push((*key, v.get_ref().clone()));
+            }
+        }
+        for (key, value) in decimals {
+            if let Some(v) = value {
+                options.push((*key, self.decimal(v, &key.replace('-', "_"))?.text));
+            }
+        }
+        if let Some(seed) = seed {
+            if *seed.get_ref() < 0 {
+                return Err(self.error(
+                    Some(seed.span()),
+                    "particles.seed",
+                    format!("seed = {}: must not be negative", seed.get_ref()),
+                ));
+            }
+            options.push(("seed", seed.get_ref().to_string()));
+        }
+        Ok(options)
+    }
+
     /// The decimal text of a number (or of a string holding one).
     fn decimal(&self, raw: &Raw, key: &str) -> Result<Decimal, CaseError> {
         let span = raw.span();
@@ -431,18 +472,20 @@ pub fn read_table(path: &Path, columns: &[&str]) -> Result<Table, CaseError> {
     })
 }
 
-/// Reads and validates a case file.
-pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
-    let text = std::fs::read_to_string(path).map_err(|e| CaseError {
+/// The text of a case file, or an error naming it.
+fn read_text(path: &Path) -> Result<String, CaseError> {
+    std::fs::read_to_string(path).map_err(|e| CaseError {
         file: path.to_path_buf(),
         place: String::new(),
         message: format!("cannot read: {e}"),
-    })?;
+    })
+}
+
+/// Reads and validates a case file.
+pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
+    let text = read_text(path)?;
     let r = Reader { path, text: &text };
-    let doc: FileDoc = toml::from_str(&text).map_err(|e| {
-        let span = e.span();
-        r.error(span, "", e.message().trim().to_owned())
-    })?;
+    let doc: FileDoc = r.parse()?;
     if let Some(d) = &doc.dimension {
         if *d.get_ref() != 1 {
             return Err(r.error(
@@ -452,40 +495,24 @@ pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
             ));
         }
     }
-    let mut options = Vec::new();
-    for (key, value) in [
-        ("precision", &doc.precision),
-        ("scheme", &doc.scheme),
-        ("kernel", &doc.kernel),
-        ("weights", &doc.weights),
-        ("volumes", &doc.particles.volumes),
-        ("flux", &doc.flux),
-        ("integrator", &doc.integrator),
-    ] {
-        if let Some(v) = value {
-            options.push((key, v.get_ref().clone()));
-        }
-    }
-    for (key, value) in [
-        ("smoothing-ratio", &doc.smoothing_ratio),
-        ("cfl", &doc.cfl),
-        ("t-end", &doc.t_end),
-        ("jitter", &doc.particles.jitter),
-    ] {
-        if let Some(v) = value {
-            options.push((key, r.decimal(v, &key.replace('-', "_"))?.text));
-        }
-    }
-    if let Some(seed) = &doc.particles.seed {
-        if *seed.get_ref() < 0 {
-            return Err(r.error(
-                Some(seed.span()),
-                "particles.seed",
-                "must not be negative".to_owned(),
-            ));
-        }
-        options.push(("seed", seed.get_ref().to_string()));
-    }
+    let options = r.options(
+        &[
+            ("precision", &doc.precision),
+            ("scheme", &doc.scheme),
+            ("kernel", &doc.kernel),
+            ("weights", &doc.weights),
+            ("volumes", &doc.particles.volumes),
+            ("flux", &doc.flux),
+            ("integrator", &doc.integrator),
+        ],
+        &[
+            ("smoothing-ratio", &doc.smoothing_ratio),
+            ("cfl", &doc.cfl),
+            ("t-end", &doc.t_end),
+            ("jitter", &doc.particles.jitter),
+        ],
+        &doc.particles.seed,
+    )?;
     let gravity = match &doc.gravity {
         Some(g) => r.decimal(g, "gravity")?,
         None => Decimal {
@@ -799,9 +826,13 @@ pub struct PlanarFile {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PlanarDoc {
-    dimension: Spanned<i64>,
+    /// Checked on the table before this document is read (2); named so the key is accepted.
+    #[serde(rename = "dimension")]
+    _dimension: Spanned<i64>,
     case: Spanned<String>,
-    name: Option<String>,
+    /// A label for the reader of the file; the run does not use it.
+    #[serde(rename = "name")]
+    _name: Option<String>,
     precision: Option<Spanned<String>>,
     scheme: Option<Spanned<String>>,
     kernel: Option<Spanned<String>>,
@@ -838,16 +869,9 @@ struct PlanarOutputDoc {
 /// Reads `path` as a planar case file if it says `dimension = 2`; `None` for a 1D file
 /// (no `dimension`, or 1), which [`read_case_file`] reads.
 pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
-    let text = std::fs::read_to_string(path).map_err(|e| CaseError {
-        file: path.to_path_buf(),
-        place: String::new(),
-        message: format!("cannot read: {e}"),
-    })?;
+    let text = read_text(path)?;
     let r = Reader { path, text: &text };
-    let value: toml::Table = toml::from_str(&text).map_err(|e| {
-        let span = e.span();
-        r.error(span, "", e.message().trim().to_owned())
-    })?;
+    let value: toml::Table = r.parse()?;
     match value.get("dimension") {
         None => return Ok(None),
         Some(d) if d.as_integer() == Some(1) => return Ok(None),
@@ -860,48 +884,28 @@ pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
             ))
         }
     }
-    let doc: PlanarDoc = toml::from_str(&text).map_err(|e| {
-        let span = e.span();
-        r.error(span, "", e.message().trim().to_owned())
-    })?;
-    let _ = (&doc.dimension, &doc.name);
-    let mut options = Vec::new();
-    for (key, value) in [
-        ("precision", &doc.precision),
-        ("scheme", &doc.scheme),
-        ("kernel", &doc.kernel),
-        ("weights", &doc.weights),
-        ("flux", &doc.flux),
-        ("integrator", &doc.integrator),
-        ("lattice", &doc.particles.lattice),
-        ("volumes", &doc.particles.volumes),
-    ] {
-        if let Some(v) = value {
-            options.push((key, v.get_ref().clone()));
-        }
-    }
-    for (key, value) in [
-        ("smoothing-ratio", &doc.smoothing_ratio),
-        ("cfl", &doc.cfl),
-        ("t-end", &doc.t_end),
-        ("jitter", &doc.particles.jitter),
-        ("snapshot-every", &doc.output.snapshot_every),
-        ("checkpoint-every", &doc.output.checkpoint_every),
-    ] {
-        if let Some(v) = value {
-            options.push((key, r.decimal(v, &key.replace('-', "_"))?.text));
-        }
-    }
-    if let Some(seed) = &doc.particles.seed {
-        if *seed.get_ref() < 0 {
-            return Err(r.error(
-                Some(seed.span()),
-                "seed",
-                format!("seed = {}: must not be negative", seed.get_ref()),
-            ));
-        }
-        options.push(("seed", seed.get_ref().to_string()));
-    }
+    let doc: PlanarDoc = r.parse()?;
+    let mut options = r.options(
+        &[
+            ("precision", &doc.precision),
+            ("scheme", &doc.scheme),
+            ("kernel", &doc.kernel),
+            ("weights", &doc.weights),
+            ("flux", &doc.flux),
+            ("integrator", &doc.integrator),
+            ("lattice", &doc.particles.lattice),
+            ("volumes", &doc.particles.volumes),
+        ],
+        &[
+            ("smoothing-ratio", &doc.smoothing_ratio),
+            ("cfl", &doc.cfl),
+            ("t-end", &doc.t_end),
+            ("jitter", &doc.particles.jitter),
+            ("snapshot-every", &doc.output.snapshot_every),
+            ("checkpoint-every", &doc.output.checkpoint_every),
+        ],
+        &doc.particles.seed,
+    )?;
     if let Some(counts) = &doc.particles.counts {
         let [nx, ny] = *counts.get_ref();
         if nx < 2 || ny < 2 {

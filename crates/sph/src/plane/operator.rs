@@ -117,8 +117,8 @@ impl core::str::FromStr for PlanarSource {
 ///     of all its pairs, which at rest (mass fluxes of round-off, or ties to the left) some
 ///     particles are: so on a disordered cloud with kernel weights the lake is not kept
 ///     (measured: relative residual 0.1–0.2 at ±30 % jitter), with corrected weights it is.
-///     Where a denominator is nearly zero, X̄_i^a is large: balanced at rest, but unstable
-///     in motion on disordered clouds, as in 1D (NOTES.md §6).
+///     Where a denominator is nearly zero, X̄_i^a is large: balanced at rest, but in 1D
+///     that made the scheme unstable in motion on jittered particles (NOTES.md §6).
 /// - **mass** Σ_i ω_i h_i is conserved: each pair term is computed once and added to one
 ///   particle and subtracted from the other (a pair with a wall ghost has no partner: the
 ///   flux through a wall is zero at rest and mirror symmetric in motion).
