@@ -216,6 +216,12 @@ pub trait Real:
         *self <= Self::zero()
     }
 
+    /// Whether a clone costs what a copy does (a primitive float). Generic hot loops may then
+    /// take by-value forms, which the compiler keeps in registers and vectorizes, over the
+    /// by-reference forms written so that MPFR values are not cloned; both must give the
+    /// same bits. `false` unless a type says otherwise.
+    const CLONE_IS_CHEAP: bool = false;
+
     /// `value`, to be read: copied into `slot` and `slot` returned, or `value` itself where
     /// a copy costs. Either way the same value; for code that picks one of several values
     /// at run time. A primitive float is copied (a reference picked at run time would

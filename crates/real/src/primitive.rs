@@ -5,6 +5,8 @@ use crate::{ParseRealError, Real};
 macro_rules! impl_real_for_primitive {
     ($t:ty, $bits:expr) => {
         impl Real for $t {
+            const CLONE_IS_CHEAP: bool = true;
+
             fn precision() -> u32 {
                 $bits
             }

@@ -50,7 +50,9 @@ pub use inplace::{
 };
 pub use kind::{FluxKind, UnknownFlux};
 pub use roe::{flux_roe, Roe};
-pub use rotated::{flux_rotated, physical_flux_planar, PlanarFlux, PlanarState};
+pub use rotated::{
+    flux_rotated, flux_rotated_into, physical_flux_planar, PlanarFlux, PlanarState, RotatedScratch,
+};
 pub use rusanov::{flux_rusanov, Rusanov};
 
 use core::fmt::Debug;

@@ -19,7 +19,7 @@
 //! the fluxes that are mirror symmetric bit for bit in 1D (all but Godunov, whose star depth
 //! is an iterate), F(U_R, U_L; −n) = −F(U_L, U_R; n) bit for bit.
 
-use crate::{NumericalFlux, State};
+use crate::{Flux, FluxScratch, NumericalFlux, State};
 use nalgebra::Vector2;
 use wbsph_real::Real;
 
@@ -127,4 +127,113 @@ pub fn flux_rotated<T: Real, F: NumericalFlux>(
         momentum,
         max_speed: f.max_speed,
     }
+}
+
+/// The temporaries of [`flux_rotated_into`]: the two normal 1D states, the tangential
+/// velocities, the 1D flux and its scratch. Made once (for MPFR types: with the precision of
+/// the thread that makes it) and reused for every pair.
+#[derive(Debug, Clone)]
+pub struct RotatedScratch<T: Real> {
+    left: State<T>,
+    right: State<T>,
+    tangential: [T; 2],
+    shear: T,
+    product: T,
+    normal_flux: Flux<T>,
+    flux: FluxScratch<T>,
+}
+
+impl<T: Real> RotatedScratch<T> {
+    /// Fresh temporaries.
+    pub fn new() -> Self {
+        let state = || State::from_depth_velocity(T::zero(), T::zero());
+        Self {
+            left: state(),
+            right: state(),
+            tangential: [T::zero(), T::zero()],
+            shear: T::zero(),
+            product: T::zero(),
+            normal_flux: Flux::zero(),
+            flux: FluxScratch::new(),
+        }
+    }
+}
+
+impl<T: Real> Default for RotatedScratch<T> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<T: Real> PlanarFlux<T> {
+    /// All zero: storage for [`flux_rotated_into`].
+    pub fn zero() -> Self {
+        Self {
+            mass: T::zero(),
+            momentum: Vector2::new(T::zero(), T::zero()),
+            max_speed: T::zero(),
+        }
+    }
+}
+
+/// [`PlanarState::split`] in place: the normal state into `normal_state`, u·t into
+/// `tangential` (`product` a temporary). The same operations, so the same bits.
+fn split_into<T: Real>(
+    state: &PlanarState<T>,
+    normal: &Vector2<T>,
+    (normal_state, tangential, product): (&mut State<T>, &mut T, &mut T),
+) {
+    normal_state.h.clone_from(&state.h);
+    for (out, v) in [
+        (&mut normal_state.u, &state.velocity),
+        (&mut normal_state.q, &state.discharge),
+    ] {
+        out.assign_mul(&v.x, &normal.x);
+        product.assign_mul(&v.y, &normal.y);
+        *out += &*product;
+    }
+    tangential.assign_mul(&state.velocity.y, &normal.x);
+    product.assign_mul(&state.velocity.x, &normal.y);
+    *tangential -= &*product;
+}
+
+/// [`flux_rotated`] written into `out` with reused temporaries: the same bits, and for MPFR
+/// types no allocation where the 1D flux computes in place
+/// ([`NumericalFlux::flux_into`]: HLL (Davis) and Rusanov).
+pub fn flux_rotated_into<T: Real, F: NumericalFlux>(
+    flux: &F,
+    (left, right): (&PlanarState<T>, &PlanarState<T>),
+    normal: &Vector2<T>,
+    g: &T,
+    scratch: &mut RotatedScratch<T>,
+    out: &mut PlanarFlux<T>,
+) {
+    let RotatedScratch {
+        left: l,
+        right: r,
+        tangential: [tangential_l, tangential_r],
+        shear,
+        product,
+        normal_flux: f,
+        flux: flux_scratch,
+    } = scratch;
+    split_into(left, normal, (l, tangential_l, product));
+    split_into(right, normal, (r, tangential_r, product));
+    flux.flux_into(l, r, g, flux_scratch, f);
+    let tangential = if f.mass.ge_zero() {
+        &*tangential_l
+    } else {
+        &*tangential_r
+    };
+    shear.assign_mul(&f.mass, tangential);
+    // F_q = f_m n + (f_h u_t) t with t = (−n_y, n_x), each component a difference or sum of
+    // two rounded products as in `flux_rotated`.
+    out.momentum.x.assign_mul(&f.momentum, &normal.x);
+    product.assign_mul(shear, &normal.y);
+    out.momentum.x -= &*product;
+    out.momentum.y.assign_mul(&f.momentum, &normal.y);
+    product.assign_mul(shear, &normal.x);
+    out.momentum.y += &*product;
+    out.mass.clone_from(&f.mass);
+    out.max_speed.clone_from(&f.max_speed);
 }

@@ -126,6 +126,22 @@ fn reduces_to_1d<T: Real>(l: (f64, f64, f64), r: (f64, f64, f64)) {
     }
 }
 
+/// The in-place form gives the bits of the allocating one, for every flux, with one scratch
+/// and one output reused across calls (so stale values would show).
+fn in_place_is_the_same<T: Real>(l: (f64, f64, f64), r: (f64, f64, f64), angle: f64) {
+    let (sl, sr) = (planar::<T>(l.0, l.1, l.2), planar::<T>(r.0, r.1, r.2));
+    let (n, g) = (normal::<T>(angle), g::<T>());
+    let mut scratch = RotatedScratch::new();
+    let mut out = PlanarFlux::zero();
+    for kind in FluxKind::ALL {
+        for (a, b) in [(&sl, &sr), (&sr, &sl)] {
+            let f = flux_rotated(&kind, a, b, &n, &g);
+            flux_rotated_into(&kind, (a, b), &n, &g, &mut scratch, &mut out);
+            assert!(out == f, "{kind}: {out:?} vs {f:?}");
+        }
+    }
+}
+
 trait NormSquared<T> {
     fn norm_squared_real(&self) -> T;
 }
@@ -169,6 +185,12 @@ macro_rules! rotated_flux_tests {
             fn antisymmetric() {
                 runner(128).run(&(state(), state(), TURN), |(l, r, a)| {
                     run(|| { antisymmetry::<T>(l, r, a); Ok(()) })
+                }).unwrap();
+            }
+            #[test]
+            fn in_place_form_is_bit_for_bit() {
+                runner(128).run(&(state(), state(), TURN), |(l, r, a)| {
+                    run(|| { in_place_is_the_same::<T>(l, r, a); Ok(()) })
                 }).unwrap();
             }
             #[test]

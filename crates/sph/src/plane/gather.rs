@@ -137,8 +137,189 @@ pub(crate) fn gather_sums<T: Real, const N: usize>(
     total
 }
 
+/// One side's term of one component, as [`gather_into`] adds it: the value and whether the
+/// particle adds its negative (`None`: nothing to add).
+pub(crate) type Term<'a, T> = Option<(&'a T, bool)>;
+
+/// The temporaries of [`gather_into`]: each group's two half sums.
+#[derive(Debug, Clone)]
+pub(crate) struct GatherScratch<T, const N: usize> {
+    even: [T; N],
+    odd: [T; N],
+}
+
+impl<T: Real, const N: usize> GatherScratch<T, N> {
+    pub(crate) fn new() -> Self {
+        Self {
+            even: core::array::from_fn(|_| T::zero()),
+            odd: core::array::from_fn(|_| T::zero()),
+        }
+    }
+}
+
+/// (±a) + (±b) into `out`, without cloning: the sum of the signed values, but for the sign
+/// of an exact zero (−(a + b) for (−a) + (−b)), which cannot reach a total: totals start at
+/// +0, and in round-to-nearest x + (±0) = x for x ≠ 0 and +0 + (±0) = +0.
+fn add_signed<T: Real>(out: &mut T, (a, negate_a): (&T, bool), (b, negate_b): (&T, bool)) {
+    match (negate_a, negate_b) {
+        (false, false) => out.assign_add(a, b),
+        (false, true) => out.assign_sub(a, b),
+        (true, false) => out.assign_sub(b, a),
+        (true, true) => {
+            out.assign_add(a, b);
+            out.negate();
+        }
+    }
+}
+
+/// One half of a group for one component into `out`, from its (at most two) sides' terms;
+/// whether it has a term.
+fn half_into<T: Real>(sides: [Term<'_, T>; 2], out: &mut T) -> bool {
+    match sides {
+        [Some(a), Some(b)] => add_signed(out, a, b),
+        [Some((a, negate)), None] | [None, Some((a, negate))] => {
+            out.clone_from(a);
+            if negate {
+                out.negate();
+            }
+        }
+        [None, None] => return false,
+    }
+    true
+}
+
+/// [`gather_sums`] into `totals` by reference, with `scratch` for the group sums: for MPFR
+/// types no value is cloned or allocated. `term(side)` gives the side's N terms; a term
+/// `None` adds nothing. The bits are those of [`gather_sums`] with value(side)[c] = ±term,
+/// or +0 for `None` (the same additions; signs of zero aside, which no total can see, see
+/// [`add_signed`]).
+pub(crate) fn gather_into<'a, T: Real + 'a, const N: usize>(
+    plan: &[GatherGroup],
+    term: impl Fn(Side) -> [Term<'a, T>; N],
+    scratch: &mut GatherScratch<T, N>,
+    totals: &mut [T; N],
+) {
+    let zero = T::zero();
+    for t in totals.iter_mut() {
+        t.clone_from(&zero);
+    }
+    let terms = |half: &[Option<Side>; 2]| half.map(|side| side.map(&term));
+    let at = |half: &[Option<[Term<'a, T>; N]>; 2], c: usize| half.map(|t| t.and_then(|t| t[c]));
+    for g in plan {
+        let (even_terms, odd_terms) = (terms(&g.even), terms(&g.odd));
+        let slots = totals
+            .iter_mut()
+            .zip(&mut scratch.even)
+            .zip(&mut scratch.odd);
+        for (c, ((total, even), odd)) in slots.enumerate() {
+            let has_even = half_into(at(&even_terms, c), even);
+            let has_odd = half_into(at(&odd_terms, c), odd);
+            match (has_even, has_odd) {
+                (true, true) => {
+                    *even += &*odd;
+                    *total += &*even;
+                }
+                (true, false) => *total += &*even,
+                (false, true) => *total += &*odd,
+                (false, false) => {}
+            }
+        }
+    }
+}
+
+/// The N sums of a particle's terms into `totals`: by value ([`gather_sums`]) where a clone
+/// is cheap (f64: the compiler keeps the terms in registers), by reference
+/// ([`gather_into`]) otherwise (MPFR: nothing cloned). The same bits either way.
+pub(crate) fn gather_terms<'a, T: Real + 'a, const N: usize>(
+    plan: &[GatherGroup],
+    term: impl Fn(Side) -> [Term<'a, T>; N],
+    scratch: &mut GatherScratch<T, N>,
+    totals: &mut [T; N],
+) {
+    if T::CLONE_IS_CHEAP {
+        let value = |side| {
+            term(side).map(|t| match t {
+                Some((v, false)) => v.clone(),
+                Some((v, true)) => -v.clone(),
+                None => T::zero(),
+            })
+        };
+        *totals = gather_sums(plan, value);
+    } else {
+        gather_into(plan, term, scratch, totals);
+    }
+}
+
 /// The one sum of [`gather_sums`].
 pub(crate) fn gather_sum<T: Real>(plan: &[GatherGroup], value: impl Fn(Side) -> T) -> T {
     let [sum] = gather_sums(plan, |side| [value(side)]);
     sum
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// gather_into equals gather_sums bit for bit on signed terms, zeros of both signs and
+    /// opposite pairs included, on groups of every shape.
+    #[test]
+    fn by_reference_is_the_cloning_sum() {
+        // Consecutive pairs k, k + 1 read values 3 places apart: 1.5 and −1.5 meet.
+        let values = [
+            1.5,
+            0.0,
+            -0.0,
+            -1.5,
+            1e-17,
+            3.0,
+            -2.25,
+            1.0 / 3.0,
+            7e5,
+            -7e5,
+        ];
+        let sides = |k: u32| -> [Option<Side>; 2] {
+            match k % 6 {
+                0 => [Some((k, true)), Some((k + 1, false))],
+                1 => [Some((k, false)), None],
+                2 => [None, None],
+                3 => [Some((k, false)), Some((k + 1, false))],
+                4 => [Some((k, true)), Some((k + 1, true))],
+                _ => [Some((k, false)), Some((k + 1, true))],
+            }
+        };
+        let plan: Vec<GatherGroup> = (0..60)
+            .map(|k| GatherGroup {
+                even: sides(k),
+                odd: sides(k / 3 + 1),
+            })
+            .collect();
+        // A missing term (k a multiple of 7, component 2) counts as +0.
+        let value = |(k, left): Side, c: usize| {
+            if k % 7 == 0 && c == 2 {
+                0.0
+            } else {
+                values[(k as usize * 3 + c * 7) % values.len()] * if left { 1.0 } else { -1.0 }
+            }
+        };
+        let mut scratch = GatherScratch::<f64, 3>::new();
+        let stored: Vec<[f64; 3]> = (0..64u32)
+            .map(|k| core::array::from_fn(|c| values[(k as usize * 3 + c * 7) % values.len()]))
+            .collect();
+        let mut totals = [0.0; 3];
+        gather_into(
+            &plan,
+            |(k, left)| {
+                core::array::from_fn(|c| {
+                    (k % 7 != 0 || c != 2).then(|| (&stored[k as usize][c], !left))
+                })
+            },
+            &mut scratch,
+            &mut totals,
+        );
+        let expected: [f64; 3] =
+            gather_sums(&plan, |side| core::array::from_fn(|c| value(side, c)));
+        for c in 0..3 {
+            assert_eq!(totals[c].to_bits(), expected[c].to_bits(), "component {c}");
+        }
+    }
 }

@@ -4,7 +4,9 @@
 //! one X̄ per axis.
 
 use super::cloud::PlanarCloud;
-use super::gather::{gather_plan, gather_sum, gather_sums, GatherGroup, Side};
+use super::gather::{
+    gather_plan, gather_sum, gather_terms, GatherGroup, GatherScratch, Side, Term,
+};
 use super::geometry::GeometryError;
 use super::pairs::{build_planar_pairs, PlanarPair};
 use super::spatial::{PlanarOperator, PlanarRates};
@@ -13,7 +15,7 @@ use nalgebra::Vector2;
 use rayon::prelude::*;
 use wbsph_kernels::{Kernel, PlanarKernel};
 use wbsph_real::Real;
-use wbsph_riemann::{flux_rotated, NumericalFlux, PlanarState};
+use wbsph_riemann::{flux_rotated_into, NumericalFlux, PlanarFlux, PlanarState, RotatedScratch};
 
 /// Pairs from which an evaluation runs on rayon's current pool (when it has several threads).
 const PARALLEL_FROM_PAIRS: usize = 4096;
@@ -201,6 +203,31 @@ pub struct PlanarEvaluation<T: Real> {
     dqx: Vec<T>,
     dqy: Vec<T>,
     max_speed: T,
+    /// The serial loops' temporaries (a parallel evaluation makes one per task).
+    pair_scratch: PairScratch<T>,
+    gather_work: GatherWork<T>,
+}
+
+/// The pair loop's temporaries: the rotated flux's, the flux, 2c and 2c X_up, two more,
+/// and a zero (made on the thread that made the scratch, so at its precision).
+#[derive(Debug, Clone)]
+struct PairScratch<T: Real> {
+    rotated: RotatedScratch<T>,
+    flux: PlanarFlux<T>,
+    double: T,
+    wx: T,
+    tmp: [T; 2],
+    zero: T,
+}
+
+/// The gather's temporaries: group sums and totals for each source, three for the finish,
+/// and g/2.
+#[derive(Debug, Clone)]
+struct GatherWork<T: Real> {
+    pairwise: (GatherScratch<T, 5>, [T; 5]),
+    paper: (GatherScratch<T, 11>, [T; 11]),
+    tmp: [T; 3],
+    half_g: T,
 }
 
 impl<T: Real> PlanarRates<T> for PlanarEvaluation<T> {
@@ -215,15 +242,6 @@ impl<T: Real> PlanarRates<T> for PlanarEvaluation<T> {
     }
     fn max_speed(&self) -> &T {
         &self.max_speed
-    }
-}
-
-/// The value a particle adds for one pair's term: as is from L, negated from R.
-fn signed<T: Real>(value: &T, left: bool) -> T {
-    if left {
-        value.clone()
-    } else {
-        -value.clone()
     }
 }
 
@@ -326,31 +344,55 @@ impl<T: Real, F: NumericalFlux> PlanarHybridSph<T, F> {
         &self.flux
     }
 
-    fn pair_terms(&self, p: &PlanarPair<T>, nodes: &[Node<T>], out: &mut PairTerms<T>) {
+    /// One pair's terms into `out`, in place (`scratch` for the temporaries).
+    fn pair_terms(
+        &self,
+        p: &PlanarPair<T>,
+        nodes: &[Node<T>],
+        scratch: &mut PairScratch<T>,
+        out: &mut PairTerms<T>,
+    ) {
         let (l, r) = (&nodes[p.left], &nodes[p.right]);
-        let f = flux_rotated(&self.flux, &l.surface, &r.surface, &p.normal, &self.gravity);
+        let PairScratch {
+            rotated,
+            flux: f,
+            double,
+            wx,
+            tmp,
+            zero,
+        } = scratch;
+        let states = (&l.surface, &r.surface);
+        flux_rotated_into(&self.flux, states, &p.normal, &self.gravity, rotated, f);
         let left_upwind = f.mass.ge_zero();
         let up = if left_upwind { l } else { r };
-        let mut weight = p.weight.clone();
-        weight.double();
-        let wx = weight.clone() * &up.fraction;
-        out.mass = wx.clone() * &f.mass;
-        out.momentum = [wx.clone() * &f.momentum.x, wx.clone() * &f.momentum.y];
-        let along = |s: T| [s.clone() * &p.normal.x, s * &p.normal.y];
+        // 2c, and 2c X_up.
+        double.clone_from(&p.weight);
+        double.double();
+        wx.assign_mul(double, &up.fraction);
+        out.mass.assign_mul(wx, &f.mass);
+        out.momentum[0].assign_mul(wx, &f.momentum.x);
+        out.momentum[1].assign_mul(wx, &f.momentum.y);
+        let along = |out: &mut [T; 2], s: &T| {
+            out[0].assign_mul(s, &p.normal.x);
+            out[1].assign_mul(s, &p.normal.y);
+        };
         match &mut out.source {
             SourceTerms::Pairwise { left, right } => {
-                let source = |i: &Node<T>| {
-                    along(
-                        p.weight.clone()
-                            * (i.bottom.clone() * &up.depth - up.bottom.clone() * &i.depth),
-                    )
+                // c (Z_i h_up − Z_up h_i) n.
+                let source = |i: &Node<T>, out: &mut [T; 2], [s, t]: &mut [T; 2]| {
+                    s.assign_mul(&i.bottom, &up.depth);
+                    t.assign_mul(&up.bottom, &i.depth);
+                    *s -= &*t;
+                    *s *= &p.weight;
+                    along(out, s);
                 };
-                *left = source(l);
-                *right = if self.cloud.is_real(p.right) {
-                    source(r)
+                source(l, left, tmp);
+                if self.cloud.is_real(p.right) {
+                    source(r, right, tmp);
                 } else {
-                    [T::zero(), T::zero()]
-                };
+                    right[0].clone_from(zero);
+                    right[1].clone_from(zero);
+                }
             }
             SourceTerms::PaperPerAxis {
                 upwind,
@@ -359,24 +401,67 @@ impl<T: Real, F: NumericalFlux> PlanarHybridSph<T, F> {
                 bottom_jump,
                 left_upwind: upwind_is_left,
             } => {
-                *upwind = along(wx.clone() * &up.surface.h * &up.bottom);
-                *fraction_squared = along(wx * &up.fraction);
-                *fraction_jump = along(weight.clone() * (r.fraction.clone() - &l.fraction));
-                *bottom_jump = along(weight * (r.bottom.clone() - &l.bottom));
+                let s = &mut tmp[0];
+                s.assign_mul(wx, &up.surface.h);
+                *s *= &up.bottom;
+                along(upwind, s);
+                s.assign_mul(wx, &up.fraction);
+                along(fraction_squared, s);
+                s.assign_sub(&r.fraction, &l.fraction);
+                *s *= &*double;
+                along(fraction_jump, s);
+                s.assign_sub(&r.bottom, &l.bottom);
+                *s *= &*double;
+                along(bottom_jump, s);
                 *upwind_is_left = left_upwind;
             }
         }
-        out.speed = f.max_speed;
+        out.speed.clone_from(&f.max_speed);
     }
 
-    /// dh_i/dt, dq_i/dt of a real particle `i` from its pairs' terms.
-    fn gather(&self, i: usize, nodes: &[Node<T>], terms: &[PairTerms<T>]) -> [T; 3] {
+    /// Temporaries of one task's pair loop.
+    fn pair_scratch(&self) -> PairScratch<T> {
+        PairScratch {
+            rotated: RotatedScratch::new(),
+            flux: PlanarFlux::zero(),
+            double: T::zero(),
+            wx: T::zero(),
+            tmp: [T::zero(), T::zero()],
+            zero: T::zero(),
+        }
+    }
+
+    /// Temporaries of one task's gather.
+    fn gather_work(&self) -> GatherWork<T> {
+        GatherWork {
+            pairwise: (GatherScratch::new(), core::array::from_fn(|_| T::zero())),
+            paper: (GatherScratch::new(), core::array::from_fn(|_| T::zero())),
+            tmp: [T::zero(), T::zero(), T::zero()],
+            half_g: self.gravity.clone() / T::from_int(2),
+        }
+    }
+
+    /// dh_i/dt, dq_i/dt of a real particle `i` from its pairs' terms, into `out`, in place.
+    fn gather(
+        &self,
+        i: usize,
+        (nodes, terms): (&[Node<T>], &[PairTerms<T>]),
+        work: &mut GatherWork<T>,
+        (dh, dqx, dqy): (&mut T, &mut T, &mut T),
+    ) {
         let plan = &self.plan[i];
         let g = &self.gravity;
         let w = &self.cloud.volumes()[i];
+        let GatherWork {
+            pairwise,
+            paper,
+            tmp: [source, centred, quotient],
+            half_g,
+        } = work;
         match self.source {
             PlanarSource::Pairwise => {
-                let [mass, mx, my, sx, sy] = gather_sums(plan, |(k, left): Side| {
+                let (scratch, sums) = pairwise;
+                let term = |(k, left): Side| -> [Term<'_, T>; 5] {
                     let t = &terms[k as usize];
                     let SourceTerms::Pairwise {
                         left: sl,
@@ -386,22 +471,23 @@ impl<T: Real, F: NumericalFlux> PlanarHybridSph<T, F> {
                         unreachable!("the workspace holds the operator's source")
                     };
                     let s = if left { sl } else { sr };
-                    [
-                        signed(&t.mass, left),
-                        signed(&t.momentum[0], left),
-                        signed(&t.momentum[1], left),
-                        signed(&s[0], left),
-                        signed(&s[1], left),
-                    ]
-                });
-                [
-                    -(mass / w),
-                    (g.clone() * sx - mx) / w,
-                    (g.clone() * sy - my) / w,
-                ]
+                    let negate = !left;
+                    [&t.mass, &t.momentum[0], &t.momentum[1], &s[0], &s[1]]
+                        .map(|v| Some((v, negate)))
+                };
+                gather_terms(plan, term, scratch, sums);
+                let [mass, mx, my, sx, sy] = &*sums;
+                dh.assign_div(mass, w);
+                dh.negate();
+                for (out, s, m) in [(dqx, sx, mx), (dqy, sy, my)] {
+                    source.assign_mul(g, s);
+                    *source -= m;
+                    out.assign_div(source, w);
+                }
             }
             PlanarSource::PaperPerAxis => {
-                let sums: [T; 11] = gather_sums(plan, |(k, left): Side| {
+                let (scratch, sums) = paper;
+                let term = |(k, left): Side| -> [Term<'_, T>; 11] {
                     let t = &terms[k as usize];
                     let SourceTerms::PaperPerAxis {
                         upwind,
@@ -413,43 +499,51 @@ impl<T: Real, F: NumericalFlux> PlanarHybridSph<T, F> {
                     else {
                         unreachable!("the workspace holds the operator's source")
                     };
+                    let negate = !left;
+                    let signed = |v| Some((v, negate));
+                    // The jumps go to the downwind particle only.
                     let downwind = left != *left_upwind;
-                    let jump = |v: &T| if downwind { v.clone() } else { T::zero() };
+                    let jump = |v| downwind.then_some((v, false));
                     [
-                        signed(&t.mass, left),
-                        signed(&t.momentum[0], left),
-                        signed(&t.momentum[1], left),
-                        signed(&upwind[0], left),
-                        signed(&upwind[1], left),
-                        signed(&fraction_squared[0], left),
-                        signed(&fraction_squared[1], left),
+                        signed(&t.mass),
+                        signed(&t.momentum[0]),
+                        signed(&t.momentum[1]),
+                        signed(&upwind[0]),
+                        signed(&upwind[1]),
+                        signed(&fraction_squared[0]),
+                        signed(&fraction_squared[1]),
                         jump(&fraction_jump[0]),
                         jump(&fraction_jump[1]),
                         jump(&bottom_jump[0]),
                         jump(&bottom_jump[1]),
                     ]
-                });
+                };
+                gather_terms(plan, term, scratch, sums);
                 let node = &nodes[i];
-                let half_g = g.clone() / T::from_int(2);
-                let axis = |a: usize| {
+                dh.assign_div(&sums[0], w);
+                dh.negate();
+                for (a, out) in [dqx, dqy].into_iter().enumerate() {
                     let (momentum, upwind) = (&sums[1 + a], &sums[3 + a]);
                     let (squared, excess, bottom) = (&sums[5 + a], &sums[7 + a], &sums[9 + a]);
-                    let mut source = half_g.clone() * upwind;
+                    source.assign_mul(half_g, upwind);
                     // Where Σ 2c (Z_ij − Z_i) n^a = 0 the X̄ part is ±0: skipped, as in 1D.
                     if !bottom.is_zero() {
                         // Corrected (9) on axis a; a zero denominator leaves X̄ free: X̃_i.
-                        let x_bar = if excess.is_zero() {
-                            node.fraction.clone()
+                        let x_bar: &T = if excess.is_zero() {
+                            &node.fraction
                         } else {
-                            let mut q = squared.clone() / excess;
-                            q.halve();
-                            q
+                            quotient.assign_div(squared, excess);
+                            quotient.halve();
+                            quotient
                         };
-                        source -= g.clone() * &node.surface.h * &x_bar * bottom;
+                        centred.assign_mul(g, &node.surface.h);
+                        *centred *= x_bar;
+                        *centred *= bottom;
+                        *source -= &*centred;
                     }
-                    (source - momentum) / w
-                };
-                [-(sums[0].clone() / w), axis(0), axis(1)]
+                    *source -= momentum;
+                    out.assign_div(source, w);
+                }
             }
         }
     }
@@ -488,50 +582,60 @@ impl<T: Real, F: NumericalFlux> PlanarHybridSph<T, F> {
             node.depth.clone_from(&h[i]);
             node.bottom.clone_from(&z[i]);
         };
+        let PlanarEvaluation {
+            nodes,
+            terms,
+            dh,
+            dqx,
+            dqy,
+            max_speed,
+            pair_scratch,
+            gather_work,
+        } = eval;
+        let real = self.cloud.real_len();
         if parallel {
-            eval.nodes
+            nodes
                 .par_iter_mut()
                 .enumerate()
                 .for_each(|(i, node)| set_node(i, node));
-            let nodes = &eval.nodes;
-            (eval.terms.par_iter_mut().zip(&self.pairs))
-                .for_each(|(t, p)| self.pair_terms(p, nodes, t));
+            let nodes = &*nodes;
+            (terms.par_iter_mut().zip(&self.pairs)).for_each_init(
+                || self.pair_scratch(),
+                |scratch, (t, p)| self.pair_terms(p, nodes, scratch, t),
+            );
+            let read = (&nodes[..], &terms[..]);
+            (dh[..real].par_iter_mut())
+                .zip(dqx[..real].par_iter_mut())
+                .zip(dqy[..real].par_iter_mut())
+                .enumerate()
+                .for_each_init(
+                    || self.gather_work(),
+                    |work, (i, ((dh, dqx), dqy))| self.gather(i, read, work, (dh, dqx, dqy)),
+                );
         } else {
-            eval.nodes
+            nodes
                 .iter_mut()
                 .enumerate()
                 .for_each(|(i, node)| set_node(i, node));
-            let nodes = &eval.nodes;
-            (eval.terms.iter_mut().zip(&self.pairs))
-                .for_each(|(t, p)| self.pair_terms(p, nodes, t));
-        }
-        let (nodes, terms) = (&eval.nodes, &eval.terms);
-        let gather = |i: usize, dh: &mut T, dqx: &mut T, dqy: &mut T| {
-            [*dh, *dqx, *dqy] = self.gather(i, nodes, terms);
-        };
-        let real = self.cloud.real_len();
-        if parallel {
-            (eval.dh[..real].par_iter_mut())
-                .zip(eval.dqx[..real].par_iter_mut())
-                .zip(eval.dqy[..real].par_iter_mut())
-                .enumerate()
-                .for_each(|(i, ((dh, dqx), dqy))| gather(i, dh, dqx, dqy));
-        } else {
-            for i in 0..real {
-                gather(i, &mut eval.dh[i], &mut eval.dqx[i], &mut eval.dqy[i]);
+            let nodes = &*nodes;
+            for (t, p) in terms.iter_mut().zip(&self.pairs) {
+                self.pair_terms(p, nodes, pair_scratch, t);
+            }
+            let read = (&nodes[..], &terms[..]);
+            let outputs = (dh[..real].iter_mut())
+                .zip(dqx[..real].iter_mut())
+                .zip(dqy[..real].iter_mut());
+            for (i, ((dh, dqx), dqy)) in outputs.enumerate() {
+                self.gather(i, read, gather_work, (dh, dqx, dqy));
             }
         }
-        let speed = terms.iter().fold(
-            T::zero(),
-            |m, t| {
-                if t.speed > m {
-                    t.speed.clone()
-                } else {
-                    m
-                }
-            },
-        );
-        eval.max_speed = speed;
+        // max is exact: any order gives the same value.
+        max_speed.clone_from(&pair_scratch.zero);
+        for t in terms.iter() {
+            if t.speed > *max_speed {
+                max_speed.clone_from(&t.speed);
+            }
+        }
     }
 }
 
@@ -585,6 +689,8 @@ impl<T: Real, F: NumericalFlux> PlanarOperator<T> for PlanarHybridSph<T, F> {
             dqx: vec![z(); n],
             dqy: vec![z(); n],
             max_speed: z(),
+            pair_scratch: self.pair_scratch(),
+            gather_work: self.gather_work(),
         }
     }
     fn evaluate(&self, h: &[T], qx: &[T], qy: &[T], z: &[T], workspace: &mut Self::Workspace) {
