@@ -155,8 +155,9 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             None,
         )));
     }
-    // At 113 bits: the 48 × 48 jittered cloud with corrected weights, and 24 × 24
-    // lattice and jittered clouds with kernel weights (cheaper: 8× fewer particle-steps).
+    // At 113 bits: the 48 × 48 jittered cloud with corrected weights, 24 × 24
+    // lattice and jittered clouds with kernel weights (cheaper: 8× fewer particle-steps), and
+    // the jittered 24 × 24 cloud on Voronoi volumes with both weights.
     jobs.push(options(
         dir,
         lake,
@@ -190,6 +191,19 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         euler,
         None,
     ));
+    for weights in WeightKind::ALL {
+        jobs.push(with_voronoi(options(
+            dir,
+            lake,
+            (24, 24),
+            Lattice::Square,
+            "0.3",
+            weights,
+            quad,
+            euler,
+            None,
+        )));
+    }
     // LeVeque's perturbed lake, in the same pool: the 113-bit lake takes one core for most
     // of the study, the other runs everything else.
     let perturbed = PlanarCase::PerturbedLake;
