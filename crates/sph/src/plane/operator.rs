@@ -80,7 +80,7 @@ impl core::str::FromStr for PlanarSource {
 /// The hybrid SPH scheme in the plane: with the scalar pair weights c_ij (kernel:
 /// ω_i ω_j |∂W₂/∂r (r_ij)|, or corrected), unit vectors n_ij, the free-surface states
 /// V = (H, H u), H = h + Z, X = h/H, the rotated flux (F_H, F_Q)(V_i, V_j; n_ij)
-/// ([`flux_rotated`]) and the upwind particle's (h_ij, H_ij, Z_ij, X_ij) of the pair's mass
+/// ([`flux_rotated`](wbsph_riemann::flux_rotated)) and the upwind particle's (h_ij, H_ij, Z_ij, X_ij) of the pair's mass
 /// flux (ties to the left particle of the pair):
 ///
 /// ω_i dh_i/dt = −Σ_j 2 c_ij X_ij F_H,ij,
