@@ -198,6 +198,10 @@ struct ReproduceArgs {
     /// Output directory.
     #[arg(long, default_value = "results")]
     out: PathBuf,
+    /// Also the long sweeps, left out of the default to keep `reproduce all` within its
+    /// budget: `moving` at N = 3200 (about 15 minutes more on 2 cores).
+    #[arg(long)]
+    long: bool,
 }
 
 fn main() -> ExitCode {
@@ -213,7 +217,14 @@ fn main() -> ExitCode {
             run::write_exact(args.case, args.particles, args.precision, &out)
                 .map(|()| println!("wrote {}", out.join("exact.csv").display()))
         }
-        Command::Reproduce(args) => reproduce::reproduce(args.what, &args.out),
+        Command::Reproduce(args) => {
+            let sweep = if args.long {
+                reproduce::Sweep::Long
+            } else {
+                reproduce::Sweep::Default
+            };
+            reproduce::reproduce(args.what, &args.out, sweep)
+        }
         Command::Check(args) => check_command(args),
         Command::Resume(args) => resume_command(args),
         Command::Bench(args) => {

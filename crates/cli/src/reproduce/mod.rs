@@ -61,6 +61,17 @@ pub fn par_map<I: Sync, R: Send>(items: &[I], f: impl Fn(&I) -> R + Sync) -> Vec
     indexed.into_iter().map(|(_, r)| r).collect()
 }
 
+/// How far the sweeps go: the default keeps `reproduce all` within its time budget; the long
+/// sweep adds the runs that would not fit (today: `moving` at N = 3200).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Sweep {
+    /// The default sweeps.
+    #[default]
+    Default,
+    /// The default sweeps and the long runs.
+    Long,
+}
+
 /// What to reproduce.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Target {
@@ -127,7 +138,7 @@ impl FromStr for Target {
 }
 
 /// Runs one target into `out/<target>/` and returns its Markdown summary.
-fn run_one(target: Target, out: &Path) -> Result<String, CliError> {
+fn run_one(target: Target, out: &Path, sweep: Sweep) -> Result<String, CliError> {
     let dir = out.join(target.name());
     let clock = Instant::now();
     let markdown = match target {
@@ -137,7 +148,7 @@ fn run_one(target: Target, out: &Path) -> Result<String, CliError> {
         Target::Precision => precision_sweep::reproduce(&dir)?,
         Target::Convergence => convergence::reproduce(&dir)?,
         Target::Disorder => disorder::reproduce(&dir)?,
-        Target::Moving => moving::reproduce(&dir)?,
+        Target::Moving => moving::reproduce(&dir, sweep)?,
         Target::WetDry => wetdry::reproduce(&dir)?,
         Target::TwoD => twod::reproduce(&dir)?,
         Target::All => unreachable!("expanded by the caller"),
@@ -152,16 +163,21 @@ fn run_one(target: Target, out: &Path) -> Result<String, CliError> {
     Ok(markdown)
 }
 
-/// Runs `target` into `out`; `all` also writes `out/README.md`, the summaries in one page.
-pub fn reproduce(target: Target, out: &Path) -> Result<(), CliError> {
+/// Runs `target` into `out` with the sweeps `sweep`; `all` also writes `out/README.md`, the
+/// summaries in one page.
+pub fn reproduce(target: Target, out: &Path, sweep: Sweep) -> Result<(), CliError> {
     if target != Target::All {
-        return run_one(target, out).map(|_| ());
+        return run_one(target, out, sweep).map(|_| ());
     }
     let clock = Instant::now();
-    let mut page = String::from("# wbsph: the paper reproduced\n\nMade by `cargo run --release --bin wbsph -- reproduce all`.\n");
+    let command = match sweep {
+        Sweep::Default => "reproduce all",
+        Sweep::Long => "reproduce all --long",
+    };
+    let mut page = format!("# wbsph: the paper reproduced\n\nMade by `cargo run --release --bin wbsph -- {command}`.\n");
     for t in Target::EACH {
         page.push('\n');
-        page.push_str(&run_one(t, out)?);
+        page.push_str(&run_one(t, out, sweep)?);
     }
     page.push_str(&format!(
         "\n_All targets took {:.1} s of wall time._\n",

@@ -3,6 +3,7 @@
 
 use super::markdown::{sci, table};
 use super::plot::{draw, Mark, Panel, Series};
+use super::Sweep;
 use crate::error::CliError;
 use crate::output::{csv_bytes, write_atomically};
 use crate::scheme::Scheme;
@@ -13,17 +14,23 @@ use wbsph::swe::PaperCase;
 /// The schemes compared.
 const SCHEMES: [Scheme; 4] = [Scheme::Sph, Scheme::SphHu, Scheme::SphFwb, Scheme::Hr];
 
-/// Particle counts (cells for HR).
+/// Particle counts (cells for HR); the last one only in the long sweep.
 const COUNTS: [usize; 7] = [50, 100, 200, 400, 800, 1600, 3200];
 
 /// Runs the study: the paper's setting (from rest, HLL, cubic, ℓ = Δx, CFL 0.5, Euler,
-/// t = 600 s) at every N.
-pub fn reproduce(dir: &Path) -> Result<String, CliError> {
+/// t = 600 s) at every N up to 1600, and 3200 too in the long sweep. The N = 3200 runs are
+/// three quarters of the study's time (about 15 of 20 minutes on a loaded 2-core machine),
+/// which would put `reproduce all` over its budget.
+pub fn reproduce(dir: &Path, sweep: Sweep) -> Result<String, CliError> {
+    let counts = match sweep {
+        Sweep::Default => &COUNTS[..COUNTS.len() - 1],
+        Sweep::Long => &COUNTS[..],
+    };
     let cases = [PaperCase::G1, PaperCase::G3];
     let mut keys = Vec::new();
     for case in cases {
         for scheme in SCHEMES {
-            for n in COUNTS {
+            for &n in counts {
                 keys.push((case, scheme, n));
             }
         }
@@ -64,7 +71,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         for scheme in SCHEMES {
             let mut errors = Vec::new();
             let mut row = vec![scheme.to_string()];
-            for n in COUNTS {
+            for &n in counts {
                 let s = results.next().flatten().expect("one summary per run");
                 let l2 = super::measured(s.discharge_l2);
                 csv.push(vec![
@@ -81,7 +88,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
                 row.push(sci(l2));
                 errors.push(l2);
             }
-            let n: Vec<f64> = COUNTS.iter().map(|&n| n as f64).collect();
+            let n: Vec<f64> = counts.iter().map(|&n| n as f64).collect();
             panel.series.push(Series::new(
                 scheme.to_string(),
                 &n,
@@ -91,7 +98,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             rows.push(row);
         }
         let mut header: Vec<String> = vec!["scheme".into()];
-        header.extend(COUNTS.iter().map(|n| format!("N={n}")));
+        header.extend(counts.iter().map(|n| format!("N={n}")));
         md.push_str(&format!("### {case}\n\n"));
         md.push_str(&table(
             &header.iter().map(String::as_str).collect::<Vec<_>>(),
@@ -119,5 +126,8 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
     )?;
     draw(&dir.join("moving"), &panels)?;
     md.push_str("sph-fwb's round-off floor grows with N: more particles and more steps, each adding a few ε. Where a G1 sph-fwb value stands well above its neighbours the run is still relaxing at t = 600 s (transcritical flow relaxes slowly near the crest; e.g. N = 50: 6.4e-9 at 600 s, 2.7e-9 at 1200 s, `wbsph run g1 --scheme sph-fwb --particles 50 --t-end 1200`): `moving.csv` has each run's steady residual. Files: `moving.csv`, `moving.svg`/`.png`.\n");
+    if sweep == Sweep::Default {
+        md.push_str("\nN = 3200 is left out of the default sweep (it is three quarters of the study's time); `wbsph reproduce moving --long` adds it.\n");
+    }
     Ok(md)
 }
