@@ -4,7 +4,7 @@
 use crate::workspace::{check_cloud, FvError};
 use wbsph_real::Real;
 use wbsph_riemann::{desingularized_velocity, thin_layer_depth, NumericalFlux};
-use wbsph_sph::{hydrostatic_pair, Cloud, Rates, SpatialOperator};
+use wbsph_sph::{hydrostatic_pair, minmod, Cloud, Rates, SpatialOperator};
 
 /// The second-order hydrostatic reconstruction, `hr2` (Audusse, Bouchut, Bristeau, Klein &
 /// Perthame, SIAM J. Sci. Comput. 25, 2004, §3.2), on the flux `F`.
@@ -79,18 +79,6 @@ impl<T: Real, F: NumericalFlux> HydrostaticReconstruction2<T, F> {
             cfl_length,
             thin: thin_layer_depth(),
         })
-    }
-}
-
-/// minmod(a, b): the argument of smaller magnitude if both have the same sign, else 0.
-fn minmod<T: Real>(a: T, b: T) -> T {
-    let zero = T::zero();
-    if a > zero && b > zero {
-        a.min(b)
-    } else if a < zero && b < zero {
-        a.max(b)
-    } else {
-        zero
     }
 }
 

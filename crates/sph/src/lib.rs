@@ -70,6 +70,14 @@
 //! and [`SphFwb`] refuse dry particles ([`SpatialOperator::dry_states`]): the paper's
 //! reformulation works with X = h/H and needs H = h + Z > 0, and none of them has a
 //! positivity proof (sph-fwb divides by h_L² h_R²).
+//!
+//! [`SphHr2`] (`sph-hr2`) is the same reconstruction at second order in space: minmod
+//! slopes of h, H and u at every particle, face states at the middle of each pair (clamped
+//! between the particle's value and the pair's middle), and a centred source between each
+//! particle and its face. It keeps the same three properties, positivity under CFL ≤ ½ of
+//! its own CFL length δ₂. On uniform particles its face states are those of the
+//! finite-volume `hr2` (the source is split per pair instead of per cell), and on Thacker's
+//! bowl it is as accurate (h L1 2.45e-3 after one period, against 2.37e-3).
 
 //!
 //! # The plane
@@ -94,6 +102,7 @@
 mod cloud;
 mod graph;
 mod hydrostatic;
+mod hydrostatic2;
 mod jitter;
 mod operator;
 mod pairs;
@@ -107,6 +116,7 @@ mod weights;
 
 pub use cloud::{Cloud, CloudError, GhostImage};
 pub use hydrostatic::{hydrostatic_pair, HydrostaticEvaluation, HydrostaticTerms, SphHr};
+pub use hydrostatic2::{minmod, Hydrostatic2Evaluation, SphHr2};
 pub use jitter::VolumeKind;
 pub use operator::{Evaluation, HybridSph, OperatorError};
 pub use pairs::{build_pairs, Pair};

@@ -35,7 +35,7 @@ pub enum OperatorError {
         len: usize,
     },
     /// A pair weight a_LR < 0, which an operator that needs a_LR ≥ 0 (positivity) refuses.
-    #[error("pair {pair} ({left}, {right}) has the weight a = {weight} < 0; sph-hr needs a_LR ≥ 0 (a kernel decreasing in |x|, or corrected weights of such a kernel)")]
+    #[error("pair {pair} ({left}, {right}) has the weight a = {weight} < 0; sph-hr and sph-hr2 need a_LR ≥ 0 (a kernel decreasing in |x|, or corrected weights of such a kernel)")]
     NegativeWeight {
         /// Position of the pair in the list.
         pair: usize,
@@ -45,6 +45,19 @@ pub enum OperatorError {
         right: usize,
         /// The weight.
         weight: String,
+    },
+    /// A pair of a second-order operator names one of the cloud's two outermost particles,
+    /// whose slope has no neighbour on one side.
+    #[error("pair {pair} ({left}, {right}) reaches the end of the cloud of {len} particles; sph-hr2 needs ghosts one particle past the pairs (their slopes need a neighbour on each side): lay the ghosts over twice the kernel support")]
+    GhostsTooShallow {
+        /// Position of the pair in the list.
+        pair: usize,
+        /// Its left particle.
+        left: usize,
+        /// Its right particle.
+        right: usize,
+        /// The cloud's particles, ghosts included.
+        len: usize,
     },
     /// More particles than the pair loop's 32-bit indices reach.
     #[error("the cloud has {0} particles; a pair operator takes at most 2^32")]

@@ -117,7 +117,7 @@ pub enum ModelError {
         requirement: &'static str,
     },
     /// A dry particle (h = 0, or H = h + Z ≤ 0) given to an operator that cannot take it.
-    #[error("h[{index}] = {depth} at x = {x} (H = h + z = {free_surface}) is dry, and scheme {scheme} cannot take dry particles ({reason}); use --scheme hr, hr2 or sph-hr (with a positivity preserving flux: hll, hll-einfeldt, rusanov or godunov), or raise the water above the bottom everywhere")]
+    #[error("h[{index}] = {depth} at x = {x} (H = h + z = {free_surface}) is dry, and scheme {scheme} cannot take dry particles ({reason}); use --scheme hr, hr2, sph-hr or sph-hr2 (with a positivity preserving flux: hll, hll-einfeldt, rusanov or godunov), or raise the water above the bottom everywhere")]
     DryParticle {
         /// Particle index.
         index: usize,

@@ -192,8 +192,21 @@ impl<T: Real> ModelSpec<T> {
         kernel: &K,
         make: impl FnOnce(Cloud<T>, Vec<Pair<T>>, T) -> Result<O, ModelError>,
     ) -> Result<ShallowWater<T, O>, ModelError> {
-        let support = kernel.support::<T>();
-        self.build_operator(bottom, &support, |cloud, ell, g| {
+        self.build_pairwise_with_ghosts(bottom, kernel, &kernel.support::<T>(), make)
+    }
+
+    /// [`build_pairwise`](Self::build_pairwise) with the ghosts laid over `ghost_support` · ℓ
+    /// instead of κℓ (the pairs still reach κℓ): a second-order operator such as
+    /// `wbsph_sph::SphHr2` needs the slopes of the ghosts in its pairs, hence ghosts past
+    /// them; 2κ gives every such ghost a full stencil whatever the spacing.
+    pub fn build_pairwise_with_ghosts<K: Kernel, O: SpatialOperator<T>>(
+        &self,
+        bottom: Vec<T>,
+        kernel: &K,
+        ghost_support: &T,
+        make: impl FnOnce(Cloud<T>, Vec<Pair<T>>, T) -> Result<O, ModelError>,
+    ) -> Result<ShallowWater<T, O>, ModelError> {
+        self.build_operator(bottom, ghost_support, |cloud, ell, g| {
             let pairs = self.pairs(&cloud, kernel, ell)?;
             make(cloud, pairs, g)
         })
