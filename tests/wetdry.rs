@@ -1,7 +1,7 @@
 //! Dry land (issue 13): the schemes that take dry particles, `hr` and `hr2` (finite volumes,
-//! first and second order) and `sph-hr` (pairwise hydrostatic reconstruction), on
-//! shorelines, dry beds and emerged topography, in f64 and at 113 bits; the others refuse
-//! dry particles by name.
+//! first and second order) and `sph-hr` and `sph-hr2` (pairwise hydrostatic reconstruction,
+//! first and second order), on shorelines, dry beds and emerged topography, in f64 and at 113
+//! bits; the others refuse dry particles by name.
 //!
 //! Bounds and their reasons:
 //! - lake at rest with an emerged bump for 100 s: the issue's 1e-13 (f64) and 1e-30 (113
@@ -20,15 +20,17 @@
 //!   issue's 1.38e-2 (2 × Clawpack) and two spacings, which the first-order hydrostatic
 //!   reconstruction does not reach (README, "Dry land": a phase lag, and a film left on the
 //!   banks);
-//! - Thacker with hr2 and SSP-RK2: the issue's h L1 ≤ 1.38e-2 (measured 2.37e-3) and two
-//!   spacings counting depths above 1e-3 (measured 1.82); above 1e-6, ≤ 5.5 (measured 5.20).
+//! - Thacker with hr2 and sph-hr2 and SSP-RK2: the issue's h L1 ≤ 1.38e-2 (measured 2.37e-3
+//!   and 2.45e-3; sph-hr2 on ±30 % jittered particles with corrected weights 9.30e-3) and two
+//!   spacings counting depths above 1e-3 (measured 1.82 and 1.85); above 1e-6, ≤ 5.5
+//!   (measured 5.20 and 5.14).
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRng, TestRunner};
 use wbsph::fv::{HydrostaticReconstruction, HydrostaticReconstruction2};
 use wbsph::prelude::*;
 use wbsph::riemann::{Roe, Rusanov};
-use wbsph::sph::{SpatialOperator, SphHr, VolumeKind, WeightKind};
+use wbsph::sph::{Rates as _, SpatialOperator, SphHr, SphHr2, VolumeKind, WeightKind};
 use wbsph::swe::{ModelError, PaperCase, Topography};
 
 /// The dry-capable schemes.
@@ -37,9 +39,22 @@ enum DryScheme {
     Hr,
     SphHr,
     Hr2,
+    SphHr2,
 }
 
-const DRY_SCHEMES: [DryScheme; 3] = [DryScheme::Hr, DryScheme::SphHr, DryScheme::Hr2];
+const DRY_SCHEMES: [DryScheme; 4] = [
+    DryScheme::Hr,
+    DryScheme::SphHr,
+    DryScheme::Hr2,
+    DryScheme::SphHr2,
+];
+
+impl DryScheme {
+    /// The particle schemes, which take jittered particles and corrected weights.
+    fn is_particle(self) -> bool {
+        matches!(self, DryScheme::SphHr | DryScheme::SphHr2)
+    }
+}
 
 /// Builds `spec` with `bottom` on `scheme` with `flux` and runs `job` on the model.
 fn with_dry_model<T: Real, F: NumericalFlux, R>(
@@ -62,6 +77,15 @@ fn with_dry_model<T: Real, F: NumericalFlux, R>(
                 HydrostaticReconstruction2::new(cloud, flux, g)
                     .map_err(|e| ModelError::Scheme(e.to_string()))
             })?)
+        }
+        DryScheme::SphHr2 => {
+            // Ghosts over 2κℓ: the slopes of the ghosts in pairs need their own neighbours.
+            let ghosts = T::from_int(4);
+            job.run(
+                spec.build_pairwise_with_ghosts(bottom, &CubicSpline, &ghosts, |c, p, g| {
+                    Ok(SphHr2::with_pairs(c, p, flux, g)?)
+                })?,
+            )
         }
     })
 }
@@ -108,15 +132,12 @@ impl<T: Real> DryJob<T> for RunTo<T> {
 }
 
 /// SWASHES' emerged-bump lake for 100 s: at rest to round-off, dry particles exactly dry,
-/// on uniform particles and (sph-hr) on ±30 % jittered ones with corrected weights.
+/// on uniform particles and (sph-hr, sph-hr2) on ±30 % jittered ones with corrected weights.
 fn emerged_lake_body<T: Real>(bound: f64) {
     let case = PaperCase::LakeEmerged;
-    let mut configurations = vec![
-        (DryScheme::Hr, None),
-        (DryScheme::SphHr, None),
-        (DryScheme::Hr2, None),
-    ];
+    let mut configurations: Vec<_> = DRY_SCHEMES.iter().map(|&s| (s, None)).collect();
     configurations.push((DryScheme::SphHr, Some(7)));
+    configurations.push((DryScheme::SphHr2, Some(7)));
     for (scheme, jitter) in configurations {
         let mut spec = case.spec::<T>(200);
         if let Some(seed) = jitter {
@@ -194,6 +215,16 @@ struct DryCaseErrors {
 /// Runs `case` on `scheme` at 200 particles with `integrator`, checking at every step that no
 /// depth is negative (the step refuses one).
 fn dry_case_errors(case: PaperCase, scheme: DryScheme, integrator: Integrator) -> DryCaseErrors {
+    dry_case_errors_on(case.spec::<f64>(200), case, scheme, integrator)
+}
+
+/// [`dry_case_errors`] on the particles of `spec`.
+fn dry_case_errors_on(
+    spec: ModelSpec<f64>,
+    case: PaperCase,
+    scheme: DryScheme,
+    integrator: Integrator,
+) -> DryCaseErrors {
     struct Job(PaperCase, Integrator);
     impl DryJob<f64> for Job {
         type Output = DryCaseErrors;
@@ -231,7 +262,6 @@ fn dry_case_errors(case: PaperCase, scheme: DryScheme, integrator: Integrator) -
             }
         }
     }
-    let spec = case.spec::<f64>(200);
     let bottom = spec.bottom_at_particles(&case.topography()).unwrap();
     with_dry_model(scheme, &spec, bottom, HllDavis, Job(case, integrator)).unwrap()
 }
@@ -265,30 +295,55 @@ fn thacker_one_period_first_order() {
     }
 }
 
-/// `hr2` with SSP-RK2 (second order in space and time): h L1 within the issue's 2 ×
-/// Clawpack's 6.9e-3 (measured 2.37e-3), and the shorelines within two particle spacings at
-/// every step counting depths above 1e-3 m (measured 1.82). Counting every depth above
-/// Clawpack's 1e-6 it is 5.20 spacings (films left on the receding banks): a regression bound
-/// with 5 % slack, not the issue's two.
+/// `hr2` and `sph-hr2` with SSP-RK2 (second order in space and time): h L1 within the
+/// issue's 2 × Clawpack's 6.9e-3 (measured 2.37e-3 and 2.45e-3), and the shorelines within
+/// two particle spacings at every step counting depths above 1e-3 m (measured 1.82 and 1.85).
+/// Counting every depth above 1e-6 it is 5.20 and 5.14 spacings (films left on the receding
+/// banks; Clawpack's solver, read the same way, is at 49.5): a regression bound with 5 %
+/// slack, not the issue's two.
 #[test]
 fn thacker_one_period_second_order() {
-    let e = dry_case_errors(PaperCase::Thacker, DryScheme::Hr2, Integrator::SspRk2);
-    println!(
-        "thacker hr2 ssp-rk2: L1 {:e}, shoreline {} / {} / {} spacings, mass {} ε",
-        e.l1, e.shore_1e2, e.shore_1e3, e.shore_1e6, e.drift
-    );
-    assert!(e.l1 <= 2.0 * 6.9e-3, "L1 {:e}", e.l1);
-    assert!(
-        e.shore_1e3 <= 2.0,
-        "shoreline off by {} spacings",
-        e.shore_1e3
-    );
-    assert!(
-        e.shore_1e6 <= 5.5,
-        "shoreline off by {} spacings",
-        e.shore_1e6
-    );
-    assert!(e.drift <= 64.0, "mass drift {} ε", e.drift);
+    for scheme in [DryScheme::Hr2, DryScheme::SphHr2] {
+        let e = dry_case_errors(PaperCase::Thacker, scheme, Integrator::SspRk2);
+        println!(
+            "thacker {scheme:?} ssp-rk2: L1 {:e}, shoreline {} / {} / {} spacings, mass {} ε",
+            e.l1, e.shore_1e2, e.shore_1e3, e.shore_1e6, e.drift
+        );
+        assert!(e.l1 <= 2.0 * 6.9e-3, "{scheme:?}: L1 {:e}", e.l1);
+        assert!(
+            e.shore_1e3 <= 2.0,
+            "{scheme:?}: shoreline off by {} spacings",
+            e.shore_1e3
+        );
+        assert!(
+            e.shore_1e6 <= 5.5,
+            "{scheme:?}: shoreline off by {} spacings",
+            e.shore_1e6
+        );
+        assert!(e.drift <= 64.0, "{scheme:?}: mass drift {} ε", e.drift);
+    }
+}
+
+/// `sph-hr2` on ±30 % jittered particles (Voronoi volumes) with corrected weights, SSP-RK2:
+/// Thacker's h L1 within the issue's 2 × Clawpack (measured 9.30e-3) and mass to round-off;
+/// Ritter's within 1.1 × Clawpack (measured 3.61e-2).
+#[test]
+fn second_order_particles_on_disordered_particles() {
+    for case in [PaperCase::Thacker, PaperCase::Ritter] {
+        let spec = case
+            .spec::<f64>(200)
+            .with_jitter(0.3, 7, VolumeKind::Voronoi)
+            .with_weights(WeightKind::Corrected);
+        let e = dry_case_errors_on(spec, case, DryScheme::SphHr2, Integrator::SspRk2);
+        println!("{case} sph-hr2 jittered: L1 {:e}, mass {} ε", e.l1, e.drift);
+        let bound = if case == PaperCase::Thacker {
+            2.0 * 6.9e-3
+        } else {
+            1.1 * 6.6e-2
+        };
+        assert!(e.l1 <= bound, "{case}: L1 {:e}", e.l1);
+        assert!(e.drift <= 64.0, "{case}: mass drift {} ε", e.drift);
+    }
 }
 
 /// One random configuration of the property tests: particles (uniform, or jittered with
@@ -335,7 +390,7 @@ fn one_step<T: Real, F: NumericalFlux>(
 ) -> Result<(), TestCaseError> {
     let mut spec = ModelSpec::uniform(T::zero(), T::from_int(10), s.n);
     if let Some((amplitude, seed)) = s.jitter {
-        if matches!(scheme, DryScheme::SphHr) {
+        if scheme.is_particle() {
             spec = spec
                 .with_jitter(T::from_f64_rounded(amplitude), seed, VolumeKind::Voronoi)
                 .with_weights(WeightKind::Corrected);
@@ -595,4 +650,91 @@ fn raised_flat_dry_bed() {
     .unwrap();
     assert!(run.h.iter().all(|h| *h >= 0.0));
     assert!((run.mass - run.mass0).abs() <= 64.0 * f64::EPSILON * run.mass0);
+}
+
+/// What a model's operator gives for one state: (dh/dt, dq/dt) at the real particles.
+struct Rates<T> {
+    h: Vec<T>,
+    q: Vec<T>,
+}
+
+impl<T: Real> DryJob<T> for Rates<T> {
+    type Output = (Vec<T>, Vec<T>);
+    fn run<O: SpatialOperator<T>>(self, model: ShallowWater<T, O>) -> (Vec<T>, Vec<T>) {
+        let op = model.operator();
+        let real = op.cloud().real();
+        let n = op.cloud().len();
+        let (mut h, mut q) = (vec![T::zero(); n], vec![T::zero(); n]);
+        h[real.clone()].clone_from_slice(&self.h);
+        q[real.clone()].clone_from_slice(&self.q);
+        model.fill_ghosts(&mut h, &mut q);
+        let mut ws = op.workspace();
+        op.evaluate(&h, &q, model.cloud_bottom(), &mut ws);
+        (ws.dh()[real.clone()].to_vec(), ws.dq()[real].to_vec())
+    }
+}
+
+/// On uniform particles with nearest-neighbour pairs (cubic spline, ℓ = Δx) `sph-hr2`'s face
+/// states are `hr2`'s, so its mass rates are `hr2`'s up to the rounding of the pair weight
+/// a = 2 ω² W'(x_R − x_L) against 1/Δx: the positions are rounded to ε |x| (x up to 10), so
+/// x_R − x_L is Δx to within ε |x|/Δx ≈ 75 ε, and W' varies there. Bound: 256 ε max|dh/dt|,
+/// measured 118 ε (and 0 with Δx = 1/8, where everything is exact), on a wet-and-dry state
+/// over a two-bump bottom, at walls and with periodic ends. The momentum rates differ by the
+/// source, split per pair (`sph-hr2`) or per cell (`hr2`): not compared.
+#[test]
+fn second_order_particles_have_hr2_face_states_on_uniform_particles() {
+    // Δx = 10/75, not a binary fraction: the weights and slopes round.
+    let n = 75;
+    for periodic in [false, true] {
+        let mut spec = ModelSpec::uniform(0.0, 10.0, n);
+        if periodic {
+            spec = spec.with_boundaries(Boundary::Periodic, Boundary::Periodic);
+        }
+        let x = spec.particles().unwrap();
+        let bottom: Vec<f64> = (x.positions().iter())
+            .map(|x| 0.4 * (-(x - 3.0f64).powi(2)).exp() + 0.3 * (-(x - 7.5f64).powi(2)).exp())
+            .collect();
+        let h: Vec<f64> = (bottom.iter().enumerate())
+            .map(|(i, z)| (0.35 + 0.05 * (i as f64 * 0.7).sin() - z).max(0.0))
+            .collect();
+        assert!(h.contains(&0.0) && h.iter().any(|h| *h > 0.0));
+        let q: Vec<f64> = (h.iter().enumerate())
+            .map(|(i, h)| h * 0.8 * (i as f64 * 0.3).cos())
+            .collect();
+        let rates = |scheme| {
+            let job = Rates {
+                h: h.clone(),
+                q: q.clone(),
+            };
+            with_dry_model(scheme, &spec, bottom.clone(), HllDavis, job).unwrap()
+        };
+        let (dh_fv, _) = rates(DryScheme::Hr2);
+        let (dh_sph, _) = rates(DryScheme::SphHr2);
+        let scale = dh_fv.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+        assert!(scale > 0.1, "the state moves: max|dh/dt| = {scale}");
+        let worst = (dh_fv.iter().zip(&dh_sph)).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        println!(
+            "periodic {periodic}: max|Δ dh/dt| = {} ε max|dh/dt|",
+            worst / scale / f64::EPSILON
+        );
+        assert!(
+            worst <= 256.0 * f64::EPSILON * scale,
+            "periodic {periodic}: mass rates differ by {worst:e} (scale {scale:e})"
+        );
+    }
+}
+
+/// `sph-hr2` refuses a cloud whose pairs reach its outermost particles (their slope needs a
+/// neighbour on each side), naming the pair and what to do: here a cloud without ghosts.
+#[test]
+fn second_order_particles_refuse_shallow_ghosts() {
+    let particles = Particles::uniform(&0.0, &10.0, 40).unwrap();
+    let cloud = Cloud::without_ghosts(&particles);
+    let err = SphHr2::new(cloud, &CubicSpline, &0.25, HllDavis, 9.81)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("reaches the end of the cloud") && err.contains("twice the kernel support"),
+        "{err}"
+    );
 }

@@ -381,7 +381,8 @@ fn tables_are_read_at_the_run_precision() {
 }
 
 /// The dry-land case files reproduce their built-in cases byte for byte (the same numbers,
-/// written as decimals), in f64 and at 113 bits; Thacker's file starts from its plane
+/// written as decimals), with sph-hr in f64 and at 113 bits and with sph-hr2 and SSP-RK2;
+/// Thacker's file starts from its plane
 /// written in decimals, the built-in from the formula, so they agree to round-off only and
 /// are left to `every_example_checks_and_runs`.
 #[test]
@@ -391,18 +392,20 @@ fn dry_land_case_files_reproduce_the_built_in_cases() {
         ("stoker.toml", "stoker"),
         ("lake-emerged.toml", "lake-emerged"),
     ] {
-        for precision in ["f64", "mp113"] {
-            let a = scratch(&format!("dry-file-{case}-{precision}"));
-            let b = scratch(&format!("dry-builtin-{case}-{precision}"));
+        for (precision, scheme) in [
+            ("f64", &["sph-hr"][..]),
+            ("mp113", &["sph-hr"][..]),
+            ("f64", &["sph-hr2", "--integrator", "ssp-rk2"][..]),
+        ] {
+            let tag = format!("{case}-{precision}-{}", scheme[0]);
+            let a = scratch(&format!("dry-file-{tag}"));
+            let b = scratch(&format!("dry-builtin-{tag}"));
             let path = cases_dir().join(file);
             let common = [
-                "--t-end",
-                "0.3",
-                "--precision",
-                precision,
-                "--scheme",
-                "sph-hr",
-            ];
+                &["--t-end", "0.3", "--precision", precision, "--scheme"][..],
+                scheme,
+            ]
+            .concat();
             let (ok, err) = wbsph(
                 &[
                     &["run", path.to_str().unwrap(), "--out", a.to_str().unwrap()][..],
@@ -418,7 +421,7 @@ fn dry_land_case_files_reproduce_the_built_in_cases() {
                 std::fs::read(a.join("solution.csv")).unwrap(),
                 std::fs::read(b.join("solution.csv")).unwrap(),
             );
-            assert!(fa == fb, "{case} {precision}: solutions differ");
+            assert!(fa == fb, "{tag}: solutions differ");
         }
     }
 }
@@ -439,7 +442,7 @@ fn dry_case_file_refused_by_the_paper_scheme() {
     ]);
     assert!(!ok);
     assert!(
-        err.contains("cannot take dry particles") && err.contains("sph-hr"),
+        err.contains("cannot take dry particles") && err.contains("sph-hr or sph-hr2"),
         "{err}"
     );
 }
