@@ -21,7 +21,7 @@
 //!                             # curvature, centre), step (position, left, right), parabola
 //!                             # (depth, half_width, centre: Z = depth ((x − centre)²/half_width² − 1)),
 //!                             # table (file: x,z)
-//! [initial]                   # depths may be 0 (dry) with the schemes hr and sph-hr
+//! [initial]                   # depths may be 0 (dry) with hr, hr2, sph-hr and sph-hr2
 //! kind = "lake-at-rest"       # level (h = max(0, level − Z)); planar (level, slope, position:
 //!                             # H = level + slope (x − position), h = max(0, H − Z)); constant (h, u);
 //!                             # dam-break (left, right, position); table (file: x,h,u)

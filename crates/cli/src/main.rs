@@ -60,7 +60,8 @@ struct BenchArgs {
 #[derive(clap::Args, Clone)]
 struct RunArgs {
     /// A built-in case (lake-at-rest: Figure 1; g1, g2, g3: Goutal–Maurel, Table 1;
-    /// dam-break; with dry land, for hr, hr2 and sph-hr: ritter, stoker, thacker, lake-emerged;
+    /// dam-break; with dry land, for hr, hr2, sph-hr and sph-hr2: ritter, stoker, thacker,
+    /// lake-emerged;
     /// in the plane, for sph-hu: lake-at-rest-2d, perturbed-lake-2d) or a case file (`*.toml`,
     /// see data/cases/).
     case: String,
@@ -68,9 +69,10 @@ struct RunArgs {
     /// (hydrostatic upwind), sph-hu (SPH with a division-free pairwise source), sph-fwb
     /// (SPH with a pairwise hydrodynamic reconstruction: moving steady states), sph-hr (SPH
     /// with a pairwise hydrostatic reconstruction: dry particles, shorelines), hr2 (hr at
-    /// second order in space, MUSCL with minmod: use with --integrator ssp-rk2); hr, hr2 and
-    /// sph-hr are the schemes that take dry particles, positivity preserving for CFL ≤ ½
-    /// [default: sph].
+    /// second order in space, MUSCL with minmod: use with --integrator ssp-rk2), sph-hr2
+    /// (sph-hr at second order in space, minmod face states per pair: use with --integrator
+    /// ssp-rk2); hr, hr2, sph-hr and sph-hr2 are the schemes that take dry particles,
+    /// positivity preserving for CFL ≤ ½ [default: sph].
     #[arg(long)]
     scheme: Option<scheme::Scheme>,
     /// Float type: f32, f64 or mpN (MPFR, N bits, 24 ≤ N ≤ 4096) [default: f64].
@@ -400,7 +402,7 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
                 option,
                 &value,
                 &format!(
-                    "applies to the particle schemes, not to {} (finite volumes have no kernel); drop it, or pick a particle scheme (sph, sph-hu, sph-fwb, sph-hr)",
+                    "applies to the particle schemes, not to {} (finite volumes have no kernel); drop it, or pick a particle scheme (sph, sph-hu, sph-fwb, sph-hr, sph-hr2)",
                     options.scheme
                 ),
             ));

@@ -21,11 +21,14 @@ pub enum Scheme {
     SphHr,
     /// Hydrostatic reconstruction at second order in space (MUSCL, minmod), finite volumes.
     Hr2,
+    /// Hybrid SPH with the pairwise hydrostatic reconstruction at second order in space
+    /// (minmod slopes, face states per pair).
+    SphHr2,
 }
 
 impl Scheme {
     /// Every scheme.
-    pub const ALL: [Scheme; 7] = [
+    pub const ALL: [Scheme; 8] = [
         Scheme::Sph,
         Scheme::Hr,
         Scheme::Hu,
@@ -33,12 +36,16 @@ impl Scheme {
         Scheme::SphFwb,
         Scheme::SphHr,
         Scheme::Hr2,
+        Scheme::SphHr2,
     ];
 
     /// Whether the scheme takes dry particles (h = 0) with a positivity preserving flux:
-    /// `hr`, `hr2` and `sph-hr`.
+    /// `hr`, `hr2`, `sph-hr` and `sph-hr2`.
     pub fn takes_dry_states(&self) -> bool {
-        matches!(self, Scheme::Hr | Scheme::Hr2 | Scheme::SphHr)
+        matches!(
+            self,
+            Scheme::Hr | Scheme::Hr2 | Scheme::SphHr | Scheme::SphHr2
+        )
     }
 
     /// Whether the scheme is a particle (SPH) scheme: kernels, weights and jitter apply.
@@ -56,6 +63,7 @@ impl Scheme {
             Scheme::SphFwb => "sph-fwb",
             Scheme::SphHr => "sph-hr",
             Scheme::Hr2 => "hr2",
+            Scheme::SphHr2 => "sph-hr2",
         }
     }
 }
@@ -73,7 +81,7 @@ impl FromStr for Scheme {
             .into_iter()
             .find(|s| s.name() == text)
             .ok_or_else(|| {
-                format!("unknown scheme `{text}` (expected one of: sph, hr, hr2, hu, sph-hu, sph-fwb, sph-hr)")
+                format!("unknown scheme `{text}` (expected one of: sph, hr, hr2, hu, sph-hu, sph-fwb, sph-hr, sph-hr2)")
             })
     }
 }

@@ -14,7 +14,7 @@ use wbsph::kernels::KernelKind;
 use wbsph::real::Real;
 use wbsph::riemann::{FluxKind, NumericalFlux};
 use wbsph::sph::{
-    FwbParameters, HybridSph, SpatialOperator, SphFwb, SphHr, SphHu, VolumeKind, WeightKind,
+    FwbParameters, HybridSph, SpatialOperator, SphFwb, SphHr, SphHr2, SphHu, VolumeKind, WeightKind,
 };
 use wbsph::swe::{Integrator, ModelError, PaperCase, ShallowWater, ShortSupport, Simulation};
 
@@ -544,6 +544,16 @@ fn build_model<T: Real, F: NumericalFlux, J: ModelJob<T>>(
             let model = spec
                 .build_pairwise(bottom, kernel, |cloud, pairs, g| {
                     Ok(SphHr::with_pairs(cloud, pairs, flux, g)?)
+                })
+                .map_err(|e| smoothing_option(options, e))?;
+            job.with(options, model, prepared)
+        }
+        Scheme::SphHr2 => {
+            // Ghosts over 2κℓ: the slopes of the ghosts in pairs need their own neighbours.
+            let ghosts = wbsph::kernels::Kernel::support::<T>(kernel) * T::from_int(2);
+            let model = spec
+                .build_pairwise_with_ghosts(bottom, kernel, &ghosts, |cloud, pairs, g| {
+                    Ok(SphHr2::with_pairs(cloud, pairs, flux, g)?)
                 })
                 .map_err(|e| smoothing_option(options, e))?;
             job.with(options, model, prepared)
