@@ -208,6 +208,10 @@ struct DryCaseErrors {
     shore_1e3: f64,
     /// The same with h > 1e-6, Clawpack's dry tolerance.
     shore_1e6: f64,
+    /// The worst distance between the outermost particles with h > 1e-2 and 1e-3 and the
+    /// exact extents of the water deeper than 1e-2 and 1e-3 (Thacker only).
+    extent_1e2: f64,
+    extent_1e3: f64,
     /// |mass − mass(0)| / mass(0) / ε at the end.
     drift: f64,
 }
@@ -238,6 +242,7 @@ fn dry_case_errors_on(
             let exact = case.exact::<f64>(&9.81);
             let dx = 4.0 / particles.len() as f64;
             let mut worst = [0.0f64; 3];
+            let mut worst_extent = [0.0f64; 3];
             let t_end = case.end_time::<f64>();
             sim.run_until(&t_end, |s| {
                 if let wbsph::swe::ExactCase::Thacker(th) = &exact {
@@ -248,6 +253,9 @@ fn dry_case_errors_on(
                             (0..x.len()).filter(|&i| s.depth()[i] > tolerance).collect();
                         let (a, b) = (x[wet[0]], x[*wet.last().unwrap()]);
                         worst[k] = worst[k].max((a - xl).abs().max((b - xr).abs()) / dx);
+                        let (el, er) = th.wet_extent(s.time(), &tolerance).unwrap();
+                        let off = (a - el).abs().max((b - er).abs()) / dx;
+                        worst_extent[k] = worst_extent[k].max(off);
                     }
                 }
                 Ok(())
@@ -258,6 +266,8 @@ fn dry_case_errors_on(
                 shore_1e2: worst[0],
                 shore_1e3: worst[1],
                 shore_1e6: worst[2],
+                extent_1e2: worst_extent[0],
+                extent_1e3: worst_extent[1],
                 drift: (sim.diagnostics().mass - mass0).abs() / mass0 / f64::EPSILON,
             }
         }
@@ -300,7 +310,9 @@ fn thacker_one_period_first_order() {
 /// two particle spacings at every step counting depths above 1e-3 m (measured 1.82 and 1.85).
 /// Counting every depth above 1e-6 it is 5.20 and 5.14 spacings (films left on the receding
 /// banks; Clawpack's solver, read the same way, is at 49.5): a regression bound with 5 %
-/// slack, not the two.
+/// slack, not the two. Read against the exact extent of the water deeper than the
+/// tolerance (what a wet extent compares with), two spacings hold at 1e-2 and 1e-3 too
+/// (measured 1.66 / 1.87 and 1.67 / 1.90; Clawpack 2.17 / 8.39).
 #[test]
 fn thacker_one_period_second_order() {
     for scheme in [DryScheme::Hr2, DryScheme::SphHr2] {
@@ -319,6 +331,12 @@ fn thacker_one_period_second_order() {
             e.shore_1e6 <= 5.5,
             "{scheme:?}: shoreline off by {} spacings",
             e.shore_1e6
+        );
+        assert!(
+            e.extent_1e2 <= 2.0 && e.extent_1e3 <= 2.0,
+            "{scheme:?}: wet extent off by {} / {} spacings",
+            e.extent_1e2,
+            e.extent_1e3
         );
         assert!(e.drift <= 64.0, "{scheme:?}: mass drift {} ε", e.drift);
     }

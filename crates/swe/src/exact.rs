@@ -345,6 +345,21 @@ impl<T: Real> ThackerPlanar<T> {
         (shift.clone() - &self.half_width, shift + &self.half_width)
     }
 
+    /// Where the depth equals `tolerance` τ at time t, for 0 ≤ τ < h₀:
+    /// c − η cos(ω t) ∓ a √(1 − τ/h₀), the extent of the water deeper than τ (the
+    /// shorelines at τ = 0). A numerical wet extent read at a dry tolerance τ compares with
+    /// this rather than with the shorelines: at τ = 1e-2 it lies a/100 inside them here.
+    /// `None` for τ outside [0, h₀).
+    pub fn wet_extent(&self, t: &T, tolerance: &T) -> Option<(T, T)> {
+        if !(*tolerance >= T::zero() && *tolerance < self.depth) {
+            return None;
+        }
+        let shift =
+            self.centre.clone() - self.amplitude.clone() * (self.frequency.clone() * t).cos();
+        let reach = (T::one() - tolerance.clone() / &self.depth).sqrt() * &self.half_width;
+        Some((shift.clone() - &reach, shift + reach))
+    }
+
     /// The free surface at t = 0, H = −(η h₀/a²)(2 (x − c) + η) = level + slope (x − c):
     /// (level, slope) of the initial plane.
     pub fn initial_plane(&self) -> (T, T) {

@@ -275,3 +275,30 @@ fn thacker_solves_the_shallow_water_equations() {
         }
     }
 }
+
+/// Thacker's wet extent at τ is where the depth is τ, and at τ = 0 it is the shorelines.
+#[test]
+fn thacker_wet_extent_is_where_the_depth_is_the_tolerance() {
+    let g = 9.81f64;
+    let th = crate::exact::ThackerPlanar::swashes(&g);
+    for k in 0..20 {
+        let t = 0.1 * k as f64 + 0.03;
+        assert_eq!(th.wet_extent(&t, &0.0), Some(th.shorelines(&t)));
+        for tolerance in [1e-6, 1e-3, 1e-2, 0.3] {
+            let (a, b) = th.wet_extent(&t, &tolerance).unwrap();
+            for x in [a, b] {
+                let (h, _) = th.at(&x, &t);
+                assert!(
+                    (h - tolerance).abs() <= 1e-14,
+                    "t {t}, τ {tolerance}: h = {h}"
+                );
+            }
+        }
+    }
+    assert_eq!(
+        th.wet_extent(&0.0, &0.5),
+        None,
+        "τ = h₀: no water that deep"
+    );
+    assert_eq!(th.wet_extent(&0.0, &-1e-3), None);
+}

@@ -9,8 +9,9 @@ tolerance 1e-6: the reference code of issue 13, rerun to read its shorelines the
 
 Prints the depth L1 error Σ Δx |h − h_exact| after one period (issue 13 quotes 6.9e-3 for
 200 cells), the mass drift, and the worst distance over every time step between the
-outermost cell with h above a dry tolerance (1e-6, 1e-3, 1e-2) and the exact shoreline
-x± = 2 ± 1 − ½ cos ωt, in cell widths. The shorelines are read before every step (PyClaw's
+outermost cell with h above a dry tolerance τ (1e-6, 1e-3, 1e-2) and the exact shoreline
+x± = 2 ± 1 − ½ cos ωt, in cell widths; then the same against the exact extent of the water
+deeper than τ, x± = 2 − ½ cos ωt ± √(1 − τ/h₀). The shorelines are read before every step (PyClaw's
 `before_step` hook), so reading them does not change the steps: only t = 0 and t = T are
 output times. `thacker_sw_aug.txt` beside this file is its output.
 """
@@ -56,6 +57,7 @@ state.q[1, :] = 0.0
 
 dx = 4.0 / N
 worst = {tol: (0.0, 0.0) for tol in TOLERANCES}
+worst_extent = {tol: (0.0, 0.0) for tol in TOLERANCES}
 
 
 def read_shorelines(solver, state):
@@ -66,6 +68,10 @@ def read_shorelines(solver, state):
         distance = max(abs(xc[wet[0]] - left), abs(xc[wet[-1]] - right)) / dx
         if distance > worst[tol][0]:
             worst[tol] = (distance, t)
+        inset = A * (1 - math.sqrt(1 - tol / H0))
+        distance = max(abs(xc[wet[0]] - left - inset), abs(xc[wet[-1]] - right + inset)) / dx
+        if distance > worst_extent[tol][0]:
+            worst_extent[tol] = (distance, t)
 
 
 solver.before_step = read_shorelines
@@ -86,3 +92,6 @@ print(f"depth L1 {np.sum(dx * np.abs(h - exact_depth(xc, PERIOD))):.3e}, "
 for tol in TOLERANCES:
     distance, t = worst[tol]
     print(f"shoreline at h > {tol:g}: worst {distance:.2f} cell widths (t = {t:.3f} s)")
+for tol in TOLERANCES:
+    distance, t = worst_extent[tol]
+    print(f"exact extent at h > {tol:g}: worst {distance:.2f} cell widths (t = {t:.3f} s)")

@@ -354,10 +354,12 @@ fn convergence(dir: &Path) -> Result<String, CliError> {
 const DRY_TOLERANCES: [f64; 3] = [1e-6, 1e-3, 1e-2];
 
 /// One Thacker run's shorelines: rows (t, wet left, wet right at 1e-6, exact left, exact
-/// right) at every step, and the worst distance at each of [`DRY_TOLERANCES`].
+/// right) at every step, and the worst distance at each of [`DRY_TOLERANCES`], from the
+/// exact shorelines and from the exact extent of the water deeper than the tolerance.
 struct ShorelineTrack {
     rows: Vec<[f64; 5]>,
     worst: [f64; 3],
+    worst_extent: [f64; 3],
 }
 
 fn track_shorelines<O: SpatialOperator<f64>>(
@@ -375,6 +377,7 @@ fn track_shorelines<O: SpatialOperator<f64>>(
     let mut track = ShorelineTrack {
         rows: Vec::new(),
         worst: [0.0; 3],
+        worst_extent: [0.0; 3],
     };
     sim.run_until(&case.end_time(), |s| {
         let (xl, xr) = exact.shorelines(s.time());
@@ -383,6 +386,10 @@ fn track_shorelines<O: SpatialOperator<f64>>(
             let wet: Vec<usize> = (0..x.len()).filter(|&i| s.depth()[i] > tolerance).collect();
             let (left, right) = (x[wet[0]], x[*wet.last().expect("water")]);
             track.worst[k] = track.worst[k].max((left - xl).abs().max((right - xr).abs()));
+            let (el, er) = (exact.wet_extent(s.time(), &tolerance))
+                .expect("the tolerances are below Thacker's depth");
+            let off = (left - el).abs().max((right - er).abs());
+            track.worst_extent[k] = track.worst_extent[k].max(off);
             shore[k] = (left, right);
         }
         track.rows.push([*s.time(), shore[0].0, shore[0].1, xl, xr]);
@@ -391,10 +398,11 @@ fn track_shorelines<O: SpatialOperator<f64>>(
     Ok(track)
 }
 
-/// Clawpack's worst shoreline distances at [`DRY_TOLERANCES`], in cell widths, from
+/// Clawpack's worst shoreline distances at [`DRY_TOLERANCES`], in cell widths, from the
+/// exact shorelines and then from the exact extents at each tolerance, from
 /// `data/reference/clawpack/thacker_sw_aug.txt` (200 cells, CFL 0.9: the run whose L1 is the
 /// issue's 6.9e-3).
-const CLAWPACK_SHORELINES: [&str; 3] = ["49.50", "8.34", "2.67"];
+const CLAWPACK_SHORELINES: [&str; 6] = ["49.50", "8.34", "2.67", "49.50", "8.39", "2.17"];
 
 /// Thacker's shorelines against time for sph-hr (Euler), hr2 and sph-hr2 (SSP-RK2), 200
 /// particles: the outermost particles with h above each dry tolerance, against
@@ -471,6 +479,7 @@ fn shoreline(dir: &Path) -> Result<String, CliError> {
         .map(|(scheme, integrator, track)| {
             let mut row = vec![scheme.to_string(), integrator.to_string()];
             row.extend(track.worst.iter().map(|w| format!("{:.2}", w / dx)));
+            row.extend(track.worst_extent.iter().map(|w| format!("{:.2}", w / dx)));
             row
         })
         .collect();
@@ -480,17 +489,20 @@ fn shoreline(dir: &Path) -> Result<String, CliError> {
     ];
     clawpack.extend(CLAWPACK_SHORELINES.iter().map(|d| d.to_string()));
     rows.push(clawpack);
-    let mut md = format!("### Thacker's shorelines\n\nThe outermost particles with h above a dry tolerance against the exact shorelines x± = 2 ± 1 − ½ cos ωt, at every step of one period, 200 particles (Δx = {dx}): the worst distance in particle spacings. The issue asks for at most two.\n\n");
+    let mut md = format!("### Thacker's shorelines\n\nThe outermost particles with h above a dry tolerance τ, at every step of one period, 200 particles (Δx = {dx}): the worst distance in particle spacings, read two ways. Against the exact shorelines x± = 2 ± 1 − ½ cos ωt (the reading of the tests and of earlier stops), and against the exact extent of the water deeper than τ, x± = 2 − ½ cos ωt ± √(1 − τ/h₀) (what a wet extent at τ compares with; 0.5 spacings inside the shorelines at τ = 1e-2). The issue asks for at most two and names no reading.\n\n");
     md.push_str(&table(
         &[
             "scheme",
             "integrator",
-            "h > 1e-6 (Clawpack's)",
-            "h > 1e-3",
-            "h > 1e-2",
+            "shorelines, τ = 1e-6 (Clawpack's)",
+            "1e-3",
+            "1e-2",
+            "extents at τ, τ = 1e-6",
+            "1e-3",
+            "1e-2",
         ],
         &rows,
     ));
-    md.push_str("\nThe first-order schemes leave a film of 1e-3 to 1e-2 m on the receding banks: a thin layer on a slope sees h* = 0 at its uphill pair, so the pressure terms that should carry g h ∂Z vanish (a known weakness of Audusse's reconstruction; the Chen–Noelle variant tried here brought sph-hr to 13 spacings). The second-order schemes drain the banks to films below 1e-3 m: two spacings are met counting depths above 1e-3 m, not at 1e-6 (the films left where the water recedes fastest, worst near t ≈ 1.2 s) nor quite at 1e-2 (the steepest part of the advancing front, near t ≈ 0.7 s). The film behind a receding shore thins by a factor of 4 to 16 per particle (`hr2` at t = 1.4 s: 1.1e-2, 2.5e-3, 2.5e-4, 1.7e-5, 1.1e-6 m), so a tolerance of 1e-6 counts some four particles of it; Clawpack's own solver, read the same way, leaves a film above 1e-6 over the whole bank (49.5 cell widths) and is beyond two widths at every tolerance. Files: `thacker_shoreline.csv`, `thacker_shoreline.svg`/`.png`.\n");
+    md.push_str("\nThe first-order schemes leave a film of 1e-3 to 1e-2 m on the receding banks: a thin layer on a slope sees h* = 0 at its uphill pair, so the pressure terms that should carry g h ∂Z vanish (a known weakness of Audusse's reconstruction; the Chen–Noelle variant tried here brought sph-hr to 13 spacings). The second-order schemes drain the banks to films below 1e-3 m: two spacings are met counting depths above 1e-3 m, not at 1e-6 (the films left where the water recedes fastest, worst near t ≈ 1.2 s) nor quite at 1e-2 (the steepest part of the advancing front, near t ≈ 0.7 s). The film behind a receding shore thins by a factor of 4 to 16 per particle (`hr2` at t = 1.4 s: 1.1e-2, 2.5e-3, 2.5e-4, 1.7e-5, 1.1e-6 m), so a tolerance of 1e-6 counts some four particles of it; Clawpack's own solver, read the same way, leaves a film above 1e-6 over the whole bank (49.5 cell widths) and is beyond two widths at every tolerance. Against the exact extents, the second-order schemes are within two spacings at 1e-3 and 1e-2 and not at 1e-6. Files: `thacker_shoreline.csv`, `thacker_shoreline.svg`/`.png`.\n");
     Ok(md)
 }
