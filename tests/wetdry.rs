@@ -756,3 +756,35 @@ fn second_order_particles_refuse_shallow_ghosts() {
         "{err}"
     );
 }
+
+/// `sph-hr` and `sph-hr2` refuse a negative pair weight (their positivity proofs need
+/// a_LR ≥ 0), naming the pair and its weight.
+#[test]
+fn dry_capable_particle_schemes_refuse_negative_weights() {
+    let spec = ModelSpec::uniform(0.0, 10.0, 40);
+    let build = |second_order: bool| {
+        let flip = |mut p: Vec<wbsph::sph::Pair<f64>>| {
+            p[3].weight = -p[3].weight;
+            p
+        };
+        let err = if second_order {
+            spec.build_pairwise_with_ghosts(vec![0.0; 40], &CubicSpline, &4.0, |c, p, g| {
+                Ok(SphHr2::with_pairs(c, flip(p), HllDavis, g)?)
+            })
+            .map(|_| ())
+        } else {
+            spec.build_pairwise(vec![0.0; 40], &CubicSpline, |c, p, g| {
+                Ok(SphHr::with_pairs(c, flip(p), HllDavis, g)?)
+            })
+            .map(|_| ())
+        };
+        err.unwrap_err().to_string()
+    };
+    for second_order in [false, true] {
+        let err = build(second_order);
+        assert!(
+            err.contains("pair 3 (") && err.contains("< 0; sph-hr and sph-hr2 need a_LR ≥ 0"),
+            "{err}"
+        );
+    }
+}

@@ -75,6 +75,22 @@ pub fn hydrostatic_pair<T: Real, F: NumericalFlux>(
     }
 }
 
+/// Every pair weight a_LR ≥ 0, which the positivity proofs of `sph-hr` and `sph-hr2` need;
+/// else the error names the first pair that is not.
+pub(crate) fn check_nonnegative_weights<T: Real>(
+    graph: &PairGraph<T>,
+) -> Result<(), OperatorError> {
+    match (graph.pairs.iter().enumerate()).find(|(_, p)| p.weight < T::zero()) {
+        Some((pair, p)) => Err(OperatorError::NegativeWeight {
+            pair,
+            left: p.left,
+            right: p.right,
+            weight: p.weight.to_string(),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// The hybrid SPH scheme with a pairwise hydrostatic reconstruction, `sph-hr`: the scheme
 /// that takes **dry particles** (h = 0), shorelines and emerged topography. With the pair
 /// weights a_LR ≥ 0 (the paper's 2 ω_L ω_R W'_LR, or the corrected weights, which keep the
@@ -182,16 +198,7 @@ impl<T: Real, F: NumericalFlux> SphHr<T, F> {
     }
 
     fn on_graph(graph: PairGraph<T>, flux: F, gravity: T) -> Result<Self, OperatorError> {
-        if let Some((pair, p)) =
-            (graph.pairs.iter().enumerate()).find(|(_, p)| p.weight < T::zero())
-        {
-            return Err(OperatorError::NegativeWeight {
-                pair,
-                left: p.left,
-                right: p.right,
-                weight: p.weight.to_string(),
-            });
-        }
+        check_nonnegative_weights(&graph)?;
         let mut half_gravity = gravity.clone();
         half_gravity.halve();
         Ok(Self {

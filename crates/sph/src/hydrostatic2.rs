@@ -3,6 +3,7 @@
 //! Sci. Comput. 25, 2004, §3.2, carried over to particle pairs).
 
 use crate::graph::PairGraph;
+use crate::hydrostatic::check_nonnegative_weights;
 use crate::operator::{checked_graph, kernel_graph};
 use crate::{hydrostatic_pair, Cloud, OperatorError, Pair, Rates, SpatialOperator};
 use wbsph_kernels::Kernel;
@@ -161,16 +162,7 @@ impl<T: Real, F: NumericalFlux> SphHr2<T, F> {
     }
 
     fn on_graph(graph: PairGraph<T>, flux: F, gravity: T) -> Result<Self, OperatorError> {
-        if let Some((pair, p)) =
-            (graph.pairs.iter().enumerate()).find(|(_, p)| p.weight < T::zero())
-        {
-            return Err(OperatorError::NegativeWeight {
-                pair,
-                left: p.left,
-                right: p.right,
-                weight: p.weight.to_string(),
-            });
-        }
+        check_nonnegative_weights(&graph)?;
         let n = graph.cloud.len();
         if let Some((pair, p)) =
             (graph.pairs.iter().enumerate()).find(|(_, p)| p.left == 0 || p.right + 1 == n)
