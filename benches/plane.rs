@@ -3,26 +3,27 @@
 //! in f64 and at 113 bits, and on 1 and 2 threads; and planar sph (the paper's source per
 //! axis) against sph-hu on the same cloud. Run: `cargo bench --bench plane`.
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::measurement::WallTime;
+use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion, Throughput};
 use std::hint::black_box;
 use wbsph::prelude::*;
-use wbsph::sph::plane::{PlanarHybridSph, PlanarOperator, PlanarSource};
+use wbsph::sph::plane::PlaneOperator;
 use wbsph::sph::WeightKind;
 use wbsph::swe::{PlanarCase, PlanarSpec};
 
-struct Setup<T: Real> {
-    op: PlanarHybridSph<T, HllDavis>,
+struct Setup<T: Real, S: PairScheme<T, Plane>> {
+    op: PlaneOperator<T, S>,
     h: Vec<T>,
     q: Vec<T>,
     z: Vec<T>,
 }
 
-fn setup<T: Real>(n: usize) -> Setup<T> {
+fn setup<T: Real, S: PairScheme<T, Plane>>(n: usize, scheme: S) -> Setup<T, S> {
     let case = PlanarCase::PerturbedLake;
     let spec = PlanarSpec::lattice((2 * n, n), T::from_ratio(13, 10), WeightKind::Kernel);
-    let model = spec.build(case, CubicSpline, HllDavis).unwrap();
+    let model = spec.build(case, CubicSpline, scheme).unwrap();
     let h_real = model.initial_depth(case).unwrap();
-    let cloud = model.operator.cloud();
+    let cloud = model.operator().cloud();
     let images = cloud.images();
     let extend = |v: &[T]| {
         let mut all = v.to_vec();
@@ -30,11 +31,11 @@ fn setup<T: Real>(n: usize) -> Setup<T> {
         all
     };
     let h = extend(&h_real);
-    let z = extend(&model.bottom);
+    let z = model.model.cloud_bottom().to_vec();
     // A moving state: u = 0.1 everywhere (q = 0.1 h), so every flux has work to do.
     let q = h.iter().map(|h| h.clone() * T::from_ratio(1, 10)).collect();
     Setup {
-        op: model.operator,
+        op: model.model.operator().clone(),
         h,
         q,
         z,
@@ -42,20 +43,20 @@ fn setup<T: Real>(n: usize) -> Setup<T> {
 }
 
 fn evaluation<T: Real>(c: &mut Criterion, name: &str, n: usize) {
-    let s = setup::<T>(n);
+    let s = setup::<T, _>(n, SphHu::new(HllDavis));
     let particles = s.op.cloud().real_len();
     let mut ws = s.op.workspace();
     let mut group = c.benchmark_group(format!("planar_evaluate/{name}"));
     group.throughput(Throughput::Elements(particles as u64));
     group.bench_function(
         format!("N={particles}, pairs={}", s.op.pairs().len()),
-        |b| b.iter(|| s.op.evaluate(black_box(&s.h), &s.q, &s.q, &s.z, &mut ws)),
+        |b| b.iter(|| s.op.evaluate(black_box(&s.h), [&s.q, &s.q], &s.z, &mut ws)),
     );
     group.finish();
 }
 
 fn threads(c: &mut Criterion) {
-    let s = setup::<f64>(224);
+    let s = setup::<f64, _>(224, SphHu::new(HllDavis));
     let particles = s.op.cloud().real_len();
     let mut group = c.benchmark_group("planar_evaluate/threads");
     group.throughput(Throughput::Elements(particles as u64));
@@ -66,7 +67,7 @@ fn threads(c: &mut Criterion) {
             .unwrap();
         let mut ws = s.op.workspace();
         group.bench_function(format!("N={particles}, {threads} thread(s)"), |b| {
-            pool.install(|| b.iter(|| s.op.evaluate(black_box(&s.h), &s.q, &s.q, &s.z, &mut ws)))
+            pool.install(|| b.iter(|| s.op.evaluate(black_box(&s.h), [&s.q, &s.q], &s.z, &mut ws)))
         });
     }
     group.finish();
@@ -74,17 +75,19 @@ fn threads(c: &mut Criterion) {
 
 /// The two topography sources on one cloud: what the paper's per-axis X̄ costs.
 fn sources(c: &mut Criterion) {
-    let s = setup::<f64>(71);
-    let particles = s.op.cloud().real_len();
-    let mut group = c.benchmark_group("planar_evaluate/source");
-    group.throughput(Throughput::Elements(particles as u64));
-    for source in [PlanarSource::Pairwise, PlanarSource::PaperPerAxis] {
-        let op = s.op.clone().with_source(source);
-        let mut ws = op.workspace();
-        group.bench_function(format!("N={particles}, {source}"), |b| {
-            b.iter(|| op.evaluate(black_box(&s.h), &s.q, &s.q, &s.z, &mut ws))
+    fn one<S: PairScheme<f64, Plane>>(group: &mut BenchmarkGroup<'_, WallTime>, scheme: S) {
+        let s = setup::<f64, _>(71, scheme);
+        let particles = s.op.cloud().real_len();
+        group.throughput(Throughput::Elements(particles as u64));
+        let mut ws = s.op.workspace();
+        let name = s.op.scheme().name();
+        group.bench_function(format!("N={particles}, {name}"), |b| {
+            b.iter(|| s.op.evaluate(black_box(&s.h), [&s.q, &s.q], &s.z, &mut ws))
         });
     }
+    let mut group = c.benchmark_group("planar_evaluate/source");
+    one(&mut group, SphHu::new(HllDavis));
+    one(&mut group, Sph::new(HllDavis));
     group.finish();
 }
 

@@ -15,10 +15,10 @@ fn g3<T: Real>(n: usize, warm: usize) -> Simulation<T, HybridSph<T, HllDavis>> {
         .spec::<T>(n)
         .build(&case.topography(), &CubicSpline, HllDavis)
         .unwrap();
-    let x = model.particles().positions().to_vec();
+    let x = model.positions().to_vec();
     let (h, q) = case.initial_state(&x, model.bottom());
     let mut sim =
-        Simulation::new(model, h, Some(q), T::from_ratio(1, 2), Integrator::Euler).unwrap();
+        Simulation::new(model, h, Some([q]), T::from_ratio(1, 2), Integrator::Euler).unwrap();
     let end = T::from_int(600);
     for _ in 0..warm {
         sim.advance(&end).unwrap();

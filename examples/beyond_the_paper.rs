@@ -19,7 +19,7 @@ fn jittered_lake<T: Real>(weights: WeightKind, seconds: i64) -> T {
     // Any pair operator: here the division-free pairwise source (sph-hu).
     let model = spec
         .build_pairwise(bottom, &CubicSpline, |cloud, pairs, g| {
-            Ok(SphHu::with_pairs(cloud, pairs, HllDavis, g)?)
+            Ok(PairOperator::with_pairs(cloud, pairs, SphHu::new(HllDavis), g)?)
         })
         .unwrap();
     let h = model.lake_at_rest_depth(&T::from_ratio(1, 2)).unwrap();
@@ -48,21 +48,16 @@ fn main() {
                 .unwrap(),
             &CubicSpline,
             |cloud, pairs, g| {
-                Ok(SphFwb::with_pairs(
-                    cloud,
-                    pairs,
-                    HllDavis,
-                    g,
-                    FwbParameters::default(),
-                )?)
+                let scheme = SphFwb::new(HllDavis, FwbParameters::default());
+                Ok(PairOperator::with_pairs(cloud, pairs, scheme, g)?)
             },
         )
         .unwrap();
-    let (h, q) = case.initial_state(model.particles().positions(), model.bottom());
-    let mut sim = Simulation::new(model, h, Some(q), 0.5, Integrator::Euler).unwrap();
+    let (h, q) = case.initial_state(model.positions(), model.bottom());
+    let mut sim = Simulation::new(model, h, Some([q]), 0.5, Integrator::Euler).unwrap();
     sim.run_until(&600.0, |_| Ok(())).unwrap();
-    let l2 = sim
-        .discharge()
+    let [q] = sim.discharge();
+    let l2 = q
         .iter()
         .map(|q| (q - 4.42).powi(2))
         .sum::<f64>()

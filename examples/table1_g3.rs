@@ -13,10 +13,11 @@ fn main() {
         .spec::<f64>(200)
         .build(&case.topography(), &CubicSpline, HllDavis)
         .unwrap();
-    let (h, q) = case.initial_state(model.particles().positions(), model.bottom());
-    let mut sim = Simulation::new(model, h, Some(q), 0.5, Integrator::Euler).unwrap();
+    let (h, q) = case.initial_state(model.positions(), model.bottom());
+    let mut sim = Simulation::new(model, h, Some([q]), 0.5, Integrator::Euler).unwrap();
     sim.run_until(&600.0, |_| Ok(())).unwrap();
-    let errors: Vec<f64> = sim.discharge().iter().map(|q| q - 4.42).collect();
+    let [q] = sim.discharge();
+    let errors: Vec<f64> = q.iter().map(|q| q - 4.42).collect();
     let l2 = errors.iter().map(|e| e * e).sum::<f64>().sqrt();
     let linf = errors.iter().fold(0.0f64, |m, e| m.max(e.abs()));
     println!("G3, SPH: L2 = {l2:.3e} (paper 9.83e-2), L∞ = {linf:.3e} (paper 2.74e-2)");

@@ -47,8 +47,10 @@ pub mod prelude {
     pub use wbsph_riemann::{
         FluxKind, Godunov, HllDavis, HllEinfeldt, NumericalFlux, Roe, Rusanov, State,
     };
+    pub use wbsph_sph::plane::Plane;
     pub use wbsph_sph::{
-        Cloud, FwbParameters, HybridSph, Particles, SphFwb, SphHu, VolumeKind, WeightKind,
+        Cloud, FwbParameters, Geometry, HybridSph, Line, PairOperator, PairScheme, Particles,
+        SpatialOperator, Sph, SphFwb, SphHr, SphHr2, SphHu, VolumeKind, WeightKind,
     };
     pub use wbsph_swe::{
         Boundary, Diagnostics, Integrator, ModelSpec, ShallowWater, Simulation, Topography,

@@ -148,7 +148,7 @@ fn figure1_parallel(n: usize) -> Simulation<Quad, HybridSph<Quad, HllDavis>> {
     let support = CubicSpline.support::<Quad>();
     let model = spec
         .build_operator(bottom, &support, |cloud, ell, g| {
-            Ok(HybridSph::new(cloud, &CubicSpline, ell, HllDavis, g)
+            Ok(HybridSph::new(cloud, &CubicSpline, ell, Sph::new(HllDavis), g)
                 .unwrap()
                 .parallel_above(0))
         })

@@ -180,11 +180,14 @@ fn g3_exact_state_residual_at_113_bits() {
         struct Residual(Vec<Quad>, Vec<Quad>);
         impl Job<Quad> for Residual {
             type Output = (Quad, Quad);
-            fn run<O: SpatialOperator<Quad>>(self, model: ShallowWater<Quad, O>) -> (Quad, Quad) {
+            fn run<O: SpatialOperator<Quad, Geometry = Line>>(
+                self,
+                model: ShallowWater<Quad, O>,
+            ) -> (Quad, Quad) {
                 let mut sim = Simulation::new(
                     model,
                     self.0,
-                    Some(self.1),
+                    Some([self.1]),
                     Quad::from_ratio(1, 2),
                     Integrator::Euler,
                 )

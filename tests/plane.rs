@@ -13,9 +13,8 @@ mod support;
 
 use support::rates;
 use wbsph::prelude::*;
-use wbsph::sph::plane::Lattice;
-use wbsph::sph::WeightKind;
-use wbsph::swe::plane::PlanarSimulation;
+use wbsph::sph::plane::{Lattice, PlaneOperator};
+use wbsph::sph::{Line, WeightKind};
 use wbsph::swe::{PaperCase, PlanarCase, PlanarSpec};
 
 /// Runs the lake to t = 10 s; returns (max|u|, relative mass change, steps).
@@ -26,18 +25,11 @@ fn lake<T: Real>(n: usize, jitter: (i64, i64), weights: WeightKind) -> (T, T, u6
         seed: 7,
         ..PlanarSpec::lattice((n, n), T::from_ratio(13, 10), weights)
     };
-    let model = spec.build(case, CubicSpline, HllDavis).unwrap();
+    let model = spec.build(case, CubicSpline, SphHu::new(HllDavis)).unwrap();
     let level = case.initial_level::<T>();
-    let h = model.bottom.iter().map(|z| level.clone() - z).collect();
-    let mut sim = PlanarSimulation::new(
-        model.operator,
-        model.bottom,
-        h,
-        None,
-        T::from_ratio(1, 2),
-        Integrator::Euler,
-    )
-    .unwrap();
+    let h = model.model.bottom().iter().map(|z| level.clone() - z).collect();
+    let mut sim =
+        Simulation::new(model.model, h, None, T::from_ratio(1, 2), Integrator::Euler).unwrap();
     let mass0 = sim.diagnostics().mass;
     sim.run_until(&case.t_end::<T>(), |_| Ok(())).unwrap();
     let d = sim.diagnostics();
@@ -85,16 +77,15 @@ fn lake_at_rest_2d_corrected_weights_quad() {
 /// a moving state over an asymmetric bottom, and its rotation. Both run 40 SSP-RK2 steps:
 /// the rotated run's h is the same bits and its q is the rotated q, bit for bit. For `sph`
 /// (one X̄ per axis) the quarter turn swaps the axes exactly.
-fn quarter_turn_run(
+fn quarter_turn_run<S: PairScheme<f64, Plane> + Copy>(
     boundaries: [wbsph::sph::plane::AxisBoundary; 2],
     flux: FluxKind,
-    source: wbsph::sph::plane::PlanarSource,
+    scheme: S,
 ) {
     use nalgebra::Vector2;
     use wbsph::kernels::PlanarKernel;
-    use wbsph::sph::plane::{
-        build_planar_pairs, PlanarCloud, PlanarHybridSph, PlanarParticles, Rectangle,
-    };
+    use wbsph::sph::plane::{build_planar_pairs, PlanarCloud, PlanarParticles, Rectangle};
+    use wbsph::swe::ShallowWater;
     let domain = Rectangle::new([-8.0, -8.0], [8.0, 8.0], boundaries).unwrap();
     let lattice = PlanarParticles::lattice(&domain, 32, 32, Lattice::Square, &0.0, 1).unwrap();
     let turn = |p: &Vector2<f64>| Vector2::new(-p.y, p.x);
@@ -120,12 +111,9 @@ fn quarter_turn_run(
     let run = |particles: &PlanarParticles<f64>, q: [Vec<f64>; 2]| {
         let cloud = PlanarCloud::new(particles, &domain, &kernel.reach(&ell)).unwrap();
         let pairs = build_planar_pairs(&cloud, &kernel, &ell).unwrap();
-        let op = PlanarHybridSph::with_pairs(cloud, pairs, flux, 9.81)
-            .unwrap()
-            .with_source(source);
-        let mut sim =
-            PlanarSimulation::new(op, z.clone(), h.clone(), Some(q), 0.5, Integrator::SspRk2)
-                .unwrap();
+        let op = PairOperator::with_pairs(cloud, pairs, scheme, 9.81).unwrap();
+        let model = ShallowWater::planar(op, z.clone(), ell).unwrap();
+        let mut sim = Simulation::new(model, h.clone(), Some(q), 0.5, Integrator::SspRk2).unwrap();
         for _ in 0..40 {
             sim.advance(&100.0).unwrap();
         }
@@ -165,82 +153,57 @@ fn quarter_turn_run(
 
 #[test]
 fn quarter_turn_gives_the_rotated_bits() {
-    use wbsph::sph::plane::{AxisBoundary, PlanarSource};
+    use wbsph::sph::plane::AxisBoundary;
     for flux in [
         FluxKind::Hll,
         FluxKind::Rusanov,
         FluxKind::HllEinfeldt,
         FluxKind::Roe,
     ] {
-        quarter_turn_run([AxisBoundary::Walls; 2], flux, PlanarSource::Pairwise);
+        quarter_turn_run([AxisBoundary::Walls; 2], flux, SphHu::new(flux));
     }
-    quarter_turn_run(
-        [AxisBoundary::Periodic; 2],
-        FluxKind::Hll,
-        PlanarSource::Pairwise,
-    );
-    quarter_turn_run(
-        [AxisBoundary::Walls; 2],
-        FluxKind::Hll,
-        PlanarSource::PaperPerAxis,
-    );
-    quarter_turn_run(
-        [AxisBoundary::Periodic; 2],
-        FluxKind::Roe,
-        PlanarSource::PaperPerAxis,
-    );
+    let (hll, roe) = (FluxKind::Hll, FluxKind::Roe);
+    quarter_turn_run([AxisBoundary::Periodic; 2], hll, SphHu::new(hll));
+    quarter_turn_run([AxisBoundary::Walls; 2], hll, Sph::new(hll));
+    quarter_turn_run([AxisBoundary::Periodic; 2], roe, Sph::new(roe));
 }
 
 /// 1D G3 with sph-hu (HLL, cubic spline, ℓ = Δx: nearest neighbours only) on `n` particles.
-fn g3_line(n: usize) -> ShallowWater<f64, wbsph::sph::SphHu<f64, HllDavis>> {
+/// 1D G3 with the scheme `scheme` (HLL, cubic spline, ℓ = Δx: nearest neighbours only) on
+/// `n` particles.
+fn g3_line<S: PairScheme<f64, Line>>(
+    n: usize,
+    scheme: S,
+) -> ShallowWater<f64, PairOperator<f64, Line, S>> {
     let spec = PaperCase::G3.spec::<f64>(n);
     let bottom = spec
         .bottom_at_particles(&PaperCase::G3.topography())
         .unwrap();
     spec.build_pairwise(bottom, &CubicSpline, |c, p, g| {
-        Ok(wbsph::sph::SphHu::with_pairs(c, p, HllDavis, g)?)
+        Ok(PairOperator::with_pairs(c, p, scheme, g)?)
     })
     .unwrap()
 }
 
-/// 1D G3 with the paper's scheme, otherwise as [`g3_line`].
-fn g3_line_paper(n: usize) -> ShallowWater<f64, wbsph::sph::HybridSph<f64, HllDavis>> {
-    let spec = PaperCase::G3.spec::<f64>(n);
-    let bottom = spec
-        .bottom_at_particles(&PaperCase::G3.topography())
-        .unwrap();
-    spec.build_pairwise(bottom, &CubicSpline, |c, p, g| {
-        Ok(wbsph::sph::HybridSph::with_pairs(c, p, HllDavis, g)?)
-    })
-    .unwrap()
-}
-
-/// `channel-g3-2d` on an n × 2 lattice (Δy = Δx = 25/n, ℓ = 0.7 Δx) with `source`, starting
-/// from the 1D state (h, q) copied into every row.
-fn g3_channel(
+/// `channel-g3-2d` on an n × 2 lattice (Δy = Δx = 25/n, ℓ = 0.7 Δx) with `scheme`, starting
+/// from the 1D state (h, q) copied into every row (the case's inflow and outflow imposed).
+fn g3_channel<S: PairScheme<f64, Plane>>(
     n: usize,
     h: &[f64],
     q: &[f64],
-    source: wbsph::sph::plane::PlanarSource,
-) -> PlanarSimulation<f64, wbsph::sph::plane::PlanarHybridSph<f64, HllDavis>> {
+    scheme: S,
+) -> Simulation<f64, PlaneOperator<f64, S>> {
     let case = PlanarCase::ChannelG3;
-    let spec = PlanarSpec {
-        source,
-        ..PlanarSpec::lattice((n, 2), 0.7, WeightKind::Kernel)
-    };
-    let model = spec.build(case, CubicSpline, HllDavis).unwrap();
+    let spec = PlanarSpec::lattice((n, 2), 0.7, WeightKind::Kernel);
+    let model = spec.build(case, CubicSpline, scheme).unwrap();
     let rows = |v: &[f64]| [v, v].concat();
-    let (axis, lower, upper) = case.side_conditions().unwrap();
-    PlanarSimulation::new(
-        model.operator,
-        model.bottom,
+    Simulation::new(
+        model.model,
         rows(h),
         Some([rows(q), vec![0.0; 2 * n]]),
         0.5,
         Integrator::Euler,
     )
-    .unwrap()
-    .with_side_conditions(axis, lower, upper)
     .unwrap()
 }
 
@@ -254,11 +217,12 @@ fn g3_channel(
 /// across rates are exactly 0. For sph-hu against 1D sph-hu, and for `sph` against the
 /// paper's 1D scheme: across the channel (9)'s y denominator and Σ (Z_ij − Z_i) n^y are
 /// exactly 0, and along it X̄^x is the 1D X̄ (κ cancels in its quotient).
-fn channel_rates_match<O: wbsph::sph::SpatialOperator<f64>>(
+fn channel_rates_match<O: SpatialOperator<f64, Geometry = Line>, S: PairScheme<f64, Plane>>(
     line: &ShallowWater<f64, O>,
-    source: wbsph::sph::plane::PlanarSource,
+    scheme: S,
 ) {
-    let x = line.particles().positions().to_vec();
+    let source = line.operator().name();
+    let x = line.positions().to_vec();
     let n = x.len();
     let bottom = line.bottom().to_vec();
     let h: Vec<f64> = x
@@ -268,8 +232,8 @@ fn channel_rates_match<O: wbsph::sph::SpatialOperator<f64>>(
         .collect();
     let q: Vec<f64> = x.iter().map(|x| 4.0 + 0.3 * (0.4 * x).sin()).collect();
     let (dh1, dq1) = rates(line, &h, &q);
-    let mut channel = g3_channel(n, &h, &q, source);
-    let [dh2, dqx2, dqy2] = channel.rates();
+    let mut channel = g3_channel(n, &h, &q, scheme);
+    let (dh2, [dqx2, dqy2]) = channel.rates();
     let top = (0..n)
         .max_by(|&a, &b| dq1[a].abs().total_cmp(&dq1[b].abs()))
         .unwrap();
@@ -297,9 +261,8 @@ fn channel_rates_match<O: wbsph::sph::SpatialOperator<f64>>(
 
 #[test]
 fn channel_rates_are_the_1d_rates_times_one_factor() {
-    use wbsph::sph::plane::PlanarSource;
-    channel_rates_match(&g3_line(100), PlanarSource::Pairwise);
-    channel_rates_match(&g3_line_paper(100), PlanarSource::PaperPerAxis);
+    channel_rates_match(&g3_line(100, SphHu::new(HllDavis)), SphHu::new(HllDavis));
+    channel_rates_match(&g3_line(100, Sph::new(HllDavis)), Sph::new(HllDavis));
 }
 
 /// So both runs tend to the same discrete steady state: 100 (× 2) particles from rest to
@@ -309,20 +272,20 @@ fn channel_rates_are_the_1d_rates_times_one_factor() {
 #[test]
 fn channel_g3_2d_reaches_the_1d_steady_state() {
     let n = 100;
-    let line = g3_line(n);
+    let line = g3_line(n, SphHu::new(HllDavis));
     let level = 2.0;
     let h: Vec<f64> = line.bottom().iter().map(|z| level - z).collect();
     let mut one = Simulation::new(line, h.clone(), None, 0.5, Integrator::Euler).unwrap();
     one.run_until(&600.0, |_| Ok(())).unwrap();
-    let source = wbsph::sph::plane::PlanarSource::Pairwise;
-    let mut two = g3_channel(n, &h, &vec![0.0; n], source);
+    let mut two = g3_channel(n, &h, &vec![0.0; n], SphHu::new(HllDavis));
     two.run_until(&600.0, |_| Ok(())).unwrap();
     let [qx, qy] = two.discharge();
+    let [q1] = one.discharge();
     let (mut dh, mut dq): (f64, f64) = (0.0, 0.0);
     for k in 0..2 * n {
         let i = k % n;
         dh = dh.max((two.depth()[k] - one.depth()[i]).abs());
-        dq = dq.max((qx[k] - one.discharge()[i]).abs());
+        dq = dq.max((qx[k] - q1[i]).abs());
         assert_eq!(qy[k], 0.0, "across discharge at particle {k}");
     }
     eprintln!("max |Δh| {dh:e}, max |Δq| {dq:e}");
@@ -337,19 +300,10 @@ fn channel_g3_2d_reaches_the_1d_steady_state() {
 #[test]
 fn side_conditions_are_checked() {
     let case = PlanarCase::ChannelG3;
-    let model = PlanarSpec::lattice((50, 2), 0.7, WeightKind::Kernel)
-        .build(case, CubicSpline, HllDavis)
-        .unwrap();
-    let h = model.initial_depth(case).unwrap();
-    let sim = PlanarSimulation::new(
-        model.operator,
-        model.bottom,
-        h,
-        None,
-        0.5,
-        Integrator::Euler,
-    )
-    .unwrap();
+    let sim = PlanarSpec::lattice((50, 2), 0.7, WeightKind::Kernel)
+        .build(case, CubicSpline, SphHu::new(HllDavis))
+        .unwrap()
+        .model;
     let inflow = Boundary::Inflow { discharge: 1.0 };
     let across = sim
         .clone()

@@ -29,7 +29,7 @@ fn moving_flow<T: Real, K: Kernel, F: NumericalFlux>(
             .build(&Topography::paper_sine_exponential(), kernel, flux)
             .unwrap(),
     };
-    let x = model.particles().positions().to_vec();
+    let x = model.positions().to_vec();
     let h: Vec<T> = x
         .iter()
         .zip(model.bottom())
@@ -83,7 +83,6 @@ fn mp53_reproduces_f64_bit_for_bit() {
             let model = spec.build_with_bottom(z53, &kernel, flux).unwrap();
             let h0: Vec<Mp<53>> = a
                 .model()
-                .particles()
                 .positions()
                 .iter()
                 .zip(f64_bottom())
@@ -105,13 +104,13 @@ fn mp53_reproduces_f64_bit_for_bit() {
                 b.step(&Mp::from_int(1000)).unwrap();
             }
             assert!(
-                a.discharge().iter().any(|q| q.abs() > 1e-3),
+                a.discharge()[0].iter().any(|q| q.abs() > 1e-3),
                 "the flow moves"
             );
             assert_eq!(bits(a.depth()), bits(b.depth()), "{kernel} {}", flux.name());
             assert_eq!(
-                bits(a.discharge()),
-                bits(b.discharge()),
+                bits(a.discharge()[0]),
+                bits(b.discharge()[0]),
                 "{kernel} {}",
                 flux.name()
             );
@@ -170,7 +169,7 @@ fn quad_agrees_with_f64_to_f64_round_off() {
     let a = moving_flow::<f64, _, _>(&CubicSpline, HllDavis, None, 200);
     let b = moving_flow::<Quad, _, _>(&CubicSpline, HllDavis, None, 200);
     assert!(
-        a.discharge().iter().any(|q| q.abs() > 1e-2),
+        a.discharge()[0].iter().any(|q| q.abs() > 1e-2),
         "the flow moves"
     );
     let gap_h = a
@@ -180,9 +179,9 @@ fn quad_agrees_with_f64_to_f64_round_off() {
         .map(|(x, y)| (x - y.as_f64()).abs())
         .fold(0.0, f64::max);
     let gap_q = a
-        .discharge()
+        .discharge()[0]
         .iter()
-        .zip(b.discharge())
+        .zip(b.discharge()[0])
         .map(|(x, y)| (x - y.as_f64()).abs())
         .fold(0.0, f64::max);
     println!("f64 vs Quad after 200 steps: max |Δh| = {gap_h:e}, max |Δq| = {gap_q:e}");
@@ -196,7 +195,7 @@ fn dynamic_precision_reproduces_static_precision_bit_for_bit() {
         let s = moving_flow::<MpDyn, _, _>(&WendlandC2, Godunov, None, 30);
         (
             s.depth().iter().map(|v| v.to_string()).collect::<Vec<_>>(),
-            s.discharge()
+            s.discharge()[0]
                 .iter()
                 .map(|v| v.to_string())
                 .collect::<Vec<_>>(),
@@ -205,7 +204,7 @@ fn dynamic_precision_reproduces_static_precision_bit_for_bit() {
     .unwrap();
     let a_text = (
         a.depth().iter().map(|v| v.to_string()).collect::<Vec<_>>(),
-        a.discharge()
+        a.discharge()[0]
             .iter()
             .map(|v| v.to_string())
             .collect::<Vec<_>>(),

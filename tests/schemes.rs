@@ -28,7 +28,7 @@ fn sph_hu_is_the_finite_volume_hu_scheme_on_uniform_particles() {
         let q: Vec<f64> = x.iter().map(|x| 1.0 + 0.3 * (0.4 * x).sin()).collect();
         let sph = spec
             .build_pairwise(bottom.clone(), &CubicSpline, |c, p, g| {
-                Ok(SphHu::with_pairs(c, p, HllDavis, g)?)
+                Ok(PairOperator::with_pairs(c, p, SphHu::new(HllDavis), g)?)
             })
             .unwrap();
         let fv = spec

@@ -30,7 +30,9 @@ use proptest::test_runner::{Config, TestRng, TestRunner};
 use wbsph::fv::{HydrostaticReconstruction, HydrostaticReconstruction2};
 use wbsph::prelude::*;
 use wbsph::riemann::{Roe, Rusanov};
-use wbsph::sph::{Rates as _, SpatialOperator, SphHr, SphHr2, VolumeKind, WeightKind};
+use wbsph::sph::{
+    Line, LineOperator, Rates as _, SpatialOperator, SphHr, SphHr2, VolumeKind, WeightKind,
+};
 use wbsph::swe::{ModelError, PaperCase, Topography};
 
 /// The dry-capable schemes.
@@ -70,7 +72,7 @@ fn with_dry_model<T: Real, F: NumericalFlux, R>(
                 .map_err(|e| ModelError::Scheme(e.to_string()))
         })?),
         DryScheme::SphHr => job.run(spec.build_pairwise(bottom, &CubicSpline, |c, p, g| {
-            Ok(SphHr::with_pairs(c, p, flux, g)?)
+            Ok(PairOperator::with_pairs(c, p, SphHr::new(flux), g)?)
         })?),
         DryScheme::Hr2 => {
             job.run(spec.build_operator(bottom, &T::from_int(2), |cloud, _, g| {
@@ -83,7 +85,7 @@ fn with_dry_model<T: Real, F: NumericalFlux, R>(
             let ghosts = T::from_int(4);
             job.run(
                 spec.build_pairwise_with_ghosts(bottom, &CubicSpline, &ghosts, |c, p, g| {
-                    Ok(SphHr2::with_pairs(c, p, flux, g)?)
+                    Ok(PairOperator::with_pairs(c, p, SphHr2::new(flux), g)?)
                 })?,
             )
         }
@@ -92,7 +94,7 @@ fn with_dry_model<T: Real, F: NumericalFlux, R>(
 
 trait DryJob<T: Real> {
     type Output;
-    fn run<O: SpatialOperator<T>>(self, model: ShallowWater<T, O>) -> Self::Output;
+    fn run<O: SpatialOperator<T, Geometry = Line>>(self, model: ShallowWater<T, O>) -> Self::Output;
 }
 
 /// What a run to `t_end` reports: the final state and the worst shoreline error.
@@ -112,7 +114,7 @@ struct RunTo<T> {
 
 impl<T: Real> DryJob<T> for RunTo<T> {
     type Output = Outcome<T>;
-    fn run<O: SpatialOperator<T>>(self, model: ShallowWater<T, O>) -> Outcome<T> {
+    fn run<O: SpatialOperator<T, Geometry = Line>>(self, model: ShallowWater<T, O>) -> Outcome<T> {
         assert!(model.operator().dry_states());
         let h0 = self.h.clone();
         let mut sim =
@@ -232,12 +234,13 @@ fn dry_case_errors_on(
     struct Job(PaperCase, Integrator);
     impl DryJob<f64> for Job {
         type Output = DryCaseErrors;
-        fn run<O: SpatialOperator<f64>>(self, model: ShallowWater<f64, O>) -> DryCaseErrors {
+        fn run<O: SpatialOperator<f64, Geometry = Line>>(self, model: ShallowWater<f64, O>) -> DryCaseErrors {
             let case = self.0;
-            let particles = model.particles().clone();
+            let particles = Particles::new(model.positions().to_vec(), model.volumes().to_vec())
+                .expect("the model's particles");
             let z = model.bottom().to_vec();
             let (h, q) = case.initial_state(particles.positions(), &z);
-            let mut sim = Simulation::new(model, h, Some(q), 0.5, self.1).unwrap();
+            let mut sim = Simulation::new(model, h, Some([q]), 0.5, self.1).unwrap();
             let mass0 = sim.diagnostics().mass;
             let exact = case.exact::<f64>(&9.81);
             let dx = 4.0 / particles.len() as f64;
@@ -450,13 +453,13 @@ fn one_step<T: Real, F: NumericalFlux>(
     }
     impl<T: Real> DryJob<T> for Step<T> {
         type Output = Result<(Vec<T>, Vec<T>, T, T, T, T), String>;
-        fn run<O: SpatialOperator<T>>(self, model: ShallowWater<T, O>) -> Self::Output {
+        fn run<O: SpatialOperator<T, Geometry = Line>>(self, model: ShallowWater<T, O>) -> Self::Output {
             let delta = model.operator().cfl_length().clone();
             let g = model.gravity().clone();
             let mut sim = Simulation::new(
                 model,
                 self.h,
-                Some(self.q),
+                Some([self.q]),
                 T::from_ratio(1, 2),
                 Integrator::Euler,
             )
@@ -467,7 +470,7 @@ fn one_step<T: Real, F: NumericalFlux>(
             let dt = sim.last_dt().clone();
             Ok((
                 sim.depth().to_vec(),
-                sim.discharge().to_vec(),
+                sim.discharge()[0].to_vec(),
                 mass0,
                 mass,
                 dt / delta,
@@ -678,17 +681,17 @@ struct Rates<T> {
 
 impl<T: Real> DryJob<T> for Rates<T> {
     type Output = (Vec<T>, Vec<T>);
-    fn run<O: SpatialOperator<T>>(self, model: ShallowWater<T, O>) -> (Vec<T>, Vec<T>) {
+    fn run<O: SpatialOperator<T, Geometry = Line>>(self, model: ShallowWater<T, O>) -> (Vec<T>, Vec<T>) {
         let op = model.operator();
         let real = op.cloud().real();
         let n = op.cloud().len();
         let (mut h, mut q) = (vec![T::zero(); n], vec![T::zero(); n]);
         h[real.clone()].clone_from_slice(&self.h);
         q[real.clone()].clone_from_slice(&self.q);
-        model.fill_ghosts(&mut h, &mut q);
+        model.fill_ghosts(&mut h, core::slice::from_mut(&mut q));
         let mut ws = op.workspace();
-        op.evaluate(&h, &q, model.cloud_bottom(), &mut ws);
-        (ws.dh()[real.clone()].to_vec(), ws.dq()[real].to_vec())
+        op.evaluate(&h, [&q], model.cloud_bottom(), &mut ws);
+        (ws.dh()[real.clone()].to_vec(), ws.dq(0)[real].to_vec())
     }
 }
 
@@ -748,7 +751,7 @@ fn second_order_particles_have_hr2_face_states_on_uniform_particles() {
 fn second_order_particles_refuse_shallow_ghosts() {
     let particles = Particles::uniform(&0.0, &10.0, 40).unwrap();
     let cloud = Cloud::without_ghosts(&particles);
-    let err = SphHr2::new(cloud, &CubicSpline, &0.25, HllDavis, 9.81)
+    let err = LineOperator::new(cloud, &CubicSpline, &0.25, SphHr2::new(HllDavis), 9.81)
         .unwrap_err()
         .to_string();
     assert!(
@@ -769,12 +772,12 @@ fn dry_capable_particle_schemes_refuse_negative_weights() {
         };
         let err = if second_order {
             spec.build_pairwise_with_ghosts(vec![0.0; 40], &CubicSpline, &4.0, |c, p, g| {
-                Ok(SphHr2::with_pairs(c, flip(p), HllDavis, g)?)
+                Ok(PairOperator::with_pairs(c, flip(p), SphHr2::new(HllDavis), g)?)
             })
             .map(|_| ())
         } else {
             spec.build_pairwise(vec![0.0; 40], &CubicSpline, |c, p, g| {
-                Ok(SphHr::with_pairs(c, flip(p), HllDavis, g)?)
+                Ok(PairOperator::with_pairs(c, flip(p), SphHr::new(HllDavis), g)?)
             })
             .map(|_| ())
         };

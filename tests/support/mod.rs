@@ -3,7 +3,10 @@
 #![allow(dead_code)]
 
 use wbsph::prelude::*;
-use wbsph::sph::{FwbParameters, Rates, SpatialOperator, SphFwb, SphHu, VolumeKind, WeightKind};
+use wbsph::sph::{
+    FwbParameters, Line, Rates, SpatialOperator, SphFwb, SphHu, VolumeKind,
+    WeightKind,
+};
 use wbsph::swe::{ModelError, PaperCase, SimulationError};
 
 /// The particle schemes.
@@ -22,7 +25,7 @@ pub const SCHEMES: [Scheme; 3] = [Scheme::Paper, Scheme::Hu, Scheme::Fwb];
 /// What to do with a built model, whatever its operator type.
 pub trait Job<T: Real> {
     type Output;
-    fn run<O: SpatialOperator<T>>(self, model: ShallowWater<T, O>) -> Self::Output;
+    fn run<O: SpatialOperator<T, Geometry = Line>>(self, model: ShallowWater<T, O>) -> Self::Output;
 }
 
 /// Builds `spec` with `bottom` on `scheme` (cubic spline, flux `flux`) and hands it to `job`.
@@ -36,12 +39,14 @@ pub fn with_model<T: Real, F: NumericalFlux, J: Job<T>>(
     let k = &CubicSpline;
     Ok(match scheme {
         Scheme::Paper => job.run(spec.build_pairwise(bottom, k, |c, p, g| {
-            Ok(HybridSph::with_pairs(c, p, flux, g)?)
+            Ok(PairOperator::with_pairs(c, p, Sph::new(flux), g)?)
         })?),
-        Scheme::Hu => job
-            .run(spec.build_pairwise(bottom, k, |c, p, g| Ok(SphHu::with_pairs(c, p, flux, g)?))?),
+        Scheme::Hu => job.run(spec.build_pairwise(bottom, k, |c, p, g| {
+            Ok(PairOperator::with_pairs(c, p, SphHu::new(flux), g)?)
+        })?),
         Scheme::Fwb => job.run(spec.build_pairwise(bottom, k, |c, p, g| {
-            Ok(SphFwb::with_pairs(c, p, flux, g, FwbParameters::default())?)
+            let scheme = SphFwb::new(flux, FwbParameters::default());
+            Ok(PairOperator::with_pairs(c, p, scheme, g)?)
         })?),
     })
 }
@@ -97,14 +102,14 @@ pub struct RunTo<T> {
 
 impl<T: Real> Job<T> for RunTo<T> {
     type Output = Run<T>;
-    fn run<O: SpatialOperator<T>>(self, model: ShallowWater<T, O>) -> Run<T> {
-        let x = model.particles().positions().to_vec();
+    fn run<O: SpatialOperator<T, Geometry = Line>>(self, model: ShallowWater<T, O>) -> Run<T> {
+        let x = model.positions().to_vec();
         let z = model.bottom().to_vec();
         let (h0, q0) = (self.h.clone(), self.q.clone());
         let mut sim = Simulation::new(
             model,
             self.h,
-            Some(self.q),
+            Some([self.q]),
             T::from_ratio(1, 2),
             Integrator::Euler,
         )
@@ -117,13 +122,13 @@ impl<T: Real> Job<T> for RunTo<T> {
             x,
             z,
             h: sim.depth().to_vec(),
-            q: sim.discharge().to_vec(),
+            q: sim.discharge()[0].to_vec(),
             h0,
             q0,
             mass0: d0.mass,
             mass: d.mass,
-            momentum0: d0.momentum,
-            momentum: d.momentum,
+            momentum0: d0.momentum[0].clone(),
+            momentum: d.momentum[0].clone(),
             max_u: d.max_abs_velocity,
             steps: sim.steps(),
             failure,
@@ -188,7 +193,7 @@ pub fn discharge_l2<T: Real>(run: &Run<T>, exact_q: &T) -> T {
 
 /// The operator's rates (dh/dt, dq/dt) at the real particles for the real state (h, q),
 /// ghosts filled from the model's boundary conditions.
-pub fn rates<T: Real, O: SpatialOperator<T>>(
+pub fn rates<T: Real, O: SpatialOperator<T, Geometry = Line>>(
     model: &ShallowWater<T, O>,
     h: &[T],
     q: &[T],
@@ -201,10 +206,10 @@ pub fn rates<T: Real, O: SpatialOperator<T>>(
         hc[i] = h[k].clone();
         qc[i] = q[k].clone();
     }
-    model.fill_ghosts(&mut hc, &mut qc);
+    model.fill_ghosts(&mut hc, core::slice::from_mut(&mut qc));
     let mut ws = model.operator().workspace();
     model
         .operator()
-        .evaluate(&hc, &qc, model.cloud_bottom(), &mut ws);
-    (ws.dh()[real.clone()].to_vec(), ws.dq()[real].to_vec())
+        .evaluate(&hc, [&qc], model.cloud_bottom(), &mut ws);
+    (ws.dh()[real.clone()].to_vec(), ws.dq(0)[real].to_vec())
 }

@@ -31,8 +31,7 @@ fn measure_planar<T: Real>(
     n: usize,
     budget: Duration,
 ) -> Result<Measurement, CliError> {
-    use wbsph::sph::plane::PlanarOperator;
-    use wbsph::swe::plane::PlanarSimulation;
+    use wbsph::sph::SphHu;
     use wbsph::swe::{PlanarCase, PlanarSpec};
     let case = PlanarCase::PerturbedLake;
     let spec = PlanarSpec::lattice(
@@ -40,18 +39,10 @@ fn measure_planar<T: Real>(
         T::from_ratio(13, 10),
         wbsph::sph::WeightKind::Kernel,
     );
-    let model = spec.build(case, KernelKind::Cubic, HllDavis)?;
-    let h = model.initial_depth(case)?;
-    let pairs = model.operator.pairs().len();
-    let particles = model.operator.cloud().real_len();
-    let mut sim = PlanarSimulation::new(
-        model.operator,
-        model.bottom,
-        h,
-        None,
-        T::from_ratio(1, 2),
-        Integrator::Euler,
-    )?;
+    let model = spec.build(case, KernelKind::Cubic, SphHu::new(HllDavis))?;
+    let pairs = model.operator().pairs().len();
+    let particles = model.operator().cloud().real_len();
+    let mut sim = model.into_simulation(case, T::from_ratio(1, 2), Integrator::Euler)?;
     let end = T::from_int(1_000_000_000);
     sim.advance(&end)?;
     let clock = Instant::now();
@@ -81,7 +72,6 @@ fn measure<T: Real>(
     particles: usize,
     kernel: KernelKind,
     ratio: T,
-    threads: usize,
     budget: Duration,
 ) -> Result<Measurement, CliError> {
     let case = PaperCase::G3;
@@ -89,16 +79,11 @@ fn measure<T: Real>(
     let bottom = spec.bottom_at_particles(&case.topography())?;
     let support = wbsph::kernels::Kernel::support::<T>(&kernel);
     let model = spec.build_operator(bottom, &support, |cloud, ell, g| {
-        let op = wbsph::sph::HybridSph::new(cloud, &kernel, ell, HllDavis, g)?;
-        Ok(if threads > 1 {
-            op.parallel_above(4096)
-        } else {
-            op
-        })
+        Ok(wbsph::sph::HybridSph::new(cloud, &kernel, ell, wbsph::sph::Sph::new(HllDavis), g)?)
     })?;
-    let (h, q) = case.initial_state(model.particles().positions(), model.bottom());
+    let (h, q) = case.initial_state(model.positions(), model.bottom());
     let pairs = model.operator().pairs().len();
-    let mut sim = Simulation::new(model, h, Some(q), T::from_ratio(1, 2), Integrator::Euler)?;
+    let mut sim = Simulation::new(model, h, Some([q]), T::from_ratio(1, 2), Integrator::Euler)?;
     let end = T::from_int(1_000_000_000); // never reached: the budget stops the loop
     sim.advance(&end)?; // warm-up
     let clock = Instant::now();
@@ -131,7 +116,7 @@ type Config = Box<dyn Fn(Duration) -> Result<Measurement, CliError>>;
 fn f64_config(label: String, particles: usize, ratio: f64, threads: usize) -> Config {
     Box::new(move |budget| {
         in_pool(threads, || {
-            measure::<f64>(&label, particles, KernelKind::Cubic, ratio, threads, budget)
+            measure::<f64>(&label, particles, KernelKind::Cubic, ratio, budget)
         })
     })
 }
@@ -150,7 +135,7 @@ pub fn bench(
         Box::new(|budget| {
             let one = wbsph::real::Quad::from_int(1);
             let label = "113 bits (Quad), cubic, l = dx, HLL";
-            measure::<wbsph::real::Quad>(label, 200, KernelKind::Cubic, one, 1, budget)
+            measure::<wbsph::real::Quad>(label, 200, KernelKind::Cubic, one, budget)
         }),
     ];
     for (ratio, name) in [(1.3, "1.3"), (2.0, "2")] {

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 use wbsph::real::Real;
-use wbsph::sph::SpatialOperator;
+use wbsph::sph::{Line, SpatialOperator};
 use wbsph::swe::Simulation;
 
 /// Set by the Ctrl-C handler; the loop then writes a checkpoint and stops.
@@ -79,7 +79,7 @@ pub struct DriveReport {
     pub step_seconds: f64,
 }
 
-fn state_of<T: Real, O: SpatialOperator<T>>(
+fn state_of<T: Real, O: SpatialOperator<T, Geometry = Line>>(
     sim: &Simulation<T, O>,
     mass0: &str,
     momentum0: &str,
@@ -90,7 +90,7 @@ fn state_of<T: Real, O: SpatialOperator<T>>(
         time: sim.time().to_string(),
         steps: sim.steps(),
         h: text(sim.depth()),
-        q: text(sim.discharge()),
+        q: text(sim.discharge()[0]),
         initial_free_surface: text(sim.initial_free_surface()),
         mass_initial: mass0.to_owned(),
         momentum_initial: momentum0.to_owned(),
@@ -100,13 +100,15 @@ fn state_of<T: Real, O: SpatialOperator<T>>(
 }
 
 /// Rows x, z, h, u, q, H of the current state, every digit.
-pub fn state_rows<T: Real, O: SpatialOperator<T>>(sim: &Simulation<T, O>) -> Vec<Vec<String>> {
+pub fn state_rows<T: Real, O: SpatialOperator<T, Geometry = Line>>(
+    sim: &Simulation<T, O>,
+) -> Vec<Vec<String>> {
     let model = sim.model();
-    let (x, z) = (model.particles().positions(), model.bottom());
-    let u = sim.velocity();
+    let (x, z) = (model.positions(), model.bottom());
+    let [u] = sim.velocity();
     (0..x.len())
         .map(|i| {
-            let (h, q) = (&sim.depth()[i], &sim.discharge()[i]);
+            let (h, q) = (&sim.depth()[i], &sim.discharge()[0][i]);
             vec![
                 x[i].to_string(),
                 z[i].to_string(),
@@ -153,7 +155,7 @@ pub(crate) fn parse_interval<T: Real>(
 /// outputs of `plan`. `checkpoint_header` is stored with each checkpoint (the run's
 /// options), `previous` continues the series and snapshot list of a resumed run.
 #[allow(clippy::too_many_arguments)]
-pub fn drive<T: Real, O: SpatialOperator<T>>(
+pub fn drive<T: Real, O: SpatialOperator<T, Geometry = Line>>(
     sim: &mut Simulation<T, O>,
     t_end: &T,
     steady_tolerance: Option<f64>,
@@ -225,7 +227,7 @@ pub fn drive<T: Real, O: SpatialOperator<T>>(
                     sim.time().to_string(),
                     dt,
                     d.mass.to_string(),
-                    d.momentum.to_string(),
+                    d.momentum[0].to_string(),
                     d.max_abs_velocity.to_string(),
                     residual.to_string(),
                 ]);

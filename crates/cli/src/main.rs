@@ -431,9 +431,9 @@ fn planar_options(
     let not_planar = |option: &'static str, value: String, reason: &str| {
         Err(error::CliError::option(option, &value, reason))
     };
-    let source = match args.scheme {
-        None | Some(scheme::Scheme::SphHu) => wbsph::sph::plane::PlanarSource::Pairwise,
-        Some(scheme::Scheme::Sph) => wbsph::sph::plane::PlanarSource::PaperPerAxis,
+    let planar_scheme = match args.scheme {
+        None | Some(scheme::Scheme::SphHu) => scheme::Scheme::SphHu,
+        Some(scheme::Scheme::Sph) => scheme::Scheme::Sph,
         Some(other) => {
             return not_planar(
                 "scheme",
@@ -491,7 +491,7 @@ fn planar_options(
     Ok(wbsph_cli::planar::PlanarOptions {
         case,
         precision: args.precision.unwrap_or(precision::Precision::F64),
-        source,
+        scheme: planar_scheme,
         counts: match &args.particles {
             Some(text) => wbsph_cli::planar::parse_counts(text)?,
             None => case.default_counts(),

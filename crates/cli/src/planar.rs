@@ -9,13 +9,11 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use wbsph::kernels::KernelKind;
 use wbsph::real::Real;
-use wbsph::riemann::{FluxKind, HllDavis, NumericalFlux};
-use wbsph::sph::plane::{
-    Lattice, PlanarCorrection, PlanarHybridSph, PlanarOperator, PlanarSource, PlanarVolumes,
-};
-use wbsph::sph::WeightKind;
-use wbsph::swe::plane::PlanarSimulation;
-use wbsph::swe::{Integrator, PlanarCase, PlanarSpec};
+use crate::scheme::Scheme;
+use wbsph::riemann::{FluxKind, HllDavis};
+use wbsph::sph::plane::{Lattice, PlanarCorrection, PlanarVolumes, Plane};
+use wbsph::sph::{PairOperator, PairScheme, SpatialOperator, Sph, SphHu, WeightKind};
+use wbsph::swe::{Integrator, PlanarCase, PlanarSpec, Simulation};
 
 /// The solution CSV's header for planar runs.
 pub const PLANAR_SOLUTION_HEADER: [&str; 9] = ["x", "y", "z", "h", "u", "v", "qx", "qy", "H"];
@@ -28,7 +26,7 @@ pub struct PlanarOptions {
     /// Float type.
     pub precision: Precision,
     /// The scheme: sph-hu (the pairwise source) or sph (the paper's, per axis).
-    pub source: PlanarSource,
+    pub scheme: Scheme,
     /// Particles along x and y.
     pub counts: (usize, usize),
     /// Square or hexagonal lattice.
@@ -117,7 +115,7 @@ pub struct PlanarRecord {
 
 /// The scheme of a checkpoint that names none.
 fn sph_hu() -> String {
-    PlanarSource::Pairwise.scheme_name().to_owned()
+    Scheme::SphHu.name().to_owned()
 }
 
 /// A planar run's state at a checkpoint, every digit at the run's precision.
@@ -150,7 +148,7 @@ impl PlanarOptions {
             dimension: 2,
             case: self.case.name().to_owned(),
             precision: self.precision.to_string(),
-            scheme: self.source.scheme_name().to_owned(),
+            scheme: self.scheme.name().to_owned(),
             counts: [self.counts.0, self.counts.1],
             lattice: self.lattice.name().to_owned(),
             jitter: self.jitter.clone(),
@@ -189,7 +187,7 @@ impl PlanarOptions {
         Ok(Self {
             case,
             precision: parse("precision", &record.precision)?,
-            source: parse("scheme", &record.scheme)?,
+            scheme: parse("scheme", &record.scheme)?,
             counts: (record.counts[0], record.counts[1]),
             lattice: parse("lattice", &record.lattice)?,
             jitter: record.jitter.clone(),
@@ -406,13 +404,16 @@ pub struct PlanarOutcome {
 }
 
 /// (x, y, H − H(0), |u|) per real particle, in f64.
-fn fields_of<T: Real, O: PlanarOperator<T>>(sim: &PlanarSimulation<T, O>) -> Vec<[f64; 4]> {
+fn fields_of<T: Real, O: SpatialOperator<T, Geometry = Plane>>(
+    sim: &Simulation<T, O>,
+) -> Vec<[f64; 4]> {
     let cloud = sim.operator().cloud();
     let [u, v] = sim.velocity();
+    let bottom = sim.model().bottom();
     (0..cloud.real_len())
         .map(|i| {
             let p = &cloud.positions()[i];
-            let dev = sim.depth()[i].clone() + &sim.bottom()[i] - &sim.initial_free_surface()[i];
+            let dev = sim.depth()[i].clone() + &bottom[i] - &sim.initial_free_surface()[i];
             let speed = (u[i].square() + v[i].square()).sqrt();
             [p.x.as_f64(), p.y.as_f64(), dev.as_f64(), speed.as_f64()]
         })
@@ -470,11 +471,13 @@ fn vtu_bytes(rows: &[Vec<String>]) -> Vec<u8> {
     s.into_bytes()
 }
 
-fn state_rows<T: Real, O: PlanarOperator<T>>(sim: &PlanarSimulation<T, O>) -> Vec<Vec<String>> {
+fn state_rows<T: Real, O: SpatialOperator<T, Geometry = Plane>>(
+    sim: &Simulation<T, O>,
+) -> Vec<Vec<String>> {
     let cloud = sim.operator().cloud();
     let [u, v] = sim.velocity();
     let [qx, qy] = sim.discharge();
-    let (h, z) = (sim.depth(), sim.bottom());
+    let (h, z) = (sim.depth(), sim.model().bottom());
     (0..cloud.real_len())
         .map(|i| {
             let p = &cloud.positions()[i];
@@ -493,9 +496,9 @@ fn state_rows<T: Real, O: PlanarOperator<T>>(sim: &PlanarSimulation<T, O>) -> Ve
         .collect()
 }
 
-fn simulate_in<T: Real, F: NumericalFlux>(
+fn simulate_in<T: Real, S: PairScheme<T, Plane>>(
     options: &PlanarOptions,
-    flux: F,
+    scheme: S,
 ) -> Result<PlanarOutcome, CliError> {
     let started = Instant::now();
     let case = options.case;
@@ -530,7 +533,7 @@ fn simulate_in<T: Real, F: NumericalFlux>(
         spec,
         pairs,
         correction,
-    } = start::<T, F>(options, flux, cfl)?;
+    } = start::<T, S>(options, scheme, cfl)?;
     let mut d0 = sim.diagnostics();
     let mut snapshots: Vec<(f64, String)> = Vec::new();
     if let Some(saved) = &options.resume {
@@ -562,7 +565,7 @@ fn simulate_in<T: Real, F: NumericalFlux>(
     let checkpoint_every: Option<T> =
         crate::driver::parse_interval("checkpoint-every", &options.checkpoint_every)?;
     let mut next_checkpoint = crate::driver::next_mark(sim.time(), &checkpoint_every);
-    let write_checkpoint = |sim: &PlanarSimulation<T, PlanarHybridSph<T, F>>,
+    let write_checkpoint = |sim: &Simulation<T, PairOperator<T, Plane, S>>,
                             snapshots: &[(f64, String)]|
      -> Result<PathBuf, CliError> {
         let text = |v: &[T]| v.iter().map(|x| x.to_string()).collect();
@@ -588,7 +591,7 @@ fn simulate_in<T: Real, F: NumericalFlux>(
     };
     let mut loop_seconds = 0.0;
     let mut snapshot_fields = Vec::new();
-    let write_snapshot = |sim: &PlanarSimulation<T, _>,
+    let write_snapshot = |sim: &Simulation<T, PairOperator<T, Plane, S>>,
                           k: usize,
                           snapshots: &mut Vec<(f64, String)>,
                           fields: &mut Vec<(f64, Vec<[f64; 4]>)>|
@@ -667,7 +670,7 @@ fn simulate_in<T: Real, F: NumericalFlux>(
     let summary = PlanarSummary {
         case: case.name().to_owned(),
         dimension: 2,
-        scheme: options.source.scheme_name().to_owned(),
+        scheme: options.scheme.name().to_owned(),
         precision: options.precision.to_string(),
         precision_bits: T::precision(),
         particles: cloud.real_len(),
@@ -735,8 +738,8 @@ fn simulate_in<T: Real, F: NumericalFlux>(
 
 /// [discharge L2, discharge L∞, depth L1, depth L∞] of a case that reproduces a 1D one across
 /// its width, against that case's exact solution (see [`PlanarSummary::discharge_l2`]).
-fn line_case_errors<T: Real, O: PlanarOperator<T>>(
-    sim: &PlanarSimulation<T, O>,
+fn line_case_errors<T: Real, O: SpatialOperator<T, Geometry = Plane>>(
+    sim: &Simulation<T, O>,
     case: PlanarCase,
     gravity: &T,
 ) -> Option<[f64; 4]> {
@@ -746,7 +749,7 @@ fn line_case_errors<T: Real, O: PlanarOperator<T>>(
     let n = cloud.real_len();
     let width = domain.length(1);
     let spacing = (domain.area() / T::from_int(n as i64)).sqrt();
-    let (h, [qx, _], z) = (sim.depth(), sim.discharge(), sim.bottom());
+    let (h, [qx, _], z) = (sim.depth(), sim.discharge(), sim.model().bottom());
     let (mut q_sq, mut q_max, mut h_l1, mut h_max) = (T::zero(), T::zero(), T::zero(), T::zero());
     for i in 0..n {
         let share = cloud.volumes()[i].clone() / &width;
@@ -783,8 +786,8 @@ pub fn radial_reference(
 /// [discharge L2, discharge L∞, depth L1, depth L∞] of the radial dam break against its
 /// radial reference: √(Σ_i ω_i |q_i − q(r_i) r̂_i|²), max_i |q_i − q(r_i) r̂_i|,
 /// Σ_i ω_i |h_i − h(r_i)|, max_i |h_i − h(r_i)|, in f64.
-fn radial_errors<T: Real, O: PlanarOperator<T>>(
-    sim: &PlanarSimulation<T, O>,
+fn radial_errors<T: Real, O: SpatialOperator<T, Geometry = Plane>>(
+    sim: &Simulation<T, O>,
     dam: &wbsph::swe::radial::RadialDamBreak<f64>,
 ) -> Result<[f64; 4], CliError> {
     let reference = radial_reference(dam, sim.time().as_f64())?;
@@ -824,34 +827,33 @@ fn given_cloud<T: Real>(
 
 /// A planar run set up: the simulation at t = 0, the spec it was built from, its pair count
 /// and the weight correction's report.
-struct Started<T: Real, F: NumericalFlux> {
-    sim: PlanarSimulation<T, PlanarHybridSph<T, F>>,
+struct Started<T: Real, S: PairScheme<T, Plane>> {
+    sim: Simulation<T, PairOperator<T, Plane, S>>,
     spec: PlanarSpec<T>,
     pairs: usize,
     correction: Option<PlanarCorrection<T>>,
 }
 
 /// Parses the options at the run's precision and builds the case's model and simulation.
-fn start<T: Real, F: NumericalFlux>(
+fn start<T: Real, S: PairScheme<T, Plane>>(
     options: &PlanarOptions,
-    flux: F,
+    scheme: S,
     cfl: T,
-) -> Result<Started<T, F>, CliError> {
+) -> Result<Started<T, S>, CliError> {
     let spec = PlanarSpec {
         lattice: options.lattice,
         jitter: decimal("jitter", &options.jitter)?,
         seed: options.seed,
         given: given_cloud::<T>(options)?,
         volumes: options.volumes,
-        source: options.source,
         ..PlanarSpec::lattice(
             options.counts,
             decimal("smoothing-ratio", &options.smoothing_ratio)?,
             options.weights,
         )
     };
-    let model = spec.build(options.case, options.kernel, flux)?;
-    let pairs = model.operator.pairs().len();
+    let model = spec.build::<_, S>(options.case, options.kernel, scheme)?;
+    let pairs = model.operator().pairs().len();
     let correction = model.correction.clone();
     let sim = model.into_simulation(options.case, cfl, options.integrator)?;
     Ok(Started {
@@ -866,16 +868,19 @@ fn start<T: Real, F: NumericalFlux>(
 /// running it; returns a one-line report.
 pub fn check_planar(options: &PlanarOptions) -> Result<String, CliError> {
     crate::with_precision_type!(options.precision, T => {
-        wbsph::riemann::with_flux!(options.flux, f => check_in::<T, _>(options, f))
+        wbsph::riemann::with_flux!(options.flux, f => match options.scheme {
+            Scheme::Sph => check_in::<T, _>(options, Sph::new(f)),
+            _ => check_in::<T, _>(options, SphHu::new(f)),
+        })
     })
 }
 
-fn check_in<T: Real, F: NumericalFlux>(
+fn check_in<T: Real, S: PairScheme<T, Plane>>(
     options: &PlanarOptions,
-    flux: F,
+    scheme: S,
 ) -> Result<String, CliError> {
     let cfl: T = decimal("cfl", &options.cfl)?;
-    let started = start::<T, F>(options, flux, cfl)?;
+    let started = start::<T, S>(options, scheme, cfl)?;
     let (particles, pairs) = (started.sim.depth().len(), started.pairs);
     Ok(format!(
         "{particles} particles, {pairs} pairs, {} weights",
@@ -903,7 +908,10 @@ pub fn simulate_planar(options: &PlanarOptions) -> Result<PlanarOutcome, CliErro
         .map_err(|e| CliError::option("threads", &options.threads.to_string(), &e.to_string()))?;
     pool.install(|| {
         crate::with_precision_type!(options.precision, T => {
-            wbsph::riemann::with_flux!(options.flux, f => simulate_in::<T, _>(options, f))
+            wbsph::riemann::with_flux!(options.flux, f => match options.scheme {
+                Scheme::Sph => simulate_in::<T, _>(options, Sph::new(f)),
+                _ => simulate_in::<T, _>(options, SphHu::new(f)),
+            })
         })
     })
 }

@@ -14,7 +14,7 @@ use wbsph::kernels::KernelKind;
 use wbsph::real::Real;
 use wbsph::riemann::{FluxKind, NumericalFlux};
 use wbsph::sph::{
-    FwbParameters, HybridSph, SpatialOperator, SphFwb, SphHr, SphHr2, SphHu, VolumeKind, WeightKind,
+    Line, PairOperator, SpatialOperator, Sph, SphFwb, SphHr, SphHr2, SphHu, VolumeKind, WeightKind,
 };
 use wbsph::swe::{Integrator, ModelError, PaperCase, ShallowWater, ShortSupport, Simulation};
 
@@ -448,7 +448,7 @@ fn fv_error(e: wbsph::fv::FvError) -> ModelError {
 /// its operator type (SPH, HR or HU).
 trait ModelJob<T: Real> {
     type Output;
-    fn with<O: SpatialOperator<T>>(
+    fn with<O: SpatialOperator<T, Geometry = Line>>(
         self,
         options: &RunOptions,
         model: ShallowWater<T, O>,
@@ -508,12 +508,8 @@ fn build_model<T: Real, F: NumericalFlux, J: ModelJob<T>>(
         Scheme::Sph => {
             let model = spec
                 .build_pairwise(bottom, kernel, |cloud, pairs, g| {
-                    let op = HybridSph::with_pairs(cloud, pairs, flux, g)?;
-                    Ok(if options.threads > 1 {
-                        op.parallel_above(options.parallel_min_pairs)
-                    } else {
-                        op
-                    })
+                    let op = PairOperator::with_pairs(cloud, pairs, Sph::new(flux), g)?;
+                    Ok(op.parallel_above(options.parallel_min_pairs))
                 })
                 .map_err(|e| smoothing_option(options, e))?;
             job.with(options, model, prepared)
@@ -521,7 +517,8 @@ fn build_model<T: Real, F: NumericalFlux, J: ModelJob<T>>(
         Scheme::SphHu => {
             let model = spec
                 .build_pairwise(bottom, kernel, |cloud, pairs, g| {
-                    Ok(SphHu::with_pairs(cloud, pairs, flux, g)?)
+                    let op = PairOperator::with_pairs(cloud, pairs, SphHu::new(flux), g)?;
+                    Ok(op.parallel_above(options.parallel_min_pairs))
                 })
                 .map_err(|e| smoothing_option(options, e))?;
             job.with(options, model, prepared)
@@ -529,13 +526,9 @@ fn build_model<T: Real, F: NumericalFlux, J: ModelJob<T>>(
         Scheme::SphFwb => {
             let model = spec
                 .build_pairwise(bottom, kernel, |cloud, pairs, g| {
-                    Ok(SphFwb::with_pairs(
-                        cloud,
-                        pairs,
-                        flux,
-                        g,
-                        FwbParameters::default(),
-                    )?)
+                    let scheme = SphFwb::<T, _>::from(flux);
+                    let op = PairOperator::with_pairs(cloud, pairs, scheme, g)?;
+                    Ok(op.parallel_above(options.parallel_min_pairs))
                 })
                 .map_err(|e| smoothing_option(options, e))?;
             job.with(options, model, prepared)
@@ -543,7 +536,8 @@ fn build_model<T: Real, F: NumericalFlux, J: ModelJob<T>>(
         Scheme::SphHr => {
             let model = spec
                 .build_pairwise(bottom, kernel, |cloud, pairs, g| {
-                    Ok(SphHr::with_pairs(cloud, pairs, flux, g)?)
+                    let op = PairOperator::with_pairs(cloud, pairs, SphHr::new(flux), g)?;
+                    Ok(op.parallel_above(options.parallel_min_pairs))
                 })
                 .map_err(|e| smoothing_option(options, e))?;
             job.with(options, model, prepared)
@@ -553,7 +547,8 @@ fn build_model<T: Real, F: NumericalFlux, J: ModelJob<T>>(
             let ghosts = wbsph::kernels::Kernel::support::<T>(kernel) * T::from_int(2);
             let model = spec
                 .build_pairwise_with_ghosts(bottom, kernel, &ghosts, |cloud, pairs, g| {
-                    Ok(SphHr2::with_pairs(cloud, pairs, flux, g)?)
+                    let op = PairOperator::with_pairs(cloud, pairs, SphHr2::new(flux), g)?;
+                    Ok(op.parallel_above(options.parallel_min_pairs))
                 })
                 .map_err(|e| smoothing_option(options, e))?;
             job.with(options, model, prepared)
@@ -601,7 +596,7 @@ struct RunJob {
 
 impl<T: Real> ModelJob<T> for RunJob {
     type Output = Outcome;
-    fn with<O: SpatialOperator<T>>(
+    fn with<O: SpatialOperator<T, Geometry = Line>>(
         self,
         options: &RunOptions,
         model: ShallowWater<T, O>,
@@ -616,7 +611,7 @@ struct CheckJob;
 
 impl<T: Real> ModelJob<T> for CheckJob {
     type Output = String;
-    fn with<O: SpatialOperator<T>>(
+    fn with<O: SpatialOperator<T, Geometry = Line>>(
         self,
         options: &RunOptions,
         model: ShallowWater<T, O>,
@@ -625,11 +620,8 @@ impl<T: Real> ModelJob<T> for CheckJob {
         let cfl: T = parse_at("cfl", &options.cfl)?;
         let t_end = end_time(options, prepared.t_end)?;
         let cloud = model.operator().cloud();
-        let (n, ghosts) = (
-            model.particles().len(),
-            cloud.len() - model.particles().len(),
-        );
-        let sim = Simulation::new(model, prepared.h, Some(prepared.q), cfl, options.integrator)?;
+        let (n, ghosts) = (model.positions().len(), cloud.len() - model.positions().len());
+        let sim = Simulation::new(model, prepared.h, Some([prepared.q]), cfl, options.integrator)?;
         Ok(format!(
             "{n} particles + {ghosts} ghosts, scheme {}, t_end = {t_end}, mass {}, {} bits",
             options.scheme,
@@ -649,7 +641,7 @@ pub fn simulate_in<T: Real, F: NumericalFlux>(
 }
 
 /// Runs a built model to the end time and measures it against the exact solution, if any.
-fn finish<T: Real, O: SpatialOperator<T>>(
+fn finish<T: Real, O: SpatialOperator<T, Geometry = Line>>(
     options: &RunOptions,
     model: ShallowWater<T, O>,
     prepared: Prepared<T>,
@@ -659,7 +651,7 @@ fn finish<T: Real, O: SpatialOperator<T>>(
     let t_end: T = end_time(options, prepared.t_end)?;
     let exact = prepared.exact;
     let mut sim = match &options.resume {
-        None => Simulation::new(model, prepared.h, Some(prepared.q), cfl, options.integrator)?,
+        None => Simulation::new(model, prepared.h, Some([prepared.q]), cfl, options.integrator)?,
         Some(saved) => {
             let parse = |field: &'static str, v: &[String]| -> Result<Vec<T>, CliError> {
                 v.iter()
@@ -674,7 +666,7 @@ fn finish<T: Real, O: SpatialOperator<T>>(
             Simulation::resume(
                 model,
                 parse("h", &saved.h)?,
-                parse("q", &saved.q)?,
+                [parse("q", &saved.q)?],
                 parse("initial_free_surface", &saved.initial_free_surface)?,
                 time,
                 saved.steps,
@@ -709,11 +701,12 @@ fn finish<T: Real, O: SpatialOperator<T>>(
     let initial = sim.diagnostics();
     let (mass0, momentum0) = match &options.resume {
         Some(saved) => (saved.mass_initial.clone(), saved.momentum_initial.clone()),
-        None => (initial.mass.to_string(), initial.momentum.to_string()),
+        None => (initial.mass.to_string(), initial.momentum[0].to_string()),
     };
+    let [initial_momentum] = initial.momentum;
     let (mass0_t, momentum0_t): (T, T) = (
         T::parse_decimal(&mass0).unwrap_or(initial.mass),
-        T::parse_decimal(&momentum0).unwrap_or(initial.momentum),
+        T::parse_decimal(&momentum0).unwrap_or(initial_momentum),
     );
     let header = serde_json::to_value(options.record()).expect("serializable");
     let report = drive(
@@ -730,11 +723,11 @@ fn finish<T: Real, O: SpatialOperator<T>>(
     let (_, steady_residual) = sim.residual();
 
     let model = sim.model();
-    let x = model.particles().positions();
-    let w = model.particles().volumes();
+    let x = model.positions();
+    let w = model.volumes();
     let z = model.bottom();
-    let u = sim.velocity();
-    let (h, q) = (sim.depth(), sim.discharge());
+    let [u] = sim.velocity();
+    let (h, [q]) = (sim.depth(), sim.discharge());
     let (mut q_sq, mut q_max, mut h_l1, mut h_max) = (T::zero(), T::zero(), T::zero(), T::zero());
     let mut rows = Vec::with_capacity(x.len());
     let mut profile = Profile::default();
@@ -792,7 +785,7 @@ fn finish<T: Real, O: SpatialOperator<T>>(
         mass_final: last.mass.as_f64(),
         relative_mass_change: ((last.mass.clone() - &mass0_t) / &mass0_t).abs().as_f64(),
         momentum_initial: momentum0_t.as_f64(),
-        momentum_final: last.momentum.as_f64(),
+        momentum_final: last.momentum[0].as_f64(),
         discharge_l2: measured(q_sq.sqrt()),
         discharge_linf: measured(q_max),
         depth_l1: measured(h_l1),
@@ -802,7 +795,7 @@ fn finish<T: Real, O: SpatialOperator<T>>(
             mass_initial: mass0.clone(),
             mass_final: last.mass.to_string(),
             momentum_initial: momentum0.clone(),
-            momentum_final: last.momentum.to_string(),
+            momentum_final: last.momentum[0].to_string(),
             max_abs_u: last.max_abs_velocity.to_string(),
         },
     };

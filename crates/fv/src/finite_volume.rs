@@ -2,7 +2,7 @@ use crate::workspace::{check_cloud, FvError, FvWorkspace};
 use core::fmt::Debug;
 use wbsph_real::Real;
 use wbsph_riemann::{NumericalFlux, State};
-use wbsph_sph::{Cloud, SpatialOperator};
+use wbsph_sph::{Cloud, Line, SpatialOperator};
 
 /// What one interface (left cell L, right cell R) adds: the update is
 /// dh_L −= mass/Δx_L, dq_L −= momentum_left/Δx_L, dh_R += mass/Δx_R, dq_R += momentum_right/Δx_R.
@@ -75,6 +75,7 @@ impl<T: Real, F: NumericalFlux, S: InterfaceRule> FiniteVolume<T, F, S> {
 }
 
 impl<T: Real, F: NumericalFlux, S: InterfaceRule> SpatialOperator<T> for FiniteVolume<T, F, S> {
+    type Geometry = Line;
     type Workspace = FvWorkspace<T>;
 
     fn name(&self) -> &'static str {
@@ -100,7 +101,7 @@ impl<T: Real, F: NumericalFlux, S: InterfaceRule> SpatialOperator<T> for FiniteV
         FvWorkspace::new(self.cloud.len())
     }
 
-    fn evaluate(&self, h: &[T], q: &[T], z: &[T], ws: &mut FvWorkspace<T>) {
+    fn evaluate<'a>(&self, h: &'a [T], [q]: [&'a [T]; 1], z: &'a [T], ws: &mut FvWorkspace<T>) {
         ws.reset();
         for (i, state) in ws.states.iter_mut().enumerate() {
             *state = S::cell_state(&h[i], &q[i], &z[i], &self.thin);

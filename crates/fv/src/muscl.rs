@@ -4,7 +4,7 @@
 use crate::workspace::{check_cloud, FvError};
 use wbsph_real::Real;
 use wbsph_riemann::{desingularized_velocity, thin_layer_depth, NumericalFlux};
-use wbsph_sph::{hydrostatic_pair, minmod, Cloud, Rates, SpatialOperator};
+use wbsph_sph::{hydrostatic_pair, minmod, Cloud, Line, Rates, SpatialOperator};
 
 /// The second-order hydrostatic reconstruction, `hr2` (Audusse, Bouchut, Bristeau, Klein &
 /// Perthame, SIAM J. Sci. Comput. 25, 2004, §3.2), on the flux `F`.
@@ -104,7 +104,7 @@ impl<T: Real> Rates<T> for MusclWorkspace<T> {
     fn dh(&self) -> &[T] {
         &self.dh
     }
-    fn dq(&self) -> &[T] {
+    fn dq(&self, _axis: usize) -> &[T] {
         &self.dq
     }
     fn max_speed(&self) -> &T {
@@ -113,6 +113,7 @@ impl<T: Real> Rates<T> for MusclWorkspace<T> {
 }
 
 impl<T: Real, F: NumericalFlux> SpatialOperator<T> for HydrostaticReconstruction2<T, F> {
+    type Geometry = Line;
     type Workspace = MusclWorkspace<T>;
 
     fn name(&self) -> &'static str {
@@ -153,7 +154,13 @@ impl<T: Real, F: NumericalFlux> SpatialOperator<T> for HydrostaticReconstruction
         }
     }
 
-    fn evaluate(&self, h: &[T], q: &[T], z: &[T], ws: &mut MusclWorkspace<T>) {
+    fn evaluate<'a>(
+        &self,
+        h: &'a [T],
+        [q]: [&'a [T]; 1],
+        z: &'a [T],
+        ws: &mut MusclWorkspace<T>,
+    ) {
         let n = self.cloud.len();
         let x = self.cloud.positions();
         let width = self.cloud.volumes();

@@ -6,7 +6,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use wbsph_real::Real;
 use wbsph_riemann::{FluxKind, HllDavis};
-use wbsph_sph::{Rates, SpatialOperator};
+use wbsph_sph::{Line, Rates, SpatialOperator};
 use wbsph_swe::{Boundary, ModelError, ModelSpec, ShallowWater};
 
 /// A proptest runner with a fixed seed, so CI runs the same cases every time.
@@ -17,7 +17,7 @@ fn runner(cases: u32) -> TestRunner {
 }
 
 /// The model on uniform cells of [0, 1]; `ghosts` cells of ghosts per side (hr2 needs 2).
-fn model<T: Real, O: SpatialOperator<T>>(
+fn model<T: Real, O: SpatialOperator<T, Geometry = Line>>(
     bottom: &[f64],
     periodic: bool,
     ghosts: i64,
@@ -37,7 +37,7 @@ fn model<T: Real, O: SpatialOperator<T>>(
 }
 
 /// Evaluates at real (h, q) after filling the ghosts; returns (dh, dq) of the real cells.
-fn rates<T: Real, O: SpatialOperator<T>>(
+fn rates<T: Real, O: SpatialOperator<T, Geometry = Line>>(
     m: &ShallowWater<T, O>,
     h: &[T],
     q: &[T],
@@ -49,24 +49,24 @@ fn rates<T: Real, O: SpatialOperator<T>>(
         hc[i] = h[k].clone();
         qc[i] = q[k].clone();
     }
-    m.fill_ghosts(&mut hc, &mut qc);
+    m.fill_ghosts(&mut hc, core::slice::from_mut(&mut qc));
     let mut ws = m.operator().workspace();
-    m.operator().evaluate(&hc, &qc, m.cloud_bottom(), &mut ws);
+    m.operator().evaluate(&hc, [&qc], m.cloud_bottom(), &mut ws);
     (
         ws.dh()[real.clone()].to_vec(),
-        ws.dq()[real].to_vec(),
+        ws.dq(0)[real].to_vec(),
         ws.max_speed().clone(),
     )
 }
 
 /// Lake at rest: |dh|, |dq| ≤ 16 ε (g H² + H λ)/Δx: every term is of that size and a
 /// handful of them cancel.
-fn lake_at_rest<T: Real, O: SpatialOperator<T>>(m: ShallowWater<T, O>, level: f64) {
+fn lake_at_rest<T: Real, O: SpatialOperator<T, Geometry = Line>>(m: ShallowWater<T, O>, level: f64) {
     let level = T::from_f64_rounded(level);
     let h = m.lake_at_rest_depth(&level).unwrap();
     let q = vec![T::zero(); h.len()];
     let (dh, dq, speed) = rates(&m, &h, &q);
-    let dx = m.particles().volumes()[0].clone();
+    let dx = m.volumes()[0].clone();
     let g = m.gravity().clone();
     let scale = (g * &level * &level + level.clone() * speed) / dx * T::epsilon() * T::from_int(16);
     for i in 0..h.len() {
@@ -81,7 +81,7 @@ fn lake_at_rest<T: Real, O: SpatialOperator<T>>(m: ShallowWater<T, O>, level: f6
 }
 
 /// Mass always, momentum on a periodic flat bottom: Σ Δx (dh, dq) = 0 to round-off.
-fn conservation<T: Real, O: SpatialOperator<T>>(
+fn conservation<T: Real, O: SpatialOperator<T, Geometry = Line>>(
     m: ShallowWater<T, O>,
     h: &[f64],
     u: &[f64],
@@ -94,7 +94,7 @@ fn conservation<T: Real, O: SpatialOperator<T>>(
         .map(|(h, u)| h.clone() * T::from_f64_rounded(*u))
         .collect();
     let (dh, dq, speed) = rates(&m, &h, &q);
-    let dx = m.particles().volumes()[0].clone();
+    let dx = m.volumes()[0].clone();
     let sum = |v: &[T]| v.iter().fold(T::zero(), |s, x| s + x.clone() * &dx);
     let scale = T::from_int(h.len() as i64)
         * T::from_int(64)

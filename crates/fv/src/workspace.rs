@@ -66,7 +66,7 @@ impl<T: Real> Rates<T> for FvWorkspace<T> {
     fn dh(&self) -> &[T] {
         &self.dh
     }
-    fn dq(&self) -> &[T] {
+    fn dq(&self, _axis: usize) -> &[T] {
         &self.dq
     }
     fn max_speed(&self) -> &T {

@@ -26,7 +26,7 @@
 //!
 //! (8) is evaluated as g/2 Σ_j a_ij X_ij H_ij Z_ij − g H̄_i X̄_i Σ_j a_ij (Z_ij − Z_i), which
 //! is the same expression (H_ij(1 − X_ij) = Z_ij, H̄_i(1 − X̃_i) = Z_i) but exactly free of
-//! X̄_i on a flat bottom; see [`HybridSph`] for why that matters.
+//! X̄_i on a flat bottom; see [`Sph`] for why that matters.
 //!
 //! Properties, each tested in this crate:
 //! - **lake at rest**: u = 0, H = const is a fixed point to round-off on any particle set
@@ -80,51 +80,64 @@
 //! bowl it is as accurate (h L1 2.45e-3 after one period, against 2.37e-3).
 
 //!
-//! # The plane
+//! # One pair loop, on the line and in the plane
 //!
-//! [`plane`] has the scheme on particle clouds in a rectangle (`shared/paper/TWO-D.md`):
-//! pairs carry a scalar weight c_ij = ω_i ω_j |∂W₂/∂r| and a unit vector n_ij, the flux is
-//! any 1D flux by rotation ([`wbsph_riemann::flux_rotated`]), and
-//! [`plane::PlanarHybridSph`] is the operator in the plane, with two sources
-//! ([`plane::PlanarSource`]):
-//! - `sph-hu`: the lake at rest is exact where the **vector** row sums Σ_j c_ij n_ij vanish,
-//!   which holds on a square lattice with mirror ghosts or periodic sides, and on any cloud
-//!   with [`plane::correct_planar_weights`];
-//! - `sph`: the paper's (8)–(9) with one X̄ per axis. A scalar X̄_i cannot cancel the two
-//!   components of its residual (TWO-D.md); one per axis does, wherever (9)'s two
-//!   denominators are not zero, but ties the scheme to the axes (invariant under quarter
-//!   turns only).
+//! A scheme is its pair physics alone ([`PairScheme`]: the node a particle offers its
+//! pairs, one pair's terms, each side's share, the finish); [`PairOperator`] runs any of
+//! them on a fixed cloud of a [`Geometry`]: the [`Line`] or the [`Plane`](plane::Plane),
+//! with the pair sweep on any number of threads giving the same bits. A pair carries its
+//! weight and its frame: a_LR and n = +1 on the line, c_LR and the unit normal n_LR in the
+//! plane, where the flux is any 1D flux by rotation ([`wbsph_riemann::flux_rotated`]). The
+//! schemes with a planar form are written once for both:
+//! - [`SphHu`] (`sph-hu`): the lake at rest is exact where the **vector** row sums
+//!   Σ_j c_ij n_ij vanish, which holds on a square lattice with mirror ghosts or periodic
+//!   sides, and on any cloud with [`plane::correct_planar_weights`];
+//! - [`Sph`] (`sph`): the paper's (8)–(9), in the plane with one X̄ per axis. A scalar X̄_i
+//!   cannot cancel the two components of its residual (TWO-D.md); one per axis does,
+//!   wherever (9)'s two denominators are not zero, but ties the scheme to the axes
+//!   (invariant under quarter turns only).
+//!
+//! [`SphFwb`], [`SphHr`] and [`SphHr2`] have no planar form yet: `PairOperator<T, Plane, _>`
+//! of them does not compile.
 
 #![warn(missing_docs)]
 // `!(x > y)` is deliberate throughout: unlike `x <= y` it is true when x is NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod cloud;
-mod graph;
-mod hydrostatic;
-mod hydrostatic2;
 mod jitter;
+mod lanes;
 mod operator;
 mod pairs;
 mod particles;
 pub mod plane;
-mod reconstruction;
 mod scale;
+mod scheme;
+mod schemes;
+mod space;
 mod spatial;
-mod upwind_source;
+pub mod sweep;
 mod weights;
 
 pub use cloud::{Cloud, CloudError, GhostImage};
-pub use hydrostatic::{hydrostatic_pair, HydrostaticEvaluation, HydrostaticTerms, SphHr};
-pub use hydrostatic2::{minmod, Hydrostatic2Evaluation, SphHr2};
 pub use jitter::VolumeKind;
-pub use operator::{Evaluation, HybridSph, OperatorError};
+pub use lanes::{Lanes, Share, Term};
+pub use operator::{
+    HybridSph, LineOperator, OperatorError, PairOperator, DEFAULT_PARALLEL_FROM_PAIRS,
+};
 pub use pairs::{build_pairs, Pair};
 pub use particles::{ParticleError, Particles};
-pub use reconstruction::{FwbParameters, ReconstructedPair, ReconstructionEvaluation, SphFwb};
 pub use scale::RoundoffScale;
+pub use scheme::{
+    minus, plus, signed, Accumulators, NodeInput, PairScheme, ParticleRates, Volume,
+};
+pub use schemes::{
+    hydrostatic_pair, minmod, FwbParameters, GravityConstants, HydrostaticConstants,
+    HydrostaticNode, HydrostaticTerms, LineTerms, PointNode, ReconstructedPair, SlopeNode, Sph,
+    SphFwb, SphHr, SphHr2, SphHu, SphHuScratch, SphHuTerms, SphScratch, SphTerms, SurfaceNode,
+};
+pub use space::{Components, Geometry, Line, LineState, PairOf, ParticleSet};
 pub use spatial::{Rates, SpatialOperator};
-pub use upwind_source::{SphHu, UpwindEvaluation};
 pub use weights::{correct_weights, residuals, row_sums, Correction, WeightError, WeightKind};
 
 #[cfg(test)]

@@ -1,4 +1,5 @@
-use crate::{Evaluation, HybridSph};
+use crate::sweep::LineEvaluation;
+use crate::{HybridSph, Sph};
 use wbsph_real::Real;
 use wbsph_riemann::{NumericalFlux, State};
 
@@ -27,17 +28,17 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
     ///
     /// # Panics
     /// If `eval` does not record X̄ (make it with
-    /// [`evaluation_with_x_bar`](HybridSph::evaluation_with_x_bar)).
+    /// [`evaluation_recording`](HybridSph::evaluation_recording)).
     pub fn roundoff_scale(
         &self,
         h: &[T],
         q: &[T],
         z: &[T],
-        eval: &Evaluation<T>,
+        eval: &LineEvaluation<T, Sph<F>>,
     ) -> RoundoffScale<T> {
         let x_bar = eval
-            .x_bar()
-            .expect("roundoff_scale needs an evaluation that records X̄ (evaluation_with_x_bar)");
+            .recorded()
+            .expect("roundoff_scale needs an evaluation that records X̄ (evaluation_recording)");
         let n = self.cloud().len();
         let g = self.gravity().clone();
         let surface: Vec<State<T>> = (0..n)
@@ -55,7 +56,7 @@ impl<T: Real, F: NumericalFlux> HybridSph<T, F> {
         let mut momentum = vec![T::zero(); n];
         for pair in self.pairs() {
             let (l, r) = (pair.left, pair.right);
-            let flux = self.flux().flux(&surface[l], &surface[r], &g);
+            let flux = self.scheme().flux().flux(&surface[l], &surface[r], &g);
             let up = if flux.mass >= T::zero() { l } else { r };
             let x = h[up].clone() / &surface[up].h;
             let dissipation =

@@ -1,4 +1,4 @@
-use crate::Cloud;
+use crate::space::Geometry;
 use core::fmt::Debug;
 use wbsph_real::Real;
 
@@ -6,24 +6,28 @@ use wbsph_real::Real;
 pub trait Rates<T> {
     /// dh_i/dt for every cloud index (0 at ghosts).
     fn dh(&self) -> &[T];
-    /// dq_i/dt for every cloud index (0 at ghosts).
-    fn dq(&self) -> &[T];
+    /// Component `axis` of dq_i/dt for every cloud index (0 at ghosts): the only one on the
+    /// line (`axis` = 0), x or y in the plane.
+    fn dq(&self, axis: usize) -> &[T];
     /// The largest wave speed the evaluation used: the CFL speed.
     fn max_speed(&self) -> &T;
 }
 
-/// A space discretization of the shallow-water equations on a fixed [`Cloud`]: the
-/// hybrid SPH operator of this crate, or the finite-volume baselines of `wbsph-fv`. The
-/// model, ghost particles and time stepping of `wbsph-swe` work with any of them.
+/// A space discretization of the shallow-water equations on a fixed cloud of its
+/// [`Geometry`]: the hybrid SPH schemes of this crate ([`PairOperator`](crate::PairOperator)),
+/// on the line or in the plane, or the finite-volume baselines of `wbsph-fv` (on the line).
+/// The model, ghost particles and time stepping of `wbsph-swe` work with any of them.
 pub trait SpatialOperator<T: Real>: Clone + Debug + Send + Sync {
+    /// The line or the plane.
+    type Geometry: Geometry;
     /// Scratch storage and results of [`evaluate`](Self::evaluate).
     type Workspace: Rates<T> + Clone + Debug + Send;
 
-    /// Short name (`sph`, `hr`, `hu`).
+    /// Short name (`sph`, `hr`, `hu`, ...).
     fn name(&self) -> &'static str;
 
     /// The particles (cells), ghosts included.
-    fn cloud(&self) -> &Cloud<T>;
+    fn cloud(&self) -> &<Self::Geometry as Geometry>::Cloud<T>;
 
     /// Gravity g.
     fn gravity(&self) -> &T;
@@ -32,9 +36,10 @@ pub trait SpatialOperator<T: Real>: Clone + Debug + Send + Sync {
     fn cfl_length(&self) -> &T;
 
     /// Whether the operator takes dry states (h = 0, possibly with H = h + Z ≤ 0) and keeps
-    /// h ≥ 0 under its CFL condition: the hydrostatic reconstructions (`hr`, `hr2`, `sph-hr`) on a
-    /// positivity preserving flux. The others divide by H = h + Z (the paper's
-    /// reformulation X = h/H) or by h, and refuse dry particles. Default `false`.
+    /// h ≥ 0 under its CFL condition: the hydrostatic reconstructions (`hr`, `hr2`,
+    /// `sph-hr`, `sph-hr2`) on a positivity preserving flux. The others divide by H = h + Z
+    /// (the paper's reformulation X = h/H) or by h, and refuse dry particles. Default
+    /// `false`.
     fn dry_states(&self) -> bool {
         false
     }
@@ -49,6 +54,13 @@ pub trait SpatialOperator<T: Real>: Clone + Debug + Send + Sync {
     /// Storage sized for this cloud.
     fn workspace(&self) -> Self::Workspace;
 
-    /// Evaluates dU/dt from h, q and z at every cloud index (ghost states set by the caller).
-    fn evaluate(&self, h: &[T], q: &[T], z: &[T], workspace: &mut Self::Workspace);
+    /// Evaluates dU/dt from h, q (per axis) and z at every cloud index (ghost states set by
+    /// the caller).
+    fn evaluate<'a>(
+        &self,
+        h: &'a [T],
+        q: <Self::Geometry as Geometry>::Vector<&'a [T]>,
+        z: &'a [T],
+        workspace: &mut Self::Workspace,
+    );
 }

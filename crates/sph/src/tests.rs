@@ -75,7 +75,7 @@ fn lake_at_rest<T: Real, K: Kernel, F: NumericalFlux>(
         Cloud::without_ghosts(&particles),
         &kernel,
         &ell,
-        flux,
+        Sph::new(flux),
         g.clone(),
     ) {
         Ok(op) => op,
@@ -89,8 +89,8 @@ fn lake_at_rest<T: Real, K: Kernel, F: NumericalFlux>(
         .collect();
     let h: Vec<T> = z.iter().map(|z| level.clone() - z).collect();
     let q = vec![T::zero(); n];
-    let mut eval = op.evaluation_with_x_bar();
-    op.evaluate(&h, &q, &z, &mut eval);
+    let mut eval = op.evaluation_recording();
+    op.evaluate(&h, [&q], &z, &mut eval);
     let magnitude = op.roundoff_scale(&h, &q, &z, &eval).momentum;
     for i in 0..n {
         assert!(
@@ -139,7 +139,8 @@ fn conservation<T: Real, K: Kernel, F: NumericalFlux>(
     let particles = Particles::new(to_t::<T>(x), to_t::<T>(w)).unwrap();
     let ell = T::from_f64_rounded(1.3 / n as f64);
     let g = T::from_ratio(981, 100);
-    let Ok(op) = HybridSph::new(Cloud::without_ghosts(&particles), &kernel, &ell, flux, g) else {
+    let cloud = Cloud::without_ghosts(&particles);
+    let Ok(op) = HybridSph::new(cloud, &kernel, &ell, Sph::new(flux), g) else {
         return;
     };
     let z: Vec<T> = (0..n)
@@ -149,8 +150,8 @@ fn conservation<T: Real, K: Kernel, F: NumericalFlux>(
     let q: Vec<T> = (0..n)
         .map(|i| h[i].clone() * T::from_f64_rounded(velocity[i]))
         .collect();
-    let mut eval = op.evaluation_with_x_bar();
-    op.evaluate(&h, &q, &z, &mut eval);
+    let mut eval = op.evaluation_recording();
+    op.evaluate(&h, [&q], &z, &mut eval);
     let vol = particles.volumes();
     let mass = (0..n).fold(T::zero(), |s, i| s + eval.dh()[i].clone() * &vol[i]);
     let mass_scale = (0..n).fold(T::zero(), |s, i| s + (eval.dh()[i].clone() * &vol[i]).abs())
@@ -231,7 +232,7 @@ fn cubic_with_unit_ratio_is_finite_volume() {
         Cloud::without_ghosts(&particles),
         &CubicSpline,
         &dx,
-        HllDavis,
+        Sph::new(HllDavis),
         9.81,
     )
     .unwrap();
@@ -243,7 +244,7 @@ fn cubic_with_unit_ratio_is_finite_volume() {
     let q: Vec<f64> = (0..n).map(|i| 0.2 * (i as f64).cos()).collect();
     let z = vec![0.0; n];
     let mut eval = op.evaluation();
-    op.evaluate(&h, &q, &z, &mut eval);
+    op.evaluate(&h, [&q], &z, &mut eval);
     let s: Vec<State<f64>> = (0..n)
         .map(|i| State::from_depth_discharge(h[i], q[i]))
         .collect();
@@ -294,11 +295,12 @@ fn bad_particle_sets_are_errors() {
 fn bad_operator_parameters_are_errors() {
     let p = Particles::new(vec![0.0, 0.1, 5.0], vec![0.1; 3]).unwrap();
     let cloud = Cloud::without_ghosts(&p);
-    let e = HybridSph::new(cloud.clone(), &CubicSpline, &0.1, HllDavis, 9.81).unwrap_err();
+    let sph = Sph::new(HllDavis);
+    let e = HybridSph::new(cloud.clone(), &CubicSpline, &0.1, sph, 9.81).unwrap_err();
     assert!(matches!(e, OperatorError::Isolated { index: 2, .. }), "{e}");
-    let e = HybridSph::new(cloud.clone(), &CubicSpline, &-0.1, HllDavis, 9.81).unwrap_err();
+    let e = HybridSph::new(cloud.clone(), &CubicSpline, &-0.1, sph, 9.81).unwrap_err();
     assert!(e.to_string().contains("-0.1"), "{e}");
-    let e = HybridSph::new(cloud.clone(), &CubicSpline, &0.1, HllDavis, f64::NAN).unwrap_err();
+    let e = HybridSph::new(cloud.clone(), &CubicSpline, &0.1, sph, f64::NAN).unwrap_err();
     assert!(matches!(e, OperatorError::Gravity(_)), "{e}");
     // Given pairs are checked against the cloud: an error, not an out-of-bounds panic.
     let pairs = vec![
@@ -313,7 +315,7 @@ fn bad_operator_parameters_are_errors() {
             weight: 1.0,
         },
     ];
-    let e = HybridSph::with_pairs(cloud, pairs, HllDavis, 9.81).unwrap_err();
+    let e = HybridSph::with_pairs(cloud, pairs, sph, 9.81).unwrap_err();
     assert_eq!(
         e,
         OperatorError::PairIndex {
@@ -336,24 +338,25 @@ fn an_evaluation_for_other_blocks_is_refused() {
         Cloud::without_ghosts(&particles),
         &CubicSpline,
         &(1.0 / 300.0),
-        HllDavis,
+        Sph::new(HllDavis),
         9.81,
     )
     .unwrap();
     let mut eval = op.clone().with_block_size(100).evaluation();
     let state = vec![1.0; 300];
     op.with_block_size(120)
-        .evaluate(&state, &vec![0.0; 300], &vec![0.0; 300], &mut eval);
+        .evaluate(&state, [&vec![0.0; 300]], &vec![0.0; 300], &mut eval);
 }
 
-/// Blocks and threads do not change the bits: evaluating in blocks of 1, 7 or 64 particles
-/// (every block boundary a halo of recomputed pairs and nodes), serially or on 1, 2 and 3
-/// threads, gives exactly what one block (one pass over all pairs, in order) gives, in f64,
-/// at 113 bits and with a run-time precision. Jittered positions, a wide kernel (ℓ = 1.3Δx,
-/// Wendland C4: 5 neighbours a side) and ghosts at both ends, so that halos reach ghosts.
+/// Blocks and threads do not change the bits, for every line scheme: evaluating in blocks of
+/// 1, 7 or 64 particles (every block boundary a halo of recomputed pairs and nodes), serially
+/// or on 1, 2 and 3 threads, gives exactly what one block (one pass over all pairs, in
+/// order) gives, in f64, at 113 bits and with a run-time precision. Jittered positions, a
+/// wide kernel (ℓ = 1.3Δx, Wendland C4: 2 neighbours a side) and ghosts at both ends, so
+/// that halos reach ghosts; `sph-hr2`'s slopes read one particle further.
 #[test]
 fn blocks_and_threads_do_not_change_the_bits() {
-    fn check<T: Real>(threads: usize, bits: u32) {
+    fn check<T: Real, S: PairScheme<T, Line>>(scheme: S, threads: usize, bits: u32) {
         let n = 300;
         let spacing = |i: f64| T::from_f64_rounded(i / n as f64);
         let x: Vec<T> = (0..n)
@@ -372,9 +375,11 @@ fn blocks_and_threads_do_not_change_the_bits() {
         let cloud = Cloud::with_ghosts(&particles, left, right).unwrap();
         let ell = T::from_ratio(13, 10 * n as i64);
         let gravity = T::from_ratio(981, 100);
-        let one_block = HybridSph::new(cloud.clone(), &WendlandC4, &ell, HllDavis, gravity)
+        let one_block = LineOperator::new(cloud.clone(), &WendlandC4, &ell, scheme, gravity)
             .unwrap()
+            .serial()
             .with_block_size(usize::MAX);
+        let name = one_block.scheme().name();
         let p = cloud.positions();
         let z: Vec<T> = p
             .iter()
@@ -391,9 +396,9 @@ fn blocks_and_threads_do_not_change_the_bits() {
             .iter()
             .map(|x| (x.clone() * T::from_int(3)).sin())
             .collect();
-        let mut reference = one_block.evaluation_with_x_bar();
-        one_block.evaluate(&h, &q, &z, &mut reference);
-        let reference_x_bar = reference.x_bar().expect("recorded");
+        let mut reference = one_block.evaluation_recording();
+        one_block.evaluate(&h, [&q], &z, &mut reference);
+        let reference_record = reference.recorded().expect("recorded");
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .start_handler(move |_| {
@@ -412,34 +417,97 @@ fn blocks_and_threads_do_not_change_the_bits() {
                 ("serial", blocks.clone()),
                 ("parallel", blocks.parallel_above(1)),
             ] {
-                // With and without X̄ recorded: the rates must not depend on it.
+                // With and without the record (X̄ for sph): the rates must not depend on it.
                 // Made in the pool, as a parallel workspace should be: room for its tasks.
-                let mut eval = pool.install(|| op.evaluation_with_x_bar());
+                let mut eval = pool.install(|| op.evaluation_recording());
                 let mut rates_only = pool.install(|| op.evaluation());
-                pool.install(|| op.evaluate(&h, &q, &z, &mut eval));
-                pool.install(|| op.evaluate(&h, &q, &z, &mut rates_only));
-                let x_bar = eval.x_bar().expect("recorded");
-                assert!(rates_only.x_bar().is_none());
+                pool.install(|| op.evaluate(&h, [&q], &z, &mut eval));
+                pool.install(|| op.evaluate(&h, [&q], &z, &mut rates_only));
+                let record = eval.recorded().expect("recorded");
+                assert!(rates_only.recorded().is_none());
                 for i in 0..cloud.len() {
                     assert!(
                         reference.dh()[i] == eval.dh()[i]
                             && reference.dq()[i] == eval.dq()[i]
-                            && reference_x_bar[i] == x_bar[i]
+                            && reference_record[i] == record[i]
                             && reference.dh()[i] == rates_only.dh()[i]
                             && reference.dq()[i] == rates_only.dq()[i],
-                        "{label}, blocks of {size}, {threads} threads, particle {i}"
+                        "{name}: {label}, blocks of {size}, {threads} threads, particle {i}"
                     );
                 }
                 assert!(reference.max_speed() == eval.max_speed());
                 assert!(reference.max_speed() == rates_only.max_speed());
             }
         }
+        // The blocked sweep is the plain loop: every particle adds its pairs in pair order.
+        let (dh, dq) = pair_order_rates(&one_block, &h, &q, &z);
+        for i in cloud.real() {
+            assert!(
+                dh[i] == reference.dh()[i] && dq[i] == reference.dq()[i],
+                "{name}: the blocked sweep differs from the pair-order loop at particle {i}"
+            );
+        }
+    }
+    fn every_scheme<T: Real>(threads: usize, bits: u32) {
+        check::<T, _>(Sph::new(HllDavis), threads, bits);
+        check::<T, _>(SphHu::new(HllDavis), threads, bits);
+        check::<T, _>(SphFwb::new(HllDavis, FwbParameters::default()), threads, bits);
+        check::<T, _>(SphHr::new(HllDavis), threads, bits);
+        check::<T, _>(SphHr2::new(HllDavis), threads, bits);
     }
     for threads in [1, 2, 3] {
-        check::<f64>(threads, 53);
+        every_scheme::<f64>(threads, 53);
         #[cfg(feature = "mpfr")]
-        check::<wbsph_real::Quad>(threads, 113);
+        every_scheme::<wbsph_real::Quad>(threads, 113);
         #[cfg(feature = "mpfr")]
-        wbsph_real::with_precision(200, || check::<wbsph_real::MpDyn>(threads, 200)).unwrap();
+        wbsph_real::with_precision(200, || every_scheme::<wbsph_real::MpDyn>(threads, 200)).unwrap();
     }
+}
+
+/// The rates of `op` by the plainest loop there is: every node prepared (and completed) over
+/// the whole cloud, every pair's terms added to its two particles in pair order, every real
+/// particle finished. What the blocked sweep must reproduce bit for bit.
+fn pair_order_rates<T: Real, S: PairScheme<T, Line>>(
+    op: &LineOperator<T, S>,
+    h: &[T],
+    q: &[T],
+    z: &[T],
+) -> (Vec<T>, Vec<T>) {
+    let scheme = op.scheme();
+    let c = &op.constants;
+    let cloud = op.cloud();
+    let n = cloud.len();
+    let mut scratch = scheme.scratch();
+    let mut nodes = vec![scheme.node(); n];
+    for (i, node) in nodes.iter_mut().enumerate() {
+        let input = NodeInput {
+            depth: &h[i],
+            discharge: [&q[i]],
+            bottom: &z[i],
+            position: &cloud.positions()[i],
+        };
+        scheme.prepare(c, node, input, &mut scratch);
+    }
+    scheme.complete(&mut nodes, (true, true));
+    let mut sums = vec![<S::Sums as Accumulators<T, Line>>::zeroed(); n];
+    let mut terms = scheme.terms();
+    for pair in op.pairs() {
+        let link = Line::link(pair).unwrap();
+        let (l, r) = (pair.left, pair.right);
+        scheme.pair(c, &link, (&nodes[l], &nodes[r]), &mut scratch, &mut terms);
+        sums[l].add_share(&scheme.share(&terms, true));
+        sums[r].add_share(&scheme.share(&terms, false));
+    }
+    let (mut dh, mut dq) = (vec![T::zero(); n], vec![T::zero(); n]);
+    let mut rates = ParticleRates::zero();
+    for i in cloud.real() {
+        let volume = Volume {
+            volume: &cloud.volumes()[i],
+            inverse: &op.inverse_volumes[i],
+        };
+        scheme.finish(c, &nodes[i], &sums[i], volume, &mut scratch, false, &mut rates);
+        dh[i] = rates.dh.clone();
+        dq[i] = rates.dq[0].clone();
+    }
+    (dh, dq)
 }

@@ -38,21 +38,23 @@ mod boundary;
 mod cases;
 mod error;
 pub mod exact;
+mod ghosts;
 mod integrator;
 mod model;
-pub mod plane;
 mod plane_case;
 pub mod radial;
 mod simulation;
+mod spec;
 mod topography;
 
 pub use boundary::{Boundary, Side};
 pub use cases::{ExactCase, PaperCase};
 pub use error::{ModelError, ShortSupport, SimulationError};
 pub use integrator::Integrator;
-pub use model::{ModelSpec, ShallowWater};
+pub use model::{PointOf, ShallowWater};
 pub use plane_case::{PlanarCase, PlanarModel, PlanarSpec};
-pub use simulation::{Diagnostics, Simulation};
+pub use simulation::{norm, Diagnostics, Simulation, VectorOf};
+pub use spec::ModelSpec;
 pub use topography::Topography;
 
 #[cfg(test)]

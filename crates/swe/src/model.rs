@@ -1,478 +1,66 @@
-use crate::boundary::imposed_state;
-use crate::error::ShortSupport;
-use crate::{Boundary, ModelError, Side, Topography};
-use wbsph_kernels::Kernel;
+//! The shallow-water model on the line or in the plane: an operator on its cloud, the bottom
+//! at every cloud index, and the rules that set the ghosts' states.
+
+use crate::ghosts::{fill_ghosts, GhostRule, Imposed};
+use crate::{Boundary, ModelError, Side};
 use wbsph_real::Real;
-use wbsph_riemann::NumericalFlux;
-use wbsph_sph::{
-    build_pairs, correct_weights, Cloud, GhostImage, HybridSph, Pair, Particles, SpatialOperator,
-    VolumeKind, WeightKind,
-};
+use wbsph_sph::plane::{AxisBoundary, Plane};
+use wbsph_sph::{Components, Geometry, ParticleSet, SpatialOperator};
 
-/// How the real particles are laid out.
-#[derive(Debug, Clone, PartialEq)]
-enum Layout<T> {
-    Uniform(usize),
-    Given(Particles<T>),
-    Jittered {
-        count: usize,
-        amplitude: T,
-        seed: u64,
-        volumes: VolumeKind,
-    },
-    /// Jitter asked of a given particle set: an error at build time.
-    JitteredGiven,
-}
+/// The cloud of an operator.
+type CloudOf<T, O> = <<O as SpatialOperator<T>>::Geometry as Geometry>::Cloud<T>;
+/// A position in the geometry of an operator.
+pub type PointOf<T, O> = <CloudOf<T, O> as ParticleSet<T>>::Point;
 
-/// Everything that defines a model except the kernel, the flux and the bottom: domain,
-/// particles, boundaries, smoothing length and gravity. Build it with
-/// [`ModelSpec::build`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModelSpec<T> {
-    a: T,
-    b: T,
-    layout: Layout<T>,
-    left: Boundary<T>,
-    right: Boundary<T>,
-    smoothing_ratio: T,
-    gravity: T,
-    weights: WeightKind,
-}
-
-impl<T: Real> ModelSpec<T> {
-    /// `count` particles at the cell centres of [a, b] with ω = Δx = (b − a)/count, walls on
-    /// both sides, ℓ = Δx, g = 9.81 (as 981/100 at the type's precision).
-    pub fn uniform(a: T, b: T, count: usize) -> Self {
-        Self {
-            a,
-            b,
-            layout: Layout::Uniform(count),
-            left: Boundary::Wall,
-            right: Boundary::Wall,
-            smoothing_ratio: T::one(),
-            gravity: T::from_ratio(981, 100),
-            weights: WeightKind::Kernel,
-        }
-    }
-
-    /// Given particles on [a, b] (strictly inside it), otherwise as [`uniform`](Self::uniform).
-    pub fn with_particles(a: T, b: T, particles: Particles<T>) -> Self {
-        Self {
-            layout: Layout::Given(particles),
-            ..Self::uniform(a, b, 0)
-        }
-    }
-
-    /// Sets the boundary conditions.
-    pub fn with_boundaries(mut self, left: Boundary<T>, right: Boundary<T>) -> Self {
-        self.left = left;
-        self.right = right;
-        self
-    }
-
-    /// Sets ℓ/Δx, with Δx = (b − a)/N the mean spacing.
-    pub fn with_smoothing_ratio(mut self, ratio: T) -> Self {
-        self.smoothing_ratio = ratio;
-        self
-    }
-
-    /// Perturbs the uniform particles: x_i = a + (i + ½ + F r_i) Δx with r_i uniform in
-    /// [−1, 1) from `seed` and volumes of `volumes` (see [`Particles::jittered`]). Applies to
-    /// a uniform layout; given particle sets are rejected at build time.
-    pub fn with_jitter(mut self, amplitude: T, seed: u64, volumes: VolumeKind) -> Self {
-        self.layout = match self.layout {
-            Layout::Uniform(count) | Layout::Jittered { count, .. } => Layout::Jittered {
-                count,
-                amplitude,
-                seed,
-                volumes,
-            },
-            Layout::Given(_) | Layout::JitteredGiven => Layout::JitteredGiven,
-        };
-        self
-    }
-
-    /// Chooses the pair weights of the SPH operators: the paper's (default) or the corrected
-    /// zero-row-sum weights ([`correct_weights`]).
-    pub fn with_weights(mut self, weights: WeightKind) -> Self {
-        self.weights = weights;
-        self
-    }
-
-    /// The pair weights chosen.
-    pub fn weights(&self) -> WeightKind {
-        self.weights
-    }
-
-    /// The pairs of `cloud` for `kernel` and ℓ = `ell`, with the chosen weights.
-    pub fn pairs<K: Kernel>(
-        &self,
-        cloud: &Cloud<T>,
-        kernel: &K,
-        ell: &T,
-    ) -> Result<Vec<Pair<T>>, ModelError> {
-        let mut pairs = build_pairs(cloud, kernel, ell);
-        self.check_neighbours(cloud, &pairs, kernel, ell)?;
-        if self.weights == WeightKind::Corrected {
-            correct_weights(cloud, &mut pairs)?;
-        }
-        Ok(pairs)
-    }
-
-    /// Every real particle of `cloud` must be in a pair, or it would never evolve. If one is
-    /// not, the error names it and the smallest ratio ℓ/Δx that gives every particle a
-    /// neighbour: κℓ must exceed the widest gap D between a particle and its nearest
-    /// neighbour (ghost images included: 2 (x_0 − a) at a mirrored end, the wrap-around gap
-    /// at a periodic one), so ℓ/Δx > D/(κ Δx) with Δx = (b − a)/N.
-    fn check_neighbours<K: Kernel>(
-        &self,
-        cloud: &Cloud<T>,
-        pairs: &[Pair<T>],
-        kernel: &K,
-        ell: &T,
-    ) -> Result<(), ModelError> {
-        let real = cloud.real();
-        let mut paired = vec![false; real.len()];
-        for pair in pairs {
-            for k in [pair.left, pair.right] {
-                if real.contains(&k) {
-                    paired[k - real.start] = true;
-                }
-            }
-        }
-        let Some(lonely) = paired.iter().position(|p| !p) else {
-            return Ok(());
-        };
-        let x = &cloud.positions()[real.clone()];
-        let n = x.len();
-        let length = self.b.clone() - &self.a;
-        let periodic = matches!(self.left, Boundary::Periodic);
-        let wrap = || x[0].clone() - &self.a + (self.b.clone() - &x[n - 1]);
-        let two = T::from_int(2);
-        let mut widest = T::zero();
-        for i in 0..n {
-            let left_gap = if i > 0 {
-                x[i].clone() - &x[i - 1]
-            } else if periodic {
-                wrap()
-            } else {
-                (x[0].clone() - &self.a) * &two
-            };
-            let right_gap = if i + 1 < n {
-                x[i + 1].clone() - &x[i]
-            } else if periodic {
-                wrap()
-            } else {
-                (self.b.clone() - &x[n - 1]) * &two
-            };
-            let nearest = left_gap.min(right_gap);
-            if nearest > widest {
-                widest = nearest;
-            }
-        }
-        let spacing = length / T::from_int(n as i64);
-        let smallest = widest.clone() / (kernel.support::<T>() * &spacing);
-        Err(ModelError::SmoothingTooShort(Box::new(ShortSupport {
-            ratio: self.smoothing_ratio.to_string(),
-            index: lonely,
-            x: x[lonely].to_string(),
-            reach: (kernel.support::<T>() * ell).to_string(),
-            gap: widest.to_string(),
-            // Rounded up to four decimals, so that every ratio above the figure works, but not
-            // for the round-off in the gaps (0.5 on uniform particles, not 0.5001).
-            smallest: ((smallest.as_f64() * (1e4 - 1e-6)).ceil() / 1e4).to_string(),
-        })))
-    }
-
-    /// Builds a model on an SPH pair operator: ghosts fill κℓ, the pairs are built with the
-    /// chosen weights, and `make` turns the cloud, the pairs and g into the operator.
-    pub fn build_pairwise<K: Kernel, O: SpatialOperator<T>>(
-        &self,
-        bottom: Vec<T>,
-        kernel: &K,
-        make: impl FnOnce(Cloud<T>, Vec<Pair<T>>, T) -> Result<O, ModelError>,
-    ) -> Result<ShallowWater<T, O>, ModelError> {
-        self.build_pairwise_with_ghosts(bottom, kernel, &kernel.support::<T>(), make)
-    }
-
-    /// [`build_pairwise`](Self::build_pairwise) with the ghosts laid over `ghost_support` · ℓ
-    /// instead of κℓ (the pairs still reach κℓ): a second-order operator such as
-    /// `wbsph_sph::SphHr2` needs the slopes of the ghosts in its pairs, hence ghosts past
-    /// them; 2κ gives every such ghost a full stencil whatever the spacing.
-    pub fn build_pairwise_with_ghosts<K: Kernel, O: SpatialOperator<T>>(
-        &self,
-        bottom: Vec<T>,
-        kernel: &K,
-        ghost_support: &T,
-        make: impl FnOnce(Cloud<T>, Vec<Pair<T>>, T) -> Result<O, ModelError>,
-    ) -> Result<ShallowWater<T, O>, ModelError> {
-        self.build_operator(bottom, ghost_support, |cloud, ell, g| {
-            let pairs = self.pairs(&cloud, kernel, ell)?;
-            make(cloud, pairs, g)
-        })
-    }
-
-    /// Sets g.
-    pub fn with_gravity(mut self, gravity: T) -> Self {
-        self.gravity = gravity;
-        self
-    }
-
-    /// g (9.81 unless set).
-    pub fn gravity(&self) -> &T {
-        &self.gravity
-    }
-
-    /// Builds the hybrid SPH model with the bottom `topography` evaluated at the particles.
-    pub fn build<K: Kernel, F: NumericalFlux>(
-        &self,
-        topography: &Topography<T>,
-        kernel: &K,
-        flux: F,
-    ) -> Result<ShallowWater<T, HybridSph<T, F>>, ModelError> {
-        let bottom = self.bottom_at_particles(topography)?;
-        self.build_with_bottom(bottom, kernel, flux)
-    }
-
-    /// Builds the hybrid SPH model with the bottom Z_i given at each real particle.
-    pub fn build_with_bottom<K: Kernel, F: NumericalFlux>(
-        &self,
-        bottom: Vec<T>,
-        kernel: &K,
-        flux: F,
-    ) -> Result<ShallowWater<T, HybridSph<T, F>>, ModelError> {
-        self.build_pairwise(bottom, kernel, |cloud, pairs, g| {
-            HybridSph::with_pairs(cloud, pairs, flux, g).map_err(ModelError::from)
-        })
-    }
-
-    /// Z at the particles of this spec.
-    pub fn bottom_at_particles(&self, topography: &Topography<T>) -> Result<Vec<T>, ModelError> {
-        Ok(self
-            .particles()?
-            .positions()
-            .iter()
-            .map(|x| topography.elevation(x))
-            .collect())
-    }
-
-    /// Builds a model on any [`SpatialOperator`]: ghosts fill `support` · ℓ beyond each
-    /// boundary, and `make` turns the cloud, ℓ and g into the operator.
-    pub fn build_operator<O: SpatialOperator<T>>(
-        &self,
-        bottom: Vec<T>,
-        support: &T,
-        make: impl FnOnce(Cloud<T>, &T, T) -> Result<O, ModelError>,
-    ) -> Result<ShallowWater<T, O>, ModelError> {
-        let particles = self.particles()?;
-        self.build_on(particles, bottom, support, make)
-    }
-
-    /// The real particles this spec lays out (validated).
-    pub fn particles(&self) -> Result<Particles<T>, ModelError> {
-        if !(self.a.is_finite() && self.b.is_finite() && self.a < self.b) {
-            return Err(ModelError::Domain {
-                a: self.a.to_string(),
-                b: self.b.to_string(),
-            });
-        }
-        Ok(match &self.layout {
-            Layout::Uniform(count) => Particles::uniform(&self.a, &self.b, *count)?,
-            Layout::Given(particles) => particles.clone(),
-            Layout::JitteredGiven => return Err(ModelError::JitterGiven),
-            Layout::Jittered {
-                count,
-                amplitude,
-                seed,
-                volumes,
-            } => Particles::jittered(&self.a, &self.b, *count, amplitude, *seed, *volumes)?,
-        })
-    }
-
-    fn check_boundary(&self, side: Side, boundary: &Boundary<T>) -> Result<(), ModelError> {
-        let fail = |parameter, value: &T, requirement| ModelError::BoundaryParameter {
-            side: side.name(),
-            parameter,
-            value: value.to_string(),
-            requirement,
-        };
-        match boundary {
-            Boundary::Inflow { discharge } if !discharge.is_finite() => {
-                Err(fail("discharge", discharge, "must be finite"))
-            }
-            Boundary::Outflow { depth } if !(depth.is_finite() && *depth > T::zero()) => {
-                Err(fail("depth", depth, "must be positive and finite"))
-            }
-            _ => Ok(()),
-        }
-    }
-
-    fn build_on<O: SpatialOperator<T>>(
-        &self,
-        particles: Particles<T>,
-        bottom: Vec<T>,
-        support: &T,
-        make: impl FnOnce(Cloud<T>, &T, T) -> Result<O, ModelError>,
-    ) -> Result<ShallowWater<T, O>, ModelError> {
-        let n = particles.len();
-        if bottom.len() != n {
-            return Err(ModelError::Length {
-                field: "z",
-                got: bottom.len(),
-                expected: n,
-            });
-        }
-        let x = particles.positions();
-        for (index, z) in bottom.iter().enumerate() {
-            if !z.is_finite() {
-                return Err(ModelError::InvalidValue {
-                    field: "z",
-                    index,
-                    x: x[index].to_string(),
-                    value: z.to_string(),
-                    requirement: "must be finite",
-                });
-            }
-        }
-        for (index, xi) in x.iter().enumerate() {
-            if !(*xi > self.a && *xi < self.b) {
-                return Err(ModelError::ParticleOutsideDomain {
-                    index,
-                    x: xi.to_string(),
-                    a: self.a.to_string(),
-                    b: self.b.to_string(),
-                });
-            }
-        }
-        let periodic = |b: &Boundary<T>| matches!(b, Boundary::Periodic);
-        if periodic(&self.left) != periodic(&self.right) {
-            return Err(ModelError::PeriodicMismatch {
-                left: self.left.to_string(),
-                right: self.right.to_string(),
-            });
-        }
-        self.check_boundary(Side::Left, &self.left)?;
-        self.check_boundary(Side::Right, &self.right)?;
-        if !(self.gravity.is_finite() && self.gravity > T::zero()) {
-            return Err(ModelError::Gravity(self.gravity.to_string()));
-        }
-        if !(self.smoothing_ratio.is_finite() && self.smoothing_ratio > T::zero()) {
-            return Err(ModelError::SmoothingRatio(self.smoothing_ratio.to_string()));
-        }
-        let length = self.b.clone() - &self.a;
-        let ell = length.clone() / T::from_int(n as i64) * &self.smoothing_ratio;
-        let reach = support.clone() * &ell;
-        if reach >= length {
-            return Err(ModelError::DomainTooShort {
-                length: length.to_string(),
-                reach: reach.to_string(),
-            });
-        }
-
-        // Ghosts: for each side, the sources k whose image lies within κℓ of the boundary,
-        // in increasing order of the ghost position.
-        let w = particles.volumes();
-        let near_left: Vec<usize> = (0..n).filter(|&k| x[k].clone() - &self.a < reach).collect();
-        let near_right: Vec<usize> = (0..n).filter(|&k| self.b.clone() - &x[k] < reach).collect();
-        let two = T::from_int(2);
-        let (left_sources, left_ghosts): (Vec<usize>, Vec<(T, T)>) = if periodic(&self.left) {
-            near_right
-                .iter()
-                .map(|&k| (k, (x[k].clone() - &length, w[k].clone())))
-                .unzip()
-        } else {
-            near_left
-                .iter()
-                .rev()
-                .map(|&k| (k, (self.a.clone() * &two - &x[k], w[k].clone())))
-                .unzip()
-        };
-        let (right_sources, right_ghosts): (Vec<usize>, Vec<(T, T)>) = if periodic(&self.right) {
-            near_left
-                .iter()
-                .map(|&k| (k, (x[k].clone() + &length, w[k].clone())))
-                .unzip()
-        } else {
-            near_right
-                .iter()
-                .rev()
-                .map(|&k| (k, (self.b.clone() * &two - &x[k], w[k].clone())))
-                .unzip()
-        };
-        let offset = left_sources.len();
-        let images = left_sources
-            .iter()
-            .map(|&k| (k, !periodic(&self.left)))
-            .chain(right_sources.iter().map(|&k| (k, !periodic(&self.right))))
-            .map(|(k, mirrored)| GhostImage {
-                source: k + offset,
-                mirrored,
-            })
-            .collect();
-        let cloud =
-            Cloud::with_ghosts(&particles, left_ghosts, right_ghosts)?.with_images(images)?;
-        let mut ghosts = Vec::with_capacity(left_sources.len() + right_sources.len());
-        for (index, &k) in left_sources.iter().enumerate() {
-            ghosts.push(Ghost {
-                index,
-                source: k + offset,
-                side: Side::Left,
-            });
-        }
-        for (j, &k) in right_sources.iter().enumerate() {
-            ghosts.push(Ghost {
-                index: offset + n + j,
-                source: k + offset,
-                side: Side::Right,
-            });
-        }
-        let mut z_cloud = Vec::with_capacity(cloud.len());
-        z_cloud.extend(left_sources.iter().map(|&k| bottom[k].clone()));
-        z_cloud.extend(bottom.iter().cloned());
-        z_cloud.extend(right_sources.iter().map(|&k| bottom[k].clone()));
-        let operator = make(cloud, &ell, self.gravity.clone())?;
-        Ok(ShallowWater {
-            operator,
-            bottom: z_cloud,
-            ghosts,
-            left: self.left.clone(),
-            right: self.right.clone(),
-            particles,
-            smoothing_length: ell,
-        })
-    }
-}
-
-/// A ghost particle: its cloud index, the real particle (cloud index) it copies, its side.
-#[derive(Debug, Clone, PartialEq, Eq)]
-struct Ghost {
-    index: usize,
-    source: usize,
-    side: Side,
-}
-
-/// The shallow-water model: the hybrid SPH operator on real particles plus ghosts, the
-/// bottom Z at every cloud index, and the boundary conditions that set the ghost states.
+/// The shallow-water model: a space discretization on real particles plus ghosts, the
+/// bottom Z at every cloud index, and the boundary conditions that set the ghost states, for
+/// any [`SpatialOperator`] on the line ([`ModelSpec`](crate::ModelSpec)) or in the plane
+/// ([`PlanarSpec`](crate::PlanarSpec)).
 #[derive(Debug, Clone)]
-pub struct ShallowWater<T, O> {
+pub struct ShallowWater<T: Real, O: SpatialOperator<T>> {
     operator: O,
     bottom: Vec<T>,
-    ghosts: Vec<Ghost>,
-    left: Boundary<T>,
-    right: Boundary<T>,
-    particles: Particles<T>,
+    ghosts: Vec<GhostRule<T>>,
     smoothing_length: T,
 }
 
 impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
+    /// The model of `operator` with the bottom at every cloud index, its ghost rules and ℓ.
+    pub(crate) fn from_parts(
+        operator: O,
+        bottom: Vec<T>,
+        ghosts: Vec<GhostRule<T>>,
+        smoothing_length: T,
+    ) -> Self {
+        Self {
+            operator,
+            bottom,
+            ghosts,
+            smoothing_length,
+        }
+    }
+
     /// The operator (its cloud includes the ghosts).
     pub fn operator(&self) -> &O {
         &self.operator
     }
 
-    /// The real particles.
-    pub fn particles(&self) -> &Particles<T> {
-        &self.particles
+    /// The positions of the real particles.
+    pub fn positions(&self) -> &[PointOf<T, O>] {
+        let cloud = self.operator.cloud();
+        &cloud.positions()[cloud.real()]
+    }
+
+    /// The volumes ω_i of the real particles.
+    pub fn volumes(&self) -> &[T] {
+        let cloud = self.operator.cloud();
+        &cloud.volumes()[cloud.real()]
+    }
+
+    /// The position of real particle `i` as text, for messages: `x` or `(x, y)`.
+    pub fn position_text(&self, i: usize) -> String {
+        let cloud = self.operator.cloud();
+        cloud.position_text(cloud.real().start + i)
     }
 
     /// Bottom Z at every cloud index (ghosts included).
@@ -495,14 +83,6 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
         self.operator.gravity()
     }
 
-    /// The boundary condition on `side`.
-    pub fn boundary(&self, side: Side) -> &Boundary<T> {
-        match side {
-            Side::Left => &self.left,
-            Side::Right => &self.right,
-        }
-    }
-
     /// Depths h_i = max(0, level − Z_i) of a lake at rest at free-surface `level`: dry where
     /// the bottom rises above the level (valid only for an operator that takes dry states,
     /// [`SpatialOperator::dry_states`]; the others get [`ModelError::DryParticle`]).
@@ -510,7 +90,8 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
         let depth: Vec<T> = (self.bottom().iter())
             .map(|z| (level.clone() - z).max(T::zero()))
             .collect();
-        self.validate_state(&depth, &vec![T::zero(); depth.len()])?;
+        let rest = vec![T::zero(); depth.len()];
+        self.validate_state(&depth, <O::Geometry as Geometry>::Vector::from_fn(|_| &rest[..]))?;
         Ok(depth)
     }
 
@@ -518,9 +99,23 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
     /// operator takes dry states ([`SpatialOperator::dry_states`]), h > 0 and H = h + Z > 0
     /// (the paper's scheme divides by H): a dry particle is then a
     /// [`ModelError::DryParticle`] that names the schemes which take it.
-    pub fn validate_state(&self, h: &[T], q: &[T]) -> Result<(), ModelError> {
-        let n = self.particles.len();
-        for (field, len) in [("h", h.len()), ("q", q.len())] {
+    pub fn validate_state(
+        &self,
+        h: &[T],
+        q: <O::Geometry as Geometry>::Vector<&[T]>,
+    ) -> Result<(), ModelError> {
+        let n = self.bottom().len();
+        const FIELDS: [&str; 2] = ["qx", "qy"];
+        let q_name = |axis: usize| {
+            if <O::Geometry as Geometry>::DIM == 1 {
+                "q"
+            } else {
+                FIELDS[axis]
+            }
+        };
+        let lengths = core::iter::once(("h", h.len()))
+            .chain(q.as_slice().iter().enumerate().map(|(a, q)| (q_name(a), q.len())));
+        for (field, len) in lengths {
             if len != n {
                 return Err(ModelError::Length {
                     field,
@@ -529,12 +124,11 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
                 });
             }
         }
-        let x = self.particles.positions();
         let z = self.bottom();
         let invalid = |field, index: usize, value: &T, requirement| ModelError::InvalidValue {
             field,
             index,
-            x: x[index].to_string(),
+            x: self.position_text(index),
             value: value.to_string(),
             requirement,
         };
@@ -545,8 +139,10 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
             if h[i] < T::zero() {
                 return Err(invalid("h", i, &h[i], "depth must not be negative"));
             }
-            if !q[i].is_finite() {
-                return Err(invalid("q", i, &q[i], "must be finite"));
+            for (axis, q) in q.as_slice().iter().enumerate() {
+                if !q[i].is_finite() {
+                    return Err(invalid(q_name(axis), i, &q[i], "must be finite"));
+                }
             }
             if self.operator.dry_states() {
                 continue;
@@ -555,7 +151,7 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
             if h[i] == T::zero() || free_surface <= T::zero() {
                 return Err(ModelError::DryParticle {
                     index: i,
-                    x: x[i].to_string(),
+                    x: self.position_text(i),
                     depth: h[i].to_string(),
                     free_surface: free_surface.to_string(),
                     scheme: self.operator.name(),
@@ -570,49 +166,164 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
         Ok(())
     }
 
-    /// Sets the ghost entries of cloud-indexed `h` and `q` from the real entries and the
-    /// boundary conditions.
-    pub fn fill_ghosts(&self, h: &mut [T], q: &mut [T]) {
-        let real = self.operator.cloud().real();
-        let left_state = self.boundary_state(Side::Left, real.start, h, q);
-        let right_state = self.boundary_state(Side::Right, real.end - 1, h, q);
-        for ghost in &self.ghosts {
-            let (boundary, state) = match ghost.side {
-                Side::Left => (&self.left, &left_state),
-                Side::Right => (&self.right, &right_state),
-            };
-            match state {
-                Some((bh, bq)) => {
-                    h[ghost.index].clone_from(bh);
-                    q[ghost.index].clone_from(bq);
-                }
-                None => {
-                    // Copied in place (no allocation for MPFR types): a ghost is never its
-                    // own source.
-                    copy_within(h, ghost.source, ghost.index);
-                    copy_within(q, ghost.source, ghost.index);
-                    if matches!(boundary, Boundary::Wall) {
-                        q[ghost.index].negate();
-                    }
-                }
-            }
-        }
-    }
-
-    /// The imposed (h_b, q_b) of an inflow or subcritical outflow side, from the state of
-    /// the nearest real particle `n`; `None` where ghosts copy their source.
-    fn boundary_state(&self, side: Side, n: usize, h: &[T], q: &[T]) -> Option<(T, T)> {
-        imposed_state(self.boundary(side), side, self.gravity(), &h[n], &q[n])
+    /// Sets the ghost entries of cloud-indexed `h` and `q` (one vector per axis) from the
+    /// real entries and the boundary conditions.
+    pub fn fill_ghosts(&self, h: &mut [T], q: &mut [Vec<T>]) {
+        fill_ghosts(&self.ghosts, self.operator.gravity(), h, q);
     }
 }
 
-/// `values[to] ← values[from]` by `clone_from` (reusing `values[to]`'s storage).
-fn copy_within<T: Clone>(values: &mut [T], from: usize, to: usize) {
-    if from < to {
-        let (head, tail) = values.split_at_mut(to);
-        tail[0].clone_from(&head[from]);
-    } else {
-        let (head, tail) = values.split_at_mut(from);
-        head[to].clone_from(&tail[0]);
+impl<T: Real, O: SpatialOperator<T, Geometry = Plane>> ShallowWater<T, O> {
+    /// The planar model of `operator` over the bottom Z of its real particles: its ghosts
+    /// (mirror images across walls and open sides) copy their sources, the discharge
+    /// components across walls negated. Open sides are transmissive until
+    /// [`with_side_conditions`](Self::with_side_conditions) imposes inflow or outflow.
+    pub fn planar(operator: O, bottom: Vec<T>, smoothing_length: T) -> Result<Self, ModelError> {
+        let cloud = operator.cloud();
+        let n = cloud.real_len();
+        if bottom.len() != n {
+            return Err(ModelError::Length {
+                field: "bottom",
+                got: bottom.len(),
+                expected: n,
+            });
+        }
+        for (i, z) in bottom.iter().enumerate() {
+            if !z.is_finite() {
+                return Err(ModelError::InvalidValue {
+                    field: "bottom",
+                    index: i,
+                    x: cloud.position_text(i),
+                    value: z.to_string(),
+                    requirement: "must be finite",
+                });
+            }
+        }
+        let mut full = bottom.clone();
+        full.extend(cloud.images().iter().map(|g| bottom[g.source].clone()));
+        let ghosts = (cloud.images().iter().enumerate())
+            .map(|(k, image)| GhostRule {
+                ghost: n + k,
+                source: image.source,
+                reflect: image.reflect,
+                imposed: None,
+            })
+            .collect();
+        Ok(Self::from_parts(operator, full, ghosts, smoothing_length))
+    }
+
+    /// Imposes `lower` and `upper` on the two sides of the open axis `axis` (0 for x, 1 for
+    /// y) through their ghosts, as on the line ([`Boundary::Inflow`], [`Boundary::Outflow`],
+    /// or [`Boundary::Transmissive`], the open sides' default). The discharge of an inflow is
+    /// the component of q along the axis (positive towards +x or +y); the tangential
+    /// component is 0 at an inflow and copied from the anchor at an outflow. Each ghost takes
+    /// the state imposed from its anchor, the real particle nearest to the ghost's foot on
+    /// the side: on a lattice, the row's first particle, so a channel whose state does not
+    /// vary across it sees exactly the line's condition.
+    pub fn with_side_conditions(
+        mut self,
+        axis: usize,
+        lower: Boundary<T>,
+        upper: Boundary<T>,
+    ) -> Result<Self, ModelError> {
+        const AXIS_NAMES: [&str; 2] = ["x", "y"];
+        let axis_name = AXIS_NAMES[axis.min(1)];
+        let cloud = self.operator.cloud();
+        let domain = cloud.domain();
+        for (condition, side) in [(&lower, "lower"), (&upper, "upper")] {
+            let error = |reason: String| ModelError::PlanarSide {
+                axis: axis_name,
+                side,
+                reason,
+            };
+            if axis > 1 {
+                return Err(error(format!("axis {axis}: must be 0 (x) or 1 (y)")));
+            }
+            if domain.boundaries[axis] != AxisBoundary::Open {
+                return Err(error(format!(
+                    "an {} condition needs an open side, not {}",
+                    condition.name(),
+                    domain.boundaries[axis].name()
+                )));
+            }
+            match condition {
+                Boundary::Inflow { discharge } if !discharge.is_finite() => {
+                    return Err(error(format!(
+                        "inflow discharge {discharge} must be finite"
+                    )));
+                }
+                Boundary::Outflow { depth } if !(depth.is_finite() && depth.gt_zero()) => {
+                    return Err(error(format!(
+                        "outflow depth {depth} must be positive and finite"
+                    )));
+                }
+                Boundary::Inflow { .. } | Boundary::Outflow { .. } | Boundary::Transmissive => {}
+                Boundary::Wall | Boundary::Periodic => {
+                    return Err(error(format!(
+                        "{} is set by the cloud's rectangle (AxisBoundary), not as a side condition",
+                        condition.name()
+                    )));
+                }
+            }
+        }
+        let n = cloud.real_len();
+        let other = 1 - axis;
+        let mut imposed: Vec<(usize, Imposed<T>)> = Vec::new();
+        for (side, condition) in [(Side::Left, &lower), (Side::Right, &upper)] {
+            let wall = match side {
+                Side::Left => &domain.lower[axis],
+                Side::Right => &domain.upper[axis],
+            };
+            let beyond = |v: &T| match side {
+                Side::Left => v < wall,
+                Side::Right => v > wall,
+            };
+            let ghosts: Vec<(usize, usize)> = (cloud.images().iter().enumerate())
+                .filter(|(k, image)| image.flip[axis] && beyond(&cloud.positions()[n + k][axis]))
+                .map(|(k, image)| (n + k, image.source))
+                .collect();
+            // The anchors are among the sources of this side's ghosts (the particles within
+            // a support of it); f64 distances suffice to pick the nearest.
+            let sources: Vec<usize> = ghosts.iter().map(|&(_, s)| s).collect();
+            let wall_f64 = wall.as_f64();
+            for &(ghost, source) in &ghosts {
+                let foot = cloud.positions()[source][other].as_f64();
+                let anchor = sources
+                    .iter()
+                    .copied()
+                    .min_by(|&a, &b| {
+                        let distance = |k: usize| {
+                            let p = &cloud.positions()[k];
+                            (p[axis].as_f64() - wall_f64).hypot(p[other].as_f64() - foot)
+                        };
+                        distance(a).total_cmp(&distance(b)).then(a.cmp(&b))
+                    })
+                    .expect("a ghost has a source");
+                let image = &cloud.images()[ghost - n];
+                let rule = Imposed {
+                    boundary: condition.clone(),
+                    side,
+                    axis,
+                    anchor,
+                    reflect_tangential: image.reflect[other],
+                };
+                imposed.push((ghost, rule));
+            }
+        }
+        for rule in &mut self.ghosts {
+            if rule.imposed.as_ref().is_some_and(|i| i.axis == axis) {
+                rule.imposed = None;
+            }
+        }
+        for (ghost, rule) in imposed {
+            if matches!(rule.boundary, Boundary::Transmissive) {
+                continue;
+            }
+            let target = (self.ghosts.iter_mut())
+                .find(|r| r.ghost == ghost)
+                .expect("every ghost has a rule");
+            target.imposed = Some(rule);
+        }
+        Ok(self)
     }
 }

@@ -1,19 +1,16 @@
 //! Built-in planar cases and the one-call set-up of a planar model: cloud, ghosts, pairs,
 //! weights and operator.
 
-use crate::plane::PlanarSimulation;
 use crate::radial::RadialDamBreak;
-use crate::{Boundary, Integrator, ModelError, PaperCase, Topography};
+use crate::{Boundary, Integrator, ModelError, PaperCase, ShallowWater, Simulation, Topography};
 use nalgebra::Vector2;
 use wbsph_kernels::{Kernel, PlanarKernel};
 use wbsph_real::Real;
-use wbsph_riemann::NumericalFlux;
 use wbsph_sph::plane::{
     build_planar_pairs, correct_planar_weights, voronoi_volumes, AxisBoundary, Lattice,
-    PlanarCloud, PlanarCorrection, PlanarHybridSph, PlanarOperator, PlanarParticles, PlanarSource,
-    PlanarVolumes, Rectangle,
+    PlanarCloud, PlanarCorrection, PlanarParticles, PlanarVolumes, Plane, Rectangle,
 };
-use wbsph_sph::WeightKind;
+use wbsph_sph::{PairOperator, PairScheme, WeightKind};
 
 /// The built-in planar cases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -114,7 +111,7 @@ impl PlanarCase {
     }
 
     /// The inflow and outflow conditions of the case's open sides, as (axis, lower, upper)
-    /// for [`PlanarSimulation::with_side_conditions`](crate::plane::PlanarSimulation::with_side_conditions);
+    /// for [`ShallowWater::with_side_conditions`];
     /// `None` where open sides are transmissive.
     pub fn side_conditions<T: Real>(&self) -> Option<(usize, Boundary<T>, Boundary<T>)> {
         match self {
@@ -240,47 +237,43 @@ pub struct PlanarSpec<T: Real> {
     /// Uniform volumes (the lattice's Δx Δy, or the given cloud's own) or the Voronoi cells
     /// of the positions clipped to the rectangle ([`voronoi_volumes`]).
     pub volumes: PlanarVolumes,
-    /// The operator's topography source: sph-hu's pairwise one, or the paper's per axis.
-    pub source: PlanarSource,
 }
 
-/// A built planar model: the operator, Z at the real particles, and the weight correction's
-/// report (if corrected).
+/// A built planar model of the scheme `S`: the model (operator, bottom, ghosts, the case's
+/// side conditions) and the weight correction's report (if corrected).
 #[derive(Debug, Clone)]
-pub struct PlanarModel<T: Real, F> {
-    /// The operator.
-    pub operator: PlanarHybridSph<T, F>,
-    /// Z at the real particles.
-    pub bottom: Vec<T>,
+pub struct PlanarModel<T: Real, S: PairScheme<T, Plane>> {
+    /// The model.
+    pub model: ShallowWater<T, PairOperator<T, Plane, S>>,
     /// What the weight correction reported.
     pub correction: Option<PlanarCorrection<T>>,
 }
 
-impl<T: Real, F: NumericalFlux> PlanarModel<T, F> {
-    /// The case's simulation on this model: h from its initial free surface, at rest, and
-    /// its side conditions (inflow and outflow) imposed.
+impl<T: Real, S: PairScheme<T, Plane>> PlanarModel<T, S> {
+    /// The operator.
+    pub fn operator(&self) -> &PairOperator<T, Plane, S> {
+        self.model.operator()
+    }
+
+    /// The case's simulation on this model: h from its initial free surface, at rest.
     pub fn into_simulation(
         self,
         case: PlanarCase,
         cfl: T,
         integrator: Integrator,
-    ) -> Result<PlanarSimulation<T, PlanarHybridSph<T, F>>, ModelError> {
+    ) -> Result<Simulation<T, PairOperator<T, Plane, S>>, ModelError> {
         let h = self.initial_depth(case)?;
-        let sim = PlanarSimulation::new(self.operator, self.bottom, h, None, cfl, integrator)?;
-        match case.side_conditions::<T>() {
-            Some((axis, lower, upper)) => sim.with_side_conditions(axis, lower, upper),
-            None => Ok(sim),
-        }
+        Simulation::new(self.model, h, None, cfl, integrator)
     }
 
     /// h = H(x, 0) − Z at the real particles, for `case`'s initial free surface; a particle
     /// where that is not positive is an error naming it (planar runs take no dry particles).
     pub fn initial_depth(&self, case: PlanarCase) -> Result<Vec<T>, ModelError> {
-        let cloud = self.operator.cloud();
+        let cloud = self.model.operator().cloud();
         let positions = &cloud.positions()[..cloud.real_len()];
         positions
             .iter()
-            .zip(&self.bottom)
+            .zip(self.model.bottom())
             .enumerate()
             .map(|(index, (p, z))| {
                 let h = case.initial_free_surface(p) - z;
@@ -302,7 +295,7 @@ impl<T: Real, F: NumericalFlux> PlanarModel<T, F> {
 
 impl<T: Real> PlanarSpec<T> {
     /// An nx × ny square lattice without jitter (seed 1), smoothing ratio `smoothing_ratio`,
-    /// `weights`, sph-hu, g = 9.81: change the public fields for the rest
+    /// `weights`, g = 9.81: change the public fields for the rest
     /// (`PlanarSpec { jitter, ..PlanarSpec::lattice(...) }`).
     pub fn lattice(counts: (usize, usize), smoothing_ratio: T, weights: WeightKind) -> Self {
         Self {
@@ -315,18 +308,18 @@ impl<T: Real> PlanarSpec<T> {
             gravity: T::from_ratio(981, 100),
             given: None,
             volumes: PlanarVolumes::Uniform,
-            source: PlanarSource::Pairwise,
         }
     }
 
     /// Builds the particles, ghosts, pairs (kernel `kernel`, ℓ = ratio · Δx) and weights of
-    /// `case`, and the operator with `flux` and the spec's source (sph-hu or sph).
-    pub fn build<K: Kernel, F: NumericalFlux>(
+    /// `case`, the operator of `scheme` (e.g. [`SphHu`](wbsph_sph::SphHu) or
+    /// [`Sph`](wbsph_sph::Sph) of a flux) and the model with the case's side conditions.
+    pub fn build<K: Kernel, S: PairScheme<T, Plane>>(
         &self,
         case: PlanarCase,
         kernel: K,
-        flux: F,
-    ) -> Result<PlanarModel<T, F>, ModelError> {
+        scheme: S,
+    ) -> Result<PlanarModel<T, S>, ModelError> {
         if !(self.smoothing_ratio.is_finite() && self.smoothing_ratio.gt_zero()) {
             return Err(ModelError::SmoothingRatio(self.smoothing_ratio.to_string()));
         }
@@ -364,6 +357,7 @@ impl<T: Real> PlanarSpec<T> {
         };
         let planar = PlanarKernel::<T, K>::new(kernel);
         let ell = self.smoothing_ratio.clone() * spacing;
+        let ell_copy = ell.clone();
         let cloud = PlanarCloud::new(&particles, &domain, &planar.reach(&ell))?;
         let mut pairs = build_planar_pairs(&cloud, &planar, &ell)?;
         let correction = match self.weights {
@@ -375,12 +369,12 @@ impl<T: Real> PlanarSpec<T> {
             .iter()
             .map(|p| case.bottom(p))
             .collect();
-        let operator = PlanarHybridSph::with_pairs(cloud, pairs, flux, self.gravity.clone())?
-            .with_source(self.source);
-        Ok(PlanarModel {
-            operator,
-            bottom,
-            correction,
-        })
+        let operator = PairOperator::with_pairs(cloud, pairs, scheme, self.gravity.clone())?;
+        let model = ShallowWater::planar(operator, bottom, ell_copy)?;
+        let model = match case.side_conditions::<T>() {
+            Some((axis, lower, upper)) => model.with_side_conditions(axis, lower, upper)?,
+            None => model,
+        };
+        Ok(PlanarModel { model, correction })
     }
 }

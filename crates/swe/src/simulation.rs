@@ -1,20 +1,36 @@
+//! Time integration of a shallow-water model on the line or in the plane: CFL steps,
+//! explicit Euler or SSP Runge–Kutta, blow-up detection and diagnostics.
+
 use crate::{Integrator, ModelError, ShallowWater, SimulationError};
 use rayon::prelude::*;
 use wbsph_real::Real;
 use wbsph_riemann::{desingularized_velocity, thin_layer_depth};
-use wbsph_sph::{Rates, SpatialOperator};
+use wbsph_sph::{Components, Geometry, ParticleSet, Rates, SpatialOperator};
 
-/// Global diagnostics of the real particles.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Diagnostics<T> {
+/// The geometry of an operator.
+type GeometryOf<T, O> = <O as SpatialOperator<T>>::Geometry;
+/// Values per axis in the geometry of an operator.
+pub type VectorOf<T, O, E> = <GeometryOf<T, O> as Geometry>::Vector<E>;
+
+/// Global diagnostics of the real particles, in a geometry `G`.
+#[derive(Debug, Clone)]
+pub struct Diagnostics<T: Real, G: Geometry> {
     /// Mass Σ_i ω_i h_i.
     pub mass: T,
-    /// Momentum Σ_i ω_i q_i.
-    pub momentum: T,
-    /// max_i |u_i|.
+    /// Momentum Σ_i ω_i q_i, per axis.
+    pub momentum: G::Vector<T>,
+    /// max_i |u_i| (the Euclidean norm in the plane).
     pub max_abs_velocity: T,
     /// max_i |H_i − H_i(0)|, H = h + Z, against the initial free surface.
     pub max_free_surface_deviation: T,
+}
+
+/// |v|: the absolute value of one component, √(Σ v_a²) of more.
+pub fn norm<T: Real>(v: &[T]) -> T {
+    match v {
+        [x] => x.abs(),
+        _ => v.iter().fold(T::zero(), |s, x| s + x.square()).sqrt(),
+    }
 }
 
 /// The values a step computes, kept between steps so that they are not reallocated.
@@ -108,22 +124,25 @@ impl<T: Real> StageUpdate<'_, T> {
     }
 }
 
-/// Time integration of a [`ShallowWater`] model: h and q at every cloud index (ghosts set
-/// before each evaluation), explicit steps Δt = CFL · δ / max λ (δ: the operator's
+/// Time integration of a [`ShallowWater`] model, on the line or in the plane: h and q (per
+/// axis) at every cloud index (ghosts set before each evaluation), explicit steps
+/// Δt = CFL · δ / max λ (δ: the operator's
 /// [`cfl_length`](wbsph_sph::SpatialOperator::cfl_length); λ: the fluxes' wave speeds on
 /// V = (H, Hu), which include √(g H) so that a lake at rest still has a finite step).
 ///
-/// A step that produces a non-finite value, a negative depth or H ≤ 0 is undone and
-/// reported as [`SimulationError::Blowup`], naming the step, the time and the particle.
+/// A step that produces a non-finite value, a negative depth or H ≤ 0 (for operators that
+/// refuse dry states) is undone and reported as [`SimulationError::Blowup`], naming the step,
+/// the time and the particle.
 #[derive(Debug, Clone)]
 pub struct Simulation<T: Real, O: SpatialOperator<T>> {
     model: ShallowWater<T, O>,
     h: Vec<T>,
-    q: Vec<T>,
+    /// One vector per axis.
+    q: Vec<Vec<T>>,
     /// The state a step builds (all its stages), swapped with (h, q) when it is valid:
     /// the step neither copies U⁰ first nor restores it after a blow-up.
     h_next: Vec<T>,
-    q_next: Vec<T>,
+    q_next: Vec<Vec<T>>,
     eval: O::Workspace,
     initial_free_surface: Vec<T>,
     time: T,
@@ -149,28 +168,37 @@ pub struct Simulation<T: Real, O: SpatialOperator<T>> {
 }
 
 impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
-    /// Starts at t = 0 from depths `h` and discharges `q` (zero if `None`) at the real
-    /// particles, with CFL number `cfl` ∈ (0, 1].
+    /// Starts at t = 0 from depths `h` and discharges `q` (per axis; zero if `None`) at the
+    /// real particles, with CFL number `cfl` ∈ (0, 1].
     pub fn new(
         model: ShallowWater<T, O>,
         h: Vec<T>,
-        q: Option<Vec<T>>,
+        q: Option<VectorOf<T, O, Vec<T>>>,
         cfl: T,
         integrator: Integrator,
     ) -> Result<Self, ModelError> {
         if !(cfl.is_finite() && cfl > T::zero() && cfl <= T::one()) {
             return Err(ModelError::Cfl(cfl.to_string()));
         }
-        let q = q.unwrap_or_else(|| vec![T::zero(); h.len()]);
-        model.validate_state(&h, &q)?;
+        let q: Vec<Vec<T>> = match q {
+            Some(q) => q.as_slice().to_vec(),
+            None => (0..<GeometryOf<T, O>>::DIM)
+                .map(|_| vec![T::zero(); h.len()])
+                .collect(),
+        };
+        model.validate_state(&h, VectorOf::<T, O, &[T]>::from_fn(|a| &q[a][..]))?;
         let cloud_len = model.operator().cloud().len();
         let real = model.operator().cloud().real();
-        let mut h_cloud = vec![T::zero(); cloud_len];
-        let mut q_cloud = vec![T::zero(); cloud_len];
-        for (k, i) in real.clone().enumerate() {
-            h_cloud[i] = h[k].clone();
-            q_cloud[i] = q[k].clone();
-        }
+        let spread = |real_values: &[T]| {
+            let mut cloud = vec![T::zero(); cloud_len];
+            for (k, i) in real.clone().enumerate() {
+                cloud[i] = real_values[k].clone();
+            }
+            cloud
+        };
+        let mut h_cloud = spread(&h);
+        let mut q_cloud: Vec<Vec<T>> = q.iter().map(|q| spread(q)).collect();
+        model.fill_ghosts(&mut h_cloud, &mut q_cloud);
         let initial_free_surface = h
             .iter()
             .zip(model.bottom())
@@ -230,7 +258,7 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
     pub fn resume(
         model: ShallowWater<T, O>,
         h: Vec<T>,
-        q: Vec<T>,
+        q: VectorOf<T, O, Vec<T>>,
         initial_free_surface: Vec<T>,
         time: T,
         steps: u64,
@@ -242,6 +270,17 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                 field: "initial free surface",
                 got: initial_free_surface.len(),
                 expected: h.len(),
+            });
+        }
+        if let Some((index, value)) = (initial_free_surface.iter().enumerate())
+            .find(|(_, v)| !v.is_finite())
+        {
+            return Err(ModelError::InvalidValue {
+                field: "initial free surface",
+                index,
+                x: model.position_text(index),
+                value: value.to_string(),
+                requirement: "must be finite",
             });
         }
         if !(time.is_finite() && time >= T::zero()) {
@@ -260,6 +299,22 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
         Ok(sim)
     }
 
+    /// Continues this simulation from a saved state instead (see [`resume`](Self::resume)):
+    /// the state is checked as a new one is.
+    pub fn restore(
+        &mut self,
+        time: T,
+        steps: u64,
+        h: Vec<T>,
+        q: VectorOf<T, O, Vec<T>>,
+        initial_free_surface: Vec<T>,
+    ) -> Result<(), ModelError> {
+        let model = self.model.clone();
+        let (cfl, integrator) = (self.cfl.clone(), self.integrator);
+        *self = Self::resume(model, h, q, initial_free_surface, time, steps, cfl, integrator)?;
+        Ok(())
+    }
+
     /// H_i(0) = h_i(0) + Z_i, the reference of the free-surface deviation.
     pub fn initial_free_surface(&self) -> &[T] {
         &self.initial_free_surface
@@ -268,6 +323,11 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
     /// The model.
     pub fn model(&self) -> &ShallowWater<T, O> {
         &self.model
+    }
+
+    /// The operator.
+    pub fn operator(&self) -> &O {
+        self.model.operator()
     }
 
     /// Current time t.
@@ -280,6 +340,16 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
         self.steps
     }
 
+    /// The CFL number.
+    pub fn cfl(&self) -> &T {
+        &self.cfl
+    }
+
+    /// The time integrator.
+    pub fn integrator(&self) -> Integrator {
+        self.integrator
+    }
+
     /// The last step's Δt (0 before the first step).
     pub fn last_dt(&self) -> &T {
         &self.last_dt
@@ -290,35 +360,50 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
         &self.h[self.model.operator().cloud().real()]
     }
 
-    /// Discharges q_i of the real particles.
-    pub fn discharge(&self) -> &[T] {
-        &self.q[self.model.operator().cloud().real()]
+    /// Discharges q_i of the real particles, per axis.
+    pub fn discharge(&self) -> VectorOf<T, O, &[T]> {
+        let real = self.model.operator().cloud().real();
+        VectorOf::<T, O, &[T]>::from_fn(|a| &self.q[a][real.clone()])
     }
 
-    /// Velocities u_i = q_i/h_i of the real particles, desingularized below the thin-layer
-    /// depth √ε ([`desingularized_velocity`]): 0 where dry, never a division by a vanishing
-    /// depth.
-    pub fn velocity(&self) -> Vec<T> {
+    /// Velocities u_i = q_i/h_i of the real particles, per axis, desingularized below the
+    /// thin-layer depth √ε ([`desingularized_velocity`]): 0 where dry, never a division by a
+    /// vanishing depth.
+    pub fn velocity(&self) -> VectorOf<T, O, Vec<T>> {
         let thin = thin_layer_depth::<T>();
-        (self.depth().iter().zip(self.discharge()))
-            .map(|(h, q)| desingularized_velocity(h, q, &thin))
-            .collect()
+        let h = self.depth();
+        let q = self.discharge();
+        VectorOf::<T, O, Vec<T>>::from_fn(|a| {
+            (h.iter().zip(q.as_slice()[a]))
+                .map(|(h, q)| desingularized_velocity(h, q, &thin))
+                .collect()
+        })
     }
 
     /// Mass, momentum, max |u| and the free-surface deviation now.
-    pub fn diagnostics(&self) -> Diagnostics<T> {
-        let volumes = self.model.particles().volumes();
-        let mut mass = T::zero();
-        let mut momentum = T::zero();
-        let mut max_u = T::zero();
-        let mut max_dev = T::zero();
+    pub fn diagnostics(&self) -> Diagnostics<T, GeometryOf<T, O>> {
+        let volumes = self.model.volumes();
         let z = self.model.bottom();
         let thin = thin_layer_depth::<T>();
-        for (i, (h, q)) in self.depth().iter().zip(self.discharge()).enumerate() {
-            mass += volumes[i].clone() * h;
-            momentum += volumes[i].clone() * q;
-            max_u = max_u.max(desingularized_velocity(h, q, &thin).abs());
-            let deviation = (h.clone() + &z[i] - &self.initial_free_surface[i]).abs();
+        let h = self.depth();
+        let q = self.discharge();
+        let q = q.as_slice();
+        let mut mass = T::zero();
+        let mut momentum = VectorOf::<T, O, T>::from_fn(|_| T::zero());
+        let mut max_u = T::zero();
+        let mut max_dev = T::zero();
+        let mut u = VectorOf::<T, O, T>::from_fn(|_| T::zero());
+        for i in 0..h.len() {
+            mass += volumes[i].clone() * &h[i];
+            for ((m, u), q) in (momentum.as_mut_slice().iter_mut())
+                .zip(u.as_mut_slice())
+                .zip(q)
+            {
+                *m += volumes[i].clone() * &q[i];
+                *u = desingularized_velocity(&h[i], &q[i], &thin);
+            }
+            max_u = max_u.max(norm(u.as_slice()));
+            let deviation = (h[i].clone() + &z[i] - &self.initial_free_surface[i]).abs();
             max_dev = max_dev.max(deviation);
         }
         Diagnostics {
@@ -329,16 +414,39 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
         }
     }
 
-    /// max_i |dh_i/dt| and max_i |dq_i/dt| of the current state: the steady-state residual
-    /// (for explicit Euler, max |q^{n+1} − q^n|/Δt of a step from here).
-    pub fn residual(&mut self) -> (T, T) {
+    /// The operator's rates at the real particles in the current state, ghosts set from
+    /// the boundary conditions first: dh/dt, then dq/dt per axis.
+    pub fn rates(&mut self) -> (&[T], VectorOf<T, O, &[T]>) {
         self.model.fill_ghosts(&mut self.h, &mut self.q);
+        let q = VectorOf::<T, O, &[T]>::from_fn(|a| &self.q[a][..]);
         self.model
             .operator()
-            .evaluate(&self.h, &self.q, self.model.cloud_bottom(), &mut self.eval);
+            .evaluate(&self.h, q, self.model.cloud_bottom(), &mut self.eval);
         let real = self.model.operator().cloud().real();
-        let max_abs = |v: &[T]| v[real.clone()].iter().map(T::abs).fold(T::zero(), T::max);
-        (max_abs(self.eval.dh()), max_abs(self.eval.dq()))
+        let eval = &self.eval;
+        (
+            &eval.dh()[real.clone()],
+            VectorOf::<T, O, &[T]>::from_fn(|a| &eval.dq(a)[real.clone()]),
+        )
+    }
+
+    /// max_i |dh_i/dt| and max_i |dq_i/dt| (the Euclidean norm in the plane) of the current
+    /// state: the steady-state residual (for explicit Euler, max |q^{n+1} − q^n|/Δt of a
+    /// step from here), 0 at a discrete steady state.
+    pub fn residual(&mut self) -> (T, T) {
+        let (dh, dq) = self.rates();
+        let dq = dq.as_slice();
+        let mut dh_max = T::zero();
+        let mut dq_max = T::zero();
+        let mut v = VectorOf::<T, O, T>::from_fn(|_| T::zero());
+        for i in 0..dh.len() {
+            dh_max = dh_max.max(dh[i].abs());
+            for (v, dq) in v.as_mut_slice().iter_mut().zip(dq) {
+                v.clone_from(&dq[i]);
+            }
+            dq_max = dq_max.max(norm(v.as_slice()));
+        }
+        (dh_max, dq_max)
     }
 
     /// One time step, shortened to land exactly on `t_end`. Returns Δt.
@@ -380,6 +488,7 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                 (&mut self.h_next, &mut self.q_next)
             };
             self.model.fill_ghosts(h, q);
+            let q = VectorOf::<T, O, &[T]>::from_fn(|a| &q[a][..]);
             self.model
                 .operator()
                 .evaluate(h, q, self.model.cloud_bottom(), &mut self.eval);
@@ -424,7 +533,6 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             // U ← a U⁰ + b (U + Δt L(U)), a = keep/denominator, b = fresh/denominator,
             // with U = U⁰ at stage 0.
             let (a, b) = &self.stage_weights[stage];
-            let rates = (self.eval.dh(), self.eval.dq());
             let last = stage + 1 == stages.len();
             let update_rule = StageUpdate {
                 dt,
@@ -437,10 +545,12 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             let depth_check = Check::Depth {
                 floor: (!self.dry_states).then_some(&self.negated_bottom[..]),
             };
-            for (next, (start, rate), check) in [
-                (&mut self.h_next, (&self.h, rates.0), depth_check),
-                (&mut self.q_next, (&self.q, rates.1), Check::Discharge),
-            ] {
+            let fields = core::iter::once((&mut self.h_next, (&self.h, self.eval.dh()), depth_check))
+                .chain(
+                    (self.q_next.iter_mut().zip(&self.q).enumerate())
+                        .map(|(a, (next, start))| (next, (start, self.eval.dq(a)), Check::Discharge)),
+                );
+            for (next, (start, rate), check) in fields {
                 let range = real.clone();
                 let next = &mut next[range.clone()];
                 let (start, rate) = (&start[range.clone()], &rate[range]);
@@ -494,12 +604,12 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
     /// `end` is the time reached if it is the end time (else t + Δt, formed only for the
     /// message).
     fn check_state(&self, end: Option<&T>) -> Option<SimulationError> {
-        let x = self.model.particles().positions();
         let real = self.model.operator().cloud().real();
-        let new_state = self.h_next[real.clone()].iter().zip(&self.q_next[real]);
-        for (i, (h, q)) in new_state.enumerate() {
+        let h = &self.h_next[real.clone()];
+        let q: Vec<&[T]> = self.q_next.iter().map(|q| &q[real.clone()]).collect();
+        for (i, h) in h.iter().enumerate() {
             // h + z ≤ 0 ⇔ h ≤ −z: a non-zero exact sum never rounds to 0.
-            let reason = if !h.is_finite() || !q.is_finite() {
+            let reason = if !h.is_finite() || q.iter().any(|q| !q[i].is_finite()) {
                 "not finite"
             } else if *h < self.zero {
                 "negative depth"
@@ -512,13 +622,20 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
                 Some(t) => t.clone(),
                 None => self.time.clone() + &self.step.dt,
             };
+            let q = match &q[..] {
+                [q] => q[i].to_string(),
+                _ => {
+                    let parts: Vec<String> = q.iter().map(|q| q[i].to_string()).collect();
+                    format!("({})", parts.join(", "))
+                }
+            };
             return Some(SimulationError::Blowup {
                 step: self.steps + 1,
                 time: time.to_string(),
                 index: i,
-                x: x[i].to_string(),
+                x: self.model.position_text(i),
                 h: h.to_string(),
-                q: q.to_string(),
+                q,
                 reason,
             });
         }

@@ -87,7 +87,7 @@ fn cloud_state<T: Real, F: NumericalFlux>(
         hc[i] = h[k].clone();
         qc[i] = q[k].clone();
     }
-    model.fill_ghosts(&mut hc, &mut qc);
+    model.fill_ghosts(&mut hc, core::slice::from_mut(&mut qc));
     (hc, qc)
 }
 
@@ -123,8 +123,8 @@ fn lake_at_rest_with_ghosts<T: Real, K: Kernel, F: NumericalFlux>(
     let q = vec![T::zero(); n];
     let (hc, qc) = cloud_state(&model, &h, &q);
     let op = model.operator();
-    let mut eval = op.evaluation_with_x_bar();
-    op.evaluate(&hc, &qc, model.cloud_bottom(), &mut eval);
+    let mut eval = op.evaluation_recording();
+    op.evaluate(&hc, [&qc], model.cloud_bottom(), &mut eval);
     let scale = op.roundoff_scale(&hc, &qc, model.cloud_bottom(), &eval);
     let eight_eps = T::epsilon() * T::from_int(8);
     for i in op.cloud().real() {
@@ -156,7 +156,7 @@ fn lake_at_rest_with_ghosts<T: Real, K: Kernel, F: NumericalFlux>(
             dh <= dt.clone() * &scale.mass[i] * &eight_eps + T::epsilon() * &h[k],
             "h[{k}] moved by {dh}"
         );
-        let u = sim.velocity()[k].abs();
+        let u = sim.velocity()[0][k].abs();
         assert!(
             u <= dt.clone() * &scale.momentum[i] * &eight_eps / &h[k],
             "u[{k}] = {u}"
@@ -192,8 +192,8 @@ fn conservation_with_ghosts<T: Real, K: Kernel, F: NumericalFlux>(
         .collect();
     let (hc, qc) = cloud_state(&model, &h, &q);
     let op = model.operator();
-    let mut eval = op.evaluation_with_x_bar();
-    op.evaluate(&hc, &qc, model.cloud_bottom(), &mut eval);
+    let mut eval = op.evaluation_recording();
+    op.evaluate(&hc, [&qc], model.cloud_bottom(), &mut eval);
     let scale = op.roundoff_scale(&hc, &qc, model.cloud_bottom(), &eval);
     let w = op.cloud().volumes();
     let (mut mass, mut mass_scale, mut momentum, mut momentum_scale) =
@@ -352,7 +352,7 @@ fn bad_input_is_reported_with_field_and_value() {
         .build(&Topography::Flat(0.0), &KernelKind::Cubic, HllDavis)
         .unwrap();
     let err = |h: Vec<f64>, q: Option<Vec<f64>>, cfl: f64| {
-        Simulation::new(model.clone(), h, q, cfl, Integrator::Euler)
+        Simulation::new(model.clone(), h, q.map(|q| [q]), cfl, Integrator::Euler)
             .unwrap_err()
             .to_string()
     };
@@ -477,7 +477,7 @@ fn blowup_is_reported_with_step_time_and_particle() {
             .unwrap();
         let q: Vec<f64> = (0..50).map(|i| if i < 25 { -10.0 } else { 10.0 }).collect();
         let mut sim =
-            Simulation::new(model, vec![1.0; 50], Some(q), 0.5, Integrator::Euler).unwrap();
+            Simulation::new(model, vec![1.0; 50], Some([q]), 0.5, Integrator::Euler).unwrap();
         (sim.run_until(&0.02, |_| Ok(())), sim)
     }
     let (result, sim) = run(Roe);

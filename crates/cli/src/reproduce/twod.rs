@@ -15,7 +15,7 @@ use crate::simulate::{simulate, RunOptions};
 use std::path::Path;
 use wbsph::kernels::KernelKind;
 use wbsph::riemann::FluxKind;
-use wbsph::sph::plane::{Lattice, PlanarSource, PlanarVolumes};
+use wbsph::sph::plane::{Lattice, PlanarVolumes};
 use wbsph::sph::WeightKind;
 use wbsph::swe::{Integrator, PaperCase, PlanarCase};
 
@@ -46,7 +46,7 @@ fn options(
     PlanarOptions {
         case,
         precision,
-        source: PlanarSource::Pairwise,
+        scheme: Scheme::SphHu,
         counts,
         lattice,
         jitter: jitter.to_owned(),
@@ -82,7 +82,7 @@ fn with_voronoi(mut o: PlanarOptions) -> PlanarOptions {
 
 /// The same run with the paper's source per axis, `sph` (its own directory).
 fn with_paper(mut o: PlanarOptions) -> PlanarOptions {
-    o.source = PlanarSource::PaperPerAxis;
+    o.scheme = Scheme::Sph;
     let name = format!(
         "{}-sph",
         o.out.file_name().and_then(|n| n.to_str()).unwrap_or("run")
@@ -300,7 +300,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             (o.precision == quad && o.counts == (48, 48) && o.case == lake)
                 || (o.case == radial && o.counts.0 == RADIAL_COUNTS[2])
                 || o.case == channel
-                || (o.precision == quad && o.source == PlanarSource::PaperPerAxis)
+                || (o.precision == quad && o.scheme == Scheme::Sph)
         })
         .collect();
     let order: Vec<usize> = first

@@ -362,15 +362,15 @@ struct ShorelineTrack {
     worst_extent: [f64; 3],
 }
 
-fn track_shorelines<O: SpatialOperator<f64>>(
+fn track_shorelines<O: SpatialOperator<f64, Geometry = Line>>(
     model: ShallowWater<f64, O>,
     integrator: Integrator,
 ) -> Result<ShorelineTrack, CliError> {
     let case = PaperCase::Thacker;
-    let x = model.particles().positions().to_vec();
+    let x = model.positions().to_vec();
     let bottom = model.bottom().to_vec();
     let (h, q) = case.initial_state(&x, &bottom);
-    let mut sim = Simulation::new(model, h, Some(q), 0.5, integrator)?;
+    let mut sim = Simulation::new(model, h, Some([q]), 0.5, integrator)?;
     let ExactCase::Thacker(exact) = case.exact::<f64>(&9.81) else {
         unreachable!("Thacker's case has Thacker's solution")
     };
@@ -413,7 +413,7 @@ fn shoreline(dir: &Path) -> Result<String, CliError> {
     let spec = case.spec::<f64>(n);
     let bottom = spec.bottom_at_particles(&case.topography())?;
     let sph = spec.build_pairwise(bottom.clone(), &CubicSpline, |c, p, g| {
-        Ok(SphHr::with_pairs(c, p, HllDavis, g)?)
+        Ok(PairOperator::with_pairs(c, p, SphHr::new(HllDavis), g)?)
     })?;
     let sph = track_shorelines(sph, Integrator::Euler)?;
     let muscl = spec.build_operator(bottom.clone(), &2.0, |cloud, _, g| {
@@ -423,7 +423,7 @@ fn shoreline(dir: &Path) -> Result<String, CliError> {
     let muscl = track_shorelines(muscl, Integrator::SspRk2)?;
     // Ghosts over 2κ = 4ℓ: sph-hr2's slopes at the ghosts in its pairs.
     let sph2 = spec.build_pairwise_with_ghosts(bottom.clone(), &CubicSpline, &4.0, |c, p, g| {
-        Ok(SphHr2::with_pairs(c, p, HllDavis, g)?)
+        Ok(PairOperator::with_pairs(c, p, SphHr2::new(HllDavis), g)?)
     })?;
     let sph2 = track_shorelines(sph2, Integrator::SspRk2)?;
     let tracks = [

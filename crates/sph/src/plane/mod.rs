@@ -1,25 +1,59 @@
 //! The hybrid SPH scheme in the plane (TWO-D.md): fixed particle clouds in a rectangle,
 //! pairs with a scalar weight c_ij and a unit vector n_ij, the rotated fluxes of
-//! `wbsph-riemann`, the division-free pairwise source, and corrected weights with zero
-//! vector row sums. Generic over the float type like the 1D operator; the neighbour search
-//! alone runs on f64 positions.
+//! `wbsph-riemann`, and corrected weights with zero vector row sums. The schemes are the
+//! line's ([`Sph`](crate::Sph), [`SphHu`](crate::SphHu)) on the [`Plane`] geometry;
+//! generic over the float type like the line; the neighbour search alone runs on f64
+//! positions.
 
 mod cloud;
-mod gather;
 mod geometry;
-mod operator;
 mod pairs;
-mod spatial;
+mod space;
 mod voronoi;
 mod weights;
 
 pub use cloud::{PlanarCloud, PlanarImage};
 pub use geometry::{AxisBoundary, GeometryError, Lattice, PlanarParticles, Rectangle};
-pub use operator::{PlanarEvaluation, PlanarHybridSph, PlanarOperatorError, PlanarSource};
 pub use pairs::{build_planar_pairs, planar_row_sums, PlanarPair};
-pub use spatial::{PlanarOperator, PlanarRates};
+pub use space::{PlanarLink, Plane};
 pub use voronoi::{voronoi_volumes, PlanarVolumes};
 pub use weights::{check_surrounded, correct_planar_weights, PlanarCorrection, PlanarWeightError};
+
+use crate::{OperatorError, PairOperator, PairScheme};
+use wbsph_kernels::{Kernel, PlanarKernel};
+use wbsph_real::Real;
+
+/// A [`PairScheme`] in the plane.
+pub type PlaneOperator<T, S> = PairOperator<T, Plane, S>;
+
+/// Why a planar operator could not be built.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PlanarOperatorError {
+    /// ℓ, g, or a weight is invalid, or a particle has no neighbour.
+    #[error(transparent)]
+    Operator(#[from] OperatorError),
+    /// The cloud's geometry (coincident particles).
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+}
+
+impl<T: Real, S: PairScheme<T, Plane>> PairOperator<T, Plane, S> {
+    /// Builds the pairs of `cloud` for `kernel` and ℓ = `ell` with the kernel weights
+    /// c_LR = ω_L ω_R |∂W₂/∂r (r_LR)|, for `scheme` and gravity `gravity`.
+    pub fn new<K: Kernel>(
+        cloud: PlanarCloud<T>,
+        kernel: &PlanarKernel<T, K>,
+        ell: &T,
+        scheme: S,
+        gravity: T,
+    ) -> Result<Self, PlanarOperatorError> {
+        if !(ell.is_finite() && ell.gt_zero()) {
+            return Err(OperatorError::SmoothingLength(ell.to_string()).into());
+        }
+        let pairs = build_planar_pairs(&cloud, kernel, ell)?;
+        Ok(Self::with_pairs(cloud, pairs, scheme, gravity)?)
+    }
+}
 
 #[cfg(test)]
 mod tests;

@@ -1,6 +1,7 @@
 //! Checks of the planar operator, one generic body per property, in f64 and at 113 bits.
 
 use super::*;
+use crate::{Rates, SpatialOperator, Sph, SphHu};
 use nalgebra::Vector2;
 use wbsph_kernels::{CubicSpline, PlanarKernel};
 use wbsph_real::Real;
@@ -31,8 +32,12 @@ fn rough_bottom<T: Real>(positions: &[Vector2<T>]) -> Vec<T> {
         .collect()
 }
 
+/// A cloud, its pairs and bottom (every cloud index), and the flux: the operator of either
+/// scheme on it.
 struct Setup<T: Real> {
-    op: PlanarHybridSph<T, FluxKind>,
+    cloud: PlanarCloud<T>,
+    pairs: Vec<PlanarPair<T>>,
+    flux: FluxKind,
     z: Vec<T>,
 }
 
@@ -64,36 +69,49 @@ fn setup<T: Real>(
     let z_real = rough_bottom(particles.positions());
     let mut z = z_real.clone();
     z.extend(cloud.images().iter().map(|g| z_real[g.source].clone()));
-    let op = PlanarHybridSph::with_pairs(cloud, pairs, flux, T::from_ratio(981, 100)).unwrap();
-    Setup { op, z }
+    Setup {
+        cloud,
+        pairs,
+        flux,
+        z,
+    }
 }
 
 impl<T: Real> Setup<T> {
-    /// The same set-up with the topography source `source`.
-    fn with(self, source: PlanarSource) -> Self {
-        Setup {
-            op: self.op.with_source(source),
-            z: self.z,
-        }
+    /// The operator of `scheme` on this set-up.
+    fn op<S: PairScheme<T, Plane>>(&self, scheme: S) -> PlaneOperator<T, S> {
+        let g = T::from_ratio(981, 100);
+        PairOperator::with_pairs(self.cloud.clone(), self.pairs.clone(), scheme, g).unwrap()
+    }
+
+    /// `sph-hu` on it.
+    fn sph_hu(&self) -> PlaneOperator<T, SphHu<FluxKind>> {
+        self.op(SphHu::new(self.flux))
+    }
+
+    /// `sph` on it.
+    fn sph(&self) -> PlaneOperator<T, Sph<FluxKind>> {
+        self.op(Sph::new(self.flux))
     }
 }
 
 /// max_i |dq_i/dt| at rest (H = 1), over the scale g H Σ_j c_ij/ω_i of the terms that cancel.
-fn rest_residual<T: Real>(s: &Setup<T>) -> (T, T) {
-    let cloud = s.op.cloud();
+fn rest_residual<T: Real, S: PairScheme<T, Plane>>(s: &Setup<T>, scheme: S) -> (T, T) {
+    let op = s.op(scheme);
+    let cloud = op.cloud();
     let h: Vec<T> = s.z.iter().map(|z| T::one() - z).collect();
     let zero = vec![T::zero(); cloud.len()];
-    let mut eval = s.op.workspace();
-    s.op.evaluate(&h, &zero, &zero, &s.z, &mut eval);
+    let mut eval = op.workspace();
+    op.evaluate(&h, [&zero, &zero], &s.z, &mut eval);
     let mut worst = T::zero();
     let mut dh = T::zero();
     for i in 0..cloud.real_len() {
-        let v = (eval.dqx()[i].square() + eval.dqy()[i].square()).sqrt();
+        let v = (eval.dq(0)[i].square() + eval.dq(1)[i].square()).sqrt();
         worst = worst.max(v);
         dh = dh.max(eval.dh()[i].abs());
     }
     // dh/dt is round-off too (H = (1 − z) + z is 1 within an ulp): scaled by δ/√(g H).
-    let delta = s.op.cfl_length();
+    let delta = op.cfl_length();
     let g = T::from_ratio(981, 100);
     (worst * delta / &g, dh * delta / g.sqrt())
 }
@@ -106,21 +124,22 @@ fn rest_residual<T: Real>(s: &Setup<T>) -> (T, T) {
 fn lake_at_rest<T: Real>(n: usize) {
     let walls = [AxisBoundary::Walls; 2];
     let tol = T::epsilon() * T::from_int(64);
+    let sph_hu = |s: &Setup<T>| rest_residual(s, SphHu::new(s.flux));
     let lattice = setup::<T>(n, 0.0, (13, 10), walls, false, FluxKind::Hll);
-    let (r, dh) = rest_residual(&lattice);
+    let (r, dh) = sph_hu(&lattice);
     assert!(
         r <= tol && dh <= tol,
         "lattice, kernel weights: {r}, dh {dh}"
     );
     let jittered = setup::<T>(n, 0.3, (13, 10), walls, false, FluxKind::Hll);
-    let (r, _) = rest_residual(&jittered);
+    let (r, _) = sph_hu(&jittered);
     assert!(r >= T::from_ratio(1, 100), "jittered, kernel weights: {r}");
     let corrected = setup::<T>(n, 0.3, (13, 10), walls, true, FluxKind::Hll);
-    let (r, dh) = rest_residual(&corrected);
+    let (r, dh) = sph_hu(&corrected);
     assert!(r <= tol && dh <= tol, "jittered, corrected: {r}, dh {dh}");
     let periodic = [AxisBoundary::Periodic, AxisBoundary::Walls];
     let mixed = setup::<T>(n, 0.3, (13, 10), periodic, true, FluxKind::Rusanov);
-    let (r, _) = rest_residual(&mixed);
+    let (r, _) = sph_hu(&mixed);
     assert!(r <= tol, "periodic x, corrected: {r}");
 }
 
@@ -130,17 +149,18 @@ fn lake_at_rest<T: Real>(n: usize) {
 fn conservation<T: Real>(flux: FluxKind) {
     let periodic = [AxisBoundary::Periodic; 2];
     let mut s = setup::<T>(12, 0.3, (3, 2), periodic, false, flux);
-    s.z = vec![T::zero(); s.op.cloud().len()];
-    let cloud = s.op.cloud();
+    s.z = vec![T::zero(); s.cloud.len()];
+    let op = s.sph_hu();
+    let cloud = op.cloud();
     let n = cloud.real_len();
     let wave = |i: usize, k: i64| T::from_ratio(((i as i64 * k) % 17) - 8, 40);
     let h: Vec<T> = (0..n).map(|i| T::one() + wave(i, 5)).collect();
     let qx: Vec<T> = (0..n).map(|i| wave(i, 3)).collect();
     let qy: Vec<T> = (0..n).map(|i| wave(i, 11)).collect();
-    let mut eval = s.op.workspace();
-    s.op.evaluate(&h, &qx, &qy, &s.z, &mut eval);
+    let mut eval = op.workspace();
+    op.evaluate(&h, [&qx, &qy], &s.z, &mut eval);
     let w = &cloud.volumes()[..n];
-    for (name, rate) in [("mass", eval.dh()), ("qx", eval.dqx()), ("qy", eval.dqy())] {
+    for (name, rate) in [("mass", eval.dh()), ("qx", eval.dq(0)), ("qy", eval.dq(1))] {
         let total = (0..n).fold(T::zero(), |acc, i| acc + rate[i].clone() * &w[i]);
         let scale = (0..n).fold(T::zero(), |acc, i| acc + (rate[i].clone() * &w[i]).abs());
         assert!(
@@ -162,22 +182,22 @@ fn conservation<T: Real>(flux: FluxKind) {
 /// Tolerances as in [`lake_at_rest`].
 fn paper_lake_at_rest<T: Real>(n: usize) {
     let walls = [AxisBoundary::Walls; 2];
-    let paper = PlanarSource::PaperPerAxis;
     let tol = T::epsilon() * T::from_int(64);
     let flat = |s: Setup<T>| Setup {
         z: vec![T::zero(); s.z.len()],
-        op: s.op,
+        ..s
     };
+    let paper = |s: Setup<T>| rest_residual(&s, Sph::new(s.flux));
     for (bottom, shape) in [("rough", false), ("flat", true)] {
         let shaped = |s: Setup<T>| if shape { flat(s) } else { s };
-        let lattice = setup::<T>(n, 0.0, (13, 10), walls, false, FluxKind::Hll).with(paper);
-        let (r, dh) = rest_residual(&shaped(lattice));
+        let lattice = setup::<T>(n, 0.0, (13, 10), walls, false, FluxKind::Hll);
+        let (r, dh) = paper(shaped(lattice));
         assert!(r <= tol && dh <= tol, "{bottom} lattice: {r}, dh {dh}");
-        let kernel = setup::<T>(n, 0.3, (13, 10), walls, false, FluxKind::Hll).with(paper);
-        let (r, _) = rest_residual(&shaped(kernel));
+        let kernel = setup::<T>(n, 0.3, (13, 10), walls, false, FluxKind::Hll);
+        let (r, _) = paper(shaped(kernel));
         assert!(r >= T::from_ratio(1, 100), "{bottom} jittered, kernel: {r}");
-        let corrected = setup::<T>(n, 0.3, (13, 10), walls, true, FluxKind::Hll).with(paper);
-        let (r, dh) = rest_residual(&shaped(corrected));
+        let corrected = setup::<T>(n, 0.3, (13, 10), walls, true, FluxKind::Hll);
+        let (r, dh) = paper(shaped(corrected));
         assert!(
             r <= tol && dh <= tol,
             "{bottom} jittered, corrected: {r}, dh {dh}"
@@ -192,27 +212,31 @@ fn paper_lake_at_rest<T: Real>(n: usize) {
 fn paper_conservation<T: Real>(flux: FluxKind) {
     let periodic = [AxisBoundary::Periodic; 2];
     let base = setup::<T>(12, 0.3, (3, 2), periodic, false, flux);
-    let z = vec![T::from_ratio(1, 4); base.op.cloud().len()];
-    let n = base.op.cloud().real_len();
+    let z = vec![T::from_ratio(1, 4); base.cloud.len()];
+    let n = base.cloud.real_len();
     let wave = |i: usize, k: i64| T::from_ratio(((i as i64 * k) % 17) - 8, 40);
     let h: Vec<T> = (0..n).map(|i| T::one() + wave(i, 5)).collect();
     let qx: Vec<T> = (0..n).map(|i| wave(i, 3)).collect();
     let qy: Vec<T> = (0..n).map(|i| wave(i, 11)).collect();
-    let totals = |op: &PlanarHybridSph<T, FluxKind>| {
+    fn totals<T: Real, S: PairScheme<T, Plane>>(
+        op: &PlaneOperator<T, S>,
+        (h, qx, qy, z): (&[T], &[T], &[T], &[T]),
+    ) -> [(T, T); 3] {
+        let n = op.cloud().real_len();
         let mut eval = op.workspace();
-        op.evaluate(&h, &qx, &qy, &z, &mut eval);
+        op.evaluate(h, [qx, qy], z, &mut eval);
         let w = &op.cloud().volumes()[..n];
-        [eval.dh(), eval.dqx(), eval.dqy()].map(|rate| {
+        [eval.dh(), eval.dq(0), eval.dq(1)].map(|rate| {
             let total = (0..n).fold(T::zero(), |acc, i| acc + rate[i].clone() * &w[i]);
             let scale = (0..n).fold(T::zero(), |acc, i| acc + (rate[i].clone() * &w[i]).abs());
             (total.abs(), scale * T::epsilon() * T::from_int(16))
         })
-    };
-    let paper = base.op.clone().with_source(PlanarSource::PaperPerAxis);
-    for (name, (total, tol)) in ["mass", "qx", "qy"].iter().zip(totals(&paper)) {
+    }
+    let state = (&h[..], &qx[..], &qy[..], &z[..]);
+    for (name, (total, tol)) in ["mass", "qx", "qy"].iter().zip(totals(&base.sph(), state)) {
         assert!(total <= tol, "{flux} sph {name}: {total} > {tol}");
     }
-    let [_, (qx_total, tol), _] = totals(&base.op);
+    let [_, (qx_total, tol), _] = totals(&base.sph_hu(), state);
     assert!(
         qx_total > tol,
         "sph-hu would conserve too: the test shows nothing"
@@ -306,32 +330,34 @@ fn threads_give_the_same_bits() {
         true,
         FluxKind::Hll,
     );
-    assert!(s.op.pairs().len() >= 4096, "the parallel path must run");
-    let n = s.op.cloud().len();
+    assert!(s.pairs.len() >= 4096, "the parallel path must run");
+    let n = s.cloud.len();
     let h: Vec<f64> = (0..n)
         .map(|i| 1.2 - s.z[i] + 0.01 * (i % 7) as f64)
         .collect();
     let qx: Vec<f64> = (0..n).map(|i| 0.1 * ((i % 5) as f64 - 2.0)).collect();
     let qy: Vec<f64> = (0..n).map(|i| 0.1 * ((i % 3) as f64 - 1.0)).collect();
-    let run = |threads: usize, source: PlanarSource| {
-        let op = s.op.clone().with_source(source);
+    fn run<S: PairScheme<f64, Plane>>(
+        op: &PlaneOperator<f64, S>,
+        threads: usize,
+        (h, qx, qy, z): (&[f64], &[f64], &[f64], &[f64]),
+    ) -> [Vec<u64>; 3] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         pool.install(|| {
             let mut eval = op.workspace();
-            op.evaluate(&h, &qx, &qy, &s.z, &mut eval);
-            (eval.dh().to_vec(), eval.dqx().to_vec(), eval.dqy().to_vec())
+            op.evaluate(h, [qx, qy], z, &mut eval);
+            [bits(eval.dh()), bits(eval.dq(0)), bits(eval.dq(1))]
         })
-    };
-    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-    for source in [PlanarSource::Pairwise, PlanarSource::PaperPerAxis] {
-        let (one, two) = (run(1, source), run(2, source));
-        assert_eq!(bits(&one.0), bits(&two.0), "{source}");
-        assert_eq!(bits(&one.1), bits(&two.1), "{source}");
-        assert_eq!(bits(&one.2), bits(&two.2), "{source}");
     }
+    let state = (&h[..], &qx[..], &qy[..], &s.z[..]);
+    let sph_hu = s.sph_hu();
+    assert_eq!(run(&sph_hu, 1, state), run(&sph_hu, 2, state), "sph-hu");
+    let sph = s.sph();
+    assert_eq!(run(&sph, 1, state), run(&sph, 2, state), "sph");
 }
 
 /// A particle whose neighbours all lie on one side cannot be balanced: the error names it.

@@ -2,10 +2,13 @@
 //! Bouchut, Bristeau, Klein & Perthame, SIAM J. Sci. Comput. 25, 2004, applied per pair):
 //! positivity preserving, well balanced with dry particles and shorelines, conservative.
 
-use crate::graph::PairGraph;
-use crate::operator::{checked_graph, kernel_graph};
-use crate::{Cloud, OperatorError, Pair, Rates, SpatialOperator};
-use wbsph_kernels::Kernel;
+use super::line_terms::{finish_divided, LineTerms};
+use crate::lanes::{Lanes, Share};
+use crate::operator::check_nonnegative_weights;
+use crate::scheme::{NodeInput, PairScheme, ParticleRates, Volume};
+use crate::space::Line;
+use crate::sweep::Link;
+use crate::{Cloud, OperatorError, Pair};
 use wbsph_real::Real;
 use wbsph_riemann::{desingularized_velocity, thin_layer_depth, NumericalFlux, State};
 
@@ -75,26 +78,19 @@ pub fn hydrostatic_pair<T: Real, F: NumericalFlux>(
     }
 }
 
-/// Every pair weight a_LR ≥ 0, which the positivity proofs of `sph-hr` and `sph-hr2` need;
-/// else the error names the first pair that is not.
-pub(crate) fn check_nonnegative_weights<T: Real>(
-    graph: &PairGraph<T>,
-) -> Result<(), OperatorError> {
-    match (graph.pairs.iter().enumerate()).find(|(_, p)| p.weight < T::zero()) {
-        Some((pair, p)) => Err(OperatorError::NegativeWeight {
-            pair,
-            left: p.left,
-            right: p.right,
-            weight: p.weight.to_string(),
-        }),
-        None => Ok(()),
-    }
+/// The pair weights a_LR ≥ 0 times a pair's [`HydrostaticTerms`].
+#[inline(always)]
+pub(crate) fn weighted_terms<T: Real>(a: &T, terms: HydrostaticTerms<T>, out: &mut LineTerms<T>) {
+    out.mass = a.clone() * &terms.mass;
+    out.momentum_left = a.clone() * &terms.momentum_left;
+    out.momentum_right = a.clone() * &terms.momentum_right;
+    out.speed = terms.max_speed;
 }
 
-/// The hybrid SPH scheme with a pairwise hydrostatic reconstruction, `sph-hr`: the scheme
-/// that takes **dry particles** (h = 0), shorelines and emerged topography. With the pair
-/// weights a_LR ≥ 0 (the paper's 2 ω_L ω_R W'_LR, or the corrected weights, which keep the
-/// sign of W') and, for every pair, the [`hydrostatic_pair`] terms:
+/// The hybrid SPH scheme with a pairwise hydrostatic reconstruction, `sph-hr`, on the line:
+/// the scheme that takes **dry particles** (h = 0), shorelines and emerged topography. With
+/// the pair weights a_LR ≥ 0 (the paper's 2 ω_L ω_R W'_LR, or the corrected weights, which
+/// keep the sign of W') and, for every pair, the [`hydrostatic_pair`] terms:
 ///
 /// ω_L dh_L/dt ∋ −a_LR F_h,   ω_R dh_R/dt ∋ +a_LR F_h,
 ///
@@ -134,184 +130,151 @@ pub(crate) fn check_nonnegative_weights<T: Real>(
 ///
 /// Caveats: first order; a pair of wet particles whose kernel support spans a dry particle
 /// between them (ℓ > Δx) exchanges water across it as long as both are above the higher of
-/// their own two bottoms; at rest this is balanced all the same.
-#[derive(Debug, Clone)]
-pub struct SphHr<T, F> {
-    graph: PairGraph<T>,
+/// their own two bottoms; at rest this is balanced all the same. No planar form yet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SphHr<F> {
     flux: F,
-    gravity: T,
-    half_gravity: T,
-    thin: T,
 }
 
+impl<F: NumericalFlux> SphHr<F> {
+    /// The scheme on the flux `flux` (dry states need a positivity preserving one).
+    pub fn new(flux: F) -> Self {
+        Self { flux }
+    }
+
+    /// The flux.
+    pub fn flux(&self) -> &F {
+        &self.flux
+    }
+}
+
+impl<F: NumericalFlux> From<F> for SphHr<F> {
+    fn from(flux: F) -> Self {
+        Self::new(flux)
+    }
+}
+
+/// g, g/2 and the thin-layer depth √ε at the run's precision.
 #[derive(Debug, Clone)]
-struct Sums<T> {
-    mass: T,
-    momentum: T,
+pub struct HydrostaticConstants<T> {
+    /// g.
+    pub g: T,
+    /// g/2.
+    pub half_g: T,
+    /// h_ε = √ε.
+    pub thin: T,
 }
 
-/// Storage and results of [`SphHr::evaluate`].
-#[derive(Debug, Clone)]
-pub struct HydrostaticEvaluation<T> {
-    velocity: Vec<T>,
-    sums: Vec<Sums<T>>,
-    dh: Vec<T>,
-    dq: Vec<T>,
-    max_speed: T,
-}
-
-impl<T: Real> Rates<T> for HydrostaticEvaluation<T> {
-    fn dh(&self) -> &[T] {
-        &self.dh
-    }
-    fn dq(&self) -> &[T] {
-        &self.dq
-    }
-    fn max_speed(&self) -> &T {
-        &self.max_speed
-    }
-}
-
-impl<T: Real, F: NumericalFlux> SphHr<T, F> {
-    /// Builds the pairs of `cloud` for `kernel` and ℓ = `ell` with the paper's weights.
-    pub fn new<K: Kernel>(
-        cloud: Cloud<T>,
-        kernel: &K,
-        ell: &T,
-        flux: F,
-        gravity: T,
-    ) -> Result<Self, OperatorError> {
-        Self::on_graph(kernel_graph(cloud, kernel, ell, &gravity)?, flux, gravity)
-    }
-
-    /// The operator on given pairs (e.g. with [`correct_weights`](crate::correct_weights)).
-    /// Every weight must be ≥ 0 (positivity needs it): a negative one is an error naming
-    /// the pair.
-    pub fn with_pairs(
-        cloud: Cloud<T>,
-        pairs: Vec<Pair<T>>,
-        flux: F,
-        gravity: T,
-    ) -> Result<Self, OperatorError> {
-        let graph = checked_graph(cloud, pairs, &gravity, "the pairs given".to_owned())?;
-        Self::on_graph(graph, flux, gravity)
-    }
-
-    fn on_graph(graph: PairGraph<T>, flux: F, gravity: T) -> Result<Self, OperatorError> {
-        check_nonnegative_weights(&graph)?;
-        let mut half_gravity = gravity.clone();
-        half_gravity.halve();
-        Ok(Self {
-            graph,
-            flux,
-            half_gravity,
-            gravity,
+impl<T: Real> HydrostaticConstants<T> {
+    /// The constants of gravity `g`.
+    pub fn new(g: &T) -> Self {
+        let mut half_g = g.clone();
+        half_g.halve();
+        Self {
+            g: g.clone(),
+            half_g,
             thin: thin_layer_depth(),
-        })
-    }
-
-    /// The pairs and their weights a_LR.
-    pub fn pairs(&self) -> &[Pair<T>] {
-        &self.graph.pairs
-    }
-
-    /// Evaluates dh/dt and dq/dt at every real particle (0 at ghosts).
-    ///
-    /// # Panics
-    /// If a slice length differs from the cloud's.
-    pub fn evaluate(&self, h: &[T], q: &[T], z: &[T], eval: &mut HydrostaticEvaluation<T>) {
-        let cloud = &self.graph.cloud;
-        let n = cloud.len();
-        assert!(
-            h.len() == n && q.len() == n && z.len() == n && eval.sums.len() == n,
-            "state length != cloud length"
-        );
-        let zero = T::zero();
-        for (i, (u, s)) in eval.velocity.iter_mut().zip(&mut eval.sums).enumerate() {
-            *u = desingularized_velocity(&h[i], &q[i], &self.thin);
-            s.mass.clone_from(&zero);
-            s.momentum.clone_from(&zero);
-        }
-        let mut speed = zero.clone();
-        let u = &eval.velocity;
-        for pair in &self.graph.pairs {
-            let (l, r) = (pair.left, pair.right);
-            let terms = hydrostatic_pair(
-                &self.flux,
-                &self.gravity,
-                &self.half_gravity,
-                (&h[l], &u[l], &z[l]),
-                (&h[r], &u[r], &z[r]),
-            );
-            let a = &pair.weight;
-            let mass = a.clone() * &terms.mass;
-            if cloud.is_real(l) {
-                let sums = &mut eval.sums[l];
-                sums.mass += &mass;
-                sums.momentum += &(a.clone() * &terms.momentum_left);
-            }
-            if cloud.is_real(r) {
-                let sums = &mut eval.sums[r];
-                sums.mass -= &mass;
-                sums.momentum -= &(a.clone() * &terms.momentum_right);
-            }
-            if terms.max_speed > speed {
-                speed = terms.max_speed;
-            }
-        }
-        eval.max_speed = speed;
-        for i in 0..n {
-            if !cloud.is_real(i) {
-                eval.dh[i].clone_from(&zero);
-                eval.dq[i].clone_from(&zero);
-                continue;
-            }
-            let s = &eval.sums[i];
-            let volume = &cloud.volumes()[i];
-            eval.dh[i] = -(s.mass.clone() / volume);
-            eval.dq[i] = -(s.momentum.clone() / volume);
         }
     }
 }
 
-impl<T: Real, F: NumericalFlux> SpatialOperator<T> for SphHr<T, F> {
-    type Workspace = HydrostaticEvaluation<T>;
+/// A particle's h_i, its desingularized velocity u_i and Z_i.
+#[derive(Debug, Clone)]
+pub struct HydrostaticNode<T> {
+    depth: T,
+    velocity: T,
+    bottom: T,
+}
+
+impl<T: Real, F: NumericalFlux> PairScheme<T, Line> for SphHr<F> {
+    type Node = HydrostaticNode<T>;
+    type Terms = LineTerms<T>;
+    type Sums = Lanes<T, Line, 1, 1>;
+    type Scratch = ();
+    type Constants = HydrostaticConstants<T>;
+
     fn name(&self) -> &'static str {
         "sph-hr"
     }
-    fn cloud(&self) -> &Cloud<T> {
-        &self.graph.cloud
-    }
-    fn gravity(&self) -> &T {
-        &self.gravity
-    }
-    fn cfl_length(&self) -> &T {
-        &self.graph.cfl_length
-    }
+
     fn dry_states(&self) -> bool {
         self.flux.positivity_preserving()
     }
+
     fn dry_capable(&self) -> bool {
         true
     }
-    fn workspace(&self) -> HydrostaticEvaluation<T> {
-        let n = self.graph.cloud.len();
-        let z = T::zero();
-        HydrostaticEvaluation {
-            velocity: vec![z.clone(); n],
-            sums: vec![
-                Sums {
-                    mass: z.clone(),
-                    momentum: z.clone(),
-                };
-                n
-            ],
-            dh: vec![z.clone(); n],
-            dq: vec![z.clone(); n],
-            max_speed: z,
+
+    fn constants(&self, g: &T) -> HydrostaticConstants<T> {
+        HydrostaticConstants::new(g)
+    }
+
+    /// Every weight must be ≥ 0 (positivity needs it).
+    fn check(&self, _cloud: &Cloud<T>, pairs: &[Pair<T>]) -> Result<(), OperatorError> {
+        check_nonnegative_weights(pairs)
+    }
+
+    fn node(&self) -> HydrostaticNode<T> {
+        HydrostaticNode {
+            depth: T::zero(),
+            velocity: T::zero(),
+            bottom: T::zero(),
         }
     }
-    fn evaluate(&self, h: &[T], q: &[T], z: &[T], workspace: &mut HydrostaticEvaluation<T>) {
-        SphHr::evaluate(self, h, q, z, workspace)
+
+    fn terms(&self) -> LineTerms<T> {
+        LineTerms::zero()
+    }
+
+    fn scratch(&self) {}
+
+    #[inline]
+    fn prepare(
+        &self,
+        c: &HydrostaticConstants<T>,
+        node: &mut HydrostaticNode<T>,
+        input: NodeInput<'_, T, Line>,
+        _: &mut (),
+    ) {
+        node.velocity = desingularized_velocity(input.depth, input.discharge[0], &c.thin);
+        node.depth.clone_from(input.depth);
+        node.bottom.clone_from(input.bottom);
+    }
+
+    fn pair<'a>(
+        &self,
+        c: &HydrostaticConstants<T>,
+        link: &Link<T>,
+        (l, r): (&HydrostaticNode<T>, &HydrostaticNode<T>),
+        _scratch: &'a mut (),
+        out: &'a mut LineTerms<T>,
+    ) -> &'a T {
+        let terms = hydrostatic_pair(
+            &self.flux,
+            &c.g,
+            &c.half_g,
+            (&l.depth, &l.velocity, &l.bottom),
+            (&r.depth, &r.velocity, &r.bottom),
+        );
+        weighted_terms(&link.weight, terms, out);
+        &out.speed
+    }
+
+    #[inline(always)]
+    fn share<'a>(&self, terms: &'a LineTerms<T>, left: bool) -> Share<'a, T, Line, 1, 1> {
+        terms.share(left)
+    }
+
+    fn finish(
+        &self,
+        _c: &HydrostaticConstants<T>,
+        _node: &HydrostaticNode<T>,
+        sums: &Self::Sums,
+        volume: Volume<'_, T>,
+        _scratch: &mut (),
+        _record: bool,
+        out: &mut ParticleRates<T, Line>,
+    ) {
+        finish_divided(sums, volume, out);
     }
 }

@@ -1,0 +1,216 @@
+//! The plane as a [`Geometry`]: clouds in a rectangle, pairs with c_LR and n_LR, fluxes by
+//! rotation onto n_LR, and the quarter-turn gather.
+
+use super::cloud::PlanarCloud;
+use super::pairs::PlanarPair;
+use crate::space::{Geometry, PairOf, ParticleSet};
+use crate::sweep::GroupedSweep;
+use core::fmt::Debug;
+use core::ops::Range;
+use nalgebra::Vector2;
+use wbsph_real::Real;
+use wbsph_riemann::{flux_rotated_into, NumericalFlux, PlanarFlux, PlanarState, RotatedScratch};
+
+/// The plane: particles (x, y) in a rectangle, pairs with the scalar weight c_LR ≥ 0 and
+/// the unit normal n_LR, fluxes solved on the normal components and rotated back
+/// ([`flux_rotated_into`]), and particles adding their pairs in quarter-turn groups
+/// ([`GroupedSweep`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub struct Plane;
+
+/// A planar pair as the loop streams it: 32-bit indices, c_LR and n_LR (32 bytes in f64,
+/// half a [`PlanarPair`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarLink<T: Real> {
+    /// L (real).
+    pub left: u32,
+    /// R.
+    pub right: u32,
+    /// c_LR.
+    pub weight: T,
+    /// n_LR.
+    pub normal: Vector2<T>,
+}
+
+impl<T: Real> ParticleSet<T> for PlanarCloud<T> {
+    type Point = Vector2<T>;
+    fn len(&self) -> usize {
+        PlanarCloud::len(self)
+    }
+    fn positions(&self) -> &[Vector2<T>] {
+        PlanarCloud::positions(self)
+    }
+    fn volumes(&self) -> &[T] {
+        PlanarCloud::volumes(self)
+    }
+    fn real(&self) -> Range<usize> {
+        0..self.real_len()
+    }
+    fn is_real(&self, i: usize) -> bool {
+        PlanarCloud::is_real(self, i)
+    }
+    fn position_text(&self, i: usize) -> String {
+        let p = &PlanarCloud::positions(self)[i];
+        format!("({}, {})", p.x, p.y)
+    }
+}
+
+impl<T: Real> PairOf<T> for PlanarPair<T> {
+    fn left(&self) -> usize {
+        self.left
+    }
+    fn right(&self) -> usize {
+        self.right
+    }
+    fn weight(&self) -> &T {
+        &self.weight
+    }
+}
+
+impl Geometry for Plane {
+    const DIM: usize = 2;
+    const NAME: &'static str = "plane";
+    type Vector<E: Clone + Debug + Send + Sync> = [E; 2];
+    type Cloud<T: Real> = PlanarCloud<T>;
+    type Pair<T: Real> = PlanarPair<T>;
+    type Link<T: Real> = PlanarLink<T>;
+    type State<T: Real> = PlanarState<T>;
+    type Flux<T: Real> = PlanarFlux<T>;
+    type FluxScratch<T: Real> = RotatedScratch<T>;
+    type Sweep<T: Real> = GroupedSweep;
+
+    /// L real, R a real particle after L or a ghost, c_LR finite and ≥ 0.
+    fn check_pairs<T: Real>(
+        cloud: &PlanarCloud<T>,
+        pairs: &[PlanarPair<T>],
+    ) -> Result<(), crate::OperatorError> {
+        let n = cloud.real_len();
+        for (k, p) in pairs.iter().enumerate() {
+            let bad = p.left >= n || p.right >= cloud.len() || p.left >= p.right;
+            if bad || !(p.weight.is_finite() && p.weight.ge_zero()) {
+                return Err(crate::OperatorError::NegativeWeight {
+                    pair: k,
+                    left: p.left,
+                    right: p.right,
+                    weight: p.weight.to_string(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn link<T: Real>(pair: &PlanarPair<T>) -> Option<PlanarLink<T>> {
+        Some(PlanarLink {
+            left: u32::try_from(pair.left).ok()?,
+            right: u32::try_from(pair.right).ok()?,
+            weight: pair.weight.clone(),
+            normal: pair.normal.clone(),
+        })
+    }
+
+    fn zero_state<T: Real>() -> PlanarState<T> {
+        PlanarState::from_depth_velocity(T::zero(), Vector2::new(T::zero(), T::zero()))
+    }
+
+    #[inline(always)]
+    fn set_state<T: Real>(
+        state: &mut PlanarState<T>,
+        (h, q, z): (&T, [&T; 2], &T),
+        (_g, zero): (&T, &T),
+        _tmp: &mut T,
+    ) {
+        state.h.assign_add(h, z);
+        let wet = h.gt_zero();
+        for (axis, q) in q.into_iter().enumerate() {
+            let u = &mut state.velocity[axis];
+            if wet {
+                u.assign_div(q, h);
+            } else {
+                u.clone_from(zero);
+            }
+            state.discharge[axis].assign_mul(&state.h, u);
+        }
+    }
+
+    #[inline(always)]
+    fn state_depth<T: Real>(state: &PlanarState<T>) -> &T {
+        &state.h
+    }
+
+    fn zero_flux<T: Real>() -> PlanarFlux<T> {
+        PlanarFlux::zero()
+    }
+
+    fn flux_scratch<T: Real>() -> RotatedScratch<T> {
+        RotatedScratch::new()
+    }
+
+    #[inline(always)]
+    fn flux_into<T: Real, F: NumericalFlux>(
+        flux: &F,
+        states: (&PlanarState<T>, &PlanarState<T>),
+        link: &PlanarLink<T>,
+        g: &T,
+        scratch: &mut RotatedScratch<T>,
+        out: &mut PlanarFlux<T>,
+    ) {
+        flux_rotated_into(flux, states, &link.normal, g, scratch, out);
+    }
+
+    #[inline(always)]
+    fn flux_mass<T: Real>(flux: &PlanarFlux<T>) -> &T {
+        &flux.mass
+    }
+
+    #[inline(always)]
+    fn flux_momentum<T: Real>(flux: &PlanarFlux<T>, axis: usize) -> &T {
+        &flux.momentum[axis]
+    }
+
+    #[inline(always)]
+    fn flux_speed<T: Real>(flux: &PlanarFlux<T>) -> &T {
+        &flux.max_speed
+    }
+
+    #[inline(always)]
+    fn ends<T: Real>(link: &PlanarLink<T>) -> (usize, usize) {
+        (link.left as usize, link.right as usize)
+    }
+
+    #[inline(always)]
+    fn doubled_weight<'a, T: Real>(link: &'a PlanarLink<T>, tmp: &'a mut T) -> &'a T {
+        tmp.clone_from(&link.weight);
+        tmp.double();
+        tmp
+    }
+
+    #[inline(always)]
+    fn orient<T: Real>([x, y]: &mut [T; 2], link: &PlanarLink<T>) {
+        // (s n_x, s n_y) from s in the first component: y first, while x still holds s.
+        y.assign_mul(x, &link.normal.y);
+        *x *= &link.normal.x;
+    }
+
+    fn cfl_length<T: Real>(
+        cloud: &PlanarCloud<T>,
+        pairs: &[PlanarPair<T>],
+        sweep: &GroupedSweep,
+    ) -> Result<T, usize> {
+        // Σ_j c_ij in the gather order, so that δ (and Δt) are rotation invariant too.
+        let mut cfl_length: Option<T> = None;
+        for i in 0..cloud.real_len() {
+            let sum = crate::sweep::gather_sum(sweep.plan(i), |(k, _)| {
+                pairs[k as usize].weight.clone()
+            });
+            if !sum.gt_zero() {
+                return Err(i);
+            }
+            let length = cloud.volumes()[i].clone() / &sum;
+            cfl_length = Some(match cfl_length {
+                Some(c) => c.min(length),
+                None => length,
+            });
+        }
+        Ok(cfl_length.expect("a cloud has real particles"))
+    }
+}

@@ -1,0 +1,431 @@
+//! The plane's sweep: every pair's terms computed once into a buffer, then each real
+//! particle adds its pairs' terms in a fixed order that is independent of the threads and
+//! the same (up to a commutation) for a cloud turned by a quarter turn, so that the rotated
+//! run gives the rotated result bit for bit.
+
+use super::{Inputs, Sweep};
+use crate::plane::{Plane, PlanarCloud, PlanarPair};
+use crate::scheme::{Accumulators, NodeInput, ParticleRates, Volume};
+use crate::{PairOperator, PairScheme, Rates};
+use nalgebra::Vector2;
+use rayon::prelude::*;
+use wbsph_real::Real;
+
+/// A pair seen from one of its particles: (pair index, whether the particle is its left one).
+pub(crate) type Side = (u32, bool);
+
+/// The pairs of one particle whose offsets d = x_j − x_i are the same vector up to quarter
+/// turns: d = R^k d₀ with d₀ in the quadrant x > 0, y ≥ 0 and R the rotation by 90°. `even`
+/// holds the k = 0, 2 members (d₀ and −d₀), `odd` the k = 1, 3 ones.
+///
+/// A particle adds its terms group by group, in the order of d₀ (lexicographic), each group
+/// as (Σ even) + (Σ odd), every sum of at most two terms. Rotating the whole cloud by 90°
+/// leaves every d₀ (so the group order) unchanged and swaps `even` and `odd`, and a sum of two
+/// floats is commutative: the rotated run adds the same values in an equivalent order, and
+/// gives the rotated result bit for bit. On a disordered cloud each group has one member and
+/// the order is a fixed order of the offsets. Each half holds at most two pairs (offsets d₀
+/// and −d₀, or R d₀ and −R d₀: distinct particles have distinct offsets), so the group is a
+/// fixed-size value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct GatherGroup {
+    even: [Option<Side>; 2],
+    odd: [Option<Side>; 2],
+}
+
+/// Puts `side` in the first free slot of `half`.
+fn push_side(half: &mut [Option<Side>; 2], side: Side) {
+    let slot = half
+        .iter_mut()
+        .find(|s| s.is_none())
+        .expect("at most two pairs of one particle share an offset up to a half turn");
+    *slot = Some(side);
+}
+
+/// d₀ and k of an offset d = R^k d₀ (see [`GatherGroup`]); exact: only negations and swaps.
+fn quarter_turn_class<T: Real>(d: &Vector2<T>) -> ([T; 2], usize) {
+    let (a, b) = (&d.x, &d.y);
+    let zero = T::zero();
+    if *a > zero && *b >= zero {
+        ([a.clone(), b.clone()], 0)
+    } else if *a <= zero && *b > zero {
+        ([b.clone(), -a.clone()], 1)
+    } else if *a < zero && *b <= zero {
+        ([-a.clone(), -b.clone()], 2)
+    } else {
+        ([-b.clone(), a.clone()], 3)
+    }
+}
+
+/// The gather plan of every real particle.
+fn gather_plan<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T>]) -> Vec<Vec<GatherGroup>> {
+    let n = cloud.real_len();
+    let mut classes: Vec<Vec<([T; 2], usize, Side)>> = vec![Vec::new(); n];
+    for (k, p) in pairs.iter().enumerate() {
+        let (d0, turn) = quarter_turn_class(&p.offset);
+        classes[p.left].push((d0, turn, (k as u32, true)));
+        if cloud.is_real(p.right) {
+            // Seen from R the offset is −d: the same d₀, two quarter turns further.
+            let (d0, turn) = quarter_turn_class(&(-p.offset.clone()));
+            classes[p.right].push((d0, turn, (k as u32, false)));
+        }
+    }
+    classes
+        .into_iter()
+        .map(|mut list| {
+            list.sort_by(|a, b| {
+                (a.0[0].partial_cmp(&b.0[0]))
+                    .unwrap_or(core::cmp::Ordering::Equal)
+                    .then(
+                        a.0[1]
+                            .partial_cmp(&b.0[1])
+                            .unwrap_or(core::cmp::Ordering::Equal),
+                    )
+                    .then(a.1.cmp(&b.1))
+            });
+            let mut groups: Vec<GatherGroup> = Vec::new();
+            let mut last: Option<[T; 2]> = None;
+            for (d0, turn, side) in list {
+                if last.as_ref() != Some(&d0) {
+                    groups.push(GatherGroup {
+                        even: [None, None],
+                        odd: [None, None],
+                    });
+                    last = Some(d0);
+                }
+                let group = groups.last_mut().expect("pushed above");
+                if turn % 2 == 0 {
+                    push_side(&mut group.even, side);
+                } else {
+                    push_side(&mut group.odd, side);
+                }
+            }
+            groups.shrink_to_fit();
+            groups
+        })
+        .collect()
+}
+
+/// The sum over a particle's plan of one value per side, in the plan's order and grouping.
+pub(crate) fn gather_sum<T: Real>(plan: &[GatherGroup], value: impl Fn(Side) -> T) -> T {
+    let half = |sides: &[Option<Side>; 2]| -> Option<T> {
+        match sides {
+            [Some(a), Some(b)] => Some(value(*a) + value(*b)),
+            [Some(a), None] | [None, Some(a)] => Some(value(*a)),
+            [None, None] => None,
+        }
+    };
+    let mut total = T::zero();
+    for g in plan {
+        let group = match (half(&g.even), half(&g.odd)) {
+            (Some(a), Some(b)) => a + b,
+            (Some(a), None) | (None, Some(a)) => a,
+            (None, None) => continue,
+        };
+        total += group;
+    }
+    total
+}
+
+/// The plane's sweep: each real particle's pairs in quarter-turn groups (see the module
+/// documentation).
+#[derive(Debug, Clone)]
+pub struct GroupedSweep {
+    /// For each real particle, its pairs grouped and ordered for the gather.
+    plan: Vec<Vec<GatherGroup>>,
+}
+
+impl GroupedSweep {
+    /// The gather plan of real particle `i`.
+    pub(crate) fn plan(&self, i: usize) -> &[GatherGroup] {
+        &self.plan[i]
+    }
+}
+
+/// The gather's temporaries of one task: the sums, two half-group sums, the rates, the
+/// scheme's temporaries.
+#[derive(Debug, Clone)]
+struct GatherWork<T: Real, S: PairScheme<T, Plane>> {
+    sums: S::Sums,
+    halves: [S::Sums; 2],
+    rates: ParticleRates<T, Plane>,
+    scratch: S::Scratch,
+    zero: T,
+}
+
+/// Storage and results of [`PairOperator::evaluate`] in the plane.
+#[derive(Debug, Clone)]
+pub struct GroupedEvaluation<T: Real, S: PairScheme<T, Plane>> {
+    nodes: Vec<S::Node>,
+    terms: Vec<S::Terms>,
+    speeds: Vec<T>,
+    dh: Vec<T>,
+    dq: [Vec<T>; 2],
+    record: Option<Vec<T>>,
+    max_speed: T,
+    /// The serial loops' temporaries (a parallel evaluation makes one per task).
+    scratch: S::Scratch,
+    work: GatherWork<T, S>,
+    zero: T,
+}
+
+impl<T: Real, S: PairScheme<T, Plane>> GroupedEvaluation<T, S> {
+    /// dh_i/dt for every cloud index (0 at ghosts).
+    pub fn dh(&self) -> &[T] {
+        &self.dh
+    }
+    /// d(q_x)_i/dt.
+    pub fn dqx(&self) -> &[T] {
+        &self.dq[0]
+    }
+    /// d(q_y)_i/dt.
+    pub fn dqy(&self) -> &[T] {
+        &self.dq[1]
+    }
+    /// The scheme's recorded value at every cloud index (X̄_i^x of (9) for `sph`; 0 at
+    /// ghosts), if this workspace records it.
+    pub fn recorded(&self) -> Option<&[T]> {
+        self.record.as_deref()
+    }
+}
+
+impl<T: Real, S: PairScheme<T, Plane>> Rates<T> for GroupedEvaluation<T, S> {
+    fn dh(&self) -> &[T] {
+        &self.dh
+    }
+    fn dq(&self, axis: usize) -> &[T] {
+        &self.dq[axis]
+    }
+    fn max_speed(&self) -> &T {
+        &self.max_speed
+    }
+}
+
+fn gather_work<T: Real, S: PairScheme<T, Plane>>(scheme: &S) -> GatherWork<T, S> {
+    GatherWork {
+        sums: S::Sums::zeroed(),
+        halves: [S::Sums::zeroed(), S::Sums::zeroed()],
+        rates: ParticleRates::zero(),
+        scratch: scheme.scratch(),
+        zero: T::zero(),
+    }
+}
+
+impl<T: Real> Sweep<T, Plane> for GroupedSweep {
+    type Workspace<S: PairScheme<T, Plane>> = GroupedEvaluation<T, S>;
+
+    fn new(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T>], _halo: usize) -> Self {
+        Self {
+            plan: gather_plan(cloud, pairs),
+        }
+    }
+
+    fn workspace<S: PairScheme<T, Plane>>(
+        op: &PairOperator<T, Plane, S>,
+        record: bool,
+    ) -> GroupedEvaluation<T, S> {
+        let n = op.cloud.len();
+        let z = || T::zero();
+        GroupedEvaluation {
+            nodes: vec![op.scheme.node(); n],
+            terms: vec![op.scheme.terms(); op.links.len()],
+            speeds: vec![z(); op.links.len()],
+            dh: vec![z(); n],
+            dq: [vec![z(); n], vec![z(); n]],
+            record: record.then(|| vec![z(); n]),
+            max_speed: z(),
+            scratch: op.scheme.scratch(),
+            work: gather_work(&op.scheme),
+            zero: z(),
+        }
+    }
+
+    fn evaluate<S: PairScheme<T, Plane>>(
+        op: &PairOperator<T, Plane, S>,
+        (h, q, z): Inputs<'_, T, Plane>,
+        eval: &mut GroupedEvaluation<T, S>,
+    ) {
+        let n = op.cloud.len();
+        assert!(
+            h.len() == n && q.iter().all(|q| q.len() == n) && z.len() == n,
+            "state length != cloud length"
+        );
+        assert!(
+            eval.terms.len() == op.links.len() && eval.nodes.len() == n,
+            "evaluation made for another operator"
+        );
+        let parallel = op.parallel_from.is_some_and(|min| op.links.len() >= min)
+            && rayon::current_num_threads() > 1;
+        let (scheme, constants) = (&op.scheme, &op.constants);
+        let positions = op.cloud.positions();
+        let input = |i: usize| NodeInput {
+            depth: &h[i],
+            discharge: [&q[0][i], &q[1][i]],
+            bottom: &z[i],
+            position: &positions[i],
+        };
+        let GroupedEvaluation {
+            nodes,
+            terms,
+            speeds,
+            dh,
+            dq: [dqx, dqy],
+            record,
+            max_speed,
+            scratch,
+            work,
+            zero,
+        } = eval;
+        let real = op.cloud.real_len();
+        let keep = record.is_some();
+        let mut record_slot = record.as_mut().map(|r| &mut r[..real]);
+        let gather = |i: usize, work: &mut GatherWork<T, S>, nodes: &[S::Node], terms: &[S::Terms]| {
+            gather_particle(op, i, (nodes, terms), work, keep);
+        };
+        if parallel {
+            (nodes.par_iter_mut().enumerate()).for_each_init(
+                || scheme.scratch(),
+                |scratch, (i, node)| scheme.prepare(constants, node, input(i), scratch),
+            );
+            if S::HALO > 0 {
+                scheme.complete(nodes, (true, true));
+            }
+            let nodes = &*nodes;
+            (terms.par_iter_mut().zip(speeds.par_iter_mut()).zip(&op.links)).for_each_init(
+                || scheme.scratch(),
+                |scratch, ((t, speed), link)| {
+                    let (l, r) = (link.left as usize, link.right as usize);
+                    speed.clone_from(scheme.pair(constants, link, (&nodes[l], &nodes[r]), scratch, t));
+                },
+            );
+            let terms = &*terms;
+            let outputs = (dh[..real].par_iter_mut())
+                .zip(dqx[..real].par_iter_mut())
+                .zip(dqy[..real].par_iter_mut());
+            match record_slot {
+                Some(record) => (outputs.zip(record.par_iter_mut()).enumerate()).for_each_init(
+                    || gather_work(scheme),
+                    |work, (i, (((dh, dqx), dqy), record))| {
+                        gather(i, work, nodes, terms);
+                        store_rates(&mut work.rates, (dh, dqx, dqy), Some(record));
+                    },
+                ),
+                None => outputs.enumerate().for_each_init(
+                    || gather_work(scheme),
+                    |work, (i, ((dh, dqx), dqy))| {
+                        gather(i, work, nodes, terms);
+                        store_rates(&mut work.rates, (dh, dqx, dqy), None);
+                    },
+                ),
+            }
+        } else {
+            for (i, node) in nodes.iter_mut().enumerate() {
+                scheme.prepare(constants, node, input(i), scratch);
+            }
+            if S::HALO > 0 {
+                scheme.complete(nodes, (true, true));
+            }
+            let nodes = &*nodes;
+            for ((t, speed), link) in terms.iter_mut().zip(speeds.iter_mut()).zip(&op.links) {
+                let (l, r) = (link.left as usize, link.right as usize);
+                speed.clone_from(scheme.pair(constants, link, (&nodes[l], &nodes[r]), scratch, t));
+            }
+            let terms = &*terms;
+            let outputs = (dh[..real].iter_mut())
+                .zip(dqx[..real].iter_mut())
+                .zip(dqy[..real].iter_mut());
+            for (i, ((dh, dqx), dqy)) in outputs.enumerate() {
+                gather(i, work, nodes, terms);
+                let record = record_slot.as_mut().map(|r| &mut r[i]);
+                store_rates(&mut work.rates, (dh, dqx, dqy), record);
+            }
+        }
+        // max is exact: any order gives the same value.
+        max_speed.clone_from(zero);
+        for speed in speeds.iter() {
+            if *speed > *max_speed {
+                max_speed.clone_from(speed);
+            }
+        }
+    }
+}
+
+/// Moves a particle's finished rates into the outputs (swapped: for MPFR types a move of
+/// the values' headers).
+fn store_rates<T: Real>(
+    rates: &mut ParticleRates<T, Plane>,
+    (dh, dqx, dqy): (&mut T, &mut T, &mut T),
+    record: Option<&mut T>,
+) {
+    core::mem::swap(dh, &mut rates.dh);
+    let [rx, ry] = &mut rates.dq;
+    core::mem::swap(dqx, rx);
+    core::mem::swap(dqy, ry);
+    if let Some(record) = record {
+        core::mem::swap(record, &mut rates.record);
+    }
+}
+
+/// Real particle `i`'s sums from its pairs' terms in its plan's order, then its rates into
+/// `work.rates`: by value where a clone is cheap (f64: the compiler keeps the terms in
+/// registers), by reference otherwise (MPFR: nothing cloned). The same bits either way.
+fn gather_particle<T: Real, S: PairScheme<T, Plane>>(
+    op: &PairOperator<T, Plane, S>,
+    i: usize,
+    (nodes, terms): (&[S::Node], &[S::Terms]),
+    work: &mut GatherWork<T, S>,
+    record: bool,
+) {
+    let scheme = &op.scheme;
+    let plan = op.sweep.plan(i);
+    let share = |(k, left): Side| scheme.share(&terms[k as usize], left);
+    let GatherWork {
+        sums,
+        halves: [even, odd],
+        rates,
+        scratch,
+        zero,
+    } = work;
+    if T::CLONE_IS_CHEAP {
+        let half = |sides: &[Option<Side>; 2]| -> Option<S::Sums> {
+            match sides {
+                [Some(a), Some(b)] => {
+                    let mut a = S::Sums::values(&share(*a));
+                    a.add(&S::Sums::values(&share(*b)));
+                    Some(a)
+                }
+                [Some(a), None] | [None, Some(a)] => Some(S::Sums::values(&share(*a))),
+                [None, None] => None,
+            }
+        };
+        let mut total = S::Sums::zeroed();
+        for g in plan {
+            let group = match (half(&g.even), half(&g.odd)) {
+                (Some(mut a), Some(b)) => {
+                    a.add(&b);
+                    a
+                }
+                (Some(a), None) | (None, Some(a)) => a,
+                (None, None) => continue,
+            };
+            total.add(&group);
+        }
+        *sums = total;
+    } else {
+        sums.reset(zero);
+        for g in plan {
+            let shares = |half: &[Option<Side>; 2]| half.map(|side| side.map(share));
+            let (even_shares, odd_shares) = (shares(&g.even), shares(&g.odd));
+            sums.add_group_by_reference(
+                [&mut *even, &mut *odd],
+                [even_shares[0].as_ref(), even_shares[1].as_ref()],
+                [odd_shares[0].as_ref(), odd_shares[1].as_ref()],
+            );
+        }
+    }
+    let volume = Volume {
+        volume: &op.cloud.volumes()[i],
+        inverse: &op.inverse_volumes[i],
+    };
+    scheme.finish(&op.constants, &nodes[i], sums, volume, scratch, record, rates);
+}
+

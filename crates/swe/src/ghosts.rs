@@ -1,0 +1,87 @@
+//! How the ghost particles' states are set before every evaluation, on the line and in the
+//! plane alike: each ghost copies its source (the discharge components across a wall
+//! negated), or takes the state an inflow or outflow side imposes from its anchor.
+
+use crate::boundary::imposed_state;
+use crate::{Boundary, Side};
+use wbsph_real::Real;
+
+/// An inflow or outflow condition a ghost carries (see [`imposed_state`]).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Imposed<T> {
+    pub(crate) boundary: Boundary<T>,
+    /// Lower (`Left`) or upper (`Right`) side of its axis.
+    pub(crate) side: Side,
+    /// The side's normal axis (0 for x).
+    pub(crate) axis: usize,
+    /// The real particle whose state the condition is imposed from: on the line the one
+    /// nearest the side; in the plane the one nearest the ghost's foot on it.
+    pub(crate) anchor: usize,
+    /// The tangential velocity is negated (a corner ghost also mirrored across a wall).
+    pub(crate) reflect_tangential: bool,
+}
+
+/// One ghost's rule.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct GhostRule<T> {
+    /// Cloud index of the ghost.
+    pub(crate) ghost: usize,
+    /// Cloud index of the real particle it copies.
+    pub(crate) source: usize,
+    /// Per axis: the discharge component is negated (mirrored across a wall).
+    pub(crate) reflect: [bool; 2],
+    /// An inflow or outflow condition, which wins where it imposes a state.
+    pub(crate) imposed: Option<Imposed<T>>,
+}
+
+/// `values[to] ← values[from]` by `clone_from` (reusing `values[to]`'s storage).
+fn copy_within<T: Clone>(values: &mut [T], from: usize, to: usize) {
+    if from < to {
+        let (head, tail) = values.split_at_mut(to);
+        tail[0].clone_from(&head[from]);
+    } else {
+        let (head, tail) = values.split_at_mut(from);
+        head[to].clone_from(&tail[0]);
+    }
+}
+
+/// Sets every ghost entry of cloud-indexed `h` and `q` (one slice per axis) from the real
+/// entries by `rules`.
+pub(crate) fn fill_ghosts<T: Real>(rules: &[GhostRule<T>], g: &T, h: &mut [T], q: &mut [Vec<T>]) {
+    for rule in rules {
+        let imposed = rule.imposed.as_ref().and_then(|imposed| {
+            let a = imposed.anchor;
+            let state = imposed_state(&imposed.boundary, imposed.side, g, &h[a], &q[imposed.axis][a]);
+            state.map(|state| (imposed, state))
+        });
+        match imposed {
+            Some((imposed, (hb, qb))) => {
+                let (ghost, anchor) = (rule.ghost, imposed.anchor);
+                h[ghost] = hb;
+                q[imposed.axis][ghost] = qb;
+                for (axis, q) in q.iter_mut().enumerate() {
+                    if axis == imposed.axis {
+                        continue;
+                    }
+                    // The tangential discharge: 0 at an inflow, the anchor's at an outflow.
+                    q[ghost] = match imposed.boundary {
+                        Boundary::Inflow { .. } => T::zero(),
+                        _ if imposed.reflect_tangential => -q[anchor].clone(),
+                        _ => q[anchor].clone(),
+                    };
+                }
+            }
+            None => {
+                // Copied in place (no allocation for MPFR types): a ghost is never its own
+                // source.
+                copy_within(h, rule.source, rule.ghost);
+                for (q, reflect) in q.iter_mut().zip(rule.reflect) {
+                    copy_within(q, rule.source, rule.ghost);
+                    if reflect {
+                        q[rule.ghost].negate();
+                    }
+                }
+            }
+        }
+    }
+}
