@@ -48,7 +48,7 @@ fn main() {
                 .unwrap(),
             &CubicSpline,
             |cloud, pairs, g| {
-                let scheme = SphFwb::new(HllDavis, FwbParameters::default());
+                let scheme = SphFwb::with(HllDavis, FwbParameters::default());
                 Ok(PairOperator::with_pairs(cloud, pairs, scheme, g)?)
             },
         )

@@ -45,7 +45,7 @@ pub fn with_model<T: Real, F: NumericalFlux, J: Job<T>>(
             Ok(PairOperator::with_pairs(c, p, SphHu::new(flux), g)?)
         })?),
         Scheme::Fwb => job.run(spec.build_pairwise(bottom, k, |c, p, g| {
-            let scheme = SphFwb::new(flux, FwbParameters::default());
+            let scheme = SphFwb::with(flux, FwbParameters::default());
             Ok(PairOperator::with_pairs(c, p, scheme, g)?)
         })?),
     })

@@ -526,7 +526,7 @@ fn build_model<T: Real, F: NumericalFlux, J: ModelJob<T>>(
         Scheme::SphFwb => {
             let model = spec
                 .build_pairwise(bottom, kernel, |cloud, pairs, g| {
-                    let scheme = SphFwb::<T, _>::from(flux);
+                    let scheme = SphFwb::<T, _>::new(flux);
                     let op = PairOperator::with_pairs(cloud, pairs, scheme, g)?;
                     Ok(op.parallel_above(options.parallel_min_pairs))
                 })

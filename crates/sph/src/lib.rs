@@ -129,12 +129,14 @@ pub use pairs::{build_pairs, Pair};
 pub use particles::{ParticleError, Particles};
 pub use scale::RoundoffScale;
 pub use scheme::{
-    minus, plus, signed, Accumulators, NodeInput, PairScheme, ParticleRates, Volume,
+    minus, plus, signed, Accumulators, NodeInput, PairScheme, Particle, ParticleRates, Volume,
 };
 pub use schemes::{
-    hydrostatic_pair, minmod, FwbParameters, GravityConstants, HydrostaticConstants,
-    HydrostaticNode, HydrostaticTerms, LineTerms, PointNode, ReconstructedPair, SlopeNode, Sph,
-    SphFwb, SphHr, SphHr2, SphHu, SphHuScratch, SphHuTerms, SphScratch, SphTerms, SurfaceNode,
+    hydrostatic_pair, minmod, FluxTerms, FwbParameters, GravityConstants, Hydrostatic,
+    Hydrostatic2, HydrostaticConstants, HydrostaticNode, HydrostaticTerms, LineTerms,
+    PairwiseSource, PairwiseTerms, PaperScratch, PaperSource, PaperTerms, PointNode,
+    ReconstructedPair, SidedPairs, SidedScheme, SlopeNode, Sph, SphFwb, SphHr, SphHr2, SphHu,
+    SurfaceNode, SurfaceScheme, SurfaceScratch, SurfaceSource, SurfaceTerms, UpwindPair,
 };
 pub use space::{Components, Geometry, Line, LineState, PairOf, ParticleSet};
 pub use spatial::{Rates, SpatialOperator};

@@ -119,6 +119,20 @@ pub struct Volume<'a, T> {
     pub inverse: &'a T,
 }
 
+/// A real particle as its finish sees it: its node, its gathered sums, its volume, and
+/// whether the scheme's per-particle value is to be recorded.
+#[derive(Debug, Clone, Copy)]
+pub struct Particle<'a, T, N, S> {
+    /// The node the pair loop read.
+    pub node: &'a N,
+    /// The sums of its pairs' shares.
+    pub sums: &'a S,
+    /// ω_i and 1/ω_i.
+    pub volume: Volume<'a, T>,
+    /// Fill [`ParticleRates::record`] too.
+    pub record: bool,
+}
+
 /// The physics of one pair of a particle scheme: the only part of a scheme that is its own.
 ///
 /// For every evaluation the pair loop
@@ -210,16 +224,12 @@ pub trait PairScheme<T: Real, G: Geometry>: Clone + Debug + Send + Sync {
         terms: &'a Self::Terms,
         left: bool,
     ) -> <Self::Sums as Accumulators<T, G>>::Share<'a>;
-    /// A real particle's rates from its sums, into `out` (`record`: also fill `out.record`).
-    #[allow(clippy::too_many_arguments)]
+    /// A real particle's rates from its sums, into `out`.
     fn finish(
         &self,
         constants: &Self::Constants,
-        node: &Self::Node,
-        sums: &Self::Sums,
-        volume: Volume<'_, T>,
+        particle: Particle<'_, T, Self::Node, Self::Sums>,
         scratch: &mut Self::Scratch,
-        record: bool,
         out: &mut ParticleRates<T, G>,
     );
 }

@@ -153,8 +153,6 @@ pub trait Geometry: Copy + Clone + Debug + Default + PartialEq + Send + Sync + '
     fn flux_momentum<T: Real>(flux: &Self::Flux<T>, axis: usize) -> &T;
     /// The flux's wave speed.
     fn flux_speed<T: Real>(flux: &Self::Flux<T>) -> &T;
-    /// The pair's two particles.
-    fn ends<T: Real>(link: &Self::Link<T>) -> (usize, usize);
     /// 2 c_LR = a_LR n_LR: the pair weight of the flux terms (`tmp` holds it where it has to
     /// be computed).
     fn doubled_weight<'a, T: Real>(link: &'a Self::Link<T>, tmp: &'a mut T) -> &'a T;
@@ -298,10 +296,6 @@ impl Geometry for Line {
         &flux.max_speed
     }
 
-    #[inline(always)]
-    fn ends<T: Real>(link: &Link<T>) -> (usize, usize) {
-        (link.left as usize, link.right as usize)
-    }
 
     #[inline(always)]
     fn doubled_weight<'a, T: Real>(link: &'a Link<T>, _tmp: &'a mut T) -> &'a T {

@@ -451,7 +451,7 @@ fn blocks_and_threads_do_not_change_the_bits() {
     fn every_scheme<T: Real>(threads: usize, bits: u32) {
         check::<T, _>(Sph::new(HllDavis), threads, bits);
         check::<T, _>(SphHu::new(HllDavis), threads, bits);
-        check::<T, _>(SphFwb::new(HllDavis, FwbParameters::default()), threads, bits);
+        check::<T, _>(SphFwb::with(HllDavis, FwbParameters::default()), threads, bits);
         check::<T, _>(SphHr::new(HllDavis), threads, bits);
         check::<T, _>(SphHr2::new(HllDavis), threads, bits);
     }
@@ -505,7 +505,13 @@ fn pair_order_rates<T: Real, S: PairScheme<T, Line>>(
             volume: &cloud.volumes()[i],
             inverse: &op.inverse_volumes[i],
         };
-        scheme.finish(c, &nodes[i], &sums[i], volume, &mut scratch, false, &mut rates);
+        let particle = Particle {
+            node: &nodes[i],
+            sums: &sums[i],
+            volume,
+            record: false,
+        };
+        scheme.finish(c, particle, &mut scratch, &mut rates);
         dh[i] = rates.dh.clone();
         dq[i] = rates.dq[0].clone();
     }

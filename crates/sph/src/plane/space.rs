@@ -172,10 +172,6 @@ impl Geometry for Plane {
         &flux.max_speed
     }
 
-    #[inline(always)]
-    fn ends<T: Real>(link: &PlanarLink<T>) -> (usize, usize) {
-        (link.left as usize, link.right as usize)
-    }
 
     #[inline(always)]
     fn doubled_weight<'a, T: Real>(link: &'a PlanarLink<T>, tmp: &'a mut T) -> &'a T {

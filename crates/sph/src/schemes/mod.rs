@@ -1,14 +1,19 @@
 //! The particle schemes: each one file with its pair physics ([`PairScheme`](crate::PairScheme)).
 //!
-//! | scheme | file | geometries | takes dry particles |
-//! |---|---|---|---|
-//! | `sph` (the paper's) | `sph.rs` | line, plane | no |
-//! | `sph-hu` | `sph_hu.rs` | line, plane | no |
-//! | `sph-fwb` | `sph_fwb.rs` | line | no |
-//! | `sph-hr` | `sph_hr.rs` | line | yes |
-//! | `sph-hr2` | `sph_hr2.rs` | line | yes |
+//! | scheme | file | family | geometries | takes dry particles |
+//! |---|---|---|---|---|
+//! | `sph` (the paper's) | `sph.rs` | free surface (`surface.rs`) | line, plane | no |
+//! | `sph-hu` | `sph_hu.rs` | free surface | line, plane | no |
+//! | `sph-fwb` | `sph_fwb.rs` | sided pairs (`sided.rs`) | line | no |
+//! | `sph-hr` | `sph_hr.rs` | sided pairs | line | yes |
+//! | `sph-hr2` | `sph_hr2.rs` | sided pairs | line | yes |
+//!
+//! A family is what its schemes share, written once: the free-surface schemes the paper's
+//! flux (7) on V = (H, H u) upwinded by X = h/H, each with its own topography source; the
+//! sided-pair schemes a reconstructed pair that gives the mass to one side and has a
+//! momentum term for each.
 
-mod line_terms;
+mod sided;
 mod sph;
 mod sph_fwb;
 mod sph_hr;
@@ -16,10 +21,15 @@ mod sph_hr2;
 mod sph_hu;
 mod surface;
 
-pub use line_terms::{LineTerms, PointNode};
-pub use sph::{GravityConstants, Sph, SphScratch, SphTerms};
-pub use sph_fwb::{FwbParameters, ReconstructedPair, SphFwb};
-pub use sph_hr::{hydrostatic_pair, HydrostaticConstants, HydrostaticNode, HydrostaticTerms, SphHr};
-pub use sph_hr2::{minmod, SlopeNode, SphHr2};
-pub use sph_hu::{SphHu, SphHuScratch, SphHuTerms};
-pub use surface::SurfaceNode;
+pub use sided::{LineTerms, SidedPairs, SidedScheme};
+pub use sph::{PaperScratch, PaperSource, PaperTerms, Sph};
+pub use sph_fwb::{FwbParameters, PointNode, ReconstructedPair, SphFwb};
+pub use sph_hr::{
+    hydrostatic_pair, Hydrostatic, HydrostaticConstants, HydrostaticNode, HydrostaticTerms, SphHr,
+};
+pub use sph_hr2::{minmod, Hydrostatic2, SlopeNode, SphHr2};
+pub use sph_hu::{PairwiseSource, PairwiseTerms, SphHu};
+pub use surface::{
+    FluxTerms, GravityConstants, SurfaceNode, SurfaceScheme, SurfaceScratch, SurfaceSource,
+    SurfaceTerms, UpwindPair,
+};

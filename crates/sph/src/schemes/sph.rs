@@ -1,13 +1,13 @@
-//! `sph`: the paper's scheme (7)–(9) with the corrected (9), on the line and in the plane.
+//! `sph`: the paper's scheme (7)–(9) with the corrected (9), on the line and in the plane:
+//! the free-surface flux of [`SurfaceScheme`] with the paper's source (8)–(9).
 
-use super::surface::SurfaceNode;
+use super::surface::{FluxTerms, GravityConstants, SurfaceNode, SurfaceScheme, SurfaceSource, UpwindPair};
 use crate::lanes::{Lanes, Share};
-use crate::scheme::{signed, NodeInput, PairScheme, ParticleRates, Volume};
+use crate::scheme::{signed, Particle, ParticleRates};
 use crate::space::{Components, Geometry};
 use wbsph_real::Real;
-use wbsph_riemann::NumericalFlux;
 
-/// The paper's pair physics (Berthon, de Leffe & Michel-Dansac 2014, (7)–(8) with (9)
+/// The paper's scheme (Berthon, de Leffe & Michel-Dansac 2014, (7)–(8) with (9)
 /// corrected as in NOTES.md §1), for any [`Geometry`]. With the pair weight 2 c_ij n_ij
 /// (a_ij = 2 ω_i ω_j W'_ij on the line, where n = +1 from left to right), the flux F on the
 /// free-surface states V = (H, H u) in the pair's frame, X = h/H, and X_ij, H_ij, Z_ij the
@@ -49,60 +49,16 @@ use wbsph_riemann::NumericalFlux;
 /// the scheme unstable on jittered particles (NOTES.md §6). In the plane the per-axis X̄
 /// ties the scheme to the axes: a quarter turn gives the rotated bits, other rotations are
 /// not symmetries of it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Sph<F> {
-    flux: F,
-}
+pub type Sph<F> = SurfaceScheme<F, PaperSource>;
 
-impl<F: NumericalFlux> Sph<F> {
-    /// The scheme on the flux `flux`.
-    pub fn new(flux: F) -> Self {
-        Self { flux }
-    }
+/// The paper's source (8) with the corrected (9), per axis (see [`Sph`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PaperSource;
 
-    /// The flux.
-    pub fn flux(&self) -> &F {
-        &self.flux
-    }
-}
-
-impl<F: NumericalFlux> From<F> for Sph<F> {
-    fn from(flux: F) -> Self {
-        Self::new(flux)
-    }
-}
-
-/// g, g/2 and a zero at the run's precision.
+/// What the source adds of one pair (L, R) besides the flux: computed once per pair,
+/// gathered by both particles.
 #[derive(Debug, Clone)]
-pub struct GravityConstants<T> {
-    /// g.
-    pub g: T,
-    /// g/2.
-    pub half_g: T,
-    /// 0.
-    pub zero: T,
-}
-
-impl<T: Real> GravityConstants<T> {
-    /// The constants of gravity `g`.
-    pub fn new(g: &T) -> Self {
-        let mut half_g = g.clone();
-        half_g.halve();
-        Self {
-            g: g.clone(),
-            half_g,
-            zero: T::zero(),
-        }
-    }
-}
-
-/// What one pair (L, R) adds: computed once per pair, gathered by both particles.
-#[derive(Debug, Clone)]
-pub struct SphTerms<T: Real, G: Geometry> {
-    /// 2c X_up F_H.
-    mass: T,
-    /// 2c X_up F_Q.
-    momentum: G::Vector<T>,
+pub struct PaperTerms<T: Real, G: Geometry> {
     /// 2c X_up H_up Z_up n: the centred part of (8).
     upwind: G::Vector<T>,
     /// 2c X_up² n: (9)'s numerator, up to the factor ½.
@@ -112,120 +68,52 @@ pub struct SphTerms<T: Real, G: Geometry> {
     /// at the upwind particle they are a difference of equal values, zero.
     fraction_jump: G::Vector<T>,
     bottom_jump: G::Vector<T>,
-    /// Whether L is the upwind particle.
-    left_upwind: bool,
 }
 
-/// The pair loop's and the finish's temporaries.
+/// The finish's temporaries: the source, its centred part and X̄.
 #[derive(Debug, Clone)]
-pub struct SphScratch<T: Real, G: Geometry> {
-    flux: G::Flux<T>,
-    flux_scratch: G::FluxScratch<T>,
-    /// 2c where it is computed, and 2c X_up.
-    double: T,
-    weighted: T,
-    /// The finish's: the source, its centred part and X̄; and the node's temporary.
+pub struct PaperScratch<T> {
     source: T,
     centred: T,
     quotient: T,
-    tmp: T,
 }
 
 /// Σ 2c X F_H; Σ 2c X F_Q, Σ 2c X H Z n, Σ 2c X² n, Σ 2c (X_ij − X̃_i) n and
 /// Σ 2c (Z_ij − Z_i) n (the last two exactly 0 where X, Z are constant on the stencil).
-type SphSums<T, G> = Lanes<T, G, 1, 5>;
+type PaperSums<T, G> = Lanes<T, G, 1, 5>;
 
-fn vector<T: Real, G: Geometry>() -> G::Vector<T> {
-    G::Vector::from_fn(|_| T::zero())
-}
+impl<T: Real, G: Geometry> SurfaceSource<T, G> for PaperSource {
+    const NAME: &'static str = "sph";
+    type Terms = PaperTerms<T, G>;
+    type Sums = PaperSums<T, G>;
+    type Scratch = PaperScratch<T>;
 
-impl<T: Real, G: Geometry, F: NumericalFlux> PairScheme<T, G> for Sph<F> {
-    type Node = SurfaceNode<T, G>;
-    type Terms = SphTerms<T, G>;
-    type Sums = SphSums<T, G>;
-    type Scratch = SphScratch<T, G>;
-    type Constants = GravityConstants<T>;
-
-    fn name(&self) -> &'static str {
-        "sph"
-    }
-
-    fn constants(&self, g: &T) -> GravityConstants<T> {
-        GravityConstants::new(g)
-    }
-
-    fn node(&self) -> Self::Node {
-        SurfaceNode::zero()
-    }
-
-    fn terms(&self) -> Self::Terms {
-        SphTerms {
-            mass: T::zero(),
-            momentum: vector::<T, G>(),
-            upwind: vector::<T, G>(),
-            squared: vector::<T, G>(),
-            fraction_jump: vector::<T, G>(),
-            bottom_jump: vector::<T, G>(),
-            left_upwind: true,
+    fn terms() -> Self::Terms {
+        let vector = || G::Vector::from_fn(|_| T::zero());
+        PaperTerms {
+            upwind: vector(),
+            squared: vector(),
+            fraction_jump: vector(),
+            bottom_jump: vector(),
         }
     }
 
-    fn scratch(&self) -> Self::Scratch {
-        SphScratch {
-            flux: G::zero_flux(),
-            flux_scratch: G::flux_scratch(),
-            double: T::zero(),
-            weighted: T::zero(),
+    fn scratch() -> Self::Scratch {
+        PaperScratch {
             source: T::zero(),
             centred: T::zero(),
             quotient: T::zero(),
-            tmp: T::zero(),
         }
     }
 
     #[inline(always)]
-    fn prepare(
-        &self,
-        c: &GravityConstants<T>,
-        node: &mut Self::Node,
-        input: NodeInput<'_, T, G>,
-        scratch: &mut Self::Scratch,
-    ) {
-        node.prepare(input, (&c.g, &c.zero), &mut scratch.tmp);
-    }
-
-    #[inline(always)]
-    fn pair<'a>(
-        &self,
-        c: &GravityConstants<T>,
-        link: &G::Link<T>,
-        (l, r): (&Self::Node, &Self::Node),
-        scratch: &'a mut Self::Scratch,
-        out: &'a mut Self::Terms,
-    ) -> &'a T {
-        let SphScratch {
-            flux,
-            flux_scratch,
-            double,
-            weighted,
-            ..
-        } = scratch;
-        G::flux_into(&self.flux, (&l.surface, &r.surface), link, &c.g, flux_scratch, flux);
-        // Upwind particle for the pair's mass flux; a tie (lake at rest) goes left.
-        out.left_upwind = G::flux_mass(flux).ge_zero();
-        let up = if out.left_upwind { l } else { r };
-        let a = G::doubled_weight(link, double);
-        // 2c X_up.
-        weighted.assign_mul(a, &up.fraction);
-        out.mass.assign_mul(weighted, G::flux_mass(flux));
-        for (axis, m) in out.momentum.as_mut_slice().iter_mut().enumerate() {
-            m.assign_mul(weighted, G::flux_momentum(flux, axis));
-        }
+    fn pair(pair: UpwindPair<'_, T, G>, _scratch: &mut PaperScratch<T>, out: &mut Self::Terms) {
+        let (up, (l, r), link) = (pair.up(), pair.nodes, pair.link);
         let s = &mut out.upwind.as_mut_slice()[0];
-        s.assign_mul(weighted, G::state_depth(&up.surface));
+        s.assign_mul(pair.weighted, up.surface_height());
         *s *= &up.bottom;
         G::orient(&mut out.upwind, link);
-        out.squared.as_mut_slice()[0].assign_mul(weighted, &up.fraction);
+        out.squared.as_mut_slice()[0].assign_mul(pair.weighted, &up.fraction);
         G::orient(&mut out.squared, link);
         for (target, right, left) in [
             (&mut out.fraction_jump, &r.fraction, &l.fraction),
@@ -234,28 +122,32 @@ impl<T: Real, G: Geometry, F: NumericalFlux> PairScheme<T, G> for Sph<F> {
             // 2c (v_R − v_L) n
             let s = &mut target.as_mut_slice()[0];
             s.assign_sub(right, left);
-            *s *= a;
+            *s *= pair.weight;
             G::orient(target, link);
         }
-        G::flux_speed(flux)
     }
 
     #[inline(always)]
-    fn share<'a>(&self, t: &'a Self::Terms, left: bool) -> Share<'a, T, G, 1, 5> {
+    fn share<'a>(
+        flux: &'a FluxTerms<T, G>,
+        t: &'a Self::Terms,
+        left: bool,
+    ) -> Share<'a, T, G, 1, 5> {
         let signed_vector = |v: &'a G::Vector<T>| {
             let v = v.as_slice();
             G::Vector::from_fn(|a| signed(&v[a], left))
         };
-        // The jumps go to the downwind particle only, unsigned (see `SphTerms`).
-        let downwind = left != t.left_upwind;
+        // The jumps go to the downwind particle only, unsigned (see `PaperTerms`).
+        let downwind = left != flux.left_upwind;
         let jump = |v: &'a G::Vector<T>| {
             let v = v.as_slice();
             G::Vector::from_fn(|a| downwind.then_some((&v[a], false)))
         };
+        let (mass, momentum) = flux.signed(left);
         Lanes {
-            scalars: [signed(&t.mass, left)],
+            scalars: [mass],
             vectors: [
-                signed_vector(&t.momentum),
+                momentum,
                 signed_vector(&t.upwind),
                 signed_vector(&t.squared),
                 jump(&t.fraction_jump),
@@ -266,24 +158,25 @@ impl<T: Real, G: Geometry, F: NumericalFlux> PairScheme<T, G> for Sph<F> {
 
     #[inline(always)]
     fn finish(
-        &self,
         c: &GravityConstants<T>,
-        node: &Self::Node,
-        sums: &Self::Sums,
-        volume: Volume<'_, T>,
-        scratch: &mut Self::Scratch,
-        record: bool,
+        particle: Particle<'_, T, SurfaceNode<T, G>, Self::Sums>,
+        scratch: &mut PaperScratch<T>,
         out: &mut ParticleRates<T, G>,
     ) {
-        let SphScratch {
+        let PaperScratch {
             source,
             centred,
             quotient,
-            ..
         } = scratch;
+        let Particle {
+            node,
+            sums,
+            volume,
+            record,
+        } = particle;
         let [mass] = &sums.scalars;
         let [momentum, upwind, squared, excess, bottom] = &sums.vectors;
-        let h_bar = G::state_depth(&node.surface);
+        let h_bar = node.surface_height();
         // × 1/ω_i (rounded once, when the operator was built) rather than ÷ ω_i on the
         // line: within an ulp of it, and two divisions fewer per particle (a fifth of MPFR's
         // time was divisions); where ω_i is a power of 2, as on the paper's uniform
@@ -306,7 +199,8 @@ impl<T: Real, G: Geometry, F: NumericalFlux> PairScheme<T, G> for Sph<F> {
             // underflow of that product): subtracting it would change no bit. Skipped: four
             // MPFR operations fewer on flat ground.
             let flat = bottom.is_zero();
-            if !flat || (record && axis == 0) {
+            let recorded = record && axis == 0;
+            if !flat || recorded {
                 // Corrected (9); a zero denominator leaves X̄ free (NOTES.md §2): take X̃_i.
                 let x_bar: &T = if excess.is_zero() {
                     T::borrow_or_copy(&node.fraction, quotient)
@@ -316,7 +210,7 @@ impl<T: Real, G: Geometry, F: NumericalFlux> PairScheme<T, G> for Sph<F> {
                     quotient.halve();
                     quotient
                 };
-                if record && axis == 0 {
+                if recorded {
                     out.record.clone_from(x_bar);
                 }
                 if !flat {

@@ -1,11 +1,10 @@
 //! `sph-fwb`: a pairwise hydrodynamic reconstruction that keeps moving steady states
 //! (BEYOND.md §B, after Berthon & Michel-Dansac, arXiv 2501.03975, re-derived per pair).
 
-use super::line_terms::{finish_divided, LineTerms, PointNode};
-use crate::scheme::{NodeInput, PairScheme, ParticleRates, Volume};
+use super::sided::{LineTerms, SidedPairs, SidedScheme};
+use crate::scheme::NodeInput;
 use crate::space::Line;
 use crate::sweep::Link;
-use crate::lanes::{Lanes, Share};
 use wbsph_real::Real;
 use wbsph_riemann::{NumericalFlux, State};
 
@@ -152,98 +151,60 @@ impl<T: Real> FwbParameters<T> {
 /// discrete steady state differs from the sampled exact one; the discharge error cannot see
 /// a state on the wrong branch, so check the depth error and the Bernoulli head's spread.
 /// No planar form yet.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SphFwb<T, F> {
-    flux: F,
-    parameters: FwbParameters<T>,
+pub type SphFwb<T, F> = SidedScheme<F, FwbParameters<T>>;
+
+/// A particle's (h_i, q_i, Z_i) as given.
+#[derive(Debug, Clone)]
+pub struct PointNode<T> {
+    depth: T,
+    discharge: T,
+    bottom: T,
 }
 
-impl<T: Real, F: NumericalFlux> SphFwb<T, F> {
-    /// The scheme on the flux `flux` with the clip and cut-offs `parameters`.
-    pub fn new(flux: F, parameters: FwbParameters<T>) -> Self {
-        Self { flux, parameters }
-    }
-
-    /// The clip and cut-offs.
-    pub fn parameters(&self) -> &FwbParameters<T> {
-        &self.parameters
-    }
-}
-
-impl<T: Real, F: NumericalFlux> From<F> for SphFwb<T, F> {
-    /// The scheme with the default [`FwbParameters`].
-    fn from(flux: F) -> Self {
-        Self::new(flux, FwbParameters::default())
-    }
-}
-
-impl<T: Real, F: NumericalFlux> PairScheme<T, Line> for SphFwb<T, F> {
+impl<T: Real> SidedPairs<T> for FwbParameters<T> {
+    const NAME: &'static str = "sph-fwb";
+    const DRY_CAPABLE: bool = false;
     type Node = PointNode<T>;
-    type Terms = LineTerms<T>;
-    type Sums = Lanes<T, Line, 1, 1>;
-    type Scratch = ();
+    /// g.
     type Constants = T;
-
-    fn name(&self) -> &'static str {
-        "sph-fwb"
-    }
 
     fn constants(&self, g: &T) -> T {
         g.clone()
     }
 
     fn node(&self) -> PointNode<T> {
-        PointNode::zero()
+        PointNode {
+            depth: T::zero(),
+            discharge: T::zero(),
+            bottom: T::zero(),
+        }
     }
-
-    fn terms(&self) -> LineTerms<T> {
-        LineTerms::zero()
-    }
-
-    fn scratch(&self) {}
 
     #[inline]
-    fn prepare(&self, _g: &T, node: &mut PointNode<T>, input: NodeInput<'_, T, Line>, _: &mut ()) {
-        node.copy_from(input);
+    fn prepare(&self, _g: &T, node: &mut PointNode<T>, input: NodeInput<'_, T, Line>) {
+        node.depth.clone_from(input.depth);
+        node.discharge.clone_from(input.discharge[0]);
+        node.bottom.clone_from(input.bottom);
     }
 
-    fn pair<'a>(
+    fn pair<F: NumericalFlux>(
         &self,
+        flux: &F,
         g: &T,
         link: &Link<T>,
         (l, r): (&PointNode<T>, &PointNode<T>),
-        _scratch: &'a mut (),
-        out: &'a mut LineTerms<T>,
-    ) -> &'a T {
-        let rec = self.parameters.reconstruct(
+        out: &mut LineTerms<T>,
+    ) {
+        let rec = self.reconstruct(
             (&l.depth, &l.discharge, &l.bottom),
             (&r.depth, &r.discharge, &r.bottom),
             g,
         );
-        let flux = self.flux.flux(&rec.left, &rec.right, g);
+        let f = flux.flux(&rec.left, &rec.right, g);
         let a = &link.weight;
-        out.mass = a.clone() * &flux.mass;
-        out.momentum_left = a.clone() * (flux.momentum.clone() + &rec.source_left);
-        out.momentum_right = a.clone() * (flux.momentum + &rec.source_right);
-        out.speed = flux.max_speed;
-        &out.speed
-    }
-
-    #[inline(always)]
-    fn share<'a>(&self, terms: &'a LineTerms<T>, left: bool) -> Share<'a, T, Line, 1, 1> {
-        terms.share(left)
-    }
-
-    fn finish(
-        &self,
-        _g: &T,
-        _node: &PointNode<T>,
-        sums: &Self::Sums,
-        volume: Volume<'_, T>,
-        _scratch: &mut (),
-        _record: bool,
-        out: &mut ParticleRates<T, Line>,
-    ) {
-        finish_divided(sums, volume, out);
+        out.mass = a.clone() * &f.mass;
+        out.momentum_left = a.clone() * (f.momentum.clone() + &rec.source_left);
+        out.momentum_right = a.clone() * (f.momentum + &rec.source_right);
+        out.speed = f.max_speed;
     }
 }

@@ -2,13 +2,11 @@
 //! Bouchut, Bristeau, Klein & Perthame, SIAM J. Sci. Comput. 25, 2004, applied per pair):
 //! positivity preserving, well balanced with dry particles and shorelines, conservative.
 
-use super::line_terms::{finish_divided, LineTerms};
-use crate::lanes::{Lanes, Share};
-use crate::operator::check_nonnegative_weights;
-use crate::scheme::{NodeInput, PairScheme, ParticleRates, Volume};
+use super::sided::{LineTerms, SidedPairs, SidedScheme};
+use super::surface::GravityConstants;
+use crate::scheme::NodeInput;
 use crate::space::Line;
 use crate::sweep::Link;
-use crate::{Cloud, OperatorError, Pair};
 use wbsph_real::Real;
 use wbsph_riemann::{desingularized_velocity, thin_layer_depth, NumericalFlux, State};
 
@@ -131,36 +129,17 @@ pub(crate) fn weighted_terms<T: Real>(a: &T, terms: HydrostaticTerms<T>, out: &m
 /// Caveats: first order; a pair of wet particles whose kernel support spans a dry particle
 /// between them (ℓ > Δx) exchanges water across it as long as both are above the higher of
 /// their own two bottoms; at rest this is balanced all the same. No planar form yet.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct SphHr<F> {
-    flux: F,
-}
+pub type SphHr<F> = SidedScheme<F, Hydrostatic>;
 
-impl<F: NumericalFlux> SphHr<F> {
-    /// The scheme on the flux `flux` (dry states need a positivity preserving one).
-    pub fn new(flux: F) -> Self {
-        Self { flux }
-    }
-
-    /// The flux.
-    pub fn flux(&self) -> &F {
-        &self.flux
-    }
-}
-
-impl<F: NumericalFlux> From<F> for SphHr<F> {
-    fn from(flux: F) -> Self {
-        Self::new(flux)
-    }
-}
+/// The first-order pairwise hydrostatic reconstruction of [`SphHr`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Hydrostatic;
 
 /// g, g/2 and the thin-layer depth √ε at the run's precision.
 #[derive(Debug, Clone)]
 pub struct HydrostaticConstants<T> {
-    /// g.
-    pub g: T,
-    /// g/2.
-    pub half_g: T,
+    /// g and g/2.
+    pub gravity: GravityConstants<T>,
     /// h_ε = √ε.
     pub thin: T,
 }
@@ -168,11 +147,8 @@ pub struct HydrostaticConstants<T> {
 impl<T: Real> HydrostaticConstants<T> {
     /// The constants of gravity `g`.
     pub fn new(g: &T) -> Self {
-        let mut half_g = g.clone();
-        half_g.halve();
         Self {
-            g: g.clone(),
-            half_g,
+            gravity: GravityConstants::new(g),
             thin: thin_layer_depth(),
         }
     }
@@ -186,32 +162,14 @@ pub struct HydrostaticNode<T> {
     bottom: T,
 }
 
-impl<T: Real, F: NumericalFlux> PairScheme<T, Line> for SphHr<F> {
+impl<T: Real> SidedPairs<T> for Hydrostatic {
+    const NAME: &'static str = "sph-hr";
+    const DRY_CAPABLE: bool = true;
     type Node = HydrostaticNode<T>;
-    type Terms = LineTerms<T>;
-    type Sums = Lanes<T, Line, 1, 1>;
-    type Scratch = ();
     type Constants = HydrostaticConstants<T>;
-
-    fn name(&self) -> &'static str {
-        "sph-hr"
-    }
-
-    fn dry_states(&self) -> bool {
-        self.flux.positivity_preserving()
-    }
-
-    fn dry_capable(&self) -> bool {
-        true
-    }
 
     fn constants(&self, g: &T) -> HydrostaticConstants<T> {
         HydrostaticConstants::new(g)
-    }
-
-    /// Every weight must be ≥ 0 (positivity needs it).
-    fn check(&self, _cloud: &Cloud<T>, pairs: &[Pair<T>]) -> Result<(), OperatorError> {
-        check_nonnegative_weights(pairs)
     }
 
     fn node(&self) -> HydrostaticNode<T> {
@@ -222,59 +180,33 @@ impl<T: Real, F: NumericalFlux> PairScheme<T, Line> for SphHr<F> {
         }
     }
 
-    fn terms(&self) -> LineTerms<T> {
-        LineTerms::zero()
-    }
-
-    fn scratch(&self) {}
-
     #[inline]
     fn prepare(
         &self,
         c: &HydrostaticConstants<T>,
         node: &mut HydrostaticNode<T>,
         input: NodeInput<'_, T, Line>,
-        _: &mut (),
     ) {
         node.velocity = desingularized_velocity(input.depth, input.discharge[0], &c.thin);
         node.depth.clone_from(input.depth);
         node.bottom.clone_from(input.bottom);
     }
 
-    fn pair<'a>(
+    fn pair<F: NumericalFlux>(
         &self,
+        flux: &F,
         c: &HydrostaticConstants<T>,
         link: &Link<T>,
         (l, r): (&HydrostaticNode<T>, &HydrostaticNode<T>),
-        _scratch: &'a mut (),
-        out: &'a mut LineTerms<T>,
-    ) -> &'a T {
+        out: &mut LineTerms<T>,
+    ) {
         let terms = hydrostatic_pair(
-            &self.flux,
-            &c.g,
-            &c.half_g,
+            flux,
+            &c.gravity.g,
+            &c.gravity.half_g,
             (&l.depth, &l.velocity, &l.bottom),
             (&r.depth, &r.velocity, &r.bottom),
         );
         weighted_terms(&link.weight, terms, out);
-        &out.speed
-    }
-
-    #[inline(always)]
-    fn share<'a>(&self, terms: &'a LineTerms<T>, left: bool) -> Share<'a, T, Line, 1, 1> {
-        terms.share(left)
-    }
-
-    fn finish(
-        &self,
-        _c: &HydrostaticConstants<T>,
-        _node: &HydrostaticNode<T>,
-        sums: &Self::Sums,
-        volume: Volume<'_, T>,
-        _scratch: &mut (),
-        _record: bool,
-        out: &mut ParticleRates<T, Line>,
-    ) {
-        finish_divided(sums, volume, out);
     }
 }

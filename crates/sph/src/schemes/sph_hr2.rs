@@ -2,11 +2,9 @@
 //! with MUSCL face states per pair (Audusse, Bouchut, Bristeau, Klein & Perthame, SIAM J.
 //! Sci. Comput. 25, 2004, §3.2, carried over to particle pairs).
 
-use super::line_terms::{finish_divided, LineTerms};
-use super::sph_hr::{hydrostatic_pair, weighted_terms, HydrostaticConstants};
-use crate::lanes::{Lanes, Share};
-use crate::operator::check_nonnegative_weights;
-use crate::scheme::{NodeInput, PairScheme, ParticleRates, Volume};
+use super::sided::{LineTerms, SidedPairs, SidedScheme};
+use super::sph_hr::{hydrostatic_pair, weighted_terms, HydrostaticConstants, HydrostaticTerms};
+use crate::scheme::NodeInput;
 use crate::space::Line;
 use crate::sweep::Link;
 use crate::{Cloud, OperatorError, Pair};
@@ -81,28 +79,11 @@ use wbsph_riemann::{desingularized_velocity, NumericalFlux};
 /// be one of the cloud's two outermost (its slope needs a neighbour on each side; at a wall
 /// the ghosts' slopes must mirror the real ones', so the ghosts should reach one particle
 /// spacing past the pairs: `wbsph_swe::ModelSpec` lays them over 2κℓ). No planar form yet.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct SphHr2<F> {
-    flux: F,
-}
+pub type SphHr2<F> = SidedScheme<F, Hydrostatic2>;
 
-impl<F: NumericalFlux> SphHr2<F> {
-    /// The scheme on the flux `flux` (dry states need a positivity preserving one).
-    pub fn new(flux: F) -> Self {
-        Self { flux }
-    }
-
-    /// The flux.
-    pub fn flux(&self) -> &F {
-        &self.flux
-    }
-}
-
-impl<F: NumericalFlux> From<F> for SphHr2<F> {
-    fn from(flux: F) -> Self {
-        Self::new(flux)
-    }
-}
+/// The second-order pairwise hydrostatic reconstruction of [`SphHr2`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Hydrostatic2;
 
 /// minmod(a, b): the argument of smaller magnitude if both have the same sign, else 0 (the
 /// slope limiter of `sph-hr2` and of the finite-volume `hr2`).
@@ -137,35 +118,20 @@ pub struct SlopeNode<T> {
     slopes: [T; 3],
 }
 
-impl<T: Real, F: NumericalFlux> PairScheme<T, Line> for SphHr2<F> {
-    type Node = SlopeNode<T>;
-    type Terms = LineTerms<T>;
-    type Sums = Lanes<T, Line, 1, 1>;
-    type Scratch = ();
-    type Constants = HydrostaticConstants<T>;
-
+impl<T: Real> SidedPairs<T> for Hydrostatic2 {
+    const NAME: &'static str = "sph-hr2";
+    const DRY_CAPABLE: bool = true;
     /// The slopes read the nearest particle on each side.
     const HALO: usize = 1;
-
-    fn name(&self) -> &'static str {
-        "sph-hr2"
-    }
-
-    fn dry_states(&self) -> bool {
-        self.flux.positivity_preserving()
-    }
-
-    fn dry_capable(&self) -> bool {
-        true
-    }
+    type Node = SlopeNode<T>;
+    type Constants = HydrostaticConstants<T>;
 
     fn constants(&self, g: &T) -> HydrostaticConstants<T> {
         HydrostaticConstants::new(g)
     }
 
-    /// Weights ≥ 0, and no pair names one of the cloud's two outermost particles.
+    /// No pair names one of the cloud's two outermost particles.
     fn check(&self, cloud: &Cloud<T>, pairs: &[Pair<T>]) -> Result<(), OperatorError> {
-        check_nonnegative_weights(pairs)?;
         let n = cloud.len();
         match (pairs.iter().enumerate()).find(|(_, p)| p.left == 0 || p.right + 1 == n) {
             Some((pair, p)) => Err(OperatorError::GhostsTooShallow {
@@ -178,7 +144,7 @@ impl<T: Real, F: NumericalFlux> PairScheme<T, Line> for SphHr2<F> {
         }
     }
 
-    /// δ₂ (see the type's documentation).
+    /// δ₂ (see [`SphHr2`]).
     fn cfl_length(&self, cloud: &Cloud<T>, pairs: &[Pair<T>]) -> Option<T> {
         Some(positivity_length(cloud, pairs))
     }
@@ -193,20 +159,8 @@ impl<T: Real, F: NumericalFlux> PairScheme<T, Line> for SphHr2<F> {
         }
     }
 
-    fn terms(&self) -> LineTerms<T> {
-        LineTerms::zero()
-    }
-
-    fn scratch(&self) {}
-
     #[inline]
-    fn prepare(
-        &self,
-        c: &HydrostaticConstants<T>,
-        node: &mut SlopeNode<T>,
-        input: NodeInput<'_, T, Line>,
-        _: &mut (),
-    ) {
+    fn prepare(&self, c: &HydrostaticConstants<T>, node: &mut SlopeNode<T>, input: NodeInput<'_, T, Line>) {
         let [h, surface, u] = &mut node.values;
         *u = desingularized_velocity(input.depth, input.discharge[0], &c.thin);
         *surface = input.depth.clone() + input.bottom;
@@ -217,7 +171,7 @@ impl<T: Real, F: NumericalFlux> PairScheme<T, Line> for SphHr2<F> {
 
     /// The minmod slopes of every node from its two neighbours; 0 at the run's ends (the
     /// cloud's outermost particles, or nodes read only as neighbours).
-    fn complete(&self, nodes: &mut [SlopeNode<T>], _at_ends: (bool, bool)) {
+    fn complete(&self, nodes: &mut [SlopeNode<T>]) {
         let n = nodes.len();
         for k in 0..n {
             let slopes = if k == 0 || k + 1 == n {
@@ -237,14 +191,15 @@ impl<T: Real, F: NumericalFlux> PairScheme<T, Line> for SphHr2<F> {
         }
     }
 
-    fn pair<'a>(
+    fn pair<F: NumericalFlux>(
         &self,
+        flux: &F,
         c: &HydrostaticConstants<T>,
         link: &Link<T>,
         (l, r): (&SlopeNode<T>, &SlopeNode<T>),
-        _scratch: &'a mut (),
-        out: &'a mut LineTerms<T>,
-    ) -> &'a T {
+        out: &mut LineTerms<T>,
+    ) {
+        let (g, half_g) = (&c.gravity.g, &c.gravity.half_g);
         let mut half = r.position.clone() - &l.position;
         half.halve();
         // Face states: [h, H, u] of each side at the pair's middle.
@@ -259,46 +214,18 @@ impl<T: Real, F: NumericalFlux> PairScheme<T, Line> for SphHr2<F> {
         let [(hl, hr), (surface_l, surface_r), (ul, ur)] = faces;
         let zl = surface_l - &hl;
         let zr = surface_r - &hr;
-        let terms = hydrostatic_pair(
-            &self.flux,
-            &c.g,
-            &c.half_g,
-            (&hl, &ul, &zl),
-            (&hr, &ur, &zr),
-        );
+        let terms = hydrostatic_pair(flux, g, half_g, (&hl, &ul, &zl), (&hr, &ur, &zr));
         // The centred source between each particle and its face.
-        let source_l = c.half_g.clone() * (hl + &l.values[0]) * (zl - &l.bottom);
-        let source_r = c.half_g.clone() * (hr + &r.values[0]) * (zr - &r.bottom);
+        let source_l = half_g.clone() * (hl + &l.values[0]) * (zl - &l.bottom);
+        let source_r = half_g.clone() * (hr + &r.values[0]) * (zr - &r.bottom);
         let momentum_left = terms.momentum_left.clone() + source_l;
         let momentum_right = terms.momentum_right.clone() + source_r;
-        weighted_terms(
-            &link.weight,
-            super::sph_hr::HydrostaticTerms {
-                momentum_left,
-                momentum_right,
-                ..terms
-            },
-            out,
-        );
-        &out.speed
-    }
-
-    #[inline(always)]
-    fn share<'a>(&self, terms: &'a LineTerms<T>, left: bool) -> Share<'a, T, Line, 1, 1> {
-        terms.share(left)
-    }
-
-    fn finish(
-        &self,
-        _c: &HydrostaticConstants<T>,
-        _node: &SlopeNode<T>,
-        sums: &Self::Sums,
-        volume: Volume<'_, T>,
-        _scratch: &mut (),
-        _record: bool,
-        out: &mut ParticleRates<T, Line>,
-    ) {
-        finish_divided(sums, volume, out);
+        let terms = HydrostaticTerms {
+            momentum_left,
+            momentum_right,
+            ..terms
+        };
+        weighted_terms(&link.weight, terms, out);
     }
 }
 

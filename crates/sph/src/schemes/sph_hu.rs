@@ -1,13 +1,12 @@
 //! `sph-hu`: the hybrid SPH flux with a division-free pairwise source (BEYOND.md §A), on
-//! the line and in the plane.
+//! the line and in the plane: the free-surface flux of [`SurfaceScheme`] with the source
+//! g Σ_j c_ij (Z_i h_ij − Z_ij h_i) n_ij.
 
-use super::sph::GravityConstants;
-use super::surface::SurfaceNode;
+use super::surface::{FluxTerms, GravityConstants, SurfaceNode, SurfaceScheme, SurfaceSource, UpwindPair};
 use crate::lanes::{Lanes, Share};
-use crate::scheme::{signed, NodeInput, PairScheme, ParticleRates, Volume};
+use crate::scheme::{signed, Particle, ParticleRates};
 use crate::space::{Components, Geometry};
 use wbsph_real::Real;
-use wbsph_riemann::NumericalFlux;
 
 /// The hybrid SPH scheme with a division-free pairwise source, "hydrostatic upwind" on
 /// particles, for any [`Geometry`]. With the pair weight 2 c_ij n_ij (a_ij on the line:
@@ -35,176 +34,87 @@ use wbsph_riemann::NumericalFlux;
 ///
 /// Caveat: with the paper's weights on disordered particles S_i ≠ 0 and the lake at rest is
 /// not kept (but nothing divides by a vanishing denominator either).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct SphHu<F> {
-    flux: F,
-}
+pub type SphHu<F> = SurfaceScheme<F, PairwiseSource>;
 
-impl<F: NumericalFlux> SphHu<F> {
-    /// The scheme on the flux `flux`.
-    pub fn new(flux: F) -> Self {
-        Self { flux }
-    }
+/// The division-free pairwise source of [`SphHu`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PairwiseSource;
 
-    /// The flux.
-    pub fn flux(&self) -> &F {
-        &self.flux
-    }
-}
-
-impl<F: NumericalFlux> From<F> for SphHu<F> {
-    fn from(flux: F) -> Self {
-        Self::new(flux)
-    }
-}
-
-/// One pair's terms.
+/// One pair's source terms: 2c (Z_L h_up − Z_up h_L) n and 2c (Z_R h_up − Z_up h_R) n (R
+/// subtracts its own).
 #[derive(Debug, Clone)]
-pub struct SphHuTerms<T: Real, G: Geometry> {
-    /// 2c X_up F_H.
-    mass: T,
-    /// 2c X_up F_Q.
-    momentum: G::Vector<T>,
-    /// 2c (Z_L h_up − Z_up h_L) n and 2c (Z_R h_up − Z_up h_R) n (R subtracts its own).
-    source_left: G::Vector<T>,
-    source_right: G::Vector<T>,
+pub struct PairwiseTerms<T: Real, G: Geometry> {
+    left: G::Vector<T>,
+    right: G::Vector<T>,
 }
 
-/// The pair loop's temporaries.
-#[derive(Debug, Clone)]
-pub struct SphHuScratch<T: Real, G: Geometry> {
-    flux: G::Flux<T>,
-    flux_scratch: G::FluxScratch<T>,
-    double: T,
-    weighted: T,
-    product: T,
-    tmp: T,
-}
-
-impl<T: Real, G: Geometry, F: NumericalFlux> PairScheme<T, G> for SphHu<F> {
-    type Node = SurfaceNode<T, G>;
-    type Terms = SphHuTerms<T, G>;
+impl<T: Real, G: Geometry> SurfaceSource<T, G> for PairwiseSource {
+    const NAME: &'static str = "sph-hu";
+    type Terms = PairwiseTerms<T, G>;
     /// Σ 2c X F_H; Σ 2c X F_Q and Σ 2c (Z_i h_ij − Z_ij h_i) n.
     type Sums = Lanes<T, G, 1, 2>;
-    type Scratch = SphHuScratch<T, G>;
-    type Constants = GravityConstants<T>;
+    /// A product, and the finish's source.
+    type Scratch = [T; 2];
 
-    fn name(&self) -> &'static str {
-        "sph-hu"
-    }
-
-    fn constants(&self, g: &T) -> GravityConstants<T> {
-        GravityConstants::new(g)
-    }
-
-    fn node(&self) -> Self::Node {
-        SurfaceNode::zero()
-    }
-
-    fn terms(&self) -> Self::Terms {
+    fn terms() -> Self::Terms {
         let vector = || G::Vector::from_fn(|_| T::zero());
-        SphHuTerms {
-            mass: T::zero(),
-            momentum: vector(),
-            source_left: vector(),
-            source_right: vector(),
+        PairwiseTerms {
+            left: vector(),
+            right: vector(),
         }
     }
 
-    fn scratch(&self) -> Self::Scratch {
-        SphHuScratch {
-            flux: G::zero_flux(),
-            flux_scratch: G::flux_scratch(),
-            double: T::zero(),
-            weighted: T::zero(),
-            product: T::zero(),
-            tmp: T::zero(),
-        }
+    fn scratch() -> [T; 2] {
+        [T::zero(), T::zero()]
     }
 
     #[inline(always)]
-    fn prepare(
-        &self,
-        c: &GravityConstants<T>,
-        node: &mut Self::Node,
-        input: NodeInput<'_, T, G>,
-        scratch: &mut Self::Scratch,
-    ) {
-        node.prepare(input, (&c.g, &c.zero), &mut scratch.tmp);
-    }
-
-    #[inline(always)]
-    fn pair<'a>(
-        &self,
-        c: &GravityConstants<T>,
-        link: &G::Link<T>,
-        (l, r): (&Self::Node, &Self::Node),
-        scratch: &'a mut Self::Scratch,
-        out: &'a mut Self::Terms,
-    ) -> &'a T {
-        let SphHuScratch {
-            flux,
-            flux_scratch,
-            double,
-            weighted,
-            product,
-            ..
-        } = scratch;
-        G::flux_into(&self.flux, (&l.surface, &r.surface), link, &c.g, flux_scratch, flux);
-        let up = if G::flux_mass(flux).ge_zero() { l } else { r };
-        let a = G::doubled_weight(link, double);
-        weighted.assign_mul(a, &up.fraction);
-        out.mass.assign_mul(weighted, G::flux_mass(flux));
-        for (axis, m) in out.momentum.as_mut_slice().iter_mut().enumerate() {
-            m.assign_mul(weighted, G::flux_momentum(flux, axis));
-        }
+    fn pair(pair: UpwindPair<'_, T, G>, [product, _]: &mut [T; 2], out: &mut Self::Terms) {
+        let (up, (l, r)) = (pair.up(), pair.nodes);
         // 2c (Z_i h_up − Z_up h_i) n for both sides (a ghost's is never read).
-        for (node, target) in [(l, &mut out.source_left), (r, &mut out.source_right)] {
+        for (node, target) in [(l, &mut out.left), (r, &mut out.right)] {
             let s = &mut target.as_mut_slice()[0];
             s.assign_mul(&node.bottom, &up.depth);
             product.assign_mul(&up.bottom, &node.depth);
             *s -= &*product;
-            *s *= a;
-            G::orient(target, link);
+            *s *= pair.weight;
+            G::orient(target, pair.link);
         }
-        G::flux_speed(flux)
     }
 
     #[inline(always)]
-    fn share<'a>(&self, t: &'a Self::Terms, left: bool) -> Share<'a, T, G, 1, 2> {
-        let signed_vector = |v: &'a G::Vector<T>| {
-            let v = v.as_slice();
-            G::Vector::from_fn(|a| signed(&v[a], left))
-        };
-        let source = if left { &t.source_left } else { &t.source_right };
+    fn share<'a>(
+        flux: &'a FluxTerms<T, G>,
+        t: &'a Self::Terms,
+        left: bool,
+    ) -> Share<'a, T, G, 1, 2> {
+        let source = if left { &t.left } else { &t.right };
+        let source = source.as_slice();
+        let (mass, momentum) = flux.signed(left);
         Lanes {
-            scalars: [signed(&t.mass, left)],
-            vectors: [signed_vector(&t.momentum), signed_vector(source)],
+            scalars: [mass],
+            vectors: [momentum, G::Vector::from_fn(|a| signed(&source[a], left))],
         }
     }
 
     #[inline(always)]
     fn finish(
-        &self,
         c: &GravityConstants<T>,
-        _node: &Self::Node,
-        sums: &Self::Sums,
-        volume: Volume<'_, T>,
-        scratch: &mut Self::Scratch,
-        _record: bool,
+        particle: Particle<'_, T, SurfaceNode<T, G>, Self::Sums>,
+        [_, s]: &mut [T; 2],
         out: &mut ParticleRates<T, G>,
     ) {
+        let (sums, volume) = (particle.sums, particle.volume.volume);
         let [mass] = &sums.scalars;
         let [momentum, source] = &sums.vectors;
-        out.dh.assign_div(mass, volume.volume);
+        out.dh.assign_div(mass, volume);
         out.dh.negate();
         let axes = momentum.as_slice().iter().zip(source.as_slice());
         for ((momentum, source), dq) in axes.zip(out.dq.as_mut_slice()) {
             // (g/2) Σ 2c (...) n: the value of g Σ c (...) n (doubling is exact).
-            let s = &mut scratch.tmp;
             s.assign_mul(&c.half_g, source);
             *s -= momentum;
-            dq.assign_div(s, volume.volume);
+            dq.assign_div(s, volume);
         }
     }
 }

@@ -3,10 +3,10 @@
 //! the same (up to a commutation) for a cloud turned by a quarter turn, so that the rotated
 //! run gives the rotated result bit for bit.
 
-use super::{Inputs, Sweep};
+use super::{Evaluation, Inputs, Sweep};
 use crate::plane::{Plane, PlanarCloud, PlanarPair};
-use crate::scheme::{Accumulators, NodeInput, ParticleRates, Volume};
-use crate::{PairOperator, PairScheme, Rates};
+use crate::scheme::{Accumulators, NodeInput, Particle, ParticleRates, Volume};
+use crate::{PairOperator, PairScheme};
 use nalgebra::Vector2;
 use rayon::prelude::*;
 use wbsph_real::Real;
@@ -152,27 +152,22 @@ struct GatherWork<T: Real, S: PairScheme<T, Plane>> {
     zero: T,
 }
 
-/// Storage and results of [`PairOperator::evaluate`] in the plane.
+/// The plane sweep's storage: every node and every pair's terms and speed, and the serial
+/// loops' temporaries (a parallel evaluation makes one per task).
 #[derive(Debug, Clone)]
-pub struct GroupedEvaluation<T: Real, S: PairScheme<T, Plane>> {
+pub struct GroupedWork<T: Real, S: PairScheme<T, Plane>> {
     nodes: Vec<S::Node>,
     terms: Vec<S::Terms>,
     speeds: Vec<T>,
-    dh: Vec<T>,
-    dq: [Vec<T>; 2],
-    record: Option<Vec<T>>,
-    max_speed: T,
-    /// The serial loops' temporaries (a parallel evaluation makes one per task).
     scratch: S::Scratch,
-    work: GatherWork<T, S>,
+    gather: GatherWork<T, S>,
     zero: T,
 }
 
-impl<T: Real, S: PairScheme<T, Plane>> GroupedEvaluation<T, S> {
-    /// dh_i/dt for every cloud index (0 at ghosts).
-    pub fn dh(&self) -> &[T] {
-        &self.dh
-    }
+/// Storage and results of [`PairOperator::evaluate`] in the plane.
+pub type GroupedEvaluation<T, S> = Evaluation<T, 2, GroupedWork<T, S>>;
+
+impl<T: Real, W> Evaluation<T, 2, W> {
     /// d(q_x)_i/dt.
     pub fn dqx(&self) -> &[T] {
         &self.dq[0]
@@ -180,23 +175,6 @@ impl<T: Real, S: PairScheme<T, Plane>> GroupedEvaluation<T, S> {
     /// d(q_y)_i/dt.
     pub fn dqy(&self) -> &[T] {
         &self.dq[1]
-    }
-    /// The scheme's recorded value at every cloud index (X̄_i^x of (9) for `sph`; 0 at
-    /// ghosts), if this workspace records it.
-    pub fn recorded(&self) -> Option<&[T]> {
-        self.record.as_deref()
-    }
-}
-
-impl<T: Real, S: PairScheme<T, Plane>> Rates<T> for GroupedEvaluation<T, S> {
-    fn dh(&self) -> &[T] {
-        &self.dh
-    }
-    fn dq(&self, axis: usize) -> &[T] {
-        &self.dq[axis]
-    }
-    fn max_speed(&self) -> &T {
-        &self.max_speed
     }
 }
 
@@ -224,19 +202,15 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
         record: bool,
     ) -> GroupedEvaluation<T, S> {
         let n = op.cloud.len();
-        let z = || T::zero();
-        GroupedEvaluation {
+        let work = GroupedWork {
             nodes: vec![op.scheme.node(); n],
             terms: vec![op.scheme.terms(); op.links.len()],
-            speeds: vec![z(); op.links.len()],
-            dh: vec![z(); n],
-            dq: [vec![z(); n], vec![z(); n]],
-            record: record.then(|| vec![z(); n]),
-            max_speed: z(),
+            speeds: vec![T::zero(); op.links.len()],
             scratch: op.scheme.scratch(),
-            work: gather_work(&op.scheme),
-            zero: z(),
-        }
+            gather: gather_work(&op.scheme),
+            zero: T::zero(),
+        };
+        Evaluation::new(n, record, work)
     }
 
     fn evaluate<S: PairScheme<T, Plane>>(
@@ -250,7 +224,7 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
             "state length != cloud length"
         );
         assert!(
-            eval.terms.len() == op.links.len() && eval.nodes.len() == n,
+            eval.work.terms.len() == op.links.len() && eval.work.nodes.len() == n,
             "evaluation made for another operator"
         );
         let parallel = op.parallel_from.is_some_and(|min| op.links.len() >= min)
@@ -263,17 +237,20 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
             bottom: &z[i],
             position: &positions[i],
         };
-        let GroupedEvaluation {
-            nodes,
-            terms,
-            speeds,
+        let Evaluation {
             dh,
             dq: [dqx, dqy],
             record,
             max_speed,
-            scratch,
-            work,
-            zero,
+            work:
+                GroupedWork {
+                    nodes,
+                    terms,
+                    speeds,
+                    scratch,
+                    gather: work,
+                    zero,
+                },
         } = eval;
         let real = op.cloud.real_len();
         let keep = record.is_some();
@@ -426,6 +403,12 @@ fn gather_particle<T: Real, S: PairScheme<T, Plane>>(
         volume: &op.cloud.volumes()[i],
         inverse: &op.inverse_volumes[i],
     };
-    scheme.finish(&op.constants, &nodes[i], sums, volume, scratch, record, rates);
+    let particle = Particle {
+        node: &nodes[i],
+        sums,
+        volume,
+        record,
+    };
+    scheme.finish(&op.constants, particle, scratch, rates);
 }
 

@@ -2,10 +2,10 @@
 //! its particles as the pairs are met (every particle adds its pairs in increasing pair
 //! order), in tasks of blocks on rayon's pool with the same bits for any number of threads.
 
-use super::{Inputs, Sweep};
-use crate::scheme::{Accumulators, NodeInput, ParticleRates, Volume};
+use super::{Evaluation, Inputs, Sweep};
+use crate::scheme::{Accumulators, NodeInput, Particle, ParticleRates, Volume};
 use crate::space::Line;
-use crate::{Cloud, Pair, PairOperator, PairScheme, Rates};
+use crate::{Cloud, Pair, PairOperator, PairScheme};
 use core::ops::Range;
 use wbsph_real::Real;
 
@@ -131,57 +131,17 @@ struct Local<T: Real, S: PairScheme<T, Line>> {
     max_speed: T,
 }
 
-/// Reusable storage for [`PairOperator::evaluate`] on the line and its results, sized for
-/// one cloud. All of it is made with the workspace, on the calling thread (so with its
-/// precision, for `MpDyn`): an evaluation, serial or parallel, creates no value.
+/// The line sweep's storage: one [`BlockStore`] per task (a task uses one for all its
+/// blocks): one for a serial operator, two per thread of the pool the workspace was made in
+/// for a parallel one; and a zero made on the calling thread.
 #[derive(Debug, Clone)]
-pub struct LineEvaluation<T: Real, S: PairScheme<T, Line>> {
-    /// One per task (a task uses one for all its blocks): one for a serial operator, two
-    /// per thread of the pool the workspace was made in for a parallel one.
+pub struct LineWork<T: Real, S: PairScheme<T, Line>> {
     stores: Vec<BlockStore<T, S>>,
-    dh: Vec<T>,
-    dq: [Vec<T>; 1],
-    /// Recorded only when asked for: writing it cost 2–7 % of a run at 20 000 particles.
-    record: Option<Vec<T>>,
-    max_speed: T,
     zero: T,
 }
 
-impl<T: Real, S: PairScheme<T, Line>> LineEvaluation<T, S> {
-    /// dh_i/dt for every cloud index (0 at ghosts).
-    pub fn dh(&self) -> &[T] {
-        &self.dh
-    }
-
-    /// dq_i/dt for every cloud index (0 at ghosts).
-    pub fn dq(&self) -> &[T] {
-        &self.dq[0]
-    }
-
-    /// The scheme's recorded value at every cloud index (X̄_i of (9) as used, for `sph`;
-    /// 0 at ghosts), if this workspace records it
-    /// ([`PairOperator::evaluation_recording`]).
-    pub fn recorded(&self) -> Option<&[T]> {
-        self.record.as_deref()
-    }
-
-    /// The largest wave speed any pair's flux reported: the CFL speed.
-    pub fn max_speed(&self) -> &T {
-        &self.max_speed
-    }
-}
-
-impl<T: Real, S: PairScheme<T, Line>> Rates<T> for LineEvaluation<T, S> {
-    fn dh(&self) -> &[T] {
-        &self.dh
-    }
-    fn dq(&self, axis: usize) -> &[T] {
-        &self.dq[axis]
-    }
-    fn max_speed(&self) -> &T {
-        &self.max_speed
-    }
-}
+/// Storage and results of [`PairOperator::evaluate`] on the line.
+pub type LineEvaluation<T, S> = Evaluation<T, 1, LineWork<T, S>>;
 
 /// dh/dt, dq/dt and the record (if kept) of consecutive real particles.
 type Outputs<'a, T> = (&'a mut [T], &'a mut [T], Option<&'a mut [T]>);
@@ -235,14 +195,11 @@ impl<T: Real> Sweep<T, Line> for LineSweep {
             }),
             max_speed: zero.clone(),
         };
-        LineEvaluation {
+        let work = LineWork {
             stores: (0..stores.max(1)).map(|_| store()).collect(),
-            dh: vec![zero.clone(); len],
-            dq: [vec![zero.clone(); len]],
-            record: record.then(|| vec![zero.clone(); len]),
-            max_speed: zero.clone(),
             zero,
-        }
+        };
+        Evaluation::new(len, record, work)
     }
 
     fn evaluate<S: PairScheme<T, Line>>(
@@ -260,23 +217,22 @@ impl<T: Real> Sweep<T, Line> for LineSweep {
             && rayon::current_num_threads() > 1;
         // Tasks of consecutive blocks, each evaluated in one store.
         let tasks = if parallel {
-            sweep.tasks_wanted().min(eval.stores.len())
+            sweep.tasks_wanted().min(eval.work.stores.len())
         } else {
             1
         };
         let largest_span = sweep.largest_span();
-        let fits = eval.stores.iter().all(|s| s.nodes.len() >= largest_span);
+        let fits = eval.work.stores.iter().all(|s| s.nodes.len() >= largest_span);
         assert!(
             eval.dh.len() == n && fits,
             "evaluation made for another cloud or block size"
         );
-        let LineEvaluation {
-            stores,
+        let Evaluation {
             dh,
             dq: [dq],
             record,
             max_speed,
-            zero,
+            work: LineWork { stores, zero },
         } = eval;
         // Ghost entries of the outputs stay 0 from the workspace's creation: blocks cover
         // the real particles, in order.
@@ -422,7 +378,13 @@ impl<T: Real, S: PairScheme<T, Line>> Task<'_, T, S> {
         let outputs = dh.iter_mut().zip(dq.iter_mut());
         for (((node, sums), (volume, inverse)), (dh, dq)) in particles.zip(outputs) {
             let volume = Volume { volume, inverse };
-            scheme.finish(constants, node, sums, volume, scratch, keep, rates);
+            let particle = Particle {
+                node,
+                sums,
+                volume,
+                record: keep,
+            };
+            scheme.finish(constants, particle, scratch, rates);
             // Swapped, not copied: for MPFR types a move of the value's header.
             core::mem::swap(dh, &mut rates.dh);
             core::mem::swap(dq, &mut rates.dq[0]);

@@ -11,8 +11,8 @@ mod grouped;
 mod line;
 
 pub(crate) use grouped::gather_sum;
-pub use grouped::{GroupedEvaluation, GroupedSweep};
-pub use line::{LineEvaluation, LineSweep, Link};
+pub use grouped::{GroupedEvaluation, GroupedSweep, GroupedWork};
+pub use line::{LineEvaluation, LineSweep, LineWork, Link};
 
 use crate::space::Geometry;
 use crate::{PairOperator, PairScheme, Rates};
@@ -43,4 +43,67 @@ pub trait Sweep<T: Real, G: Geometry>: Clone + Debug + Send + Sync + Sized {
         inputs: Inputs<'_, T, G>,
         workspace: &mut Self::Workspace<S>,
     );
+}
+
+/// The results of one evaluation in a geometry of `D` axes (dh/dt and dq/dt at every cloud
+/// index, 0 at ghosts; the CFL speed; the scheme's per-particle value if recorded), with the
+/// sweep's own storage `W`. Made on the calling thread, with everything an evaluation needs:
+/// an evaluation creates no value.
+#[derive(Debug, Clone)]
+pub struct Evaluation<T, const D: usize, W> {
+    pub(crate) dh: Vec<T>,
+    pub(crate) dq: [Vec<T>; D],
+    /// Recorded only when asked for: writing it cost 2–7 % of a line run at 20 000 particles.
+    pub(crate) record: Option<Vec<T>>,
+    pub(crate) max_speed: T,
+    pub(crate) work: W,
+}
+
+impl<T: Real, const D: usize, W> Evaluation<T, D, W> {
+    /// Zero results for `len` cloud indices, recording if `record`, with the sweep's `work`.
+    pub(crate) fn new(len: usize, record: bool, work: W) -> Self {
+        Self {
+            dh: vec![T::zero(); len],
+            dq: core::array::from_fn(|_| vec![T::zero(); len]),
+            record: record.then(|| vec![T::zero(); len]),
+            max_speed: T::zero(),
+            work,
+        }
+    }
+
+    /// dh_i/dt for every cloud index (0 at ghosts).
+    pub fn dh(&self) -> &[T] {
+        &self.dh
+    }
+
+    /// The scheme's recorded value at every cloud index (X̄_i of (9) as used for `sph`, its
+    /// x component in the plane; 0 at ghosts), if this workspace records it
+    /// ([`PairOperator::evaluation_recording`]).
+    pub fn recorded(&self) -> Option<&[T]> {
+        self.record.as_deref()
+    }
+
+    /// The largest wave speed any pair's flux reported: the CFL speed.
+    pub fn max_speed(&self) -> &T {
+        &self.max_speed
+    }
+}
+
+impl<T: Real, W> Evaluation<T, 1, W> {
+    /// dq_i/dt for every cloud index (0 at ghosts).
+    pub fn dq(&self) -> &[T] {
+        &self.dq[0]
+    }
+}
+
+impl<T: Real, const D: usize, W: Clone + Debug + Send> Rates<T> for Evaluation<T, D, W> {
+    fn dh(&self) -> &[T] {
+        &self.dh
+    }
+    fn dq(&self, axis: usize) -> &[T] {
+        &self.dq[axis]
+    }
+    fn max_speed(&self) -> &T {
+        &self.max_speed
+    }
 }
