@@ -1,27 +1,39 @@
-//! The time loop of a run with its side outputs: snapshots, the diagnostics time series,
-//! checkpoints (every digit of the run's precision, so a resumed run continues bit for bit),
-//! a progress bar, and a clean stop on Ctrl-C.
+//! The time loop of a run, line or plane, with its side outputs: snapshots, the diagnostics
+//! time series, checkpoints (every digit of the run's precision, so a resumed run continues
+//! bit for bit), a progress bar, a steady-state stop, and a clean stop on Ctrl-C. It sees
+//! the simulation as a [`Stepper`]: compiled once per float type, whatever the scheme.
 
+use crate::columns::{solution_rows, vtu_bytes, PLANAR_SOLUTION_HEADER, SOLUTION_HEADER};
 use crate::error::CliError;
 use crate::output::{csv_bytes, write_atomically};
+use crate::stepper::{Points, Stepper};
 use serde::{Deserialize, Serialize};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 use wbsph::real::Real;
-use wbsph::sph::{Line, SpatialOperator};
-use wbsph::swe::Simulation;
 
 /// Set by the Ctrl-C handler; the loop then writes a checkpoint and stops.
 pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
-/// The header of `series.csv`.
+/// The header of `series.csv` on the line.
 pub const SERIES_HEADER: [&str; 6] = [
     "t",
     "dt",
     "mass",
     "momentum",
+    "max_abs_u",
+    "steady_residual",
+];
+
+/// The header of `series.csv` in the plane (momentum per axis).
+pub const PLANAR_SERIES_HEADER: [&str; 7] = [
+    "t",
+    "dt",
+    "mass",
+    "momentum_x",
+    "momentum_y",
     "max_abs_u",
     "steady_residual",
 ];
@@ -45,8 +57,21 @@ pub struct OutputPlan {
     pub interrupt_after_steps: Option<u64>,
 }
 
-/// The state of a run at a checkpoint, as decimal text at the run's precision.
+/// A snapshot written: its index in the series, its time (text) and its file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    /// 0, 1, ... in the order written.
+    pub index: u64,
+    /// The time, at the run's precision (the plane's list keeps it in f64).
+    pub time: String,
+    /// The file name, relative to the run's directory.
+    pub file: String,
+}
+
+/// The state of a run at a checkpoint, as decimal text at the run's precision. Stored as
+/// the line's or the plane's form ([`LineSaved`], [`PlanarSaved`]) by its number of axes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(from = "SavedForm", into = "SavedForm")]
 pub struct SavedState {
     /// Time reached.
     pub time: String,
@@ -54,69 +79,195 @@ pub struct SavedState {
     pub steps: u64,
     /// Depths at the real particles.
     pub h: Vec<String>,
-    /// Discharges at the real particles.
-    pub q: Vec<String>,
+    /// Discharges at the real particles, one vector per axis.
+    pub q: Vec<Vec<String>>,
     /// H_i(0), for the free-surface deviation.
     pub initial_free_surface: Vec<String>,
     /// Σ ω h at t = 0.
     pub mass_initial: String,
-    /// Σ ω q at t = 0.
-    pub momentum_initial: String,
+    /// Σ ω q at t = 0, per axis.
+    pub momentum_initial: Vec<String>,
     /// Rows of the time series so far.
     pub series: Vec<Vec<String>>,
     /// Snapshots written so far.
-    pub snapshots: Vec<(u64, String)>,
+    pub snapshots: Vec<Snapshot>,
+}
+
+/// A line run's checkpoint state, as stored.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LineSaved {
+    time: String,
+    steps: u64,
+    h: Vec<String>,
+    q: Vec<String>,
+    initial_free_surface: Vec<String>,
+    mass_initial: String,
+    momentum_initial: String,
+    series: Vec<Vec<String>>,
+    /// (index, time).
+    snapshots: Vec<(u64, String)>,
+}
+
+/// A planar run's checkpoint state, as stored.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanarSaved {
+    time: String,
+    steps: u64,
+    h: Vec<String>,
+    qx: Vec<String>,
+    qy: Vec<String>,
+    initial_free_surface: Vec<String>,
+    mass_initial: String,
+    momentum_initial: [String; 2],
+    /// (t, file).
+    snapshots: Vec<(f64, String)>,
+    /// The time series (checkpoints from before the planar series have none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    series: Vec<Vec<String>>,
+}
+
+/// The stored forms of [`SavedState`]: the plane's has `qx`, `qy`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(untagged)]
+enum SavedForm {
+    Plane(PlanarSaved),
+    Line(LineSaved),
+}
+
+impl From<SavedForm> for SavedState {
+    fn from(form: SavedForm) -> Self {
+        match form {
+            SavedForm::Line(s) => SavedState {
+                time: s.time,
+                steps: s.steps,
+                h: s.h,
+                q: vec![s.q],
+                initial_free_surface: s.initial_free_surface,
+                mass_initial: s.mass_initial,
+                momentum_initial: vec![s.momentum_initial],
+                series: s.series,
+                snapshots: (s.snapshots.into_iter())
+                    .map(|(index, time)| Snapshot {
+                        index,
+                        file: line_snapshot_file(index),
+                        time,
+                    })
+                    .collect(),
+            },
+            SavedForm::Plane(s) => SavedState {
+                time: s.time,
+                steps: s.steps,
+                h: s.h,
+                q: vec![s.qx, s.qy],
+                initial_free_surface: s.initial_free_surface,
+                mass_initial: s.mass_initial,
+                momentum_initial: s.momentum_initial.to_vec(),
+                series: s.series,
+                snapshots: (s.snapshots.into_iter().enumerate())
+                    .map(|(k, (time, file))| Snapshot {
+                        index: k as u64,
+                        time: time.to_string(),
+                        file,
+                    })
+                    .collect(),
+            },
+        }
+    }
+}
+
+impl From<SavedState> for SavedForm {
+    fn from(s: SavedState) -> Self {
+        let mut q = s.q.into_iter();
+        let first = q.next().unwrap_or_default();
+        match q.next() {
+            None => SavedForm::Line(LineSaved {
+                time: s.time,
+                steps: s.steps,
+                h: s.h,
+                q: first,
+                initial_free_surface: s.initial_free_surface,
+                mass_initial: s.mass_initial,
+                momentum_initial: s.momentum_initial.into_iter().next().unwrap_or_default(),
+                series: s.series,
+                snapshots: s.snapshots.into_iter().map(|s| (s.index, s.time)).collect(),
+            }),
+            Some(second) => {
+                let mut m = s.momentum_initial.into_iter();
+                SavedForm::Plane(PlanarSaved {
+                    time: s.time,
+                    steps: s.steps,
+                    h: s.h,
+                    qx: first,
+                    qy: second,
+                    initial_free_surface: s.initial_free_surface,
+                    mass_initial: s.mass_initial,
+                    momentum_initial: [m.next().unwrap_or_default(), m.next().unwrap_or_default()],
+                    snapshots: (s.snapshots.into_iter())
+                        .map(|s| (s.time.parse().unwrap_or(f64::NAN), s.file))
+                        .collect(),
+                    series: s.series,
+                })
+            }
+        }
+    }
+}
+
+/// A line snapshot's file, under `snapshots/`.
+fn line_snapshot_file(index: u64) -> String {
+    format!("snapshots/snapshot_{index:04}.csv")
 }
 
 /// What the loop did.
 #[derive(Debug, Clone, Default)]
 pub struct DriveReport {
-    /// Snapshots written (index, time).
-    pub snapshots: Vec<(u64, String)>,
+    /// Snapshots written.
+    pub snapshots: Vec<Snapshot>,
     /// Rows of the series.
     pub series: Vec<Vec<String>>,
     /// Seconds spent in the time steps alone (no side outputs, progress bar or checks).
     pub step_seconds: f64,
+    /// In the plane: (t, (x, y, H − H(0), |u|) per particle) at every snapshot, for maps.
+    pub snapshot_fields: Vec<(f64, Vec<[f64; 4]>)>,
 }
 
-fn state_of<T: Real, O: SpatialOperator<T, Geometry = Line>>(
-    sim: &Simulation<T, O>,
-    mass0: &str,
-    momentum0: &str,
-    report: &DriveReport,
-) -> SavedState {
+/// Mass and momentum at t = 0, as text (a resumed run's are the original run's).
+#[derive(Debug, Clone)]
+pub struct Start {
+    /// Σ ω h(0).
+    pub mass: String,
+    /// Σ ω q(0), per axis.
+    pub momentum: Vec<String>,
+}
+
+fn state_of<T: Real>(sim: &dyn Stepper<T>, start: &Start, report: &DriveReport) -> SavedState {
     let text = |v: &[T]| v.iter().map(|x| x.to_string()).collect();
+    let state = sim.state();
     SavedState {
         time: sim.time().to_string(),
         steps: sim.steps(),
-        h: text(sim.depth()),
-        q: text(sim.discharge()[0]),
-        initial_free_surface: text(sim.initial_free_surface()),
-        mass_initial: mass0.to_owned(),
-        momentum_initial: momentum0.to_owned(),
+        h: text(state.depth),
+        q: state.discharge.iter().map(|q| text(q)).collect(),
+        initial_free_surface: text(state.initial_free_surface),
+        mass_initial: start.mass.clone(),
+        momentum_initial: start.momentum.clone(),
         series: report.series.clone(),
         snapshots: report.snapshots.clone(),
     }
 }
 
-/// Rows x, z, h, u, q, H of the current state, every digit.
-pub fn state_rows<T: Real, O: SpatialOperator<T, Geometry = Line>>(
-    sim: &Simulation<T, O>,
-) -> Vec<Vec<String>> {
-    let model = sim.model();
-    let (x, z) = (model.positions(), model.bottom());
-    let [u] = sim.velocity();
-    (0..x.len())
+/// (x, y, H − H(0), |u|) per real particle of a planar run, in f64 (empty on the line).
+pub fn planar_fields<T: Real>(sim: &dyn Stepper<T>) -> Vec<[f64; 4]> {
+    let state = sim.state();
+    let Points::Plane(points) = state.points else {
+        return Vec::new();
+    };
+    let velocity = sim.velocity();
+    (0..points.len())
         .map(|i| {
-            let (h, q) = (&sim.depth()[i], &sim.discharge()[0][i]);
-            vec![
-                x[i].to_string(),
-                z[i].to_string(),
-                h.to_string(),
-                u[i].to_string(),
-                q.to_string(),
-                (h.clone() + &z[i]).to_string(),
-            ]
+            let p = &points[i];
+            let dev = state.depth[i].clone() + &state.bottom[i] - &state.initial_free_surface[i];
+            let speed = (velocity[0][i].square() + velocity[1][i].square()).sqrt();
+            [p.x.as_f64(), p.y.as_f64(), dev.as_f64(), speed.as_f64()]
         })
         .collect()
 }
@@ -141,7 +292,7 @@ pub(crate) fn parse_interval<T: Real>(
     match text {
         None => Ok(None),
         Some(t) => match T::parse_decimal(t) {
-            Ok(v) if v > T::zero() => Ok(Some(v)),
+            Ok(v) if v.is_finite() && v > T::zero() => Ok(Some(v)),
             _ => Err(CliError::option(
                 option,
                 t,
@@ -151,28 +302,92 @@ pub(crate) fn parse_interval<T: Real>(
     }
 }
 
+/// How snapshots are written: on the line a CSV each under `snapshots/` with an index; in
+/// the plane a VTU each beside the solution, the initial state included, and a PVD series.
+struct Snapshots<'a> {
+    dir: &'a Path,
+    planar: bool,
+}
+
+impl Snapshots<'_> {
+    fn write<T: Real>(&self, sim: &dyn Stepper<T>, report: &mut DriveReport) -> Result<(), CliError> {
+        let index = report.snapshots.len() as u64;
+        let rows = solution_rows(sim);
+        let file = if self.planar {
+            let file = format!("snapshot-{index:05}.vtu");
+            write_atomically(&self.dir.join(&file), &vtu_bytes(&rows))?;
+            report
+                .snapshot_fields
+                .push((sim.time().as_f64(), planar_fields(sim)));
+            file
+        } else {
+            let file = line_snapshot_file(index);
+            write_atomically(&self.dir.join(&file), &csv_bytes(&SOLUTION_HEADER, &rows))?;
+            file
+        };
+        let time = if self.planar {
+            sim.time().as_f64().to_string()
+        } else {
+            sim.time().to_string()
+        };
+        report.snapshots.push(Snapshot { index, time, file });
+        if !self.planar {
+            let index_rows: Vec<Vec<String>> = (report.snapshots.iter())
+                .map(|s| vec![format!("snapshot_{:04}.csv", s.index), s.time.clone()])
+                .collect();
+            write_atomically(
+                &self.dir.join("snapshots").join("index.csv"),
+                &csv_bytes(&["file", "t"], &index_rows),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The PVD series of the planar snapshots.
+    fn finish(&self, report: &DriveReport) -> Result<(), CliError> {
+        if !self.planar || report.snapshots.is_empty() {
+            return Ok(());
+        }
+        let mut pvd = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n");
+        for s in &report.snapshots {
+            pvd.push_str(&format!(
+                "<DataSet timestep=\"{}\" file=\"{}\"/>\n",
+                s.time, s.file
+            ));
+        }
+        pvd.push_str("</Collection>\n</VTKFile>\n");
+        write_atomically(&self.dir.join("snapshots.pvd"), pvd.as_bytes())
+    }
+}
+
 /// Runs `sim` to `t_end` (or to a steady state within `steady_tolerance`), with the side
-/// outputs of `plan`. `checkpoint_header` is stored with each checkpoint (the run's
-/// options), `previous` continues the series and snapshot list of a resumed run.
-#[allow(clippy::too_many_arguments)]
-pub fn drive<T: Real, O: SpatialOperator<T, Geometry = Line>>(
-    sim: &mut Simulation<T, O>,
+/// outputs of `plan`. `run` is stored with each checkpoint (the run's options), `start`
+/// holds the initial mass and momentum, `previous` continues the series and snapshot list of
+/// a resumed run.
+pub fn drive<T: Real>(
+    sim: &mut dyn Stepper<T>,
     t_end: &T,
     steady_tolerance: Option<f64>,
     plan: &OutputPlan,
-    checkpoint_header: &serde_json::Value,
-    mass0: &str,
-    momentum0: &str,
+    run: &serde_json::Value,
+    start: &Start,
     previous: Option<&SavedState>,
 ) -> Result<DriveReport, CliError> {
     let snapshot_every = parse_interval::<T>("snapshot-every", &plan.snapshot_every)?;
     let checkpoint_every = parse_interval::<T>("checkpoint-every", &plan.checkpoint_every)?;
     let dir = plan.dir.clone().unwrap_or_else(|| PathBuf::from("."));
+    let planar = matches!(sim.state().points, Points::Plane(_));
+    let snapshots = Snapshots { dir: &dir, planar };
     let mut report = DriveReport {
         snapshots: previous.map(|p| p.snapshots.clone()).unwrap_or_default(),
         series: previous.map(|p| p.series.clone()).unwrap_or_default(),
         step_seconds: 0.0,
+        snapshot_fields: Vec::new(),
     };
+    // A planar series starts with the initial state.
+    if planar && snapshot_every.is_some() && previous.is_none() {
+        snapshots.write(sim, &mut report)?;
+    }
     let tolerance = steady_tolerance.map(T::from_f64_rounded);
     let bar = progress_bar(plan, sim.time().as_f64(), t_end.as_f64());
     let clock = Instant::now();
@@ -181,10 +396,9 @@ pub fn drive<T: Real, O: SpatialOperator<T, Geometry = Line>>(
     let mut next_snapshot = next_mark(sim.time(), &snapshot_every);
     let mut next_checkpoint = next_mark(sim.time(), &checkpoint_every);
     let write_checkpoint =
-        |sim: &Simulation<T, O>, report: &DriveReport| -> Result<PathBuf, CliError> {
-            let state = state_of(sim, mass0, momentum0, report);
-            let document =
-                serde_json::json!({ "version": 1, "run": checkpoint_header, "state": state });
+        |sim: &dyn Stepper<T>, report: &DriveReport| -> Result<PathBuf, CliError> {
+            let state = state_of(sim, start, report);
+            let document = serde_json::json!({ "version": 1, "run": run, "state": state });
             let path = dir.join("checkpoint.json");
             write_atomically(
                 &path,
@@ -208,10 +422,12 @@ pub fn drive<T: Real, O: SpatialOperator<T, Geometry = Line>>(
         if let Err(error) = stepped {
             if plan.dir.is_some() {
                 let path = dir.join("last_good_state.csv");
-                write_atomically(
-                    &path,
-                    &csv_bytes(&crate::run::SOLUTION_HEADER, &state_rows(sim)),
-                )?;
+                let header: &[&str] = if planar {
+                    &PLANAR_SOLUTION_HEADER
+                } else {
+                    &SOLUTION_HEADER
+                };
+                write_atomically(&path, &csv_bytes(header, &solution_rows(sim)))?;
             }
             if let Some(bar) = &bar {
                 bar.abandon();
@@ -221,39 +437,18 @@ pub fn drive<T: Real, O: SpatialOperator<T, Geometry = Line>>(
         if let Some(every) = plan.series_every {
             if sim.steps() % every == 0 {
                 let d = sim.diagnostics();
-                let dt = sim.last_dt().to_string();
-                let residual = sim.residual().1;
-                report.series.push(vec![
-                    sim.time().to_string(),
-                    dt,
-                    d.mass.to_string(),
-                    d.momentum[0].to_string(),
-                    d.max_abs_velocity.to_string(),
-                    residual.to_string(),
-                ]);
+                let mut row = vec![sim.time().to_string(), sim.last_dt().to_string()];
+                row.push(d.mass.to_string());
+                row.extend(d.momentum.iter().map(|m| m.to_string()));
+                row.push(d.max_abs_velocity.to_string());
+                row.push(sim.residual().1.to_string());
+                report.series.push(row);
             }
         }
         if next_snapshot.as_ref() == Some(sim.time())
             || (next_snapshot.is_some() && *sim.time() == *t_end)
         {
-            let index = report.snapshots.len() as u64;
-            let path = dir
-                .join("snapshots")
-                .join(format!("snapshot_{index:04}.csv"));
-            write_atomically(
-                &path,
-                &csv_bytes(&crate::run::SOLUTION_HEADER, &state_rows(sim)),
-            )?;
-            report.snapshots.push((index, sim.time().to_string()));
-            let index_rows: Vec<Vec<String>> = report
-                .snapshots
-                .iter()
-                .map(|(i, t)| vec![format!("snapshot_{i:04}.csv"), t.clone()])
-                .collect();
-            write_atomically(
-                &dir.join("snapshots").join("index.csv"),
-                &csv_bytes(&["file", "t"], &index_rows),
-            )?;
+            snapshots.write(sim, &mut report)?;
             next_snapshot = next_mark(sim.time(), &snapshot_every);
         }
         if next_checkpoint
@@ -301,14 +496,17 @@ pub fn drive<T: Real, O: SpatialOperator<T, Geometry = Line>>(
         bar.finish_and_clear();
     }
     if plan.dir.is_some() && plan.series_every.is_some() {
-        write_atomically(
-            &dir.join("series.csv"),
-            &csv_bytes(&SERIES_HEADER, &report.series),
-        )?;
+        let header: &[&str] = if planar {
+            &PLANAR_SERIES_HEADER
+        } else {
+            &SERIES_HEADER
+        };
+        write_atomically(&dir.join("series.csv"), &csv_bytes(header, &report.series))?;
     }
     if plan.checkpoint_every.is_some() {
         write_checkpoint(sim, &report)?;
     }
+    snapshots.finish(&report)?;
     Ok(report)
 }
 
@@ -347,7 +545,7 @@ pub fn read_checkpoint_document(dir: &Path) -> Result<serde_json::Value, CliErro
     Ok(document)
 }
 
-/// Reads `DIR/checkpoint.json` of a 1D run: the run's options and its saved state.
+/// Reads `DIR/checkpoint.json` of a run: the run's stored options and its saved state.
 pub fn read_checkpoint(dir: &Path) -> Result<(serde_json::Value, SavedState), CliError> {
     let document = read_checkpoint_document(dir)?;
     let state: SavedState = serde_json::from_value(document["state"].clone()).map_err(|e| {

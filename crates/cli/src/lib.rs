@@ -11,23 +11,27 @@
 pub mod bench;
 /// Case files and their CSV tables.
 pub mod case_file;
+/// The columns of a run's state: solution.csv, snapshots, VTU.
+pub mod columns;
 /// The time loop with snapshots, series, checkpoints and Ctrl-C.
 pub mod driver;
 /// The tool's errors.
 pub mod error;
+/// The options of one run, line or plane, and what a checkpoint stores of them.
+pub mod options;
+/// What a finished run leaves: rows, summaries, profiles, fields, their files.
+pub mod outcome;
 /// Files written whole or not at all.
 pub mod output;
-/// Planar runs: options, the engine, files.
-pub mod planar;
 /// `--precision` and the dispatch onto float types.
 pub mod precision;
 /// `wbsph reproduce`: the paper's table and figures.
 pub mod reproduce;
-/// Files of a run and of an exact solution.
-pub mod run;
 /// `--scheme`.
 pub mod scheme;
 /// Cases made concrete at a precision.
 pub mod setup;
-/// One run: options, the engine, its summary.
+/// One run at one precision, scheme, flux and geometry.
 pub mod simulate;
+/// A running simulation behind one vtable.
+pub mod stepper;

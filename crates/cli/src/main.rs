@@ -4,7 +4,7 @@
 // Errors carry every value as full-precision text; they are built once, on the way out.
 #![allow(clippy::result_large_err)]
 
-use wbsph_cli::{case_file, driver, error, precision, reproduce, run, scheme, setup, simulate};
+use wbsph_cli::{case_file, driver, error, outcome, precision, reproduce, scheme, setup, simulate};
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -216,7 +216,7 @@ fn main() -> ExitCode {
             let out = args
                 .out
                 .unwrap_or_else(|| PathBuf::from(format!("results/exact-{}", args.case)));
-            run::write_exact(args.case, args.particles, args.precision, &out)
+            outcome::write_exact(args.case, args.particles, args.precision, &out)
                 .map(|()| println!("wrote {}", out.join("exact.csv").display()))
         }
         Command::Reproduce(args) => {
@@ -280,15 +280,13 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
     let case = case_source(&args.case)?;
     let file = match &case {
         setup::CaseSource::File(f) => Some(f.clone()),
-        setup::CaseSource::Paper(_) => None,
+        _ => None,
     };
-    let from_file = |key: &str| match &case {
-        setup::CaseSource::File(f) => f
-            .options
-            .iter()
+    let from_file = |key: &str| {
+        let f = file.as_ref()?;
+        (f.options.iter())
             .find(|(k, _)| *k == key)
-            .map(|(_, v)| v.clone()),
-        setup::CaseSource::Paper(_) => None,
+            .map(|(_, v)| v.clone())
     };
     fn parse<V: std::str::FromStr>(
         option: &'static str,
@@ -389,6 +387,7 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
             interrupt_after_steps: args.interrupt_after_steps,
         },
         resume: None,
+        layout: Default::default(),
         case,
     };
     // A kernel option given to a finite-volume scheme would be ignored: say so instead.
@@ -412,22 +411,29 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
 }
 
 fn check_command(args: RunArgs) -> Result<(), error::CliError> {
-    if let Some((case, args)) = planar_case(&args)? {
-        let report = wbsph_cli::planar::check_planar(&planar_options(case, &args)?)?;
-        println!("{}: ok ({report})", args.case);
-        return Ok(());
-    }
-    let options = run_options(&args)?;
+    let options = options_of(&args)?;
     let report = simulate::check(&options)?;
     println!("{}: ok ({report})", args.case);
     Ok(())
+}
+
+/// The options of `args`: a planar case's (built in, or a planar case file) or a line
+/// case's.
+fn options_of(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> {
+    if let Some((case, args)) = planar_case(args)? {
+        return planar_options(case, &args);
+    }
+    if let Some(cloud) = &args.cloud {
+        return Err(error::CliError::option("cloud", &cloud.display().to_string(), "applies to the planar cases (lake-at-rest-2d, perturbed-lake-2d, channel-g3-2d, radial-dam-break); a 1D particle set goes in a case file"));
+    }
+    run_options(args)
 }
 
 /// The options of a planar case, or an error naming an option that does not apply to it.
 fn planar_options(
     case: wbsph::swe::PlanarCase,
     args: &RunArgs,
-) -> Result<wbsph_cli::planar::PlanarOptions, error::CliError> {
+) -> Result<simulate::RunOptions, error::CliError> {
     let not_planar = |option: &'static str, value: String, reason: &str| {
         Err(error::CliError::option(option, &value, reason))
     };
@@ -455,13 +461,6 @@ fn planar_options(
             "a cloud file gives its own volumes; --volumes voronoi replaces them by the Voronoi cells",
         );
     }
-    let unsupported = [
-        ("series-every", args.series_every.map(|v| v.to_string())),
-        ("until-steady", args.until_steady.map(|v| v.to_string())),
-    ];
-    if let Some((option, Some(value))) = unsupported.into_iter().find(|(_, v)| v.is_some()) {
-        return not_planar(option, value, "is not available for planar cases yet");
-    }
     if args.initial != "case" {
         return not_planar(
             "initial",
@@ -483,40 +482,44 @@ fn planar_options(
             return not_planar(option, value, &reason);
         }
     }
-    let name = format!(
-        "results/{}-sph-hu-{}",
-        case.name(),
-        args.precision.unwrap_or(precision::Precision::F64)
-    );
-    Ok(wbsph_cli::planar::PlanarOptions {
-        case,
-        precision: args.precision.unwrap_or(precision::Precision::F64),
-        scheme: planar_scheme,
+    let defaults = simulate::RunOptions::planar(case);
+    let layout = simulate::PlanarLayout {
         counts: match &args.particles {
-            Some(text) => wbsph_cli::planar::parse_counts(text)?,
-            None => case.default_counts(),
+            Some(text) => Some(wbsph_cli::options::parse_counts(text)?),
+            None => None,
         },
         lattice: args.lattice.unwrap_or_default(),
         jitter: args.jitter.clone().unwrap_or_else(|| "0".to_owned()),
         seed: args.seed.unwrap_or(1),
-        weights: args.weights.unwrap_or(wbsph::sph::WeightKind::Kernel),
-        kernel: args.kernel.unwrap_or(KernelKind::Cubic),
+        cloud: args.cloud.clone(),
+        volumes,
+    };
+    Ok(simulate::RunOptions {
+        precision: args.precision.unwrap_or(defaults.precision),
+        scheme: planar_scheme,
+        layout,
+        weights: args.weights.unwrap_or(defaults.weights),
+        kernel: args.kernel.unwrap_or(defaults.kernel),
         smoothing_ratio: args
             .smoothing_ratio
             .clone()
-            .unwrap_or_else(|| case.default_smoothing_ratio().to_owned()),
-        flux: args.flux.unwrap_or(FluxKind::Hll),
-        cfl: args.cfl.clone().unwrap_or_else(|| "0.5".to_owned()),
-        integrator: args.integrator.unwrap_or_default(),
+            .unwrap_or(defaults.smoothing_ratio.clone()),
+        flux: args.flux.unwrap_or(defaults.flux),
+        cfl: args.cfl.clone().unwrap_or(defaults.cfl.clone()),
+        integrator: args.integrator.unwrap_or(defaults.integrator),
         t_end: args.t_end.clone(),
-        snapshot_every: args.snapshot_every.clone(),
+        steady_tolerance: args.until_steady,
         threads: args.threads,
-        out: args.out.clone().unwrap_or_else(|| PathBuf::from(name)),
-        cloud: args.cloud.clone(),
-        volumes,
-        checkpoint_every: args.checkpoint_every.clone(),
-        interrupt_after_steps: args.interrupt_after_steps,
-        resume: None,
+        parallel_min_pairs: args.parallel_min_pairs,
+        plan: driver::OutputPlan {
+            dir: None,
+            snapshot_every: args.snapshot_every.clone(),
+            series_every: args.series_every,
+            checkpoint_every: args.checkpoint_every.clone(),
+            progress: !args.quiet,
+            interrupt_after_steps: args.interrupt_after_steps,
+        },
+        ..defaults
     })
 }
 
@@ -613,28 +616,8 @@ fn planar_case(
     Ok(Some((case, merged)))
 }
 
-fn planar_run(options: &wbsph_cli::planar::PlanarOptions) -> Result<(), error::CliError> {
-    let outcome = wbsph_cli::planar::simulate_planar(options)?;
-    wbsph_cli::planar::write_planar_outcome(&outcome, &options.out)?;
-    wbsph_cli::planar::draw_end_maps(&outcome, options.case, &options.out)?;
-    let s = &outcome.summary;
-    println!(
-        "{} {} {} ({} bits), {} particles ({}, {} weights), {} pairs: {} steps to t = {} in {:.2} s ({:.2} s in the steps, {} thread(s)); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, relative mass change {:.2e}, steady residual {:.2e}; wrote {}",
-        s.case, s.scheme, s.precision, s.precision_bits, s.particles, s.cloud, s.weights, s.pairs,
-        s.steps, s.t_end, s.wall_seconds, s.loop_seconds, s.threads, s.max_abs_u, s.max_abs_free_surface_deviation,
-        s.relative_mass_change, s.steady_residual, options.out.display()
-    );
-    Ok(())
-}
-
 fn run_command(args: RunArgs) -> Result<(), error::CliError> {
-    if let Some((case, args)) = planar_case(&args)? {
-        return planar_run(&planar_options(case, &args)?);
-    }
-    if let Some(cloud) = &args.cloud {
-        return Err(error::CliError::option("cloud", &cloud.display().to_string(), "applies to the planar cases (lake-at-rest-2d, perturbed-lake-2d); a 1D particle set goes in a case file"));
-    }
-    let mut options = run_options(&args)?;
+    let mut options = options_of(&args)?;
     let out = args.out.clone().unwrap_or_else(|| {
         PathBuf::from(format!(
             "results/{}-{}-{}",
@@ -649,90 +632,20 @@ fn run_command(args: RunArgs) -> Result<(), error::CliError> {
 
 fn resume_command(args: ResumeArgs) -> Result<(), error::CliError> {
     let checkpoint = args.dir.join("checkpoint.json");
-    let document = driver::read_checkpoint_document(&args.dir)?;
-    if document["run"]["dimension"] == 2 {
-        let bad = |e: serde_json::Error| {
-            error::CliError::Case(format!(
-                "{}: bad planar checkpoint: {e}",
-                checkpoint.display()
-            ))
-        };
-        let record: wbsph_cli::planar::PlanarRecord =
-            serde_json::from_value(document["run"].clone()).map_err(bad)?;
-        let saved: wbsph_cli::planar::PlanarSaved =
-            serde_json::from_value(document["state"].clone()).map_err(bad)?;
-        let mut options =
-            wbsph_cli::planar::PlanarOptions::from_record(&record, args.dir.clone(), saved)?;
-        if let Some(t) = &args.t_end {
-            options.t_end = Some(t.clone());
-        }
-        options.interrupt_after_steps = args.interrupt_after_steps;
-        return planar_run(&options);
-    }
-    let (record, state) = driver::read_checkpoint(&args.dir)?;
-    let record: simulate::RunRecord = serde_json::from_value(record).map_err(|e| {
+    let (run, state) = driver::read_checkpoint(&args.dir)?;
+    let stored: simulate::StoredRun = serde_json::from_value(run).map_err(|e| {
         error::CliError::Case(format!("{}: bad run record: {e}", checkpoint.display()))
     })?;
-    let mut words: Vec<String> = [
-        "run",
-        record.case.as_str(),
-        "--scheme",
-        &record.scheme,
-        "--precision",
-        &record.precision,
-        "--flux",
-        &record.flux,
-        "--cfl",
-        &record.cfl,
-        "--integrator",
-        &record.integrator,
-    ]
-    .into_iter()
-    .map(str::to_owned)
-    .collect();
-    if record
-        .scheme
-        .parse::<scheme::Scheme>()
-        .map_or(true, |s| s.is_particle())
-    {
-        words.extend([
-            "--kernel".to_owned(),
-            record.kernel.clone(),
-            "--smoothing-ratio".to_owned(),
-            record.smoothing_ratio.clone(),
-        ]);
-    }
-    if let Some(n) = record.particles {
-        words.extend(["--particles".to_owned(), n.to_string()]);
-    }
-    if let Some(t) = args.t_end.clone().or(record.t_end.clone()) {
-        words.extend(["--t-end".to_owned(), t]);
-    }
-    if record.initial_exact {
-        words.extend(["--initial".to_owned(), "exact".to_owned()]);
-    }
-    if let Some(weights) = &record.weights {
-        words.extend(["--weights".to_owned(), weights.clone()]);
-    }
-    if let Some(d) = &record.disorder {
-        words.extend([
-            "--jitter".to_owned(),
-            d.jitter.clone(),
-            "--seed".to_owned(),
-            d.seed.to_string(),
-            "--volumes".to_owned(),
-            d.volumes.to_string(),
-        ]);
-    }
+    let words = stored.words(args.t_end.as_deref());
     let run = RunCommand::try_parse_from(words)
         .map_err(|e| error::CliError::Case(format!("{}: run record: {e}", checkpoint.display())))?;
-    let mut options = run_options(&run.args)?;
-    options.steady_tolerance = record.steady_tolerance;
+    let mut options = options_of(&run.args)?;
+    options.steady_tolerance = stored.steady_tolerance();
     options.plan = driver::OutputPlan {
         dir: Some(args.dir.clone()),
         progress: !args.quiet,
         interrupt_after_steps: args.interrupt_after_steps,
-        ..record.plan
+        ..stored.plan()
     };
     options.resume = Some(state);
     finish_run(&options, &args.dir)
@@ -745,23 +658,39 @@ struct RunCommand {
     args: RunArgs,
 }
 
-/// Runs `options`, writes the solution, summary and the case file's plots into `out`.
+/// Runs `options`, writes the solution, the summary and, on the line, the case file's
+/// plots, in the plane the maps, into `out`; prints the run line.
 fn finish_run(
     options: &simulate::RunOptions,
     out: &std::path::Path,
 ) -> Result<(), error::CliError> {
-    let outcome = simulate::simulate(options)?;
-    run::write_outcome(&outcome, out)?;
-    if let setup::CaseSource::File(file) = &options.case {
-        run::draw_case_plots(&file.plots, &outcome, out)?;
+    match simulate::run(options)? {
+        simulate::RunOutcome::Line(outcome) => {
+            outcome::write_outcome(&outcome, out)?;
+            if let setup::CaseSource::File(file) = &options.case {
+                outcome::draw_case_plots(&file.plots, &outcome, out)?;
+            }
+            let s = &outcome.summary;
+            let norm = |v: Option<f64>| v.map_or("n/a".to_owned(), |v| format!("{v:.3e}"));
+            println!(
+                "{} {} {} ({} bits): {} steps to t = {} in {:.2} s ({:.2} s in the steps, {} thread(s)); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, \
+                 discharge L2 = {}, Linf = {}, steady residual {:.2e}; wrote {}",
+                s.case, s.scheme, s.precision, s.precision_bits, s.figures.steps, s.figures.t_end, s.figures.wall_seconds, s.figures.loop_seconds, s.figures.threads, s.figures.max_abs_u,
+                s.figures.max_abs_free_surface_deviation, norm(s.discharge_l2), norm(s.discharge_linf), s.steady_residual, out.display()
+            );
+        }
+        simulate::RunOutcome::Plane(outcome) => {
+            outcome::write_planar_outcome(&outcome, out)?;
+            let case = options.planar_case().expect("a planar outcome has a planar case");
+            outcome::draw_end_maps(&outcome, case, out)?;
+            let s = &outcome.summary;
+            println!(
+                "{} {} {} ({} bits), {} particles ({}, {} weights), {} pairs: {} steps to t = {} in {:.2} s ({:.2} s in the steps, {} thread(s)); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, relative mass change {:.2e}, steady residual {:.2e}; wrote {}",
+                s.case, s.scheme, s.precision, s.precision_bits, s.particles, s.cloud, s.weights, s.pairs,
+                s.figures.steps, s.figures.t_end, s.figures.wall_seconds, s.figures.loop_seconds, s.figures.threads, s.figures.max_abs_u, s.figures.max_abs_free_surface_deviation,
+                s.figures.relative_mass_change, s.steady_residual, out.display()
+            );
+        }
     }
-    let s = &outcome.summary;
-    let norm = |v: Option<f64>| v.map_or("n/a".to_owned(), |v| format!("{v:.3e}"));
-    println!(
-        "{} {} {} ({} bits): {} steps to t = {} in {:.2} s ({:.2} s in the steps, {} thread(s)); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, \
-         discharge L2 = {}, Linf = {}, steady residual {:.2e}; wrote {}",
-        s.case, s.scheme, s.precision, s.precision_bits, s.steps, s.t_end, s.wall_seconds, s.loop_seconds, s.threads, s.max_abs_u,
-        s.max_abs_free_surface_deviation, norm(s.discharge_l2), norm(s.discharge_linf), s.steady_residual, out.display()
-    );
     Ok(())
 }

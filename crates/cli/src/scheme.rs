@@ -48,6 +48,11 @@ impl Scheme {
         )
     }
 
+    /// Whether the scheme has a planar form: `sph` and `sph-hu`.
+    pub fn has_planar_form(&self) -> bool {
+        matches!(self, Scheme::Sph | Scheme::SphHu)
+    }
+
     /// Whether the scheme is a particle (SPH) scheme: kernels, weights and jitter apply.
     pub fn is_particle(&self) -> bool {
         !matches!(self, Scheme::Hr | Scheme::Hr2 | Scheme::Hu)

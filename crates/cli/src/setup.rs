@@ -5,18 +5,23 @@ use crate::case_file::{
     at, interpolate, numeric_table, CaseFile, InitialSource, ParticleSource, TopographySource,
 };
 use crate::error::CliError;
+use crate::options::RunOptions;
+use std::path::Path;
 use std::sync::Arc;
 use wbsph::real::Real;
+use wbsph::sph::plane::PlanarParticles;
 use wbsph::sph::{Particles, VolumeKind};
-use wbsph::swe::{ExactCase, ModelSpec, PaperCase};
+use wbsph::swe::{ExactCase, ModelSpec, PaperCase, PlanarCase, PlanarSpec};
 
 /// A built-in case or a case file.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum CaseSource {
-    /// One of the paper's cases.
+    /// One of the paper's cases (and the line's dry-land ones).
     Paper(PaperCase),
-    /// A case file, read and validated.
+    /// A line case file, read and validated.
     File(Arc<CaseFile>),
+    /// A built-in planar case (planar case files name one, with their options).
+    Planar(PlanarCase),
 }
 
 impl CaseSource {
@@ -25,6 +30,7 @@ impl CaseSource {
         match self {
             CaseSource::Paper(case) => case.to_string(),
             CaseSource::File(file) => file.name.clone(),
+            CaseSource::Planar(case) => case.name().to_owned(),
         }
     }
 }
@@ -87,8 +93,84 @@ pub fn prepare<T: Real>(
             })
         }
         CaseSource::File(file) => prepare_file(file, particles, jitter),
+        CaseSource::Planar(case) => Err(CliError::Case(format!(
+            "{}: a planar case has no line set-up",
+            case.name()
+        ))),
     }
 }
+
+/// Parses a decimal option at the run's precision.
+pub(crate) fn parse_at<T: Real>(option: &'static str, text: &str) -> Result<T, CliError> {
+    T::parse_decimal(text).map_err(|e| CliError::option(option, text, &e.to_string()))
+}
+
+/// The planar spec of `options` at precision `T`: the case's lattice (its counts unless
+/// given), jitter and seed, or the cloud file's particles (checked against the case's
+/// rectangle); the volumes, weights and ℓ/Δx.
+pub(crate) fn planar_spec<T: Real>(
+    options: &RunOptions,
+    case: PlanarCase,
+) -> Result<PlanarSpec<T>, CliError> {
+    let layout = &options.layout;
+    let given = match &layout.cloud {
+        None => None,
+        Some(path) => {
+            let (positions, volumes) = read_cloud::<T>(path)?;
+            let domain = case.domain::<T>();
+            let particles = PlanarParticles::new(positions, volumes, &domain)
+                .map_err(|e| CliError::Case(format!("{}: {e}", path.display())))?;
+            Some(particles)
+        }
+    };
+    let counts = layout.counts.unwrap_or(case.default_counts());
+    let ratio = parse_at("smoothing-ratio", &options.smoothing_ratio)?;
+    Ok(PlanarSpec {
+        lattice: layout.lattice,
+        jitter: parse_at("jitter", &layout.jitter)?,
+        seed: layout.seed,
+        given,
+        volumes: layout.volumes,
+        ..PlanarSpec::lattice(counts, ratio, options.weights)
+    })
+}
+
+/// Reads a cloud file: a CSV with the header `x,y,volume` and one row per particle, the
+/// values parsed at the run's precision. Errors name the file, the line and the value.
+pub fn read_cloud<T: Real>(path: &Path) -> Result<(Vec<nalgebra::Vector2<T>>, Vec<T>), CliError> {
+    let fail = |what: String| CliError::Case(format!("{}: {what}", path.display()));
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| fail(format!("cannot read the cloud file: {e}")))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let header = reader.headers().map_err(|e| fail(e.to_string()))?.clone();
+    let columns: Vec<&str> = header.iter().collect();
+    if columns != ["x", "y", "volume"] {
+        return Err(fail(format!(
+            "the header must be x,y,volume, not {}",
+            columns.join(",")
+        )));
+    }
+    let (mut positions, mut volumes) = (Vec::new(), Vec::new());
+    for (k, record) in reader.records().enumerate() {
+        let line = k + 2;
+        let record = record.map_err(|e| fail(format!("line {line}: {e}")))?;
+        let value = |i: usize| -> Result<T, CliError> {
+            let text = record.get(i).unwrap_or("");
+            T::parse_decimal(text)
+                .map_err(|e| fail(format!("line {line}: {} = `{text}`: {e}", columns[i])))
+        };
+        positions.push(nalgebra::Vector2::new(value(0)?, value(1)?));
+        volumes.push(value(2)?);
+    }
+    if positions.is_empty() {
+        return Err(fail("no particles".to_owned()));
+    }
+    Ok((positions, volumes))
+}
+
+
 
 fn prepare_file<T: Real>(
     file: &CaseFile,

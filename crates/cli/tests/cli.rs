@@ -422,7 +422,7 @@ fn planar_options_that_do_not_apply_are_named() {
         (vec!["--volumes", "random", "--jitter", "0.1"], "--volumes"),
         (vec!["--checkpoint-every", "0"], "--checkpoint-every"),
         (vec!["--jitter", "0.7"], "jitter = 0.7"),
-        (vec!["--cfl", "2"], "CFL"),
+        (vec!["--cfl", "2"], "--cfl = `2`: must lie in (0, 1]"),
     ] {
         let mut all = vec!["run", "lake-at-rest-2d", "--t-end", "0.1"];
         all.extend(args.iter());

@@ -73,9 +73,9 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
                     super::measured(s.depth_l1).to_string(),
                     super::measured(s.depth_linf).to_string(),
                     super::measured(s.discharge_l2).to_string(),
-                    s.steps.to_string(),
-                    s.t_end.to_string(),
-                    s.wall_seconds.to_string(),
+                    s.figures.steps.to_string(),
+                    s.figures.t_end.to_string(),
+                    s.figures.wall_seconds.to_string(),
                 ]);
                 errors.push(super::measured(s.depth_l1));
             }

@@ -131,10 +131,10 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
                         ratio.to_string(),
                         name,
                         "53".into(),
-                        sci(s.max_abs_u),
-                        sci(s.max_abs_free_surface_deviation),
-                        sci(s.relative_mass_change),
-                        s.steps.to_string(),
+                        sci(s.figures.max_abs_u),
+                        sci(s.figures.max_abs_free_surface_deviation),
+                        sci(s.figures.relative_mass_change),
+                        s.figures.steps.to_string(),
                     ]);
                 }
                 Err(e) => rows.push(vec![
@@ -157,10 +157,10 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         "1".into(),
         label(Scheme::SphHu, WeightKind::Corrected),
         "113".into(),
-        sci(q.summary.max_abs_u),
-        sci(q.summary.max_abs_free_surface_deviation),
-        sci(q.summary.relative_mass_change),
-        q.summary.steps.to_string(),
+        sci(q.summary.figures.max_abs_u),
+        sci(q.summary.figures.max_abs_free_surface_deviation),
+        sci(q.summary.figures.relative_mass_change),
+        q.summary.figures.steps.to_string(),
     ]);
     write_atomically(
         &dir.join("lake_at_rest.csv"),

@@ -106,12 +106,12 @@ pub fn figure1(dir: &Path) -> Result<String, CliError> {
             let dev = o.profile.h_error.iter().cloned().fold(0.0, f64::max);
             vec![
                 bits.to_string(),
-                s.steps.to_string(),
-                sci(s.max_abs_u),
+                s.figures.steps.to_string(),
+                sci(s.figures.max_abs_u),
                 sci(paper),
                 sci(dev),
-                sci(s.relative_mass_change),
-                format!("{:.2}", s.wall_seconds),
+                sci(s.figures.relative_mass_change),
+                format!("{:.2}", s.figures.wall_seconds),
             ]
         })
         .collect();

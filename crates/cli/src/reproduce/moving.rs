@@ -82,8 +82,8 @@ pub fn reproduce(dir: &Path, sweep: Sweep) -> Result<String, CliError> {
                     super::measured(s.discharge_linf).to_string(),
                     super::measured(s.depth_linf).to_string(),
                     s.steady_residual.to_string(),
-                    s.steps.to_string(),
-                    s.wall_seconds.to_string(),
+                    s.figures.steps.to_string(),
+                    s.figures.wall_seconds.to_string(),
                 ]);
                 row.push(sci(l2));
                 errors.push(l2);

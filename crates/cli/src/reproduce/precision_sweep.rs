@@ -61,23 +61,23 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             s.precision_bits.to_string(),
             s.full_precision.max_abs_u.clone(),
             dev.to_string(),
-            (s.max_abs_u / eps).to_string(),
-            s.wall_seconds.to_string(),
+            (s.figures.max_abs_u / eps).to_string(),
+            s.figures.wall_seconds.to_string(),
         ]);
         rows.push(vec![
             precision.to_string(),
             s.precision_bits.to_string(),
-            sci(s.max_abs_u),
+            sci(s.figures.max_abs_u),
             sci(dev),
-            format!("{:.1}", s.max_abs_u / eps),
-            format!("{:.2}", s.wall_seconds),
+            format!("{:.1}", s.figures.max_abs_u / eps),
+            format!("{:.2}", s.figures.wall_seconds),
         ]);
-        if matches!(precision, Precision::Mp(_)) && s.max_abs_u > 0.0 {
+        if matches!(precision, Precision::Mp(_)) && s.figures.max_abs_u > 0.0 {
             bits_mp.push(bits);
-            log2_u.push(s.max_abs_u.log2());
+            log2_u.push(s.figures.max_abs_u.log2());
         }
         series_u.0.push(bits);
-        series_u.1.push(s.max_abs_u);
+        series_u.1.push(s.figures.max_abs_u);
         series_h.0.push(bits);
         series_h.1.push(dev.max(f64::MIN_POSITIVE));
     }

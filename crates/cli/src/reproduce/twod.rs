@@ -8,10 +8,12 @@ use super::par_map;
 use super::plot::{draw, Mark, Panel, Series};
 use crate::error::CliError;
 use crate::output::{csv_bytes, write_atomically};
-use crate::planar::{simulate_planar, write_planar_outcome, PlanarOptions, PlanarOutcome};
+use crate::outcome::{radial_reference, write_planar_outcome, RADIAL_REFERENCE_CELLS};
+use crate::simulate::{simulate_planar, PlanarLayout, PlanarOutcome};
 use crate::precision::Precision;
 use crate::scheme::Scheme;
 use crate::simulate::{simulate, RunOptions};
+use std::path::PathBuf;
 use std::path::Path;
 use wbsph::kernels::KernelKind;
 use wbsph::riemann::FluxKind;
@@ -32,7 +34,7 @@ fn options(
     precision: Precision,
     integrator: Integrator,
     snapshot_every: Option<&str>,
-) -> PlanarOptions {
+) -> RunOptions {
     let name = format!(
         "{}-{}x{}-{}-jitter{}-{}-{}",
         case.name(),
@@ -43,71 +45,88 @@ fn options(
         weights.name(),
         precision
     );
-    PlanarOptions {
-        case,
+    let mut o = RunOptions {
         precision,
         scheme: Scheme::SphHu,
-        counts,
-        lattice,
-        jitter: jitter.to_owned(),
-        seed: SEED,
+        layout: PlanarLayout {
+            counts: Some(counts),
+            lattice,
+            jitter: jitter.to_owned(),
+            seed: SEED,
+            cloud: None,
+            volumes: PlanarVolumes::Uniform,
+        },
         weights,
         kernel: KernelKind::Cubic,
-        smoothing_ratio: case.default_smoothing_ratio().to_owned(),
         flux: FluxKind::Hll,
         cfl: "0.5".to_owned(),
         integrator,
-        t_end: None,
-        snapshot_every: snapshot_every.map(str::to_owned),
-        threads: 1,
-        out: dir.join("runs").join(name),
-        cloud: None,
-        volumes: PlanarVolumes::Uniform,
-        checkpoint_every: None,
-        interrupt_after_steps: None,
-        resume: None,
+        ..RunOptions::planar(case)
+    };
+    o.plan.snapshot_every = snapshot_every.map(str::to_owned);
+    o.plan.dir = Some(dir.join("runs").join(name));
+    o
+}
+
+/// A study run's planar case, lattice counts and directory.
+trait PlanarJob {
+    fn case(&self) -> PlanarCase;
+    fn counts(&self) -> (usize, usize);
+    fn out(&self) -> PathBuf;
+    /// The same run in the directory named with `suffix`.
+    fn renamed(self, suffix: &str) -> Self;
+}
+
+impl PlanarJob for RunOptions {
+    fn case(&self) -> PlanarCase {
+        self.planar_case().expect("a planar study run")
+    }
+    fn counts(&self) -> (usize, usize) {
+        self.layout.counts.expect("the study lays out lattices")
+    }
+    fn out(&self) -> PathBuf {
+        self.plan.dir.clone().expect("every study run has a directory")
+    }
+    fn renamed(mut self, suffix: &str) -> Self {
+        let out = self.out();
+        let name = format!(
+            "{}-{suffix}",
+            out.file_name().and_then(|n| n.to_str()).unwrap_or("run")
+        );
+        self.plan.dir = Some(out.with_file_name(name));
+        self
     }
 }
 
 /// The same run with Voronoi volumes (its own directory).
-fn with_voronoi(mut o: PlanarOptions) -> PlanarOptions {
-    o.volumes = PlanarVolumes::Voronoi;
-    let name = format!(
-        "{}-voronoi",
-        o.out.file_name().and_then(|n| n.to_str()).unwrap_or("run")
-    );
-    o.out.set_file_name(name);
-    o
+fn with_voronoi(mut o: RunOptions) -> RunOptions {
+    o.layout.volumes = PlanarVolumes::Voronoi;
+    o.renamed("voronoi")
 }
 
 /// The same run with the paper's source per axis, `sph` (its own directory).
-fn with_paper(mut o: PlanarOptions) -> PlanarOptions {
+fn with_paper(mut o: RunOptions) -> RunOptions {
     o.scheme = Scheme::Sph;
-    let name = format!(
-        "{}-sph",
-        o.out.file_name().and_then(|n| n.to_str()).unwrap_or("run")
-    );
-    o.out.set_file_name(name);
-    o
+    o.renamed("sph")
 }
 
-fn cloud_label(o: &PlanarOptions) -> String {
-    let jitter = if o.jitter == "0" {
+fn cloud_label(o: &RunOptions) -> String {
+    let jitter = if o.layout.jitter == "0" {
         "lattice".to_owned()
     } else {
-        format!("±{} jitter", o.jitter)
+        format!("±{} jitter", o.layout.jitter)
     };
-    let volumes = match o.volumes {
+    let volumes = match o.layout.volumes {
         PlanarVolumes::Uniform => "",
         PlanarVolumes::Voronoi => ", Voronoi volumes",
     };
-    format!("{} {}, {}{volumes}", o.lattice.name(), jitter, o.counts.0)
+    format!("{} {}, {}{volumes}", o.layout.lattice.name(), jitter, o.counts().0)
 }
 
-fn run_all(jobs: &[PlanarOptions]) -> Result<Vec<PlanarOutcome>, CliError> {
+fn run_all(jobs: &[RunOptions]) -> Result<Vec<PlanarOutcome>, CliError> {
     let outcomes = par_map(jobs, |o| {
         let outcome = simulate_planar(o)?;
-        write_planar_outcome(&outcome, &o.out)?;
+        write_planar_outcome(&outcome, &o.out())?;
         Ok::<_, CliError>(outcome)
     });
     outcomes.into_iter().collect()
@@ -297,9 +316,9 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
     let first: Vec<usize> = (0..jobs.len())
         .filter(|&k| {
             let o = &jobs[k];
-            (o.precision == quad && o.counts == (48, 48) && o.case == lake)
-                || (o.case == radial && o.counts.0 == RADIAL_COUNTS[2])
-                || o.case == channel
+            (o.precision == quad && o.counts() == (48, 48) && o.case() == lake)
+                || (o.case() == radial && o.counts().0 == RADIAL_COUNTS[2])
+                || o.case() == channel
                 || (o.precision == quad && o.scheme == Scheme::Sph)
         })
         .collect();
@@ -308,7 +327,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         .copied()
         .chain((0..jobs.len()).filter(|k| !first.contains(k)))
         .collect();
-    let ordered: Vec<PlanarOptions> = order.iter().map(|&k| jobs[k].clone()).collect();
+    let ordered: Vec<RunOptions> = order.iter().map(|&k| jobs[k].clone()).collect();
     let mut slots: Vec<Option<PlanarOutcome>> = vec![None; jobs.len()];
     for (k, outcome) in order.into_iter().zip(run_all(&ordered)?) {
         slots[k] = Some(outcome);
@@ -346,26 +365,26 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             range,
             rows_before,
             rows_after,
-            s.steps.to_string(),
-            sci(s.max_abs_u),
-            sci(s.max_abs_free_surface_deviation),
-            sci(s.relative_mass_change),
-            format!("{:.1}", s.wall_seconds),
+            s.figures.steps.to_string(),
+            sci(s.figures.max_abs_u),
+            sci(s.figures.max_abs_free_surface_deviation),
+            sci(s.figures.relative_mass_change),
+            format!("{:.1}", s.figures.wall_seconds),
         ]);
         csv_rows.push(vec![
-            o.lattice.name().to_owned(),
-            o.jitter.clone(),
-            o.counts.0.to_string(),
-            o.volumes.name().to_owned(),
+            o.layout.lattice.name().to_owned(),
+            o.layout.jitter.clone(),
+            o.counts().0.to_string(),
+            o.layout.volumes.name().to_owned(),
             s.weights.clone(),
             s.precision.clone(),
             s.pairs.to_string(),
-            s.steps.to_string(),
-            s.max_abs_u.to_string(),
-            s.max_abs_free_surface_deviation.to_string(),
-            s.relative_mass_change.to_string(),
+            s.figures.steps.to_string(),
+            s.figures.max_abs_u.to_string(),
+            s.figures.max_abs_free_surface_deviation.to_string(),
+            s.figures.relative_mass_change.to_string(),
             s.full_precision.max_abs_u.clone(),
-            s.wall_seconds.to_string(),
+            s.figures.wall_seconds.to_string(),
         ]);
     }
     md.push_str(&table(
@@ -413,10 +432,10 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         .iter()
         .zip(&outcomes)
         .filter(|(o, _)| {
-            o.jitter == "0.3"
-                && o.lattice == Lattice::Square
+            o.layout.jitter == "0.3"
+                && o.layout.lattice == Lattice::Square
                 && o.precision == f64_
-                && o.volumes == PlanarVolumes::Uniform
+                && o.layout.volumes == PlanarVolumes::Uniform
         })
         .map(|(o, out)| MapPanel {
             title: format!("|u| at t = 10 s, {} weights", o.weights.name()),
@@ -462,11 +481,11 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         rows.push(vec![
             cloud_label(o),
             s.weights.clone(),
-            s.steps.to_string(),
+            s.figures.steps.to_string(),
             sci(high),
             sci(low),
-            sci(s.relative_mass_change),
-            format!("{:.1}", s.wall_seconds),
+            sci(s.figures.relative_mass_change),
+            format!("{:.1}", s.figures.wall_seconds),
         ]);
     }
     md.push_str(&table(
@@ -559,7 +578,7 @@ fn channel_differences(planar: &PlanarOutcome, line: &crate::simulate::Outcome) 
 /// the channel against the paper's 1D scheme.
 fn paper_section(
     dir: &Path,
-    jobs: &[PlanarOptions],
+    jobs: &[RunOptions],
     outcomes: &[PlanarOutcome],
 ) -> Result<String, CliError> {
     let mut md = String::from(
@@ -573,7 +592,7 @@ fn paper_section(
     let mut channel = None;
     for (o, out) in jobs.iter().zip(outcomes) {
         let s = &out.summary;
-        if o.case == PlanarCase::ChannelG3 {
+        if o.case() == PlanarCase::ChannelG3 {
             channel = Some(out);
             continue;
         }
@@ -581,22 +600,22 @@ fn paper_section(
             cloud_label(o),
             s.weights.clone(),
             s.precision.clone(),
-            s.steps.to_string(),
-            sci(s.max_abs_u),
-            sci(s.max_abs_free_surface_deviation),
-            sci(s.relative_mass_change),
-            format!("{:.1}", s.wall_seconds),
+            s.figures.steps.to_string(),
+            sci(s.figures.max_abs_u),
+            sci(s.figures.max_abs_free_surface_deviation),
+            sci(s.figures.relative_mass_change),
+            format!("{:.1}", s.figures.wall_seconds),
         ]);
         csv_rows.push(vec![
-            o.lattice.name().to_owned(),
-            o.jitter.clone(),
-            o.counts.0.to_string(),
+            o.layout.lattice.name().to_owned(),
+            o.layout.jitter.clone(),
+            o.counts().0.to_string(),
             s.weights.clone(),
             s.precision.clone(),
-            s.steps.to_string(),
-            s.max_abs_u.to_string(),
-            s.max_abs_free_surface_deviation.to_string(),
-            s.relative_mass_change.to_string(),
+            s.figures.steps.to_string(),
+            s.figures.max_abs_u.to_string(),
+            s.figures.max_abs_free_surface_deviation.to_string(),
+            s.figures.relative_mass_change.to_string(),
             s.full_precision.max_abs_u.clone(),
         ]);
     }
@@ -666,21 +685,21 @@ fn channel_section(dir: &Path, planar: &PlanarOutcome) -> Result<String, CliErro
         &[
             vec![
                 "1D sph-hu, 200".to_owned(),
-                s1.steps.to_string(),
+                s1.figures.steps.to_string(),
                 norm(s1.discharge_l2),
                 norm(s1.discharge_linf),
                 norm(s1.depth_l1),
                 sci(s1.steady_residual),
-                format!("{:.1}", s1.wall_seconds),
+                format!("{:.1}", s1.figures.wall_seconds),
             ],
             vec![
                 format!("channel {}×{}", s2.lattice_counts[0], s2.lattice_counts[1]),
-                s2.steps.to_string(),
+                s2.figures.steps.to_string(),
                 norm(s2.discharge_l2),
                 norm(s2.discharge_linf),
                 norm(s2.depth_l1),
                 sci(s2.steady_residual),
-                format!("{:.1}", s2.wall_seconds),
+                format!("{:.1}", s2.figures.wall_seconds),
             ],
         ],
     ));
@@ -715,15 +734,15 @@ fn channel_section(dir: &Path, planar: &PlanarOutcome) -> Result<String, CliErro
 /// observed orders and a profile picture.
 fn radial_section(
     dir: &Path,
-    jobs: &[PlanarOptions],
+    jobs: &[RunOptions],
     outcomes: &[PlanarOutcome],
 ) -> Result<String, CliError> {
     let case = PlanarCase::RadialDamBreak;
     let dam = case.radial_dam(&9.81).expect("a radial case");
     let t_end: f64 = case.t_end();
-    let reference = crate::planar::radial_reference(&dam, t_end)?;
+    let reference = radial_reference(&dam, t_end)?;
     let mut md = String::from("### Radial dam break against the 1D radial reference\n\n");
-    md.push_str(&format!("`radial-dam-break`: h = 2 m for r < 0.5 m and 1 m beyond, at rest, flat bottom, walled square [−2, 2]², t = 0.2 s; square lattices, kernel weights, ℓ = 1.3 Δx, SSP-RK2. The reference solves the radial equations ∂_t(rh) + ∂_r(rhu) = 0, ∂_t(rhu) + ∂_r(r(hu² + gh²/2)) = gh²/2 on {} cells of [0, 3 m] (MUSCL-minmod, HLL, SSP-RK2, CFL 0.5; `wbsph::swe::radial`). Errors are ω-weighted over the plane: depth L1 = Σ_i ω_i |h_i − h(r_i)| (m³), discharge L2 = √(Σ_i ω_i |q_i − q(r_i) r̂_i|²); the order is log₂ of the ratio of successive errors.\n\n", crate::planar::RADIAL_REFERENCE_CELLS));
+    md.push_str(&format!("`radial-dam-break`: h = 2 m for r < 0.5 m and 1 m beyond, at rest, flat bottom, walled square [−2, 2]², t = 0.2 s; square lattices, kernel weights, ℓ = 1.3 Δx, SSP-RK2. The reference solves the radial equations ∂_t(rh) + ∂_r(rhu) = 0, ∂_t(rhu) + ∂_r(r(hu² + gh²/2)) = gh²/2 on {} cells of [0, 3 m] (MUSCL-minmod, HLL, SSP-RK2, CFL 0.5; `wbsph::swe::radial`). Errors are ω-weighted over the plane: depth L1 = Σ_i ω_i |h_i − h(r_i)| (m³), discharge L2 = √(Σ_i ω_i |q_i − q(r_i) r̂_i|²); the order is log₂ of the ratio of successive errors.\n\n", RADIAL_REFERENCE_CELLS));
     let mut rows = Vec::new();
     let mut csv_rows = Vec::new();
     let mut previous: Option<(f64, f64)> = None;
@@ -740,24 +759,24 @@ fn radial_section(
         };
         previous = Some((l1, l2));
         rows.push(vec![
-            format!("{}×{}", o.counts.0, o.counts.1),
+            format!("{}×{}", o.counts().0, o.counts().1),
             s.pairs.to_string(),
-            s.steps.to_string(),
+            s.figures.steps.to_string(),
             sci(l1),
             o1,
             sci(s.depth_linf.unwrap_or(f64::NAN)),
             sci(l2),
             o2,
-            sci(s.relative_mass_change),
-            format!("{:.1}", s.wall_seconds),
+            sci(s.figures.relative_mass_change),
+            format!("{:.1}", s.figures.wall_seconds),
         ]);
         csv_rows.push(vec![
-            o.counts.0.to_string(),
-            s.steps.to_string(),
+            o.counts().0.to_string(),
+            s.figures.steps.to_string(),
             l1.to_string(),
             s.depth_linf.unwrap_or(f64::NAN).to_string(),
             l2.to_string(),
-            s.relative_mass_change.to_string(),
+            s.figures.relative_mass_change.to_string(),
         ]);
     }
     md.push_str(&table(
@@ -801,7 +820,7 @@ fn radial_section(
             })
             .collect();
         series.push(Series {
-            label: format!("{}×{} particles", o.counts.0, o.counts.1),
+            label: format!("{}×{} particles", o.counts().0, o.counts().1),
             points,
             mark: Mark::Points,
         });

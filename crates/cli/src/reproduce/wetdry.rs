@@ -106,22 +106,22 @@ fn lake(dir: &Path) -> Result<String, CliError> {
             scheme.to_string(),
             particles.to_string(),
             precision.to_string(),
-            sci(s.max_abs_u),
-            sci(s.max_abs_free_surface_deviation),
-            sci(s.relative_mass_change),
+            sci(s.figures.max_abs_u),
+            sci(s.figures.max_abs_free_surface_deviation),
+            sci(s.figures.relative_mass_change),
             format!("{wetted} of {dry}"),
-            s.steps.to_string(),
+            s.figures.steps.to_string(),
         ]);
         csv.push(vec![
             scheme.to_string(),
             particles.to_string(),
             precision.to_string(),
-            s.max_abs_u.to_string(),
-            s.max_abs_free_surface_deviation.to_string(),
-            s.relative_mass_change.to_string(),
+            s.figures.max_abs_u.to_string(),
+            s.figures.max_abs_free_surface_deviation.to_string(),
+            s.figures.relative_mass_change.to_string(),
             dry.to_string(),
             wetted.to_string(),
-            s.steps.to_string(),
+            s.figures.steps.to_string(),
         ]);
     }
     write_atomically(
@@ -205,8 +205,8 @@ fn side_by_side(dir: &Path) -> Result<String, CliError> {
             particles.to_string(),
             sci(super::measured(s.depth_l1)),
             sci(super::measured(s.depth_linf)),
-            sci(s.relative_mass_change),
-            s.steps.to_string(),
+            sci(s.figures.relative_mass_change),
+            s.figures.steps.to_string(),
         ]);
         csv.push(vec![
             case.clone(),
@@ -214,15 +214,15 @@ fn side_by_side(dir: &Path) -> Result<String, CliError> {
             particles.to_string(),
             super::measured(s.depth_l1).to_string(),
             super::measured(s.depth_linf).to_string(),
-            s.relative_mass_change.to_string(),
-            s.steps.to_string(),
+            s.figures.relative_mass_change.to_string(),
+            s.figures.steps.to_string(),
         ]);
         let particle_scheme = matches!(options.scheme, Scheme::SphHr | Scheme::SphHr2);
         if particle_scheme && options.disorder.is_none() && case != "stoker" {
             let p = &run.profile;
             if !profiles.iter().any(|(c, _, _)| *c == case) {
                 let exact = Series::new("exact", &p.x, &p.h_exact, Mark::Line);
-                profiles.push((case.clone(), s.t_end, vec![exact]));
+                profiles.push((case.clone(), s.figures.t_end, vec![exact]));
             }
             let (_, _, series) = (profiles.iter_mut())
                 .find(|(c, _, _)| *c == case)

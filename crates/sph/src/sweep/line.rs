@@ -177,9 +177,11 @@ impl<T: Real> Sweep<T, Line> for LineSweep {
         record: bool,
     ) -> LineEvaluation<T, S> {
         let sweep = &op.sweep;
+        // Room for parallel tasks only where the evaluation can run in parallel (this also
+        // leaves rayon's global pool unstarted for a small serial operator).
         let stores = match op.parallel_from {
-            Some(_) => sweep.tasks_wanted(),
-            None => 1,
+            Some(min) if op.links.len() >= min => sweep.tasks_wanted(),
+            _ => 1,
         };
         let largest_span = sweep.largest_span();
         let len = op.cloud.len();

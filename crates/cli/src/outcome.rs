@@ -1,0 +1,705 @@
+//! What a finished run leaves, line or plane: the solution rows, the summary, the profile or
+//! the fields for maps, and the files they are written to. Built once per float type from
+//! the run's [`Stepper`], the differences between the geometries (columns, summary keys,
+//! error norms, maps) here at the edge.
+
+use crate::columns::{solution_rows, PLANAR_SOLUTION_HEADER, SOLUTION_HEADER};
+use crate::driver::{planar_fields, DriveReport};
+use crate::error::CliError;
+use crate::options::RunOptions;
+use crate::output::{csv_bytes, write_atomically};
+use crate::precision::Precision;
+use crate::stepper::{Diagnostics, Points, Stepper};
+use serde::Serialize;
+use std::path::Path;
+use wbsph::real::Real;
+use wbsph::riemann::HllDavis;
+use wbsph::sph::plane::PlanarCorrection;
+use wbsph::swe::{ExactCase, PaperCase, PlanarCase};
+
+/// What `summary.json` holds. Numbers are rounded to f64; `full_precision` repeats the
+/// conserved quantities with every digit of the run's precision.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// Case name.
+    pub case: String,
+    /// Scheme name.
+    pub scheme: String,
+    /// Float type name (`f64`, `mp113`, ...).
+    pub precision: String,
+    /// Significand bits.
+    pub precision_bits: u32,
+    /// Real particles.
+    pub particles: usize,
+    /// Kernel name (SPH).
+    pub kernel: String,
+    /// ℓ/Δx (SPH).
+    pub smoothing_ratio: f64,
+    /// Flux name.
+    pub flux: String,
+    /// Integrator name.
+    pub integrator: String,
+    /// CFL number.
+    pub cfl: f64,
+    /// Steps, times, threads, max|u|, max|H − H(0)| and mass: what every summary has.
+    #[serde(flatten)]
+    pub figures: Figures,
+    /// Σ ω_i q_i at t = 0.
+    pub momentum_initial: f64,
+    /// Σ ω_i q_i at t_end.
+    pub momentum_final: f64,
+    /// √(Σ_i (q_i − q_exact)²): the paper's Table 1 "L2" (no cell width).
+    pub discharge_l2: Option<f64>,
+    /// max_i |q_i − q_exact|.
+    pub discharge_linf: Option<f64>,
+    /// Σ_i ω_i |h_i − h_exact|.
+    pub depth_l1: Option<f64>,
+    /// max_i |h_i − h_exact|.
+    pub depth_linf: Option<f64>,
+    /// max_i |dq_i/dt| at t_end: 0 at a discrete steady state.
+    pub steady_residual: f64,
+    /// Mass and momentum with every digit.
+    pub full_precision: FullPrecision,
+}
+
+/// What every summary has, in this order.
+#[derive(Debug, Clone, Serialize)]
+pub struct Figures {
+    /// Time steps taken.
+    pub steps: u64,
+    /// End time.
+    pub t_end: f64,
+    /// Wall-clock seconds of the whole run: the particles, pairs and weights, the initial
+    /// state, the time loop with its side outputs (snapshots, series, checkpoints) and the
+    /// final diagnostics; not the writing of `solution.csv` and this file.
+    pub wall_seconds: f64,
+    /// Wall-clock seconds of the time steps alone, without the side outputs, the progress
+    /// bar and the set-up: the figure to compare between runs.
+    pub loop_seconds: f64,
+    /// Threads the run used (`--threads`: the pair loop of `sph` and the state update of
+    /// runs with 32768 particles or more run in parallel; the others on one).
+    pub threads: usize,
+    /// max_i |u_i| at t_end.
+    pub max_abs_u: f64,
+    /// max_i |H_i − H_i(0)| at t_end.
+    pub max_abs_free_surface_deviation: f64,
+    /// Σ ω_i h_i at t = 0.
+    pub mass_initial: f64,
+    /// Σ ω_i h_i at t_end.
+    pub mass_final: f64,
+    /// |Σ ω_i h_i(t_end) − Σ ω_i h_i(0)| / Σ ω_i h_i(0), computed at the run's precision.
+    pub relative_mass_change: f64,
+}
+
+/// Conserved quantities as decimal text at the run's precision: the momentum `M` is one
+/// value on the line, one per axis in the plane.
+#[derive(Debug, Clone, Serialize)]
+pub struct FullPrecision<M = String> {
+    /// Σ ω_i h_i at t = 0.
+    pub mass_initial: String,
+    /// Σ ω_i h_i at t_end.
+    pub mass_final: String,
+    /// Σ ω_i q_i at t = 0.
+    pub momentum_initial: M,
+    /// Σ ω_i q_i at t_end.
+    pub momentum_final: M,
+    /// max_i |u_i| at t_end.
+    pub max_abs_u: String,
+}
+
+/// [`FullPrecision`] of a planar run.
+pub type PlanarFullPrecision = FullPrecision<[String; 2]>;
+
+/// A finished run.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// Rows x, z, h, u, q, H as text, one per real particle.
+    pub rows: Vec<Vec<String>>,
+    /// Per-particle f64 values for tables and plots.
+    pub profile: Profile,
+    /// Summary.
+    pub summary: Summary,
+    /// Rows of the diagnostics series (`--series-every`), as in `series.csv`.
+    pub series: Vec<Vec<String>>,
+}
+
+/// Per-particle values rounded to f64.
+#[derive(Debug, Clone, Default)]
+pub struct Profile {
+    /// Positions.
+    pub x: Vec<f64>,
+    /// Bottom.
+    pub z: Vec<f64>,
+    /// Depth.
+    pub h: Vec<f64>,
+    /// Discharge.
+    pub q: Vec<f64>,
+    /// Velocity.
+    pub u: Vec<f64>,
+    /// Exact depth at t_end.
+    pub h_exact: Vec<f64>,
+    /// Exact discharge at t_end.
+    pub q_exact: Vec<f64>,
+    /// |h_i − h_exact| computed at the run's precision (at a lake at rest: |H_i − H0|).
+    pub h_error: Vec<f64>,
+}
+
+/// `summary.json` of a planar run: the 1D keys (momentum as a vector, |u| the Euclidean
+/// norm), plus the cloud's description and the weight correction's report.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlanarSummary {
+    /// Case name.
+    pub case: String,
+    /// 2.
+    pub dimension: u32,
+    /// Scheme name.
+    pub scheme: String,
+    /// Float type name.
+    pub precision: String,
+    /// Significand bits.
+    pub precision_bits: u32,
+    /// Real particles.
+    pub particles: usize,
+    /// The cloud in words: `48x48 square, jitter 0.3` or `from FILE`.
+    pub cloud: String,
+    /// [nx, ny] (of the lattice; unused with a cloud file).
+    pub lattice_counts: [usize; 2],
+    /// `square` or `hex`.
+    pub lattice: String,
+    /// Jitter in spacings.
+    pub jitter: f64,
+    /// Seed of the jitter.
+    pub seed: u64,
+    /// `uniform` (the lattice's Δx Δy, or the cloud file's) or `voronoi`.
+    pub volumes: String,
+    /// `kernel` or `corrected`.
+    pub weights: String,
+    /// Pairs (ghost pairs included).
+    pub pairs: usize,
+    /// Kernel name.
+    pub kernel: String,
+    /// ℓ/Δx.
+    pub smoothing_ratio: f64,
+    /// Flux name.
+    pub flux: String,
+    /// Integrator name.
+    pub integrator: String,
+    /// CFL number.
+    pub cfl: f64,
+    /// Steps, times, threads, max|u|, max|H − H(0)| and mass, as on the line.
+    #[serde(flatten)]
+    pub figures: Figures,
+    /// Σ ω_i q_i at t = 0.
+    pub momentum_initial: [f64; 2],
+    /// Σ ω_i q_i at t_end.
+    pub momentum_final: [f64; 2],
+    /// max_i |dq_i/dt| at t_end.
+    pub steady_residual: f64,
+    /// For `radial-dam-break`, the error against the radial reference (see
+    /// `radial_errors`: ω-weighted norms over the plane). For a case that reproduces a 1D
+    /// one across its width (`channel-g3-2d`), the 1D norms of the error against that case's
+    /// exact solution, made width-independent:
+    /// √(Σ_i (ω_i / (W Δx̄)) (q_x,i − q(x_i))²) with W the width and Δx̄ = √(area/N), which on
+    /// a lattice of identical rows is the 1D √(Σ_i (q_i − q(x_i))²) of one row.
+    pub discharge_l2: Option<f64>,
+    /// max_i |q_x,i − q(x_i)|.
+    pub discharge_linf: Option<f64>,
+    /// Σ_i (ω_i / W) |h_i − h(x_i)|, the 1D Σ ω_i |h_i − h(x_i)| of one row.
+    pub depth_l1: Option<f64>,
+    /// max_i |h_i − h(x_i)|.
+    pub depth_linf: Option<f64>,
+    /// Relative vector row sum max_i |S_i| / Σ_j c_ij before the correction (kernel weights).
+    pub row_residual_kernel: Option<f64>,
+    /// The same with the corrected weights.
+    pub row_residual_corrected: Option<f64>,
+    /// Newton iterations of the correction.
+    pub newton_iterations: Option<usize>,
+    /// Conjugate-gradient iterations of the correction.
+    pub cg_iterations: Option<usize>,
+    /// Smallest and largest c/c⁰.
+    pub weight_ratio_range: Option<[f64; 2]>,
+    /// Mass, momentum and max|u| with every digit.
+    pub full_precision: PlanarFullPrecision,
+}
+
+/// A finished planar run.
+#[derive(Debug, Clone)]
+pub struct PlanarOutcome {
+    /// Rows of solution.csv.
+    pub rows: Vec<Vec<String>>,
+    /// The summary.
+    pub summary: PlanarSummary,
+    /// (x, y, H − H(0), |u|) per particle in f64, for maps.
+    pub fields: Vec<[f64; 4]>,
+    /// (t, fields) at every snapshot (`snapshot_every`), t = 0 included.
+    pub snapshot_fields: Vec<(f64, Vec<[f64; 4]>)>,
+    /// Rows of the diagnostics series (`--series-every`), as in `series.csv`.
+    pub series: Vec<Vec<String>>,
+}
+
+
+/// What every finished run reports, line or plane, at its precision.
+pub(crate) struct Ended<'a, T: Real> {
+    /// The options.
+    pub options: &'a RunOptions,
+    /// The simulation at its end.
+    pub sim: &'a mut dyn crate::stepper::Stepper<T>,
+    /// What the loop did.
+    pub report: DriveReport,
+    /// Mass and momentum at t = 0 (a resumed run's are the original run's), as text.
+    pub start: crate::driver::Start,
+    /// The same at the run's precision.
+    pub start_values: (T, Vec<T>),
+    /// When the run began, for `wall_seconds`.
+    pub started: std::time::Instant,
+}
+
+/// A decimal option as f64, for the summary (NaN if not a number).
+fn decimal(text: &str) -> f64 {
+    f64::parse_decimal(text).unwrap_or(f64::NAN)
+}
+
+/// The line run's outcome: rows, profile against the exact solution (if any), summary.
+pub(crate) fn line_outcome<T: Real>(
+    run: Ended<'_, T>,
+    exact: Option<&ExactCase<T>>,
+) -> Result<Outcome, CliError> {
+    let Ended {
+        options,
+        sim,
+        report,
+        start,
+        start_values: (mass0_t, momentum0_t),
+        started,
+    } = run;
+    let last = sim.diagnostics();
+    let (_, steady_residual) = sim.residual();
+    let rows = solution_rows(&*sim);
+    let state = sim.state();
+    let Points::Line(x) = state.points else {
+        unreachable!("a line run has line points")
+    };
+    let (w, z, h, q) = (state.volumes, state.bottom, state.depth, state.discharge[0]);
+    let u = &sim.velocity()[0];
+    let (mut q_sq, mut q_max, mut h_l1, mut h_max) = (T::zero(), T::zero(), T::zero(), T::zero());
+    let mut profile = Profile::default();
+    for i in 0..x.len() {
+        let (h_ex, q_ex) = match exact {
+            Some(e) => e.at(&x[i], &z[i], sim.time()),
+            None => (h[i].clone(), q[i].clone()),
+        };
+        let dq = (q[i].clone() - &q_ex).abs();
+        let dh = (h[i].clone() - &h_ex).abs();
+        q_sq += dq.square();
+        q_max = q_max.max(dq);
+        h_l1 += w[i].clone() * &dh;
+        h_max = h_max.max(dh.clone());
+        profile.x.push(x[i].as_f64());
+        profile.z.push(z[i].as_f64());
+        profile.h.push(h[i].as_f64());
+        profile.q.push(q[i].as_f64());
+        profile.u.push(u[i].as_f64());
+        profile.h_exact.push(h_ex.as_f64());
+        profile.q_exact.push(q_ex.as_f64());
+        profile.h_error.push(dh.as_f64());
+    }
+    let wall_seconds = started.elapsed().as_secs_f64();
+    let measured = |v: T| exact.map(|_| v.as_f64());
+    let momentum0_t = momentum0_t.into_iter().next().unwrap_or_else(T::zero);
+    let Diagnostics {
+        mass,
+        momentum,
+        max_abs_velocity,
+        max_free_surface_deviation,
+    } = last;
+    let momentum = momentum.into_iter().next().unwrap_or_else(T::zero);
+    let summary = Summary {
+        case: options.case.name(),
+        scheme: options.scheme.to_string(),
+        precision: options.precision.to_string(),
+        precision_bits: T::precision(),
+        particles: x.len(),
+        kernel: options.kernel.to_string(),
+        smoothing_ratio: decimal(&options.smoothing_ratio),
+        flux: options.flux.to_string(),
+        integrator: options.integrator.to_string(),
+        cfl: decimal(&options.cfl),
+        figures: Figures {
+            steps: sim.steps(),
+            t_end: sim.time().as_f64(),
+            wall_seconds,
+            loop_seconds: report.step_seconds,
+            threads: rayon::current_num_threads(),
+            max_abs_u: max_abs_velocity.as_f64(),
+            max_abs_free_surface_deviation: max_free_surface_deviation.as_f64(),
+            mass_initial: mass0_t.as_f64(),
+            mass_final: mass.as_f64(),
+            relative_mass_change: ((mass.clone() - &mass0_t) / &mass0_t).abs().as_f64(),
+        },
+        momentum_initial: momentum0_t.as_f64(),
+        momentum_final: momentum.as_f64(),
+        discharge_l2: measured(q_sq.sqrt()),
+        discharge_linf: measured(q_max),
+        depth_l1: measured(h_l1),
+        depth_linf: measured(h_max),
+        steady_residual: steady_residual.as_f64(),
+        full_precision: FullPrecision {
+            mass_initial: start.mass.clone(),
+            mass_final: mass.to_string(),
+            momentum_initial: start.momentum.into_iter().next().unwrap_or_default(),
+            momentum_final: momentum.to_string(),
+            max_abs_u: max_abs_velocity.to_string(),
+        },
+    };
+    Ok(Outcome {
+        rows,
+        profile,
+        summary,
+        series: report.series,
+    })
+}
+
+/// What a planar run knows of its set-up, for the summary: the case, the pair count, the
+/// spec's jitter and ℓ/Δx, and the weight correction's report.
+pub(crate) struct PlanarSetup<T: Real> {
+    /// The case.
+    pub case: PlanarCase,
+    /// Pairs (ghost pairs included).
+    pub pairs: usize,
+    /// Jitter (spacings) and ℓ/Δx of the spec.
+    pub jitter: T,
+    pub smoothing_ratio: T,
+    /// g.
+    pub gravity: T,
+    /// What the correction reported.
+    pub correction: Option<PlanarCorrection<T>>,
+}
+
+/// The planar run's outcome: rows, fields for maps, summary with its error norms.
+pub(crate) fn planar_outcome<T: Real>(
+    run: Ended<'_, T>,
+    setup: &PlanarSetup<T>,
+) -> Result<PlanarOutcome, CliError> {
+    let Ended {
+        options,
+        sim,
+        report,
+        start: _,
+        start_values: (mass0, momentum0),
+        started,
+    } = run;
+    let case = setup.case;
+    let d = sim.diagnostics();
+    let (_, steady) = sim.residual();
+    let line_errors = match case.radial_dam(&9.81) {
+        Some(dam) => Some(radial_errors(&*sim, &dam)?),
+        None => line_case_errors(&*sim, case, &setup.gravity),
+    };
+    let rows = solution_rows(&*sim);
+    let fields = planar_fields(&*sim);
+    let layout = &options.layout;
+    let counts = layout.counts.unwrap_or(case.default_counts());
+    let correction = setup.correction.as_ref();
+    let summary = PlanarSummary {
+        case: case.name().to_owned(),
+        dimension: 2,
+        scheme: options.scheme.name().to_owned(),
+        precision: options.precision.to_string(),
+        precision_bits: T::precision(),
+        particles: rows.len(),
+        cloud: match &layout.cloud {
+            Some(path) => format!("from {}", path.display()),
+            None => format!(
+                "{}x{} {}, jitter {}",
+                counts.0,
+                counts.1,
+                layout.lattice.name(),
+                layout.jitter
+            ),
+        },
+        lattice_counts: [counts.0, counts.1],
+        lattice: layout.lattice.name().to_owned(),
+        jitter: setup.jitter.as_f64(),
+        seed: layout.seed,
+        volumes: layout.volumes.name().to_owned(),
+        weights: options.weights.name().to_owned(),
+        pairs: setup.pairs,
+        kernel: options.kernel.to_string(),
+        smoothing_ratio: setup.smoothing_ratio.as_f64(),
+        flux: options.flux.to_string(),
+        integrator: options.integrator.to_string(),
+        cfl: decimal(&options.cfl),
+        figures: Figures {
+            steps: sim.steps(),
+            t_end: sim.time().as_f64(),
+            wall_seconds: started.elapsed().as_secs_f64(),
+            loop_seconds: report.step_seconds,
+            threads: rayon::current_num_threads(),
+            max_abs_u: d.max_abs_velocity.as_f64(),
+            max_abs_free_surface_deviation: d.max_free_surface_deviation.as_f64(),
+            mass_initial: mass0.as_f64(),
+            mass_final: d.mass.as_f64(),
+            relative_mass_change: ((d.mass.clone() - &mass0) / &mass0).abs().as_f64(),
+        },
+        momentum_initial: [momentum0[0].as_f64(), momentum0[1].as_f64()],
+        momentum_final: [d.momentum[0].as_f64(), d.momentum[1].as_f64()],
+        steady_residual: steady.as_f64(),
+        discharge_l2: line_errors.as_ref().map(|e| e[0]),
+        discharge_linf: line_errors.as_ref().map(|e| e[1]),
+        depth_l1: line_errors.as_ref().map(|e| e[2]),
+        depth_linf: line_errors.as_ref().map(|e| e[3]),
+        row_residual_kernel: correction.map(|c| c.initial_residual.as_f64()),
+        row_residual_corrected: correction.map(|c| c.row_residual.as_f64()),
+        newton_iterations: correction.map(|c| c.iterations),
+        cg_iterations: correction.map(|c| c.linear_iterations),
+        weight_ratio_range: correction.map(|c| [c.ratio_range.0.as_f64(), c.ratio_range.1.as_f64()]),
+        full_precision: FullPrecision {
+            mass_initial: mass0.to_string(),
+            mass_final: d.mass.to_string(),
+            momentum_initial: [momentum0[0].to_string(), momentum0[1].to_string()],
+            momentum_final: [d.momentum[0].to_string(), d.momentum[1].to_string()],
+            max_abs_u: d.max_abs_velocity.to_string(),
+        },
+    };
+    Ok(PlanarOutcome {
+        rows,
+        summary,
+        fields,
+        snapshot_fields: report.snapshot_fields,
+        series: report.series,
+    })
+}
+
+/// [discharge L2, discharge L∞, depth L1, depth L∞] of a case that reproduces a 1D one across
+/// its width, against that case's exact solution (see [`PlanarSummary::discharge_l2`]).
+fn line_case_errors<T: Real>(
+    sim: &dyn Stepper<T>,
+    case: PlanarCase,
+    gravity: &T,
+) -> Option<[f64; 4]> {
+    let exact = case.line_case()?.exact::<T>(gravity);
+    let domain = case.domain::<T>();
+    let state = sim.state();
+    let Points::Plane(points) = state.points else {
+        unreachable!("a planar run has planar points")
+    };
+    let n = points.len();
+    let width = domain.length(1);
+    let spacing = (domain.area() / T::from_int(n as i64)).sqrt();
+    let (h, qx, z) = (state.depth, state.discharge[0], state.bottom);
+    let (mut q_sq, mut q_max, mut h_l1, mut h_max) = (T::zero(), T::zero(), T::zero(), T::zero());
+    for i in 0..n {
+        let share = state.volumes[i].clone() / &width;
+        let (h_ex, q_ex) = exact.at(&points[i].x, &z[i], sim.time());
+        let dq = (qx[i].clone() - &q_ex).abs();
+        let dh = (h[i].clone() - &h_ex).abs();
+        q_sq += dq.square() * &share / &spacing;
+        h_l1 += dh.clone() * &share;
+        q_max = q_max.max(dq);
+        h_max = h_max.max(dh);
+    }
+    Some([
+        q_sq.sqrt().as_f64(),
+        q_max.as_f64(),
+        h_l1.as_f64(),
+        h_max.as_f64(),
+    ])
+}
+
+/// Cells of the 1D radial reference on [0, 3 m] (Δr = 0.75 mm, 1/27 of the 200 × 200
+/// cloud's spacing; its L1 distance to an 8000-cell solution is 2e-3 m³ where the planar
+/// errors are 0.28 … 0.64 m³: `wbsph_swe::radial`'s tests).
+pub const RADIAL_REFERENCE_CELLS: usize = 4000;
+
+/// The radial dam break's reference in f64 at `time`: RADIAL_REFERENCE_CELLS cells, HLL,
+/// CFL ½ (an f64 reference for every precision: the error norms are reported in f64).
+pub fn radial_reference(
+    dam: &wbsph::swe::radial::RadialDamBreak<f64>,
+    time: f64,
+) -> Result<wbsph::swe::radial::RadialSolution<f64>, CliError> {
+    Ok(dam.solve(&3.0, RADIAL_REFERENCE_CELLS, &time, &0.5, HllDavis)?)
+}
+
+/// [discharge L2, discharge L∞, depth L1, depth L∞] of the radial dam break against its
+/// radial reference: √(Σ_i ω_i |q_i − q(r_i) r̂_i|²), max_i |q_i − q(r_i) r̂_i|,
+/// Σ_i ω_i |h_i − h(r_i)|, max_i |h_i − h(r_i)|, in f64.
+fn radial_errors<T: Real>(
+    sim: &dyn Stepper<T>,
+    dam: &wbsph::swe::radial::RadialDamBreak<f64>,
+) -> Result<[f64; 4], CliError> {
+    let reference = radial_reference(dam, sim.time().as_f64())?;
+    let state = sim.state();
+    let Points::Plane(points) = state.points else {
+        unreachable!("a planar run has planar points")
+    };
+    let (h, qx, qy) = (state.depth, state.discharge[0], state.discharge[1]);
+    let (mut q_sq, mut q_max, mut h_l1, mut h_max) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for i in 0..points.len() {
+        let p = &points[i];
+        let (x, y) = (p.x.as_f64(), p.y.as_f64());
+        let r = x.hypot(y);
+        let (h_ref, q_ref) = reference.at(&r);
+        let (ex, ey) = if r > 0.0 { (x / r, y / r) } else { (0.0, 0.0) };
+        let w = state.volumes[i].as_f64();
+        let dq = (qx[i].as_f64() - q_ref * ex).hypot(qy[i].as_f64() - q_ref * ey);
+        let dh = (h[i].as_f64() - h_ref).abs();
+        q_sq += w * dq * dq;
+        q_max = q_max.max(dq);
+        h_l1 += w * dh;
+        h_max = h_max.max(dh);
+    }
+    Ok([q_sq.sqrt(), q_max, h_l1, h_max])
+}
+
+
+/// Writes `DIR/solution.csv` and `DIR/summary.json`, each whole or not at all.
+pub fn write_outcome(outcome: &Outcome, out: &Path) -> Result<(), CliError> {
+    let csv = csv_bytes(&SOLUTION_HEADER, &outcome.rows);
+    write_atomically(&out.join("solution.csv"), &csv)?;
+    let json = serde_json::to_vec_pretty(&outcome.summary).expect("serializable summary");
+    write_atomically(&out.join("summary.json"), &json)
+}
+
+/// Rows x, z, h, u, q, H of the exact solution at the case's end time, at `particles`
+/// uniform particles, in the float type `T`.
+pub fn exact_rows<T: Real>(
+    case: PaperCase,
+    particles: usize,
+) -> Result<Vec<Vec<String>>, CliError> {
+    let spec = case.spec::<T>(particles);
+    let bottom = spec.bottom_at_particles(&case.topography())?;
+    let x = spec.particles()?;
+    let exact = case.exact::<T>(spec.gravity());
+    let t = case.end_time::<T>();
+    Ok(x.positions()
+        .iter()
+        .zip(&bottom)
+        .map(|(x, z)| {
+            let (h, q) = exact.at(x, z, &t);
+            let u = if h > T::zero() {
+                q.clone() / &h
+            } else {
+                T::zero()
+            };
+            let free_surface = h.clone() + z;
+            vec![
+                x.to_string(),
+                z.to_string(),
+                h.to_string(),
+                u.to_string(),
+                q.to_string(),
+                free_surface.to_string(),
+            ]
+        })
+        .collect())
+}
+
+/// `wbsph exact`: writes `DIR/exact.csv`.
+pub fn write_exact(
+    case: PaperCase,
+    particles: usize,
+    precision: Precision,
+    out: &Path,
+) -> Result<(), CliError> {
+    if particles < 2 {
+        return Err(CliError::option(
+            "particles",
+            &particles.to_string(),
+            "at least 2 particles are needed",
+        ));
+    }
+    let rows = crate::with_precision_type!(precision, T => exact_rows::<T>(case, particles))?;
+    write_atomically(&out.join("exact.csv"), &csv_bytes(&SOLUTION_HEADER, &rows))
+}
+
+/// The plots a case file asks for: `profile` (free surface and bottom at the end) and
+/// `series` (max |u| and the steady residual against t, from series.csv).
+pub fn draw_case_plots(plots: &[String], outcome: &Outcome, out: &Path) -> Result<(), CliError> {
+    use crate::reproduce::plot::{draw, Mark, Panel, Series};
+    let p = &outcome.profile;
+    for plot in plots {
+        let panel = match plot.as_str() {
+            "profile" => {
+                let surface: Vec<f64> = p.h.iter().zip(&p.z).map(|(h, z)| h + z).collect();
+                Panel {
+                    title: format!("{}: t = {} s", outcome.summary.case, outcome.summary.figures.t_end),
+                    x_label: "x".into(),
+                    y_label: "elevation".into(),
+                    log_x: false,
+                    log_y: false,
+                    series: vec![
+                        Series::new("H = h + Z", &p.x, &surface, Mark::Line),
+                        Series::new("Z", &p.x, &p.z, Mark::Line),
+                    ],
+                }
+            }
+            _ => {
+                let text = std::fs::read_to_string(out.join("series.csv")).unwrap_or_default();
+                let rows: Vec<Vec<f64>> = text
+                    .lines()
+                    .skip(1)
+                    .map(|l| l.split(',').filter_map(|v| v.parse().ok()).collect())
+                    .filter(|r: &Vec<f64>| r.len() == 6)
+                    .collect();
+                let t: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+                Panel {
+                    title: format!("{}: diagnostics", outcome.summary.case),
+                    x_label: "t".into(),
+                    y_label: "max abs u, steady residual".into(),
+                    log_x: false,
+                    log_y: true,
+                    series: vec![
+                        Series::new(
+                            "max |u|",
+                            &t,
+                            &rows.iter().map(|r| r[4]).collect::<Vec<_>>(),
+                            Mark::Line,
+                        ),
+                        Series::new(
+                            "max |dq/dt|",
+                            &t,
+                            &rows.iter().map(|r| r[5]).collect::<Vec<_>>(),
+                            Mark::Line,
+                        ),
+                    ],
+                }
+            }
+        };
+        draw(&out.join(plot), &[panel])?;
+    }
+    Ok(())
+}
+
+/// Maps of H − H(0) (diverging scale) and |u| at the end, one square per particle, into
+/// `out/map_free_surface.png` and `out/map_speed.png` (each whole or not at all): what a
+/// planar `wbsph run` draws beside its solution.
+pub fn draw_end_maps(
+    outcome: &PlanarOutcome,
+    case: PlanarCase,
+    out: &Path,
+) -> Result<(), CliError> {
+    use crate::reproduce::map::{draw_maps, MapPanel};
+    let domain = case.domain::<f64>();
+    let extent = (domain.lower, domain.upper);
+    let spacing = (domain.area() / outcome.fields.len().max(1) as f64).sqrt();
+    let t = outcome.summary.figures.t_end;
+    for (stem, title, k, diverging) in [
+        ("map_free_surface", "H − H(0)", 2, true),
+        ("map_speed", "|u|", 3, false),
+    ] {
+        let panel = MapPanel {
+            title: format!("{title} at t = {t} s"),
+            points: outcome.fields.iter().map(|f| [f[0], f[1], f[k]]).collect(),
+        };
+        draw_maps(&out.join(stem), &[panel], extent, spacing, diverging)?;
+    }
+    Ok(())
+}
+
+/// Writes solution.csv and summary.json into `out`, each whole or not at all.
+pub fn write_planar_outcome(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError> {
+    let csv = csv_bytes(&PLANAR_SOLUTION_HEADER, &outcome.rows);
+    write_atomically(&out.join("solution.csv"), &csv)?;
+    let json = serde_json::to_vec_pretty(&outcome.summary).expect("serializable summary");
+    write_atomically(&out.join("summary.json"), &json)
+}

@@ -1,0 +1,144 @@
+//! A running simulation as the tool's driver and outputs see it, whatever its geometry,
+//! scheme and flux: one object behind a vtable, so that the driver, the outputs and the
+//! summaries are compiled once per float type rather than once per operator.
+
+use nalgebra::Vector2;
+use wbsph::real::Real;
+use wbsph::sph::{Components, Geometry, ParticleSet, SpatialOperator};
+use wbsph::swe::{Simulation, SimulationError};
+
+/// The positions of the real particles.
+#[derive(Debug, Clone, Copy)]
+pub enum Points<'a, T: Real> {
+    /// x on the line.
+    Line(&'a [T]),
+    /// (x, y) in the plane.
+    Plane(&'a [Vector2<T>]),
+}
+
+/// What the tool reads of the real particles' state.
+#[derive(Debug, Clone)]
+pub struct StateView<'a, T: Real> {
+    /// Positions.
+    pub points: Points<'a, T>,
+    /// Volumes ω_i.
+    pub volumes: &'a [T],
+    /// Bottom Z_i.
+    pub bottom: &'a [T],
+    /// Depths h_i.
+    pub depth: &'a [T],
+    /// Discharges q_i, one slice per axis.
+    pub discharge: Vec<&'a [T]>,
+    /// H_i(0).
+    pub initial_free_surface: &'a [T],
+}
+
+/// Mass, momentum (per axis), max |u| and max |H − H(0)|.
+#[derive(Debug, Clone)]
+pub struct Diagnostics<T> {
+    /// Σ ω_i h_i.
+    pub mass: T,
+    /// Σ ω_i q_i, per axis.
+    pub momentum: Vec<T>,
+    /// max_i |u_i| (the Euclidean norm in the plane).
+    pub max_abs_velocity: T,
+    /// max_i |H_i − H_i(0)|.
+    pub max_free_surface_deviation: T,
+}
+
+/// A simulation the driver can step and read: [`Simulation`] of any operator.
+pub trait Stepper<T: Real>: Send {
+    /// One step towards `t_end` (shortened to land on it).
+    fn advance(&mut self, t_end: &T) -> Result<(), SimulationError>;
+    /// The time reached.
+    fn time(&self) -> &T;
+    /// Steps taken.
+    fn steps(&self) -> u64;
+    /// The last Δt.
+    fn last_dt(&self) -> &T;
+    /// The real particles' state.
+    fn state(&self) -> StateView<'_, T>;
+    /// Velocities, one vector per axis (desingularized below √ε).
+    fn velocity(&self) -> Vec<Vec<T>>;
+    /// Mass, momentum, max |u|, max |H − H(0)|.
+    fn diagnostics(&self) -> Diagnostics<T>;
+    /// max |dh/dt| and max |dq/dt| of the current state.
+    fn residual(&mut self) -> (T, T);
+    /// The scheme's name.
+    fn scheme(&self) -> &'static str;
+    /// Real particles, and ghosts.
+    fn counts(&self) -> (usize, usize);
+}
+
+/// The positions of a geometry's points as [`Points`].
+pub trait AsPoints<T: Real>: Sized {
+    /// The slice as points.
+    fn points(points: &[Self]) -> Points<'_, T>;
+}
+
+impl<T: Real> AsPoints<T> for T {
+    fn points(points: &[T]) -> Points<'_, T> {
+        Points::Line(points)
+    }
+}
+
+impl<T: Real> AsPoints<T> for Vector2<T> {
+    fn points(points: &[Vector2<T>]) -> Points<'_, T> {
+        Points::Plane(points)
+    }
+}
+
+/// A position type of an operator.
+type PointOf<T, O> =
+    <<<O as SpatialOperator<T>>::Geometry as Geometry>::Cloud<T> as ParticleSet<T>>::Point;
+
+impl<T: Real, O: SpatialOperator<T> + 'static> Stepper<T> for Simulation<T, O>
+where
+    PointOf<T, O>: AsPoints<T>,
+{
+    fn advance(&mut self, t_end: &T) -> Result<(), SimulationError> {
+        Simulation::advance(self, t_end)
+    }
+    fn time(&self) -> &T {
+        Simulation::time(self)
+    }
+    fn steps(&self) -> u64 {
+        Simulation::steps(self)
+    }
+    fn last_dt(&self) -> &T {
+        Simulation::last_dt(self)
+    }
+    fn state(&self) -> StateView<'_, T> {
+        let model = self.model();
+        StateView {
+            points: AsPoints::points(model.positions()),
+            volumes: model.volumes(),
+            bottom: model.bottom(),
+            depth: self.depth(),
+            discharge: self.discharge().as_slice().to_vec(),
+            initial_free_surface: self.initial_free_surface(),
+        }
+    }
+    fn velocity(&self) -> Vec<Vec<T>> {
+        Simulation::velocity(self).as_slice().to_vec()
+    }
+    fn diagnostics(&self) -> Diagnostics<T> {
+        let d = Simulation::diagnostics(self);
+        Diagnostics {
+            mass: d.mass,
+            momentum: d.momentum.as_slice().to_vec(),
+            max_abs_velocity: d.max_abs_velocity,
+            max_free_surface_deviation: d.max_free_surface_deviation,
+        }
+    }
+    fn residual(&mut self) -> (T, T) {
+        Simulation::residual(self)
+    }
+    fn scheme(&self) -> &'static str {
+        self.operator().name()
+    }
+    fn counts(&self) -> (usize, usize) {
+        let n = self.depth().len();
+        (n, self.operator().cloud().len() - n)
+    }
+}
