@@ -45,6 +45,7 @@ mod plane_case;
 pub mod radial;
 mod simulation;
 mod spec;
+mod stepping;
 mod topography;
 
 pub use boundary::{Boundary, Side};
@@ -53,7 +54,8 @@ pub use error::{ModelError, ShortSupport, SimulationError};
 pub use integrator::Integrator;
 pub use model::{PointOf, ShallowWater};
 pub use plane_case::{PlanarCase, PlanarModel, PlanarSpec};
-pub use simulation::{norm, Diagnostics, Simulation, VectorOf};
+pub use simulation::{Diagnostics, Simulation, VectorOf};
+pub use stepping::norm;
 pub use spec::ModelSpec;
 pub use topography::Topography;
 
