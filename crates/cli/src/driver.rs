@@ -1,7 +1,8 @@
 //! The time loop of a run, line or plane, with its side outputs: snapshots, the diagnostics
 //! time series, checkpoints (every digit of the run's precision, so a resumed run continues
 //! bit for bit), a progress bar, a steady-state stop, and a clean stop on Ctrl-C. It sees
-//! the simulation as a [`Stepper`]: compiled once per float type, whatever the scheme.
+//! the simulation as a [`Stepper`](crate::stepper::Stepper): compiled once per float type,
+//! whatever the scheme.
 
 use crate::columns::{solution_rows, vtu_bytes, PLANAR_SOLUTION_HEADER, SOLUTION_HEADER};
 use crate::error::CliError;

@@ -1,7 +1,7 @@
 //! What a finished run leaves, line or plane: the solution rows, the summary, the profile or
 //! the fields for maps, and the files they are written to. Built once per float type from
-//! the run's [`Stepper`], the differences between the geometries (columns, summary keys,
-//! error norms, maps) here at the edge.
+//! the run's [`Stepper`](crate::stepper::Stepper), the differences between the geometries
+//! (columns, summary keys, error norms, maps) here at the edge.
 
 use crate::columns::{solution_rows, PLANAR_SOLUTION_HEADER, SOLUTION_HEADER};
 use crate::driver::{planar_fields, DriveReport};

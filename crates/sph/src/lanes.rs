@@ -157,7 +157,7 @@ impl<T: Real, G: Geometry, const S: usize, const W: usize> Lanes<T, G, S, W> {
     /// lane by lane, by reference: `even` and `odd` hold the half sums (no value is cloned
     /// or made, for MPFR types). A lane with no term in a half leaves that half out; the
     /// bits are those of the by-value sum with +0 for empty terms (signs of zero aside,
-    /// which no total can see: see [`add_signed`]).
+    /// which no total can see: see `add_signed`).
     pub fn add_group_by_reference(
         &mut self,
         [even, odd]: [&mut Self; 2],

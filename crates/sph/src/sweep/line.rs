@@ -131,7 +131,7 @@ struct Local<T: Real, S: PairScheme<T, Line>> {
     max_speed: T,
 }
 
-/// The line sweep's storage: one [`BlockStore`] per task (a task uses one for all its
+/// The line sweep's storage: one `BlockStore` per task (a task uses one for all its
 /// blocks): one for a serial operator, two per thread of the pool the workspace was made in
 /// for a parallel one; and a zero made on the calling thread.
 #[derive(Debug, Clone)]
