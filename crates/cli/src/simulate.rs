@@ -1,10 +1,10 @@
 //! One run at one precision, scheme, flux and geometry: the engine behind `wbsph run`,
 //! `wbsph check`, `wbsph resume` and `wbsph reproduce`, for line and planar cases alike.
 //!
-//! Only [`start`] and the scheme dispatch above it name an operator type: what the hot loop
+//! Only `start` and the scheme dispatch above it name an operator type: what the hot loop
 //! needs (precision × scheme × flux) is compiled once per combination; the run itself (the
-//! driver, the outputs, the summaries) sees a [`Stepper`] and is compiled once per float
-//! type.
+//! driver, the outputs, the summaries) sees a [`Stepper`](crate::stepper::Stepper) and is
+//! compiled once per float type.
 
 use crate::driver::{drive, Start};
 use crate::error::CliError;
@@ -54,7 +54,8 @@ enum CaseInfo<T: Real> {
     Plane(PlanarSetup<T>),
 }
 
-/// A simulation at t = 0 (or at its checkpoint), behind its [`Stepper`], and its case.
+/// A simulation at t = 0 (or at its checkpoint), behind its
+/// [`Stepper`](crate::stepper::Stepper), and its case.
 struct Built<T: Real> {
     sim: Box<dyn Stepper<T>>,
     info: CaseInfo<T>,
@@ -87,13 +88,29 @@ fn fv_error(e: wbsph::fv::FvError) -> ModelError {
     ModelError::Scheme(e.to_string())
 }
 
-/// The discharges of a saved state, per axis, at precision `T`.
+/// The values of a saved state at precision `T`.
 fn saved_values<T: Real>(field: &'static str, v: &[String]) -> Result<Vec<T>, CliError> {
     v.iter()
         .map(|t| {
             T::parse_decimal(t).map_err(|e| CliError::Case(format!("checkpoint {field}: {e}")))
         })
         .collect()
+}
+
+/// A checkpoint's state at precision `T`: h, q per axis, the initial free surface, the
+/// time and the steps taken.
+type Saved<T> = (Vec<T>, Vec<Vec<T>>, Vec<T>, T, u64);
+
+/// Reads a checkpoint's state at precision `T` (once per type, not per operator).
+fn read_saved<T: Real>(saved: &crate::driver::SavedState) -> Result<Saved<T>, CliError> {
+    let q = (saved.q.iter())
+        .map(|q| saved_values("q", q))
+        .collect::<Result<Vec<_>, _>>()?;
+    let time = T::parse_decimal(&saved.time)
+        .map_err(|e| CliError::Case(format!("checkpoint time: {e}")))?;
+    let h = saved_values("h", &saved.h)?;
+    let initial = saved_values("initial_free_surface", &saved.initial_free_surface)?;
+    Ok((h, q, initial, time, saved.steps))
 }
 
 /// The simulation of `model` from (h, q), or from the checkpoint `resume`: the one place a
@@ -115,21 +132,9 @@ where
     let sim = match &options.resume {
         None => Simulation::new(model, h, Some(per_axis(q)), cfl, integrator)?,
         Some(saved) => {
-            let q = (saved.q.iter())
-                .map(|q| saved_values("q", q))
-                .collect::<Result<Vec<_>, _>>()?;
-            let time = T::parse_decimal(&saved.time)
-                .map_err(|e| CliError::Case(format!("checkpoint time: {e}")))?;
-            Simulation::resume(
-                model,
-                saved_values("h", &saved.h)?,
-                per_axis(q),
-                saved_values("initial_free_surface", &saved.initial_free_surface)?,
-                time,
-                saved.steps,
-                cfl,
-                integrator,
-            )?
+            let (h, q, initial, time, steps) = read_saved(saved)?;
+            let q = per_axis(q);
+            Simulation::resume(model, h, q, initial, time, steps, cfl, integrator)?
         }
     };
     Ok(Box::new(sim))

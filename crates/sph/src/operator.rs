@@ -145,30 +145,10 @@ impl<T: Real, G: Geometry, S: PairScheme<T, G>> PairOperator<T, G, S> {
         gravity: T,
         reach: &str,
     ) -> Result<Self, OperatorError> {
-        if !(gravity.is_finite() && gravity.gt_zero()) {
-            return Err(OperatorError::Gravity(gravity.to_string()));
-        }
-        let len = cloud.len();
-        if u32::try_from(len.saturating_sub(1)).is_err() || u32::try_from(pairs.len()).is_err() {
-            return Err(OperatorError::TooManyParticles(len));
-        }
-        G::check_pairs(&cloud, &pairs)?;
-        let links = pairs
-            .iter()
-            .map(G::link)
-            .collect::<Option<Vec<_>>>()
-            .ok_or(OperatorError::TooManyParticles(len))?;
-        let sweep = G::Sweep::new(&cloud, &pairs, S::HALO);
-        let length = G::cfl_length(&cloud, &pairs, &sweep).map_err(|index| {
-            OperatorError::Isolated {
-                index,
-                x: cloud.position_text(index),
-                reach: reach.to_owned(),
-            }
-        })?;
+        let (links, sweep, length) = connect::<T, G>(&cloud, &pairs, &gravity, reach, S::HALO)?;
         scheme.check(&cloud, &pairs)?;
         let cfl_length = scheme.cfl_length(&cloud, &pairs).unwrap_or(length);
-        let inverse_volumes = cloud.volumes().iter().map(|w| T::one() / w).collect();
+        let inverse_volumes = inverse_volumes(cloud.volumes());
         Ok(Self {
             constants: scheme.constants(&gravity),
             cloud,
@@ -356,4 +336,44 @@ pub(crate) fn check_nonnegative_weights<T: Real, P: PairOf<T>>(
         }),
         None => Ok(()),
     }
+}
+
+/// 1/ω_i for every volume ω_i.
+fn inverse_volumes<T: Real>(volumes: &[T]) -> Vec<T> {
+    volumes.iter().map(|w| T::one() / w).collect()
+}
+
+/// The checks and the layout that depend on the geometry only (compiled once per float
+/// type and geometry, not per scheme): g > 0, indices that fit u32, the pairs' links, the
+/// sweep over a halo of `halo` and the geometry's CFL length.
+#[allow(clippy::type_complexity)]
+fn connect<T: Real, G: Geometry>(
+    cloud: &G::Cloud<T>,
+    pairs: &[G::Pair<T>],
+    gravity: &T,
+    reach: &str,
+    halo: usize,
+) -> Result<(Vec<G::Link<T>>, G::Sweep<T>, T), OperatorError> {
+    if !(gravity.is_finite() && gravity.gt_zero()) {
+        return Err(OperatorError::Gravity(gravity.to_string()));
+    }
+    let len = cloud.len();
+    if u32::try_from(len.saturating_sub(1)).is_err() || u32::try_from(pairs.len()).is_err() {
+        return Err(OperatorError::TooManyParticles(len));
+    }
+    G::check_pairs(cloud, pairs)?;
+    let links = pairs
+        .iter()
+        .map(G::link)
+        .collect::<Option<Vec<_>>>()
+        .ok_or(OperatorError::TooManyParticles(len))?;
+    let sweep = G::Sweep::new(cloud, pairs, halo);
+    let length = G::cfl_length(cloud, pairs, &sweep).map_err(|index| {
+        OperatorError::Isolated {
+            index,
+            x: cloud.position_text(index),
+            reach: reach.to_owned(),
+        }
+    })?;
+    Ok((links, sweep, length))
 }

@@ -22,10 +22,29 @@ pub trait Components<E>: Sized {
     fn as_mut_slice(&mut self) -> &mut [E];
 }
 
-impl<E, const N: usize> Components<E> for [E; N] {
+// One impl per dimension rather than one over `[E; N]`: `core::array::from_fn` goes
+// through a fallible, erased builder that the tool instantiated 1 700 times (200 000 lines
+// of LLVM IR, 5 % of the CLI's).
+impl<E> Components<E> for [E; 1] {
     #[inline(always)]
-    fn from_fn(f: impl FnMut(usize) -> E) -> Self {
-        core::array::from_fn(f)
+    fn from_fn(mut f: impl FnMut(usize) -> E) -> Self {
+        [f(0)]
+    }
+    #[inline(always)]
+    fn as_slice(&self) -> &[E] {
+        self
+    }
+    #[inline(always)]
+    fn as_mut_slice(&mut self) -> &mut [E] {
+        self
+    }
+}
+
+impl<E> Components<E> for [E; 2] {
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> E) -> Self {
+        let x = f(0);
+        [x, f(1)]
     }
     #[inline(always)]
     fn as_slice(&self) -> &[E] {

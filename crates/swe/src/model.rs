@@ -104,66 +104,12 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
         h: &[T],
         q: <O::Geometry as Geometry>::Vector<&[T]>,
     ) -> Result<(), ModelError> {
-        let n = self.bottom().len();
-        const FIELDS: [&str; 2] = ["qx", "qy"];
-        let q_name = |axis: usize| {
-            if <O::Geometry as Geometry>::DIM == 1 {
-                "q"
-            } else {
-                FIELDS[axis]
-            }
+        let scheme = StateRules {
+            dry_states: self.operator.dry_states(),
+            dry_capable: self.operator.dry_capable(),
+            name: self.operator.name(),
         };
-        let lengths = core::iter::once(("h", h.len()))
-            .chain(q.as_slice().iter().enumerate().map(|(a, q)| (q_name(a), q.len())));
-        for (field, len) in lengths {
-            if len != n {
-                return Err(ModelError::Length {
-                    field,
-                    got: len,
-                    expected: n,
-                });
-            }
-        }
-        let z = self.bottom();
-        let invalid = |field, index: usize, value: &T, requirement| ModelError::InvalidValue {
-            field,
-            index,
-            x: self.position_text(index),
-            value: value.to_string(),
-            requirement,
-        };
-        for i in 0..n {
-            if !h[i].is_finite() {
-                return Err(invalid("h", i, &h[i], "must be finite"));
-            }
-            if h[i] < T::zero() {
-                return Err(invalid("h", i, &h[i], "depth must not be negative"));
-            }
-            for (axis, q) in q.as_slice().iter().enumerate() {
-                if !q[i].is_finite() {
-                    return Err(invalid(q_name(axis), i, &q[i], "must be finite"));
-                }
-            }
-            if self.operator.dry_states() {
-                continue;
-            }
-            let free_surface = h[i].clone() + &z[i];
-            if h[i] == T::zero() || free_surface <= T::zero() {
-                return Err(ModelError::DryParticle {
-                    index: i,
-                    x: self.position_text(i),
-                    depth: h[i].to_string(),
-                    free_surface: free_surface.to_string(),
-                    scheme: self.operator.name(),
-                    reason: if self.operator.dry_capable() {
-                        "its flux is not positivity preserving"
-                    } else {
-                        "it divides by H = h + Z or by h, and has no positivity proof"
-                    },
-                });
-            }
-        }
-        Ok(())
+        check_state(h, q.as_slice(), self.bottom(), scheme, &|i| self.position_text(i))
     }
 
     /// Sets the ghost entries of cloud-indexed `h` and `q` (one vector per axis) from the
@@ -326,4 +272,76 @@ impl<T: Real, O: SpatialOperator<T, Geometry = Plane>> ShallowWater<T, O> {
         }
         Ok(self)
     }
+}
+
+/// What an operator requires of a state (see [`ShallowWater::validate_state`]).
+#[derive(Clone, Copy)]
+struct StateRules {
+    dry_states: bool,
+    dry_capable: bool,
+    name: &'static str,
+}
+
+/// [`ShallowWater::validate_state`] for one float type, whatever the operator: `q` has one
+/// slice per axis, `position(i)` names real particle i.
+fn check_state<T: Real>(
+    h: &[T],
+    q: &[&[T]],
+    z: &[T],
+    rules: StateRules,
+    position: &dyn Fn(usize) -> String,
+) -> Result<(), ModelError> {
+    let n = z.len();
+    const FIELDS: [&str; 2] = ["qx", "qy"];
+    let q_name = |axis: usize| if q.len() == 1 { "q" } else { FIELDS[axis] };
+    let lengths = core::iter::once(("h", h.len()))
+        .chain(q.iter().enumerate().map(|(a, q)| (q_name(a), q.len())));
+    for (field, len) in lengths {
+        if len != n {
+            return Err(ModelError::Length {
+                field,
+                got: len,
+                expected: n,
+            });
+        }
+    }
+    let invalid = |field, index: usize, value: &T, requirement| ModelError::InvalidValue {
+        field,
+        index,
+        x: position(index),
+        value: value.to_string(),
+        requirement,
+    };
+    for i in 0..n {
+        if !h[i].is_finite() {
+            return Err(invalid("h", i, &h[i], "must be finite"));
+        }
+        if h[i] < T::zero() {
+            return Err(invalid("h", i, &h[i], "depth must not be negative"));
+        }
+        for (axis, q) in q.iter().enumerate() {
+            if !q[i].is_finite() {
+                return Err(invalid(q_name(axis), i, &q[i], "must be finite"));
+            }
+        }
+        if rules.dry_states {
+            continue;
+        }
+        let free_surface = h[i].clone() + &z[i];
+        if h[i] == T::zero() || free_surface <= T::zero() {
+            return Err(ModelError::DryParticle {
+                index: i,
+                x: position(i),
+                depth: h[i].to_string(),
+                free_surface: free_surface.to_string(),
+                scheme: rules.name,
+                reason: if rules.dry_capable {
+                    "its flux is not positivity preserving"
+                } else {
+                    "it divides by H = h + Z or by h, and has no positivity proof"
+                },
+            });
+        }
+    }
+    Ok(())
 }

@@ -95,33 +95,7 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
         cfl: T,
         integrator: Integrator,
     ) -> Result<Self, ModelError> {
-        if initial_free_surface.len() != h.len() {
-            return Err(ModelError::Length {
-                field: "initial free surface",
-                got: initial_free_surface.len(),
-                expected: h.len(),
-            });
-        }
-        if let Some((index, value)) = (initial_free_surface.iter().enumerate())
-            .find(|(_, v)| !v.is_finite())
-        {
-            return Err(ModelError::InvalidValue {
-                field: "initial free surface",
-                index,
-                x: model.position_text(index),
-                value: value.to_string(),
-                requirement: "must be finite",
-            });
-        }
-        if !(time.is_finite() && time >= T::zero()) {
-            return Err(ModelError::InvalidValue {
-                field: "time",
-                index: 0,
-                x: String::new(),
-                value: time.to_string(),
-                requirement: "must be finite and not negative",
-            });
-        }
+        check_resumed(&initial_free_surface, h.len(), &time, &|i| model.position_text(i))?;
         let mut sim = Self::new(model, h, Some(q), cfl, integrator)?;
         sim.core.initial_free_surface = initial_free_surface;
         sim.core.time = time;
@@ -300,4 +274,42 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
         }
         Ok(())
     }
+}
+
+/// The checks [`Simulation::resume`] adds to [`Simulation::new`]'s, once per float type: the
+/// initial free surface has `len` finite values, the time is finite and not negative.
+fn check_resumed<T: Real>(
+    initial_free_surface: &[T],
+    len: usize,
+    time: &T,
+    position: &dyn Fn(usize) -> String,
+) -> Result<(), ModelError> {
+    if initial_free_surface.len() != len {
+        return Err(ModelError::Length {
+            field: "initial free surface",
+            got: initial_free_surface.len(),
+            expected: len,
+        });
+    }
+    if let Some((index, value)) = (initial_free_surface.iter().enumerate())
+        .find(|(_, v)| !v.is_finite())
+    {
+        return Err(ModelError::InvalidValue {
+            field: "initial free surface",
+            index,
+            x: position(index),
+            value: value.to_string(),
+            requirement: "must be finite",
+        });
+    }
+    if !(time.is_finite() && *time >= T::zero()) {
+        return Err(ModelError::InvalidValue {
+            field: "time",
+            index: 0,
+            x: String::new(),
+            value: time.to_string(),
+            requirement: "must be finite and not negative",
+        });
+    }
+    Ok(())
 }

@@ -317,6 +317,25 @@ impl<T: Real> ModelSpec<T> {
         support: &T,
         make: impl FnOnce(Cloud<T>, &T, T) -> Result<O, ModelError>,
     ) -> Result<ShallowWater<T, O>, ModelError> {
+        let LineLayout {
+            cloud,
+            bottom,
+            ghosts,
+            smoothing_length,
+        } = self.lay_out(particles, bottom, support)?;
+        let operator = make(cloud, &smoothing_length, self.gravity.clone())?;
+        Ok(ShallowWater::from_parts(operator, bottom, ghosts, smoothing_length))
+    }
+
+    /// The cloud (real particles and ghosts within the kernel support `support` × ℓ of the
+    /// ends), the bottom at every cloud index, the ghost rules and ℓ: everything of a model
+    /// but its operator, checked, and built once per float type rather than per operator.
+    fn lay_out(
+        &self,
+        particles: Particles<T>,
+        bottom: Vec<T>,
+        support: &T,
+    ) -> Result<LineLayout<T>, ModelError> {
         let n = particles.len();
         if bottom.len() != n {
             return Err(ModelError::Length {
@@ -446,7 +465,19 @@ impl<T: Real> ModelSpec<T> {
         z_cloud.extend(left_sources.iter().map(|&k| bottom[k].clone()));
         z_cloud.extend(bottom.iter().cloned());
         z_cloud.extend(right_sources.iter().map(|&k| bottom[k].clone()));
-        let operator = make(cloud, &ell, self.gravity.clone())?;
-        Ok(ShallowWater::from_parts(operator, z_cloud, ghosts, ell))
+        Ok(LineLayout {
+            cloud,
+            bottom: z_cloud,
+            ghosts,
+            smoothing_length: ell,
+        })
     }
+}
+
+/// A line model without its operator (see `ModelSpec::lay_out`).
+struct LineLayout<T> {
+    cloud: Cloud<T>,
+    bottom: Vec<T>,
+    ghosts: Vec<GhostRule<T>>,
+    smoothing_length: T,
 }
