@@ -2,6 +2,7 @@
 
 use core::fmt;
 use core::str::FromStr;
+use wbsph::riemann::{FluxKind, NumericalFlux};
 
 /// Smallest and largest MPFR precision the tool accepts.
 pub const MP_BITS: core::ops::RangeInclusive<u32> = 24..=4096;
@@ -72,4 +73,49 @@ macro_rules! with_precision_type {
             }
         }
     };
+}
+
+/// What a run needs of its float type beyond [`Real`]: how a line case's pair loop meets the
+/// flux that `--flux` names.
+///
+/// The pair loop is compiled once per precision × scheme × flux type. In f64 on the line the
+/// flux is a zero-sized type, matched once outside the loop ([`with_flux!`]), so it inlines
+/// into the pair loop: matching per pair costs 3 to 15 % of a line run's speed in
+/// `wbsph bench`. At the other precisions [`FluxKind`] itself is the flux: it matches per call
+/// and forwards every form to the flux it names, so it gives the same bits. In MPFR one pair
+/// costs hundreds of MPFR calls and the match does not show; in f32 it costs what it costs
+/// in f64, and buys a fifth of the f32 code to build. (Planar runs use `FluxKind` at every
+/// precision: a planar pair costs far more than the match.)
+///
+/// [`Real`]: wbsph::real::Real
+/// [`with_flux!`]: wbsph::riemann::with_flux
+pub trait RunFloat: wbsph::real::Real {
+    /// `body.run(flux)` on the line, with the flux `kind` names.
+    fn with_line_flux<B: FluxBody<Self>>(kind: FluxKind, body: B) -> B::Output;
+}
+
+/// Code generic over the flux, run by [`RunFloat::with_line_flux`].
+pub trait FluxBody<T> {
+    /// What the body returns.
+    type Output;
+    /// The body, on `flux`.
+    fn run<F: NumericalFlux + 'static>(self, flux: F) -> Self::Output;
+}
+
+impl RunFloat for f64 {
+    fn with_line_flux<B: FluxBody<Self>>(kind: FluxKind, body: B) -> B::Output {
+        wbsph::riemann::with_flux!(kind, f => body.run(f))
+    }
+}
+
+impl RunFloat for f32 {
+    fn with_line_flux<B: FluxBody<Self>>(kind: FluxKind, body: B) -> B::Output {
+        body.run(kind)
+    }
+}
+
+impl RunFloat for wbsph::real::MpDyn {
+    fn with_line_flux<B: FluxBody<Self>>(kind: FluxKind, body: B) -> B::Output {
+        body.run(kind)
+    }
 }

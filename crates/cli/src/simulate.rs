@@ -9,7 +9,7 @@
 use crate::driver::{drive, Start};
 use crate::error::CliError;
 use crate::outcome::{line_outcome, planar_outcome, Ended, PlanarSetup};
-use crate::precision::Precision;
+use crate::precision::{FluxBody, Precision, RunFloat};
 use crate::scheme::Scheme;
 use crate::setup::{parse_at, planar_spec, prepare, CaseSource, Prepared};
 use crate::stepper::{AsPoints, Stepper};
@@ -23,8 +23,7 @@ use wbsph::sph::{
     SphHr, SphHr2, SphHu,
 };
 use wbsph::swe::{
-    ExactCase, Integrator, ModelError, PlanarCase, ShallowWater, ShortSupport, Simulation,
-    VectorOf,
+    ExactCase, Integrator, ModelError, PlanarCase, ShallowWater, ShortSupport, Simulation, VectorOf,
 };
 
 pub use crate::options::{Disorder, PlanarLayout, RunOptions, RunRecord, StoredRun};
@@ -211,17 +210,33 @@ fn build_planar<T: Real, S: PairScheme<T, Plane> + 'static>(
     Ok((sim, pairs, correction))
 }
 
+/// A line case on the flux [`RunFloat::with_line_flux`] gives.
+struct LineBody<'a, T> {
+    options: &'a RunOptions,
+    prepared: Prepared<T>,
+    cfl: T,
+}
+
+impl<T: Real> FluxBody<T> for LineBody<'_, T> {
+    type Output = Result<Box<dyn Stepper<T>>, CliError>;
+    fn run<F: NumericalFlux + 'static>(self, flux: F) -> Self::Output {
+        build_line(self.options, self.prepared, flux, self.cfl)
+    }
+}
+
 /// The case of `options` set up at precision `T` on its scheme and flux.
-fn build<T: Real>(options: &RunOptions) -> Result<Built<T>, CliError> {
+fn build<T: RunFloat>(options: &RunOptions) -> Result<Built<T>, CliError> {
     let cfl: T = parse_at("cfl", &options.cfl)?;
     if let CaseSource::Planar(case) = options.case {
         let spec = planar_spec::<T>(options, case)?;
-        let (sim, pairs, correction) = wbsph::riemann::with_flux!(options.flux, f => {
-            match options.scheme {
-                Scheme::Sph => build_planar(options, case, Sph::new(f), cfl.clone())?,
-                _ => build_planar(options, case, SphHu::new(f), cfl.clone())?,
-            }
-        });
+        // The flux is `FluxKind` itself, matched per pair, at every precision: a planar pair
+        // costs far more than the match (no difference in `wbsph bench`'s 2D figures), and
+        // one planar loop per scheme and precision is compiled instead of five.
+        let flux = options.flux;
+        let (sim, pairs, correction) = match options.scheme {
+            Scheme::Sph => build_planar(options, case, Sph::new(flux), cfl)?,
+            _ => build_planar(options, case, SphHu::new(flux), cfl)?,
+        };
         let setup = PlanarSetup {
             case,
             pairs,
@@ -249,7 +264,12 @@ fn build<T: Real>(options: &RunOptions) -> Result<Built<T>, CliError> {
         exact: prepared.exact.take(),
         case_end: prepared.t_end.take(),
     };
-    let sim = wbsph::riemann::with_flux!(options.flux, f => build_line::<T, _>(options, prepared, f, cfl.clone())?);
+    let body = LineBody {
+        options,
+        prepared,
+        cfl,
+    };
+    let sim = T::with_line_flux(options.flux, body)?;
     Ok(Built { sim, info })
 }
 
@@ -267,7 +287,7 @@ fn end_time<T: Real>(options: &RunOptions, case_end: Option<T>) -> Result<T, Cli
 }
 
 /// The run of `options` at precision `T`: set-up, time loop, outcome.
-fn execute<T: Real>(options: &RunOptions) -> Result<RunOutcome, CliError> {
+fn execute<T: RunFloat>(options: &RunOptions) -> Result<RunOutcome, CliError> {
     let started = Instant::now();
     let Built { mut sim, info } = build::<T>(options)?;
     let case_end = match &info {
@@ -349,7 +369,7 @@ fn already_there<T: Real>(options: &RunOptions, time: &T, t_end: &T) -> CliError
 
 /// Validates the model and its initial state at the run's precision without running:
 /// what `wbsph check` reports.
-fn check_in<T: Real>(options: &RunOptions) -> Result<String, CliError> {
+fn check_in<T: RunFloat>(options: &RunOptions) -> Result<String, CliError> {
     let Built { sim, info } = build::<T>(options)?;
     let (n, ghosts) = sim.counts();
     Ok(match info {
@@ -396,7 +416,8 @@ pub fn run(options: &RunOptions) -> Result<RunOutcome, CliError> {
         })
         .build()
         .map_err(|e| CliError::option("threads", &options.threads.to_string(), &e.to_string()))?;
-    let result = pool.install(|| crate::with_precision_type!(options.precision, T => execute::<T>(options)));
+    let result =
+        pool.install(|| crate::with_precision_type!(options.precision, T => execute::<T>(options)));
     in_file(options, result)
 }
 

@@ -1,4 +1,4 @@
-use crate::{Flux, NumericalFlux, State};
+use crate::{Flux, FluxScratch, NumericalFlux, State, StateTerms};
 use core::fmt;
 use core::str::FromStr;
 use thiserror::Error;
@@ -6,9 +6,12 @@ use wbsph_real::Real;
 
 /// The built-in fluxes, chosen by name at run time.
 ///
-/// `FluxKind` implements [`NumericalFlux`] by matching per call; hot loops should instead
-/// match once, outside the loop, onto the zero-sized flux types (as the `wbsph` tool does),
-/// so that the pair loop is statically dispatched.
+/// `FluxKind` implements [`NumericalFlux`] by matching per call, every method (the in-place
+/// forms too) forwarded to the chosen flux, so it gives that flux's bits. An f64 hot loop
+/// should rather match once, outside the loop, onto the zero-sized flux types
+/// ([`with_flux!`](crate::with_flux)) so the flux inlines into the pair loop; where the
+/// arithmetic itself costs far more than a branch (MPFR), a loop on `FluxKind` is one
+/// compiled copy instead of five at no measurable cost (the `wbsph` tool does that).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum FluxKind {
     /// [`Rusanov`](crate::Rusanov), name `rusanov`.
@@ -69,6 +72,40 @@ impl NumericalFlux for FluxKind {
     }
     fn positivity_preserving(&self) -> bool {
         crate::with_flux!(self, f => f.positivity_preserving())
+    }
+    fn flux_into<T: Real>(
+        &self,
+        left: &State<T>,
+        right: &State<T>,
+        g: &T,
+        scratch: &mut FluxScratch<T>,
+        out: &mut Flux<T>,
+    ) {
+        crate::with_flux!(self, f => f.flux_into(left, right, g, scratch, out))
+    }
+    fn flux_into_with_celerities<T: Real>(
+        &self,
+        left: &State<T>,
+        right: &State<T>,
+        celerities: (&T, &T),
+        g: &T,
+        scratch: &mut FluxScratch<T>,
+        out: &mut Flux<T>,
+    ) {
+        crate::with_flux!(self, f => {
+            f.flux_into_with_celerities(left, right, celerities, g, scratch, out)
+        })
+    }
+    fn flux_into_with_terms<T: Real>(
+        &self,
+        left: &State<T>,
+        right: &State<T>,
+        terms: (&StateTerms<T>, &StateTerms<T>),
+        g: &T,
+        scratch: &mut FluxScratch<T>,
+        out: &mut Flux<T>,
+    ) {
+        crate::with_flux!(self, f => f.flux_into_with_terms(left, right, terms, g, scratch, out))
     }
 }
 

@@ -418,3 +418,50 @@ fn flux_names_parse() {
         .to_string()
         .contains("hllc"));
 }
+
+/// `FluxKind` is the flux it names in every form, the in-place ones too: the same bits as
+/// the zero-sized flux type's `flux`, `flux_into`, `flux_into_with_celerities` and
+/// `flux_into_with_terms` (the `wbsph` tool runs MPFR on `FluxKind`, f64 on the types).
+fn kind_forwards_every_form<T: Real>() {
+    let g = g::<T>();
+    let pairs = [
+        ((1.0, 0.3), (0.4, -0.2)),
+        ((2.0, 0.0), (2.0, 0.0)),
+        ((0.0, 0.0), (0.7, 0.5)),
+    ];
+    for ((hl, ul), (hr, ur)) in pairs {
+        let (l, r) = (state::<T>(hl, ul), state::<T>(hr, ur));
+        let (mut tl, mut tr, mut tmp) = (StateTerms::new(), StateTerms::new(), T::zero());
+        tl.compute(&l, &g, &mut tmp);
+        tr.compute(&r, &g, &mut tmp);
+        for kind in FluxKind::ALL {
+            let mut scratch = FluxScratch::new();
+            let fresh = || kind.flux(&l, &r, &g);
+            let (mut a, mut b, mut c) = (fresh(), fresh(), fresh());
+            kind.flux_into(&l, &r, &g, &mut scratch, &mut a);
+            let celerities = (&tl.celerity, &tr.celerity);
+            kind.flux_into_with_celerities(&l, &r, celerities, &g, &mut scratch, &mut b);
+            kind.flux_into_with_terms(&l, &r, (&tl, &tr), &g, &mut scratch, &mut c);
+            let direct = with_flux!(kind, f => {
+                let mut out = [fresh(), fresh(), fresh()];
+                f.flux_into(&l, &r, &g, &mut scratch, &mut out[0]);
+                f.flux_into_with_celerities(&l, &r, celerities, &g, &mut scratch, &mut out[1]);
+                f.flux_into_with_terms(&l, &r, (&tl, &tr), &g, &mut scratch, &mut out[2]);
+                (f.flux(&l, &r, &g), out)
+            });
+            assert_eq!(fresh(), direct.0, "{kind}: flux");
+            assert_eq!([a, b, c], direct.1, "{kind}: in-place forms");
+        }
+    }
+}
+
+#[test]
+fn kind_forwards_every_form_f64() {
+    kind_forwards_every_form::<f64>();
+}
+
+#[cfg(feature = "mpfr")]
+#[test]
+fn kind_forwards_every_form_in_quad() {
+    kind_forwards_every_form::<wbsph_real::Quad>();
+}
