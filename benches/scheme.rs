@@ -77,7 +77,9 @@ fn threads(c: &mut Criterion) {
         let mut ws = pool.install(|| operator.evaluation());
         group.bench_function(format!("threads={threads}"), |b| {
             b.iter(|| {
-                pool.install(|| operator.evaluate(black_box(&h), [&q], model.cloud_bottom(), &mut ws))
+                pool.install(|| {
+                    operator.evaluate(black_box(&h), [&q], model.cloud_bottom(), &mut ws)
+                })
             })
         });
     }

@@ -19,7 +19,12 @@ fn jittered_lake<T: Real>(weights: WeightKind, seconds: i64) -> T {
     // Any pair operator: here the division-free pairwise source (sph-hu).
     let model = spec
         .build_pairwise(bottom, &CubicSpline, |cloud, pairs, g| {
-            Ok(PairOperator::with_pairs(cloud, pairs, SphHu::new(HllDavis), g)?)
+            Ok(PairOperator::with_pairs(
+                cloud,
+                pairs,
+                SphHu::new(HllDavis),
+                g,
+            )?)
         })
         .unwrap();
     let h = model.lake_at_rest_depth(&T::from_ratio(1, 2)).unwrap();
@@ -57,10 +62,6 @@ fn main() {
     let mut sim = Simulation::new(model, h, Some([q]), 0.5, Integrator::Euler).unwrap();
     sim.run_until(&600.0, |_| Ok(())).unwrap();
     let [q] = sim.discharge();
-    let l2 = q
-        .iter()
-        .map(|q| (q - 4.42).powi(2))
-        .sum::<f64>()
-        .sqrt();
+    let l2 = q.iter().map(|q| (q - 4.42).powi(2)).sum::<f64>().sqrt();
     println!("G3 with sph-fwb, t = 600 s: discharge L2 = {l2:.2e} (the paper's scheme: 9.6e-2)");
 }

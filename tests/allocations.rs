@@ -148,9 +148,11 @@ fn figure1_parallel(n: usize) -> Simulation<Quad, HybridSph<Quad, HllDavis>> {
     let support = CubicSpline.support::<Quad>();
     let model = spec
         .build_operator(bottom, &support, |cloud, ell, g| {
-            Ok(HybridSph::new(cloud, &CubicSpline, ell, Sph::new(HllDavis), g)
-                .unwrap()
-                .parallel_above(0))
+            Ok(
+                HybridSph::new(cloud, &CubicSpline, ell, Sph::new(HllDavis), g)
+                    .unwrap()
+                    .parallel_above(0),
+            )
         })
         .unwrap();
     let h = model.lake_at_rest_depth(&Quad::from_ratio(1, 2)).unwrap();

@@ -27,7 +27,12 @@ fn lake<T: Real>(n: usize, jitter: (i64, i64), weights: WeightKind) -> (T, T, u6
     };
     let model = spec.build(case, CubicSpline, SphHu::new(HllDavis)).unwrap();
     let level = case.initial_level::<T>();
-    let h = model.model.bottom().iter().map(|z| level.clone() - z).collect();
+    let h = model
+        .model
+        .bottom()
+        .iter()
+        .map(|z| level.clone() - z)
+        .collect();
     let mut sim =
         Simulation::new(model.model, h, None, T::from_ratio(1, 2), Integrator::Euler).unwrap();
     let mass0 = sim.diagnostics().mass;

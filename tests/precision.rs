@@ -178,8 +178,7 @@ fn quad_agrees_with_f64_to_f64_round_off() {
         .zip(b.depth())
         .map(|(x, y)| (x - y.as_f64()).abs())
         .fold(0.0, f64::max);
-    let gap_q = a
-        .discharge()[0]
+    let gap_q = a.discharge()[0]
         .iter()
         .zip(b.discharge()[0])
         .map(|(x, y)| (x - y.as_f64()).abs())

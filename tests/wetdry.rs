@@ -94,7 +94,8 @@ fn with_dry_model<T: Real, F: NumericalFlux, R>(
 
 trait DryJob<T: Real> {
     type Output;
-    fn run<O: SpatialOperator<T, Geometry = Line>>(self, model: ShallowWater<T, O>) -> Self::Output;
+    fn run<O: SpatialOperator<T, Geometry = Line>>(self, model: ShallowWater<T, O>)
+        -> Self::Output;
 }
 
 /// What a run to `t_end` reports: the final state and the worst shoreline error.
@@ -234,7 +235,10 @@ fn dry_case_errors_on(
     struct Job(PaperCase, Integrator);
     impl DryJob<f64> for Job {
         type Output = DryCaseErrors;
-        fn run<O: SpatialOperator<f64, Geometry = Line>>(self, model: ShallowWater<f64, O>) -> DryCaseErrors {
+        fn run<O: SpatialOperator<f64, Geometry = Line>>(
+            self,
+            model: ShallowWater<f64, O>,
+        ) -> DryCaseErrors {
             let case = self.0;
             let particles = Particles::new(model.positions().to_vec(), model.volumes().to_vec())
                 .expect("the model's particles");
@@ -453,7 +457,10 @@ fn one_step<T: Real, F: NumericalFlux>(
     }
     impl<T: Real> DryJob<T> for Step<T> {
         type Output = Result<(Vec<T>, Vec<T>, T, T, T, T), String>;
-        fn run<O: SpatialOperator<T, Geometry = Line>>(self, model: ShallowWater<T, O>) -> Self::Output {
+        fn run<O: SpatialOperator<T, Geometry = Line>>(
+            self,
+            model: ShallowWater<T, O>,
+        ) -> Self::Output {
             let delta = model.operator().cfl_length().clone();
             let g = model.gravity().clone();
             let mut sim = Simulation::new(
@@ -681,7 +688,10 @@ struct Rates<T> {
 
 impl<T: Real> DryJob<T> for Rates<T> {
     type Output = (Vec<T>, Vec<T>);
-    fn run<O: SpatialOperator<T, Geometry = Line>>(self, model: ShallowWater<T, O>) -> (Vec<T>, Vec<T>) {
+    fn run<O: SpatialOperator<T, Geometry = Line>>(
+        self,
+        model: ShallowWater<T, O>,
+    ) -> (Vec<T>, Vec<T>) {
         let op = model.operator();
         let real = op.cloud().real();
         let n = op.cloud().len();
@@ -772,12 +782,22 @@ fn dry_capable_particle_schemes_refuse_negative_weights() {
         };
         let err = if second_order {
             spec.build_pairwise_with_ghosts(vec![0.0; 40], &CubicSpline, &4.0, |c, p, g| {
-                Ok(PairOperator::with_pairs(c, flip(p), SphHr2::new(HllDavis), g)?)
+                Ok(PairOperator::with_pairs(
+                    c,
+                    flip(p),
+                    SphHr2::new(HllDavis),
+                    g,
+                )?)
             })
             .map(|_| ())
         } else {
             spec.build_pairwise(vec![0.0; 40], &CubicSpline, |c, p, g| {
-                Ok(PairOperator::with_pairs(c, flip(p), SphHr::new(HllDavis), g)?)
+                Ok(PairOperator::with_pairs(
+                    c,
+                    flip(p),
+                    SphHr::new(HllDavis),
+                    g,
+                )?)
             })
             .map(|_| ())
         };

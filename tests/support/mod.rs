@@ -4,8 +4,7 @@
 
 use wbsph::prelude::*;
 use wbsph::sph::{
-    FwbParameters, Line, Rates, SpatialOperator, SphFwb, SphHu, VolumeKind,
-    WeightKind,
+    FwbParameters, Line, Rates, SpatialOperator, SphFwb, SphHu, VolumeKind, WeightKind,
 };
 use wbsph::swe::{ModelError, PaperCase, SimulationError};
 
@@ -25,7 +24,8 @@ pub const SCHEMES: [Scheme; 3] = [Scheme::Paper, Scheme::Hu, Scheme::Fwb];
 /// What to do with a built model, whatever its operator type.
 pub trait Job<T: Real> {
     type Output;
-    fn run<O: SpatialOperator<T, Geometry = Line>>(self, model: ShallowWater<T, O>) -> Self::Output;
+    fn run<O: SpatialOperator<T, Geometry = Line>>(self, model: ShallowWater<T, O>)
+        -> Self::Output;
 }
 
 /// Builds `spec` with `bottom` on `scheme` (cubic spline, flux `flux`) and hands it to `job`.

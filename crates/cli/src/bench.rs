@@ -79,7 +79,13 @@ fn measure<T: Real>(
     let bottom = spec.bottom_at_particles(&case.topography())?;
     let support = wbsph::kernels::Kernel::support::<T>(&kernel);
     let model = spec.build_operator(bottom, &support, |cloud, ell, g| {
-        Ok(wbsph::sph::HybridSph::new(cloud, &kernel, ell, wbsph::sph::Sph::new(HllDavis), g)?)
+        Ok(wbsph::sph::HybridSph::new(
+            cloud,
+            &kernel,
+            ell,
+            wbsph::sph::Sph::new(HllDavis),
+            g,
+        )?)
     })?;
     let (h, q) = case.initial_state(model.positions(), model.bottom());
     let pairs = model.operator().pairs().len();

@@ -88,4 +88,3 @@ pub fn vtu_bytes(rows: &[Vec<String>]) -> Vec<u8> {
     s.push_str("</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
     s.into_bytes()
 }
-

@@ -311,7 +311,11 @@ struct Snapshots<'a> {
 }
 
 impl Snapshots<'_> {
-    fn write<T: Real>(&self, sim: &dyn Stepper<T>, report: &mut DriveReport) -> Result<(), CliError> {
+    fn write<T: Real>(
+        &self,
+        sim: &dyn Stepper<T>,
+        report: &mut DriveReport,
+    ) -> Result<(), CliError> {
         let index = report.snapshots.len() as u64;
         let rows = solution_rows(sim);
         let file = if self.planar {

@@ -681,7 +681,9 @@ fn finish_run(
         }
         simulate::RunOutcome::Plane(outcome) => {
             outcome::write_planar_outcome(&outcome, out)?;
-            let case = options.planar_case().expect("a planar outcome has a planar case");
+            let case = options
+                .planar_case()
+                .expect("a planar outcome has a planar case");
             outcome::draw_end_maps(&outcome, case, out)?;
             let s = &outcome.summary;
             println!(

@@ -597,4 +597,3 @@ pub fn parse_counts(text: &str) -> Result<(usize, usize), CliError> {
         )),
     }
 }
-

@@ -237,7 +237,6 @@ pub struct PlanarOutcome {
     pub series: Vec<Vec<String>>,
 }
 
-
 /// What every finished run reports, line or plane, at its precision.
 pub(crate) struct Ended<'a, T: Real> {
     /// The options.
@@ -452,7 +451,8 @@ pub(crate) fn planar_outcome<T: Real>(
         row_residual_corrected: correction.map(|c| c.row_residual.as_f64()),
         newton_iterations: correction.map(|c| c.iterations),
         cg_iterations: correction.map(|c| c.linear_iterations),
-        weight_ratio_range: correction.map(|c| [c.ratio_range.0.as_f64(), c.ratio_range.1.as_f64()]),
+        weight_ratio_range: correction
+            .map(|c| [c.ratio_range.0.as_f64(), c.ratio_range.1.as_f64()]),
         full_precision: FullPrecision {
             mass_initial: mass0.to_string(),
             mass_final: d.mass.to_string(),
@@ -551,7 +551,6 @@ fn radial_errors<T: Real>(
     Ok([q_sq.sqrt(), q_max, h_l1, h_max])
 }
 
-
 /// Writes `DIR/solution.csv` and `DIR/summary.json`, each whole or not at all.
 pub fn write_outcome(outcome: &Outcome, out: &Path) -> Result<(), CliError> {
     let csv = csv_bytes(&SOLUTION_HEADER, &outcome.rows);
@@ -622,7 +621,10 @@ pub fn draw_case_plots(plots: &[String], outcome: &Outcome, out: &Path) -> Resul
             "profile" => {
                 let surface: Vec<f64> = p.h.iter().zip(&p.z).map(|(h, z)| h + z).collect();
                 Panel {
-                    title: format!("{}: t = {} s", outcome.summary.case, outcome.summary.figures.t_end),
+                    title: format!(
+                        "{}: t = {} s",
+                        outcome.summary.case, outcome.summary.figures.t_end
+                    ),
                     x_label: "x".into(),
                     y_label: "elevation".into(),
                     log_x: false,

@@ -170,8 +170,6 @@ pub fn read_cloud<T: Real>(path: &Path) -> Result<(Vec<nalgebra::Vector2<T>>, Ve
     Ok((positions, volumes))
 }
 
-
-
 fn prepare_file<T: Real>(
     file: &CaseFile,
     particles: Option<usize>,

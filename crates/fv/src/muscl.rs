@@ -154,13 +154,7 @@ impl<T: Real, F: NumericalFlux> SpatialOperator<T> for HydrostaticReconstruction
         }
     }
 
-    fn evaluate<'a>(
-        &self,
-        h: &'a [T],
-        [q]: [&'a [T]; 1],
-        z: &'a [T],
-        ws: &mut MusclWorkspace<T>,
-    ) {
+    fn evaluate<'a>(&self, h: &'a [T], [q]: [&'a [T]; 1], z: &'a [T], ws: &mut MusclWorkspace<T>) {
         let n = self.cloud.len();
         let x = self.cloud.positions();
         let width = self.cloud.volumes();

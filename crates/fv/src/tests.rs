@@ -61,7 +61,10 @@ fn rates<T: Real, O: SpatialOperator<T, Geometry = Line>>(
 
 /// Lake at rest: |dh|, |dq| ≤ 16 ε (g H² + H λ)/Δx: every term is of that size and a
 /// handful of them cancel.
-fn lake_at_rest<T: Real, O: SpatialOperator<T, Geometry = Line>>(m: ShallowWater<T, O>, level: f64) {
+fn lake_at_rest<T: Real, O: SpatialOperator<T, Geometry = Line>>(
+    m: ShallowWater<T, O>,
+    level: f64,
+) {
     let level = T::from_f64_rounded(level);
     let h = m.lake_at_rest_depth(&level).unwrap();
     let q = vec![T::zero(); h.len()];

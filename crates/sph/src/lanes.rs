@@ -27,7 +27,9 @@ pub struct Lanes<E: Clone + Debug + Send + Sync, G: Geometry, const S: usize, co
 /// What one side of a pair adds to its particle's [`Lanes`].
 pub type Share<'a, T, G, const S: usize, const W: usize> = Lanes<Term<'a, T>, G, S, W>;
 
-impl<E: Clone + Debug + Send + Sync, G: Geometry, const S: usize, const W: usize> Lanes<E, G, S, W> {
+impl<E: Clone + Debug + Send + Sync, G: Geometry, const S: usize, const W: usize>
+    Lanes<E, G, S, W>
+{
     /// Lanes made by `f` (called scalars first, then each vector's components).
     pub fn from_fn(mut f: impl FnMut() -> E) -> Self {
         Self {

@@ -368,12 +368,10 @@ fn connect<T: Real, G: Geometry>(
         .collect::<Option<Vec<_>>>()
         .ok_or(OperatorError::TooManyParticles(len))?;
     let sweep = G::Sweep::new(cloud, pairs, halo);
-    let length = G::cfl_length(cloud, pairs, &sweep).map_err(|index| {
-        OperatorError::Isolated {
-            index,
-            x: cloud.position_text(index),
-            reach: reach.to_owned(),
-        }
+    let length = G::cfl_length(cloud, pairs, &sweep).map_err(|index| OperatorError::Isolated {
+        index,
+        x: cloud.position_text(index),
+        reach: reach.to_owned(),
     })?;
     Ok((links, sweep, length))
 }

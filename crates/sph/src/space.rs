@@ -236,7 +236,10 @@ impl Geometry for Line {
     type FluxScratch<T: Real> = FluxScratch<T>;
     type Sweep<T: Real> = LineSweep;
 
-    fn check_pairs<T: Real>(cloud: &Cloud<T>, pairs: &[Pair<T>]) -> Result<(), crate::OperatorError> {
+    fn check_pairs<T: Real>(
+        cloud: &Cloud<T>,
+        pairs: &[Pair<T>],
+    ) -> Result<(), crate::OperatorError> {
         crate::operator::check_line_pairs(cloud, pairs)
     }
 
@@ -314,7 +317,6 @@ impl Geometry for Line {
     fn flux_speed<T: Real>(flux: &Flux<T>) -> &T {
         &flux.max_speed
     }
-
 
     #[inline(always)]
     fn doubled_weight<'a, T: Real>(link: &'a Link<T>, _tmp: &'a mut T) -> &'a T {

@@ -451,7 +451,11 @@ fn blocks_and_threads_do_not_change_the_bits() {
     fn every_scheme<T: Real>(threads: usize, bits: u32) {
         check::<T, _>(Sph::new(HllDavis), threads, bits);
         check::<T, _>(SphHu::new(HllDavis), threads, bits);
-        check::<T, _>(SphFwb::with(HllDavis, FwbParameters::default()), threads, bits);
+        check::<T, _>(
+            SphFwb::with(HllDavis, FwbParameters::default()),
+            threads,
+            bits,
+        );
         check::<T, _>(SphHr::new(HllDavis), threads, bits);
         check::<T, _>(SphHr2::new(HllDavis), threads, bits);
     }
@@ -460,7 +464,8 @@ fn blocks_and_threads_do_not_change_the_bits() {
         #[cfg(feature = "mpfr")]
         every_scheme::<wbsph_real::Quad>(threads, 113);
         #[cfg(feature = "mpfr")]
-        wbsph_real::with_precision(200, || every_scheme::<wbsph_real::MpDyn>(threads, 200)).unwrap();
+        wbsph_real::with_precision(200, || every_scheme::<wbsph_real::MpDyn>(threads, 200))
+            .unwrap();
     }
 }
 

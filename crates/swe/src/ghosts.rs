@@ -51,7 +51,13 @@ pub(crate) fn fill_ghosts<T: Real>(rules: &[GhostRule<T>], g: &T, h: &mut [T], q
     for rule in rules {
         let imposed = rule.imposed.as_ref().and_then(|imposed| {
             let a = imposed.anchor;
-            let state = imposed_state(&imposed.boundary, imposed.side, g, &h[a], &q[imposed.axis][a]);
+            let state = imposed_state(
+                &imposed.boundary,
+                imposed.side,
+                g,
+                &h[a],
+                &q[imposed.axis][a],
+            );
             state.map(|state| (imposed, state))
         });
         match imposed {

@@ -55,8 +55,8 @@ pub use integrator::Integrator;
 pub use model::{PointOf, ShallowWater};
 pub use plane_case::{PlanarCase, PlanarModel, PlanarSpec};
 pub use simulation::{Diagnostics, Simulation, VectorOf};
-pub use stepping::norm;
 pub use spec::ModelSpec;
+pub use stepping::norm;
 pub use topography::Topography;
 
 #[cfg(test)]

@@ -91,7 +91,10 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
             .map(|z| (level.clone() - z).max(T::zero()))
             .collect();
         let rest = vec![T::zero(); depth.len()];
-        self.validate_state(&depth, <O::Geometry as Geometry>::Vector::from_fn(|_| &rest[..]))?;
+        self.validate_state(
+            &depth,
+            <O::Geometry as Geometry>::Vector::from_fn(|_| &rest[..]),
+        )?;
         Ok(depth)
     }
 
@@ -109,7 +112,9 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
             dry_capable: self.operator.dry_capable(),
             name: self.operator.name(),
         };
-        check_state(h, q.as_slice(), self.bottom(), scheme, &|i| self.position_text(i))
+        check_state(h, q.as_slice(), self.bottom(), scheme, &|i| {
+            self.position_text(i)
+        })
     }
 
     /// Sets the ghost entries of cloud-indexed `h` and `q` (one vector per axis) from the

@@ -95,7 +95,9 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
         cfl: T,
         integrator: Integrator,
     ) -> Result<Self, ModelError> {
-        check_resumed(&initial_free_surface, h.len(), &time, &|i| model.position_text(i))?;
+        check_resumed(&initial_free_surface, h.len(), &time, &|i| {
+            model.position_text(i)
+        })?;
         let mut sim = Self::new(model, h, Some(q), cfl, integrator)?;
         sim.core.initial_free_surface = initial_free_surface;
         sim.core.time = time;
@@ -115,7 +117,16 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
     ) -> Result<(), ModelError> {
         let model = self.model.clone();
         let (cfl, integrator) = (self.core.cfl.clone(), self.core.integrator);
-        *self = Self::resume(model, h, q, initial_free_surface, time, steps, cfl, integrator)?;
+        *self = Self::resume(
+            model,
+            h,
+            q,
+            initial_free_surface,
+            time,
+            steps,
+            cfl,
+            integrator,
+        )?;
         Ok(())
     }
 
@@ -291,8 +302,8 @@ fn check_resumed<T: Real>(
             expected: len,
         });
     }
-    if let Some((index, value)) = (initial_free_surface.iter().enumerate())
-        .find(|(_, v)| !v.is_finite())
+    if let Some((index, value)) =
+        (initial_free_surface.iter().enumerate()).find(|(_, v)| !v.is_finite())
     {
         return Err(ModelError::InvalidValue {
             field: "initial free surface",

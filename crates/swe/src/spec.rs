@@ -8,8 +8,8 @@ use wbsph_kernels::Kernel;
 use wbsph_real::Real;
 use wbsph_riemann::NumericalFlux;
 use wbsph_sph::{
-    build_pairs, correct_weights, Cloud, GhostImage, HybridSph, Line, Pair, Particles, Sph,
-    SpatialOperator, VolumeKind, WeightKind,
+    build_pairs, correct_weights, Cloud, GhostImage, HybridSph, Line, Pair, Particles,
+    SpatialOperator, Sph, VolumeKind, WeightKind,
 };
 
 /// How the real particles are laid out.
@@ -324,7 +324,12 @@ impl<T: Real> ModelSpec<T> {
             smoothing_length,
         } = self.lay_out(particles, bottom, support)?;
         let operator = make(cloud, &smoothing_length, self.gravity.clone())?;
-        Ok(ShallowWater::from_parts(operator, bottom, ghosts, smoothing_length))
+        Ok(ShallowWater::from_parts(
+            operator,
+            bottom,
+            ghosts,
+            smoothing_length,
+        ))
     }
 
     /// The cloud (real particles and ghosts within the kernel support `support` × ℓ of the

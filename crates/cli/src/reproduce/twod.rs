@@ -7,14 +7,14 @@ use super::markdown::{sci, table};
 use super::par_map;
 use super::plot::{draw, Mark, Panel, Series};
 use crate::error::CliError;
-use crate::output::{csv_bytes, write_atomically};
 use crate::outcome::{radial_reference, write_planar_outcome, RADIAL_REFERENCE_CELLS};
-use crate::simulate::{simulate_planar, PlanarLayout, PlanarOutcome};
+use crate::output::{csv_bytes, write_atomically};
 use crate::precision::Precision;
 use crate::scheme::Scheme;
 use crate::simulate::{simulate, RunOptions};
-use std::path::PathBuf;
+use crate::simulate::{simulate_planar, PlanarLayout, PlanarOutcome};
 use std::path::Path;
+use std::path::PathBuf;
 use wbsph::kernels::KernelKind;
 use wbsph::riemann::FluxKind;
 use wbsph::sph::plane::{Lattice, PlanarVolumes};
@@ -85,7 +85,10 @@ impl PlanarJob for RunOptions {
         self.layout.counts.expect("the study lays out lattices")
     }
     fn out(&self) -> PathBuf {
-        self.plan.dir.clone().expect("every study run has a directory")
+        self.plan
+            .dir
+            .clone()
+            .expect("every study run has a directory")
     }
     fn renamed(mut self, suffix: &str) -> Self {
         let out = self.out();
@@ -120,7 +123,12 @@ fn cloud_label(o: &RunOptions) -> String {
         PlanarVolumes::Uniform => "",
         PlanarVolumes::Voronoi => ", Voronoi volumes",
     };
-    format!("{} {}, {}{volumes}", o.layout.lattice.name(), jitter, o.counts().0)
+    format!(
+        "{} {}, {}{volumes}",
+        o.layout.lattice.name(),
+        jitter,
+        o.counts().0
+    )
 }
 
 fn run_all(jobs: &[RunOptions]) -> Result<Vec<PlanarOutcome>, CliError> {

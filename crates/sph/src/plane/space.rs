@@ -172,7 +172,6 @@ impl Geometry for Plane {
         &flux.max_speed
     }
 
-
     #[inline(always)]
     fn doubled_weight<'a, T: Real>(link: &'a PlanarLink<T>, tmp: &'a mut T) -> &'a T {
         tmp.clone_from(&link.weight);
@@ -195,9 +194,8 @@ impl Geometry for Plane {
         // Σ_j c_ij in the gather order, so that δ (and Δt) are rotation invariant too.
         let mut cfl_length: Option<T> = None;
         for i in 0..cloud.real_len() {
-            let sum = crate::sweep::gather_sum(sweep.plan(i), |(k, _)| {
-                pairs[k as usize].weight.clone()
-            });
+            let sum =
+                crate::sweep::gather_sum(sweep.plan(i), |(k, _)| pairs[k as usize].weight.clone());
             if !sum.gt_zero() {
                 return Err(i);
             }

@@ -162,7 +162,13 @@ impl<T: Real, F: NumericalFlux, P: SidedPairs<T>> PairScheme<T, Line> for SidedS
     fn scratch(&self) {}
 
     #[inline(always)]
-    fn prepare(&self, c: &P::Constants, node: &mut P::Node, input: NodeInput<'_, T, Line>, _: &mut ()) {
+    fn prepare(
+        &self,
+        c: &P::Constants,
+        node: &mut P::Node,
+        input: NodeInput<'_, T, Line>,
+        _: &mut (),
+    ) {
         self.pairs.prepare(c, node, input);
     }
 

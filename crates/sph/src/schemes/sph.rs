@@ -1,7 +1,9 @@
 //! `sph`: the paper's scheme (7)–(9) with the corrected (9), on the line and in the plane:
 //! the free-surface flux of [`SurfaceScheme`] with the paper's source (8)–(9).
 
-use super::surface::{FluxTerms, GravityConstants, SurfaceNode, SurfaceScheme, SurfaceSource, UpwindPair};
+use super::surface::{
+    FluxTerms, GravityConstants, SurfaceNode, SurfaceScheme, SurfaceSource, UpwindPair,
+};
 use crate::lanes::{Lanes, Share};
 use crate::scheme::{signed, Particle, ParticleRates};
 use crate::space::{Components, Geometry};

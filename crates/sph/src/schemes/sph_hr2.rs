@@ -160,7 +160,12 @@ impl<T: Real> SidedPairs<T> for Hydrostatic2 {
     }
 
     #[inline]
-    fn prepare(&self, c: &HydrostaticConstants<T>, node: &mut SlopeNode<T>, input: NodeInput<'_, T, Line>) {
+    fn prepare(
+        &self,
+        c: &HydrostaticConstants<T>,
+        node: &mut SlopeNode<T>,
+        input: NodeInput<'_, T, Line>,
+    ) {
         let [h, surface, u] = &mut node.values;
         *u = desingularized_velocity(input.depth, input.discharge[0], &c.thin);
         *surface = input.depth.clone() + input.bottom;

@@ -2,7 +2,9 @@
 //! the line and in the plane: the free-surface flux of [`SurfaceScheme`] with the source
 //! g Σ_j c_ij (Z_i h_ij − Z_ij h_i) n_ij.
 
-use super::surface::{FluxTerms, GravityConstants, SurfaceNode, SurfaceScheme, SurfaceSource, UpwindPair};
+use super::surface::{
+    FluxTerms, GravityConstants, SurfaceNode, SurfaceScheme, SurfaceSource, UpwindPair,
+};
 use crate::lanes::{Lanes, Share};
 use crate::scheme::{signed, Particle, ParticleRates};
 use crate::space::{Components, Geometry};

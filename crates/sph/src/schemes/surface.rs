@@ -43,8 +43,14 @@ impl<T: Real, G: Geometry> SurfaceNode<T, G> {
             bottom,
             ..
         } = input;
-        G::set_state(&mut self.surface, (depth, discharge, bottom), (g, zero), tmp);
-        self.fraction.assign_div(depth, G::state_depth(&self.surface));
+        G::set_state(
+            &mut self.surface,
+            (depth, discharge, bottom),
+            (g, zero),
+            tmp,
+        );
+        self.fraction
+            .assign_div(depth, G::state_depth(&self.surface));
         self.depth.clone_from(depth);
         self.bottom.clone_from(bottom);
     }
@@ -278,7 +284,14 @@ impl<T: Real, G: Geometry, F: NumericalFlux, S: SurfaceSource<T, G>> PairScheme<
             source,
             ..
         } = scratch;
-        G::flux_into(&self.flux, (&l.surface, &r.surface), link, &c.g, flux_scratch, flux);
+        G::flux_into(
+            &self.flux,
+            (&l.surface, &r.surface),
+            link,
+            &c.g,
+            flux_scratch,
+            flux,
+        );
         let terms = &mut out.flux;
         // Upwind particle for the pair's mass flux; a tie (lake at rest) goes left.
         terms.left_upwind = G::flux_mass(flux).ge_zero();

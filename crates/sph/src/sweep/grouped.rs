@@ -4,7 +4,7 @@
 //! run gives the rotated result bit for bit.
 
 use super::{Evaluation, Inputs, Sweep};
-use crate::plane::{Plane, PlanarCloud, PlanarPair};
+use crate::plane::{PlanarCloud, PlanarPair, Plane};
 use crate::scheme::{Accumulators, NodeInput, Particle, ParticleRates, Volume};
 use crate::{PairOperator, PairScheme};
 use nalgebra::Vector2;
@@ -255,9 +255,10 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
         let real = op.cloud.real_len();
         let keep = record.is_some();
         let mut record_slot = record.as_mut().map(|r| &mut r[..real]);
-        let gather = |i: usize, work: &mut GatherWork<T, S>, nodes: &[S::Node], terms: &[S::Terms]| {
-            gather_particle(op, i, (nodes, terms), work, keep);
-        };
+        let gather =
+            |i: usize, work: &mut GatherWork<T, S>, nodes: &[S::Node], terms: &[S::Terms]| {
+                gather_particle(op, i, (nodes, terms), work, keep);
+            };
         if parallel {
             (nodes.par_iter_mut().enumerate()).for_each_init(
                 || scheme.scratch(),
@@ -267,11 +268,21 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
                 scheme.complete(nodes, (true, true));
             }
             let nodes = &*nodes;
-            (terms.par_iter_mut().zip(speeds.par_iter_mut()).zip(&op.links)).for_each_init(
+            (terms
+                .par_iter_mut()
+                .zip(speeds.par_iter_mut())
+                .zip(&op.links))
+            .for_each_init(
                 || scheme.scratch(),
                 |scratch, ((t, speed), link)| {
                     let (l, r) = (link.left as usize, link.right as usize);
-                    speed.clone_from(scheme.pair(constants, link, (&nodes[l], &nodes[r]), scratch, t));
+                    speed.clone_from(scheme.pair(
+                        constants,
+                        link,
+                        (&nodes[l], &nodes[r]),
+                        scratch,
+                        t,
+                    ));
                 },
             );
             let terms = &*terms;
@@ -411,4 +422,3 @@ fn gather_particle<T: Real, S: PairScheme<T, Plane>>(
     };
     scheme.finish(&op.constants, particle, scratch, rates);
 }
-

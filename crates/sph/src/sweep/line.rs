@@ -89,7 +89,8 @@ impl LineSweep {
                 let span_end = high.map_or(particles.end, |h| (h + 1).max(particles.end));
                 Block {
                     pairs,
-                    span: span_start.saturating_sub(self.halo)..(span_end + self.halo).min(self.len),
+                    span: span_start.saturating_sub(self.halo)
+                        ..(span_end + self.halo).min(self.len),
                     particles,
                 }
             })
@@ -224,7 +225,11 @@ impl<T: Real> Sweep<T, Line> for LineSweep {
             1
         };
         let largest_span = sweep.largest_span();
-        let fits = eval.work.stores.iter().all(|s| s.nodes.len() >= largest_span);
+        let fits = eval
+            .work
+            .stores
+            .iter()
+            .all(|s| s.nodes.len() >= largest_span);
         assert!(
             eval.dh.len() == n && fits,
             "evaluation made for another cloud or block size"
@@ -347,7 +352,12 @@ impl<T: Real, S: PairScheme<T, Line>> Task<'_, T, S> {
         let span = block.span.clone();
         let (nodes, sums) = (&mut nodes[..span.len()], &mut sums[..span.len()]);
         let positions = &op.cloud.positions()[span.clone()];
-        let inputs = (&h[span.clone()], &q[span.clone()], &z[span.clone()], positions);
+        let inputs = (
+            &h[span.clone()],
+            &q[span.clone()],
+            &z[span.clone()],
+            positions,
+        );
         prepare_nodes::<T, S>(scheme, constants, nodes, inputs, scratch);
         if S::HALO > 0 {
             scheme.complete(nodes, (span.start == 0, span.end == op.cloud.len()));
@@ -358,7 +368,13 @@ impl<T: Real, S: PairScheme<T, Line>> Task<'_, T, S> {
         max_speed.clone_from(zero);
         for link in &op.links[block.pairs.clone()] {
             let (left, right) = (link.left as usize - base, link.right as usize - base);
-            let speed = scheme.pair(constants, link, (&nodes[left], &nodes[right]), scratch, terms);
+            let speed = scheme.pair(
+                constants,
+                link,
+                (&nodes[left], &nodes[right]),
+                scratch,
+                terms,
+            );
             if *speed > *max_speed {
                 max_speed.clone_from(speed);
             }
@@ -373,8 +389,8 @@ impl<T: Real, S: PairScheme<T, Line>> Task<'_, T, S> {
         let inverse_volumes = &op.inverse_volumes[block.particles.clone()];
         let volumes = &op.cloud.volumes()[block.particles.clone()];
         let first = block.particles.start - base;
-        let particles = (nodes[first..].iter().zip(&sums[first..]))
-            .zip(volumes.iter().zip(inverse_volumes));
+        let particles =
+            (nodes[first..].iter().zip(&sums[first..])).zip(volumes.iter().zip(inverse_volumes));
         let keep = record.is_some();
         let mut record = record.map(|x| x.iter_mut());
         let outputs = dh.iter_mut().zip(dq.iter_mut());
