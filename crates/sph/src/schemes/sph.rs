@@ -1,13 +1,7 @@
 //! `sph`: the paper's scheme (7)–(9) with the corrected (9), on the line and in the plane:
 //! the free-surface flux of [`SurfaceScheme`] with the paper's source (8)–(9).
 
-use super::surface::{
-    FluxTerms, GravityConstants, SurfaceNode, SurfaceScheme, SurfaceSource, UpwindPair,
-};
-use crate::lanes::{Lanes, Share};
-use crate::scheme::{signed, Particle, ParticleRates};
-use crate::space::{Components, Geometry};
-use wbsph_real::Real;
+use super::surface::source_kit::*;
 
 /// The paper's scheme (Berthon, de Leffe & Michel-Dansac 2014, (7)–(8) with (9)
 /// corrected as in NOTES.md §1), for any [`Geometry`]. With the pair weight 2 c_ij n_ij

@@ -2,13 +2,7 @@
 //! the line and in the plane: the free-surface flux of [`SurfaceScheme`] with the source
 //! g Σ_j c_ij (Z_i h_ij − Z_ij h_i) n_ij.
 
-use super::surface::{
-    FluxTerms, GravityConstants, SurfaceNode, SurfaceScheme, SurfaceSource, UpwindPair,
-};
-use crate::lanes::{Lanes, Share};
-use crate::scheme::{signed, Particle, ParticleRates};
-use crate::space::{Components, Geometry};
-use wbsph_real::Real;
+use super::surface::source_kit::*;
 
 /// The hybrid SPH scheme with a division-free pairwise source, "hydrostatic upwind" on
 /// particles, for any [`Geometry`]. With the pair weight 2 c_ij n_ij (a_ij on the line:

@@ -333,3 +333,15 @@ impl<T: Real, G: Geometry, F: NumericalFlux, S: SurfaceSource<T, G>> PairScheme<
         S::finish(c, particle, &mut scratch.source, out);
     }
 }
+
+/// What a free-surface source file (`sph.rs`, `sph_hu.rs`, a new one) works with, in one
+/// import: `use super::surface::source_kit::*;`.
+pub(super) mod source_kit {
+    pub(crate) use super::{
+        FluxTerms, GravityConstants, SurfaceNode, SurfaceScheme, SurfaceSource, UpwindPair,
+    };
+    pub(crate) use crate::lanes::{Lanes, Share};
+    pub(crate) use crate::scheme::{signed, Particle, ParticleRates};
+    pub(crate) use crate::space::{Components, Geometry};
+    pub(crate) use wbsph_real::Real;
+}
