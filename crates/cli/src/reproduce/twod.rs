@@ -355,84 +355,11 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
     let outcomes = all;
     md.push_str("### Lake at rest over a hump and a step, t = 10 s\n\n");
     md.push_str("`lake-at-rest-2d`: H = 1 m in the walled square [0, 10 m]², Z = 0.3 exp(−((x − 5)² + (y − 4)²)/4) + 0.2 [x > 7]. The issue's bounds: max|u| ≤ 1e-13 in f64 and ≤ 1e-30 at 113 bits for the jittered 48 × 48 cloud with corrected weights; kernel weights on that cloud visibly not at rest.\n\n");
-    let mut rows = Vec::new();
-    let mut csv_rows = Vec::new();
-    for (o, out) in jobs.iter().zip(&outcomes) {
-        let s = &out.summary;
-        let range = s
-            .weight_ratio_range
-            .map_or("1".to_owned(), |[a, b]| format!("{a:.2} … {b:.2}"));
-        let rows_before = s.row_residual_kernel.map_or("".to_owned(), sci);
-        let rows_after = s.row_residual_corrected.map_or("".to_owned(), sci);
-        rows.push(vec![
-            cloud_label(o),
-            s.weights.clone(),
-            s.precision.clone(),
-            s.pairs.to_string(),
-            s.newton_iterations.map_or("".to_owned(), |n| n.to_string()),
-            range,
-            rows_before,
-            rows_after,
-            s.figures.steps.to_string(),
-            sci(s.figures.max_abs_u),
-            sci(s.figures.max_abs_free_surface_deviation),
-            sci(s.figures.relative_mass_change),
-            format!("{:.1}", s.figures.wall_seconds),
-        ]);
-        csv_rows.push(vec![
-            o.layout.lattice.name().to_owned(),
-            o.layout.jitter.clone(),
-            o.counts().0.to_string(),
-            o.layout.volumes.name().to_owned(),
-            s.weights.clone(),
-            s.precision.clone(),
-            s.pairs.to_string(),
-            s.figures.steps.to_string(),
-            s.figures.max_abs_u.to_string(),
-            s.figures.max_abs_free_surface_deviation.to_string(),
-            s.figures.relative_mass_change.to_string(),
-            s.full_precision.max_abs_u.clone(),
-            s.figures.wall_seconds.to_string(),
-        ]);
-    }
-    md.push_str(&table(
-        &[
-            "cloud",
-            "weights",
-            "precision",
-            "pairs",
-            "Newton",
-            "c/c⁰",
-            "row sums before",
-            "after",
-            "steps",
-            "max\\|u\\|",
-            "max\\|H − H₀\\|",
-            "mass change",
-            "s",
-        ],
-        &rows,
-    ));
+    let (rows, csv_rows) = lake_rows(jobs.iter().zip(&outcomes), true);
+    md.push_str(&table(&lake_header(true), &rows));
     write_atomically(
         &dir.join("lake_at_rest_2d.csv"),
-        &csv_bytes(
-            &[
-                "lattice",
-                "jitter",
-                "n",
-                "volumes",
-                "weights",
-                "precision",
-                "pairs",
-                "steps",
-                "max_abs_u",
-                "max_abs_free_surface_deviation",
-                "relative_mass_change",
-                "max_abs_u_full",
-                "wall_seconds",
-            ],
-            &csv_rows,
-        ),
+        &csv_bytes(&lake_csv_header(true), &csv_rows),
     )?;
     md.push_str("\nRow sums are max_i |Σ_j c_ij n_ij| / Σ_j c_ij. On the square lattice they vanish by symmetry (mirror ghosts included), so kernel weights already balance the lake. On the staggered hexagonal lattice the interior is centrally symmetric, but the mirror ghosts of the shifted rows are not a continuation of the lattice: with kernel weights the largest speeds are at the corners (0.50 m/s at t = 10 s, 5e-3 m/s away from the walls, the waves they sent). On jittered clouds the row sums are off everywhere. In every case the corrected weights keep the lake at rest to round-off.\n\n");
     // Maps of |u| at t = 10 s on the jittered square cloud, kernel against corrected weights.
@@ -582,6 +509,97 @@ fn channel_differences(planar: &PlanarOutcome, line: &crate::simulate::Outcome) 
     [dh, dq, across]
 }
 
+/// The lake-at-rest table's columns: the run's cloud, weights and precision, the figures
+/// at t = 10 s and the wall time; `detail` adds the pairs and the weight correction's
+/// report (Newton iterations, c/c⁰, row sums before and after).
+fn lake_header(detail: bool) -> Vec<&'static str> {
+    let mut header = vec!["cloud", "weights", "precision"];
+    if detail {
+        header.extend(["pairs", "Newton", "c/c⁰", "row sums before", "after"]);
+    }
+    header.extend(["steps", "max\\|u\\|", "max\\|H − H₀\\|", "mass change", "s"]);
+    header
+}
+
+/// The lake-at-rest CSV's columns; `detail` adds the volumes, the pairs and the wall time.
+fn lake_csv_header(detail: bool) -> Vec<&'static str> {
+    let mut header = vec!["lattice", "jitter", "n"];
+    if detail {
+        header.push("volumes");
+    }
+    header.extend(["weights", "precision"]);
+    if detail {
+        header.push("pairs");
+    }
+    header.extend([
+        "steps",
+        "max_abs_u",
+        "max_abs_free_surface_deviation",
+        "relative_mass_change",
+        "max_abs_u_full",
+    ]);
+    if detail {
+        header.push("wall_seconds");
+    }
+    header
+}
+
+/// The rows of [`lake_header`] and [`lake_csv_header`] for these runs.
+fn lake_rows<'a>(
+    runs: impl Iterator<Item = (&'a RunOptions, &'a PlanarOutcome)>,
+    detail: bool,
+) -> (Vec<Vec<String>>, Vec<Vec<String>>) {
+    let mut rows = Vec::new();
+    let mut csv_rows = Vec::new();
+    for (o, out) in runs {
+        let s = &out.summary;
+        let f = &s.figures;
+        let mut row = vec![cloud_label(o), s.weights.clone(), s.precision.clone()];
+        let mut csv = vec![
+            o.layout.lattice.name().to_owned(),
+            o.layout.jitter.clone(),
+            o.counts().0.to_string(),
+        ];
+        if detail {
+            let range = s
+                .weight_ratio_range
+                .map_or("1".to_owned(), |[a, b]| format!("{a:.2} … {b:.2}"));
+            row.extend([
+                s.pairs.to_string(),
+                s.newton_iterations.map_or("".to_owned(), |n| n.to_string()),
+                range,
+                s.row_residual_kernel.map_or("".to_owned(), sci),
+                s.row_residual_corrected.map_or("".to_owned(), sci),
+            ]);
+            csv.push(o.layout.volumes.name().to_owned());
+        }
+        row.extend([
+            f.steps.to_string(),
+            sci(f.max_abs_u),
+            sci(f.max_abs_free_surface_deviation),
+            sci(f.relative_mass_change),
+            format!("{:.1}", f.wall_seconds),
+        ]);
+        csv.extend([s.weights.clone(), s.precision.clone()]);
+        if detail {
+            csv.push(s.pairs.to_string());
+        }
+        csv.extend([
+            f.steps.to_string(),
+            f.max_abs_u.to_string(),
+            f.max_abs_free_surface_deviation.to_string(),
+            f.relative_mass_change.to_string(),
+            s.full_precision.max_abs_u.clone(),
+        ]);
+        if detail {
+            csv.push(f.wall_seconds.to_string());
+        }
+        rows.push(row);
+        csv_rows.push(csv);
+    }
+    (rows, csv_rows)
+}
+
 /// `sph` in the plane: the paper's (8)–(9) with one X̄ per axis, on the lake at rest and in
 /// the channel against the paper's 1D scheme.
 fn paper_section(
@@ -595,71 +613,22 @@ fn paper_section(
 ",
     );
     md.push_str("`--scheme sph` in the plane: the paper's source (8) component by component, with the corrected (9) per axis, X̄_i^a = ½ Σ_j c_ij X_ij² n_ij^a / Σ_j c_ij (X_ij − X̃_i) n_ij^a (TWO-D.md: a scalar X̄_i cannot cancel both components of the lake-at-rest residual). X̄_i^a cancels the residual of its axis wherever that denominator is not zero, on any cloud. Where it is exactly zero (X constant on the stencil, or a particle upwind of all its pairs, which at rest some particles are) the residual is the row sum's, so the lake is kept where the vector row sums vanish: on lattices and with corrected weights. The scheme is tied to the axes: a quarter turn gives the rotated bits (`tests/plane.rs`); invariance under other rotations is not claimed, since X̄ is defined per axis. Same set-up as above.\n\n");
-    let mut rows = Vec::new();
-    let mut csv_rows = Vec::new();
-    let mut channel = None;
-    for (o, out) in jobs.iter().zip(outcomes) {
-        let s = &out.summary;
-        if o.case() == PlanarCase::ChannelG3 {
-            channel = Some(out);
-            continue;
-        }
-        rows.push(vec![
-            cloud_label(o),
-            s.weights.clone(),
-            s.precision.clone(),
-            s.figures.steps.to_string(),
-            sci(s.figures.max_abs_u),
-            sci(s.figures.max_abs_free_surface_deviation),
-            sci(s.figures.relative_mass_change),
-            format!("{:.1}", s.figures.wall_seconds),
-        ]);
-        csv_rows.push(vec![
-            o.layout.lattice.name().to_owned(),
-            o.layout.jitter.clone(),
-            o.counts().0.to_string(),
-            s.weights.clone(),
-            s.precision.clone(),
-            s.figures.steps.to_string(),
-            s.figures.max_abs_u.to_string(),
-            s.figures.max_abs_free_surface_deviation.to_string(),
-            s.figures.relative_mass_change.to_string(),
-            s.full_precision.max_abs_u.clone(),
-        ]);
-    }
+    let channel = jobs
+        .iter()
+        .zip(outcomes)
+        .find(|(o, _)| o.case() == PlanarCase::ChannelG3);
+    let lakes = jobs
+        .iter()
+        .zip(outcomes)
+        .filter(|(o, _)| o.case() != PlanarCase::ChannelG3);
+    let (rows, csv_rows) = lake_rows(lakes, false);
     md.push_str("Lake at rest over the hump and the step, t = 10 s:\n\n");
-    md.push_str(&table(
-        &[
-            "cloud",
-            "weights",
-            "precision",
-            "steps",
-            "max\\|u\\|",
-            "max\\|H − H₀\\|",
-            "mass change",
-            "s",
-        ],
-        &rows,
-    ));
+    md.push_str(&table(&lake_header(false), &rows));
     write_atomically(
         &dir.join("lake_at_rest_2d_sph.csv"),
-        &csv_bytes(
-            &[
-                "lattice",
-                "jitter",
-                "n",
-                "weights",
-                "precision",
-                "steps",
-                "max_abs_u",
-                "max_abs_free_surface_deviation",
-                "relative_mass_change",
-                "max_abs_u_full",
-            ],
-            &csv_rows,
-        ),
+        &csv_bytes(&lake_csv_header(false), &csv_rows),
     )?;
-    let planar = channel.expect("the sph channel ran");
+    let (_, planar) = channel.expect("the sph channel ran");
     let line = simulate(&RunOptions::paper(PaperCase::G3))?;
     let [dh, dq, across] = channel_differences(planar, &line);
     let (s1, s2) = (&line.summary, &planar.summary);
