@@ -3,7 +3,7 @@
 //! the same (up to a commutation) for a cloud turned by a quarter turn, so that the rotated
 //! run gives the rotated result bit for bit.
 
-use super::{Evaluation, Inputs, Sweep};
+use super::{put_rate, Evaluation, Inputs, Sweep};
 use crate::plane::{PlanarCloud, PlanarPair, Plane};
 use crate::scheme::{Accumulators, NodeInput, Particle, ParticleRates, Volume};
 use crate::{PairOperator, PairScheme};
@@ -337,19 +337,18 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
     }
 }
 
-/// Moves a particle's finished rates into the outputs (swapped: for MPFR types a move of
-/// the values' headers).
+/// Moves a particle's finished rates into the outputs ([`put_rate`]).
 fn store_rates<T: Real>(
     rates: &mut ParticleRates<T, Plane>,
     (dh, dqx, dqy): (&mut T, &mut T, &mut T),
     record: Option<&mut T>,
 ) {
-    core::mem::swap(dh, &mut rates.dh);
+    put_rate(dh, &mut rates.dh);
     let [rx, ry] = &mut rates.dq;
-    core::mem::swap(dqx, rx);
-    core::mem::swap(dqy, ry);
+    put_rate(dqx, rx);
+    put_rate(dqy, ry);
     if let Some(record) = record {
-        core::mem::swap(record, &mut rates.record);
+        put_rate(record, &mut rates.record);
     }
 }
 

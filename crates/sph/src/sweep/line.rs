@@ -2,7 +2,7 @@
 //! its particles as the pairs are met (every particle adds its pairs in increasing pair
 //! order), in tasks of blocks on rayon's pool with the same bits for any number of threads.
 
-use super::{Evaluation, Inputs, Sweep};
+use super::{put_rate, Evaluation, Inputs, Sweep};
 use crate::scheme::{Accumulators, NodeInput, Particle, ParticleRates, Volume};
 use crate::space::Line;
 use crate::{Cloud, Pair, PairOperator, PairScheme};
@@ -403,11 +403,10 @@ impl<T: Real, S: PairScheme<T, Line>> Task<'_, T, S> {
                 record: keep,
             };
             scheme.finish(constants, particle, scratch, rates);
-            // Swapped, not copied: for MPFR types a move of the value's header.
-            core::mem::swap(dh, &mut rates.dh);
-            core::mem::swap(dq, &mut rates.dq[0]);
+            put_rate(dh, &mut rates.dh);
+            put_rate(dq, &mut rates.dq[0]);
             if let Some(out) = record.as_mut().and_then(Iterator::next) {
-                core::mem::swap(out, &mut rates.record);
+                put_rate(out, &mut rates.record);
             }
         }
         *local = Some(taken);

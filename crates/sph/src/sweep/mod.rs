@@ -107,3 +107,15 @@ impl<T: Real, const D: usize, W: Clone + Debug + Send> Rates<T> for Evaluation<T
         &self.max_speed
     }
 }
+
+/// `out ← value` for a finished rate, `value` left as scratch: copied where a clone is a
+/// plain copy (f32, f64: one store, where a swap costs three moves per value in the 1D
+/// finish), swapped otherwise (for MPFR a move of the headers, no allocation).
+#[inline(always)]
+pub(crate) fn put_rate<T: Real>(out: &mut T, value: &mut T) {
+    if T::CLONE_IS_CHEAP {
+        out.clone_from(value);
+    } else {
+        core::mem::swap(out, value);
+    }
+}
