@@ -443,6 +443,16 @@ fn kind_forwards_every_form<T: Real>() {
             kind.flux_into_with_celerities(&l, &r, celerities, &g, &mut scratch, &mut b);
             kind.flux_into_with_terms(&l, &r, (&tl, &tr), &g, &mut scratch, &mut c);
             let direct = with_flux!(kind, f => {
+                // The type the macro picks is the one the kind names (or both sides of
+                // this test would agree on a wrong flux).
+                let named = match kind {
+                    FluxKind::Rusanov => "rusanov",
+                    FluxKind::Hll => "hll",
+                    FluxKind::HllEinfeldt => "hll-einfeldt",
+                    FluxKind::Roe => "roe",
+                    FluxKind::Godunov => "godunov",
+                };
+                assert_eq!(f.name(), named);
                 let mut out = [fresh(), fresh(), fresh()];
                 f.flux_into(&l, &r, &g, &mut scratch, &mut out[0]);
                 f.flux_into_with_celerities(&l, &r, celerities, &g, &mut scratch, &mut out[1]);
