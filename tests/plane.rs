@@ -192,13 +192,16 @@ fn quarter_turn_gives_the_rotated_bits() {
     quarter_turn_run([AxisBoundary::Periodic; 2], hll, SphHu::new(hll), 1.0);
     quarter_turn_run([AxisBoundary::Walls; 2], hll, Sph::new(hll), 1.0);
     quarter_turn_run([AxisBoundary::Periodic; 2], roe, Sph::new(roe), 1.0);
-    // sph-hr, wet and with dry ground.
+    // sph-hr and sph-hr2 (slopes, their ghosts' mirrors and δ₂ included), wet and with
+    // dry ground.
     for (boundaries, flux) in [
         ([AxisBoundary::Walls; 2], hll),
         ([AxisBoundary::Periodic; 2], FluxKind::Rusanov),
     ] {
         quarter_turn_run(boundaries, flux, SphHr::new(flux), 1.0);
         quarter_turn_run(boundaries, flux, SphHr::new(flux), 0.05);
+        quarter_turn_run(boundaries, flux, SphHr2::new(flux), 1.0);
+        quarter_turn_run(boundaries, flux, SphHr2::new(flux), 0.05);
     }
 }
 

@@ -124,8 +124,9 @@ struct RunArgs {
     /// Kernel: cubic, wendland-c2, wendland-c4, quintic [default: cubic].
     #[arg(long)]
     kernel: Option<KernelKind>,
-    /// Pair weights of the particle schemes: kernel (the paper's 2 ω_i ω_j W'_ij) or
-    /// corrected (zero row sums, same signs; computed once by a Newton solve) [default: kernel].
+    /// Pair weights of the particle schemes: kernel (the paper's 2 ω_i ω_j W'_ij),
+    /// corrected (zero row sums, same signs; computed once by a Newton solve) or, in planar
+    /// cases, normalized (the kernel's, scaled to a unit first moment) [default: kernel].
     #[arg(long)]
     weights: Option<wbsph::sph::WeightKind>,
     /// Perturb the particle positions by up to F·Δx, F in [0, 0.5) (uniform random).

@@ -4,7 +4,7 @@ use core::fmt;
 use core::str::FromStr;
 
 /// Why a scheme is refused in a planar case: the ones that have a planar form.
-pub const PLANAR_SCHEMES: &str = "planar cases run sph-hu (the division-free pairwise source, the default), sph (the paper's (8)–(9) with one X̄ per axis) or sph-hr (the pairwise hydrostatic reconstruction: dry land and shorelines); the others have no planar form yet";
+pub const PLANAR_SCHEMES: &str = "planar cases run sph-hu (the division-free pairwise source, the default), sph (the paper's (8)–(9) with one X̄ per axis) sph-hr (the pairwise hydrostatic reconstruction: dry land and shorelines) or sph-hr2 (sph-hr at second order in space); the others have no planar form yet";
 
 /// A space discretization.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -51,9 +51,12 @@ impl Scheme {
         )
     }
 
-    /// Whether the scheme has a planar form: `sph`, `sph-hu` and `sph-hr`.
+    /// Whether the scheme has a planar form: `sph`, `sph-hu`, `sph-hr` and `sph-hr2`.
     pub fn has_planar_form(&self) -> bool {
-        matches!(self, Scheme::Sph | Scheme::SphHu | Scheme::SphHr)
+        matches!(
+            self,
+            Scheme::Sph | Scheme::SphHu | Scheme::SphHr | Scheme::SphHr2
+        )
     }
 
     /// Whether the scheme is a particle (SPH) scheme: kernels, weights and jitter apply.

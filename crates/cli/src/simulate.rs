@@ -258,6 +258,7 @@ fn build<T: RunFloat>(options: &RunOptions) -> Result<Built<T>, CliError> {
         let (sim, pairs, correction) = match options.scheme {
             Scheme::Sph => build_planar(options, case, Sph::new(flux), cfl)?,
             Scheme::SphHr => build_planar(options, case, SphHr::new(flux), cfl)?,
+            Scheme::SphHr2 => build_planar(options, case, SphHr2::new(flux), cfl)?,
             // `RunOptions::check` refuses the schemes without a planar form.
             _ => build_planar(options, case, SphHu::new(flux), cfl)?,
         };

@@ -418,7 +418,7 @@ fn planar_options_that_do_not_apply_are_named() {
             "--scheme = `hr`: planar cases run sph-hu",
         ),
         (
-            vec!["--scheme", "sph-hr2"],
+            vec!["--scheme", "sph-fwb"],
             "the others have no planar form yet",
         ),
         (vec!["--particles", "1x5"], "--particles"),

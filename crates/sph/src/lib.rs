@@ -98,10 +98,11 @@
 //!   (invariant under quarter turns only);
 //! - [`SphHr`] (`sph-hr`): the pairwise hydrostatic reconstruction in each pair's frame
 //!   ([`hydrostatic_terms`]): dry particles and shorelines, positivity under CFL ≤ ½, the
-//!   lake at rest with emerged ground where the vector row sums vanish.
+//!   lake at rest with emerged ground where the vector row sums vanish;
+//! - [`SphHr2`] (`sph-hr2`): the same pair physics as on the line at second order, on the
+//!   plane's limited least-squares slopes ([`SlopeGeometry`]).
 //!
-//! [`SphFwb`] and [`SphHr2`] have no planar form yet: `PairOperator<T, Plane, _>` of them
-//! does not compile.
+//! [`SphFwb`] has no planar form yet: `PairOperator<T, Plane, _>` of it does not compile.
 
 #![warn(missing_docs)]
 // `!(x > y)` is deliberate throughout: unlike `x <= y` it is true when x is NaN.
@@ -137,9 +138,10 @@ pub use scheme::{
 pub use schemes::{
     hydrostatic_pair, hydrostatic_terms, minmod, FluxTerms, FwbParameters, GravityConstants,
     Hydrostatic, Hydrostatic2, HydrostaticConstants, HydrostaticNode, HydrostaticTerms, LineTerms,
-    PairwiseSource, PairwiseTerms, PaperScratch, PaperSource, PaperTerms, PointNode,
-    ReconstructedPair, SidedPairs, SidedScheme, SidedTerms, SlopeNode, Sph, SphFwb, SphHr, SphHr2,
-    SphHu, SurfaceNode, SurfaceScheme, SurfaceScratch, SurfaceSource, SurfaceTerms, UpwindPair,
+    PairwiseSource, PairwiseTerms, PaperScratch, PaperSource, PaperTerms, PointNode, PointOf,
+    ReconstructedPair, SidedPairs, SidedScheme, SidedTerms, SlopeConstants, SlopeGeometry,
+    SlopeNode, Slopes, Sph, SphFwb, SphHr, SphHr2, SphHu, SurfaceNode, SurfaceScheme,
+    SurfaceScratch, SurfaceSource, SurfaceTerms, UpwindPair,
 };
 pub use space::{Components, Geometry, Line, LineState, PairOf, ParticleSet};
 pub use spatial::{Rates, SpatialOperator};

@@ -147,10 +147,10 @@ impl<T: Real, G: Geometry, S: PairScheme<T, G>> PairOperator<T, G, S> {
     ) -> Result<Self, OperatorError> {
         let (links, sweep, length) = connect::<T, G>(&cloud, &pairs, &gravity, reach, S::HALO)?;
         scheme.check(&cloud, &pairs)?;
-        let cfl_length = scheme.cfl_length(&cloud, &pairs).unwrap_or(length);
+        let cfl_length = (scheme.cfl_length(&cloud, &pairs, &sweep)).unwrap_or(length);
         let inverse_volumes = inverse_volumes(cloud.volumes());
         Ok(Self {
-            constants: scheme.constants(&gravity),
+            constants: scheme.constants(&gravity, &cloud),
             cloud,
             pairs,
             links,

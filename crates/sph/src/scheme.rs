@@ -175,16 +175,22 @@ pub trait PairScheme<T: Real, G: Geometry>: Clone + Debug + Send + Sync {
     fn dry_capable(&self) -> bool {
         false
     }
-    /// The constants for gravity `g`.
-    fn constants(&self, g: &T) -> Self::Constants;
+    /// The constants for gravity `g` on `cloud`.
+    fn constants(&self, g: &T, cloud: &G::Cloud<T>) -> Self::Constants;
     /// Checks the cloud and pairs the scheme is built on (e.g. weights ≥ 0 for positivity).
     fn check(&self, cloud: &G::Cloud<T>, pairs: &[G::Pair<T>]) -> Result<(), OperatorError> {
         let _ = (cloud, pairs);
         Ok(())
     }
-    /// The scheme's own CFL length, if not the geometry's δ of the weights.
-    fn cfl_length(&self, cloud: &G::Cloud<T>, pairs: &[G::Pair<T>]) -> Option<T> {
-        let _ = (cloud, pairs);
+    /// The scheme's own CFL length, if not the geometry's δ of the weights (`sweep` says in
+    /// which order a particle's pairs are summed).
+    fn cfl_length(
+        &self,
+        cloud: &G::Cloud<T>,
+        pairs: &[G::Pair<T>],
+        sweep: &G::Sweep<T>,
+    ) -> Option<T> {
+        let _ = (cloud, pairs, sweep);
         None
     }
 
@@ -203,11 +209,14 @@ pub trait PairScheme<T: Real, G: Geometry>: Clone + Debug + Send + Sync {
         input: NodeInput<'_, T, G>,
         scratch: &mut Self::Scratch,
     );
-    /// Completes consecutive nodes (a run of cloud indices) from their neighbours: every
-    /// node but the first and last [`HALO`](Self::HALO) ones. `at_ends` says whether the
-    /// run's first and last nodes are the cloud's outermost particles.
-    fn complete(&self, nodes: &mut [Self::Node], at_ends: (bool, bool)) {
-        let _ = (nodes, at_ends);
+    /// Completes nodes from their neighbours, `around` saying who they are
+    /// ([`Geometry::Around`]). On the line `nodes` is a run of consecutive cloud indices and
+    /// every node but the first and last [`HALO`](Self::HALO) ones is completed, `around`
+    /// telling whether the run's first and last nodes are the cloud's outermost particles;
+    /// in the plane `nodes` is every cloud index and `around` gives each real particle's
+    /// pairs (ghost nodes are completed from their images).
+    fn complete(&self, nodes: &mut [Self::Node], around: G::Around<'_, T>) {
+        let _ = (nodes, around);
     }
     /// The pair's terms into `out`; returns its wave speed.
     fn pair<'a>(

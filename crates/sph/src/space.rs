@@ -135,6 +135,16 @@ pub trait Geometry: Copy + Clone + Debug + Default + PartialEq + Send + Sync + '
     type Sweep<T: Real>: crate::sweep::Sweep<T, Self>;
     /// A pair's frame: nothing on the line (n = +1), the unit normal n_LR in the plane.
     type Frame<T: Real>: Clone + Debug + Send + Sync;
+    /// What a per-particle pass that reads neighbours ([`PairScheme::complete`]) sees of
+    /// them: on the line whether the run of nodes starts and ends at the cloud's ends (the
+    /// neighbours are the adjacent nodes), in the plane every real particle's pairs
+    /// ([`PlaneAround`](crate::plane::PlaneAround)).
+    ///
+    /// [`PairScheme::complete`]: crate::PairScheme::complete
+    type Around<'a, T: Real + 'a>: Copy;
+    /// What turns two positions into a pair's offset x_R − x_L: nothing on the line, the
+    /// periods in the plane (the minimum image across periodic sides).
+    type Wrap<T: Real>: Clone + Debug + Send + Sync;
 
     /// Checks that every pair names particles of `cloud` as the geometry's pairs must.
     fn check_pairs<T: Real>(
@@ -170,6 +180,17 @@ pub trait Geometry: Copy + Clone + Debug + Default + PartialEq + Send + Sync + '
     );
     /// The pair's frame.
     fn frame<T: Real>(link: &Self::Link<T>) -> &Self::Frame<T>;
+    /// The origin, a position to be overwritten.
+    fn origin<T: Real>() -> <Self::Cloud<T> as ParticleSet<T>>::Point;
+    /// The [`Wrap`](Self::Wrap) of `cloud`.
+    fn wrap<T: Real>(cloud: &Self::Cloud<T>) -> Self::Wrap<T>;
+    /// Half the offset, (x_R − x_L)/2 per axis (the minimum image in the plane): from a
+    /// particle to the middle of its pair.
+    fn half_offset<T: Real>(
+        left: &<Self::Cloud<T> as ParticleSet<T>>::Point,
+        right: &<Self::Cloud<T> as ParticleSet<T>>::Point,
+        wrap: &Self::Wrap<T>,
+    ) -> Self::Vector<T>;
     /// The flux between the depth states (h_L, h_L u_L) and (h_R, h_R u_R) (velocities per
     /// axis) in the frame `frame`: on the line the flux itself, in the plane the flux on the
     /// normal components with the tangential velocity upwinded, rotated back
@@ -255,6 +276,9 @@ impl Geometry for Line {
     type FluxScratch<T: Real> = FluxScratch<T>;
     type Sweep<T: Real> = LineSweep;
     type Frame<T: Real> = ();
+    /// (run starts at the cloud's first particle, run ends at its last).
+    type Around<'a, T: Real + 'a> = (bool, bool);
+    type Wrap<T: Real> = ();
 
     fn check_pairs<T: Real>(
         cloud: &Cloud<T>,
@@ -326,6 +350,19 @@ impl Geometry for Line {
     #[inline(always)]
     fn frame<T: Real>(_link: &Link<T>) -> &() {
         &()
+    }
+
+    fn origin<T: Real>() -> T {
+        T::zero()
+    }
+
+    fn wrap<T: Real>(_cloud: &Cloud<T>) {}
+
+    #[inline(always)]
+    fn half_offset<T: Real>(left: &T, right: &T, _wrap: &()) -> [T; 1] {
+        let mut half = right.clone() - left;
+        half.halve();
+        [half]
     }
 
     #[inline(always)]

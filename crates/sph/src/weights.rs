@@ -14,17 +14,21 @@ pub enum WeightKind {
     Kernel,
     /// a_ij = 2 C_ij with the corrected weights of [`correct_weights`].
     Corrected,
+    /// In the plane: the kernel weights scaled so that the discrete first moment is the
+    /// identity on average ([`normalize_planar_moments`](crate::plane::normalize_planar_moments)).
+    Normalized,
 }
 
 impl WeightKind {
-    /// Both kinds.
+    /// The kinds on the line and in the plane (the tables compare these two).
     pub const ALL: [WeightKind; 2] = [WeightKind::Kernel, WeightKind::Corrected];
 
-    /// `kernel` or `corrected`.
+    /// `kernel`, `corrected` or `normalized`.
     pub fn name(&self) -> &'static str {
         match self {
             WeightKind::Kernel => "kernel",
             WeightKind::Corrected => "corrected",
+            WeightKind::Normalized => "normalized",
         }
     }
 }
@@ -38,10 +42,11 @@ impl fmt::Display for WeightKind {
 impl FromStr for WeightKind {
     type Err = String;
     fn from_str(text: &str) -> Result<Self, String> {
-        WeightKind::ALL
-            .into_iter()
+        (WeightKind::ALL.into_iter().chain([WeightKind::Normalized]))
             .find(|w| w.name() == text)
-            .ok_or_else(|| format!("unknown weights `{text}` (expected kernel or corrected)"))
+            .ok_or_else(|| {
+                format!("unknown weights `{text}` (expected kernel, corrected or normalized)")
+            })
     }
 }
 

@@ -50,6 +50,9 @@ pub enum ModelError {
     /// Another space discretization rejected the cloud (see its own error type).
     #[error("scheme: {0}")]
     Scheme(String),
+    /// Weights that have no form on the line.
+    #[error("weights = {0}: planar cases only (on the line use kernel or corrected)")]
+    WeightsPlanarOnly(&'static str),
     /// The domain [a, b] is empty or not finite.
     #[error("domain [{a}, {b}] must satisfy a < b, both finite")]
     Domain {

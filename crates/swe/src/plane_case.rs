@@ -8,8 +8,9 @@ use nalgebra::Vector2;
 use wbsph_kernels::{Kernel, PlanarKernel};
 use wbsph_real::Real;
 use wbsph_sph::plane::{
-    build_planar_pairs, correct_planar_weights, voronoi_volumes, AxisBoundary, Lattice,
-    PlanarCloud, PlanarCorrection, PlanarParticles, PlanarVolumes, Plane, Rectangle,
+    build_planar_pairs, correct_planar_weights, normalize_planar_moments, voronoi_volumes,
+    AxisBoundary, Lattice, PlanarCloud, PlanarCorrection, PlanarParticles, PlanarVolumes, Plane,
+    Rectangle,
 };
 use wbsph_sph::{PairOperator, PairScheme, SpatialOperator as _, WeightKind};
 
@@ -481,6 +482,10 @@ impl<T: Real> PlanarSpec<T> {
         let correction = match self.weights {
             WeightKind::Kernel => None,
             WeightKind::Corrected => Some(correct_planar_weights(&cloud, &mut pairs)?),
+            WeightKind::Normalized => {
+                normalize_planar_moments(&cloud, &mut pairs);
+                None
+            }
         };
         let operator = PairOperator::with_pairs(cloud, pairs, scheme, self.gravity.clone())?;
         let model = ShallowWater::planar(operator, bottom, ell_copy)?;

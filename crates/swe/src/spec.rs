@@ -114,6 +114,9 @@ impl<T: Real> ModelSpec<T> {
         kernel: &K,
         ell: &T,
     ) -> Result<Vec<Pair<T>>, ModelError> {
+        if self.weights == WeightKind::Normalized {
+            return Err(ModelError::WeightsPlanarOnly(self.weights.name()));
+        }
         let mut pairs = build_pairs(cloud, kernel, ell);
         self.check_neighbours(cloud, &pairs, kernel, ell)?;
         if self.weights == WeightKind::Corrected {

@@ -2,7 +2,8 @@
 //! (`lake-islands-2d`) on `sph-hr`, in f64 and at 113 bits, on the square lattice with kernel
 //! weights and on the ±30 % jittered cloud with corrected weights: the water at rest to
 //! round-off and the islands' particles exactly dry. Thacker's planar surface in a
-//! paraboloid (`thacker-2d`) after one period against the exact solution at 25², 50², 100².
+//! paraboloid (`thacker-2d`) after one period against the exact solution at 25², 50², 100²,
+//! on `sph-hr` and `sph-hr2`.
 
 use super::convergence::orders;
 use super::map::{draw_maps, MapPanel};
@@ -51,26 +52,35 @@ const THACKER_COUNTS: [usize; 3] = [25, 50, 100];
 /// GeoClaw 5.14's figures on the same case, as issue 23 quotes them (not rerun here).
 const GEOCLAW: &str = "For scale, GeoClaw 5.14 on the same case (its `bowl-slosh`, uniform grids, second order), **quoted from issue 23, not rerun here**: 9.0 / 6.6 / 6.1 % at 50² / 100² / 200² with its dry tolerance 1e-3, 3.2 / 1.8 / 1.0 % with 1e-6.";
 
-/// `thacker-2d` on `sph-hr` with SSP-RK2 on n × n lattices.
+/// The Thacker series: `sph-hr` with kernel weights at ℓ = 1.3 Δx, and `sph-hr2` with the
+/// normalized weights at ℓ = Δx (scheme, weights, ℓ/Δx).
+const THACKER_SERIES: [(Scheme, WeightKind, &str); 2] = [
+    (Scheme::SphHr, WeightKind::Kernel, "1.3"),
+    (Scheme::SphHr2, WeightKind::Normalized, "1"),
+];
+
+/// `thacker-2d` with SSP-RK2 on n × n lattices, series by series.
 fn thacker_jobs(dir: &Path) -> Vec<RunOptions> {
-    THACKER_COUNTS
-        .iter()
-        .map(|&n| {
+    let mut jobs = Vec::new();
+    for (scheme, weights, ratio) in THACKER_SERIES {
+        for n in THACKER_COUNTS {
             let mut o = options(
                 dir,
                 PlanarCase::Thacker,
                 (n, n),
                 Lattice::Square,
                 "0",
-                WeightKind::Kernel,
+                weights,
                 Precision::F64,
                 Integrator::SspRk2,
                 None,
             );
-            o.scheme = Scheme::SphHr;
-            o
-        })
-        .collect()
+            o.scheme = scheme;
+            o.smoothing_ratio = ratio.to_owned();
+            jobs.push(o);
+        }
+    }
+    jobs
 }
 
 /// Of the particles on the islands (Z ≥ H₀ = 1 m: dry at t = 0), how many are still dry bit
@@ -150,26 +160,27 @@ fn thacker_section(
 
 ",
     );
-    md.push_str("`thacker-2d` (Thacker 1981; SWASHES' “planar surface in a paraboloid”): [0, 4]², Z = h₀ (r²/a² − 1), a = 1, h₀ = 0.1, η = 0.5, from the exact state at t = 0 to t = 2π/ω ≈ 4.486 s; the shoreline is a circle that moves around the bowl. `sph-hr` (first order in space), SSP-RK2, square lattices, kernel weights, ℓ = 1.3 Δx, HLL, CFL 0.5. Error: Σ_i ω_i |h_i − h(x_i, T)| / Σ_i ω_i h(x_i, T). A finished run had h ≥ 0 at every step (a negative depth stops a run).
+    md.push_str("`thacker-2d` (Thacker 1981; SWASHES' “planar surface in a paraboloid”): [0, 4]², Z = h₀ (r²/a² − 1), a = 1, h₀ = 0.1, η = 0.5, from the exact state at t = 0 to t = 2π/ω ≈ 4.486 s; the shoreline is a circle that moves around the bowl. SSP-RK2, square lattices, HLL, CFL 0.5 (of each scheme's own CFL length): `sph-hr` (first order in space) with kernel weights at ℓ = 1.3 Δx, and `sph-hr2` (limited least-squares slopes, face states at every pair's middle) with the normalized weights (the kernel's scaled to a unit first moment: on this lattice the cubic spline's moment is 1.0131 at ℓ = Δx, an error that would not shrink with Δx) at ℓ = Δx. Error: Σ_i ω_i |h_i − h(x_i, T)| / Σ_i ω_i h(x_i, T); orders within each scheme. A finished run had h ≥ 0 at every step (a negative depth stops a run).
 
 ");
     let errors: Vec<f64> = outcomes
         .iter()
         .map(|o| o.summary.relative_depth_l1.unwrap_or(f64::NAN))
         .collect();
-    let order = orders(&errors);
+    let per_series = THACKER_COUNTS.len();
+    let order: Vec<Option<f64>> = errors
+        .chunks(per_series)
+        .flat_map(|series| core::iter::once(None).chain(orders(series).into_iter().map(Some)))
+        .collect();
     let mut rows = Vec::new();
     let mut csv = Vec::new();
     for (k, (o, out)) in jobs.iter().zip(outcomes).enumerate() {
         let s = &out.summary;
         let f = &s.figures;
         let n = o.counts().0;
-        let order = if k == 0 {
-            String::new()
-        } else {
-            format!("{:.2}", order[k - 1])
-        };
+        let order = order[k].map_or_else(String::new, |v| format!("{v:.2}"));
         rows.push(vec![
+            o.scheme.to_string(),
             format!("{n}²"),
             f.steps.to_string(),
             format!("{:.1} %", 100.0 * errors[k]),
@@ -179,6 +190,9 @@ fn thacker_section(
             format!("{:.1}", f.wall_seconds),
         ]);
         csv.push(vec![
+            o.scheme.to_string(),
+            o.weights.name().to_owned(),
+            o.smoothing_ratio.clone(),
             n.to_string(),
             f.steps.to_string(),
             errors[k].to_string(),
@@ -191,6 +205,7 @@ fn thacker_section(
     }
     md.push_str(&table(
         &[
+            "scheme",
             "particles",
             "steps",
             "relative depth error",
@@ -205,6 +220,9 @@ fn thacker_section(
         &dir.join("thacker_2d.csv"),
         &csv_bytes(
             &[
+                "scheme",
+                "weights",
+                "smoothing_ratio",
                 "n",
                 "steps",
                 "relative_depth_l1",
@@ -218,6 +236,6 @@ fn thacker_section(
         ),
     )?;
     md.push_str(&format!("
-First order in space, the error converges slowly and is mostly the damping of the oscillation: at 100² it grows in proportion to time (8 % after a quarter period, 16 % after half, measured with `wbsph run thacker-2d --scheme sph-hr --particles 100x100 --integrator ssp-rk2 --t-end 1.1214`). The issue's bound (≤ 3 % at 100², order ≥ 0.8) is for `sph-hr2`, the second-order scheme, which has no planar form yet. {GEOCLAW}\n\n"));
+First order in space, `sph-hr`'s error converges slowly and is mostly the damping of the oscillation: at 100² it grows in proportion to time (8 % after a quarter period, 16 % after half, measured with `wbsph run thacker-2d --scheme sph-hr --particles 100x100 --integrator ssp-rk2 --t-end 1.1214`). The issue's bound, ≤ 3 % at 100² and an order ≥ 0.8, is for `sph-hr2`. With the kernel weights at ℓ = Δx `sph-hr2` stalls near 4–6 % (4.3 % at 50², 5.9 % at 100²: the waves run √1.0131 too fast, a phase error that grows with the resolution as the damping shrinks) (`wbsph run thacker-2d --scheme sph-hr2 --integrator ssp-rk2 --smoothing-ratio 1 --particles 50x50`, then 100x100). {GEOCLAW}\n\n"));
     Ok(md)
 }

@@ -1,9 +1,10 @@
-//! `sph-hr` in the plane: dry particles, shorelines and emerged ground, in f64 and at 113
-//! bits, on lattices with kernel weights and on jittered clouds with corrected weights.
+//! `sph-hr` and `sph-hr2` in the plane: dry particles, shorelines and emerged ground, in f64
+//! and at 113 bits, on lattices with kernel weights and on jittered clouds with corrected
+//! weights. Every test body takes the scheme as a function of the flux.
 
 use super::tests::{run, setup, Setup};
 use super::*;
-use crate::{Rates, SpatialOperator, SphHr};
+use crate::{Rates, SpatialOperator, SphHr, SphHr2};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use wbsph_real::{Quad, Real};
@@ -27,12 +28,12 @@ fn depths_at_level<T: Real>(z: &[T], level: &T) -> Vec<T> {
 ///   terms being g h Σ_j c_ij/ω_i ≤ g/δ with h ≤ 1) and |dh/dt| δ/√g ≤ 64 ε: the two
 ///   reconstructed depths of a wet pair, (L − Z_K) + Z_K − Z*, agree only to an ulp, and so
 ///   does the mass flux to zero (≤ √(g h) times that ulp).
-fn dry_lake_at_rest<T: Real>(n: usize) {
+fn dry_lake_at_rest<T: Real, S: PairScheme<T, Plane>>(n: usize, scheme: fn(FluxKind) -> S) {
     let walls = [AxisBoundary::Walls; 2];
     let tol = T::epsilon() * T::from_int(64);
     for (jitter, corrected) in [(0.0, false), (0.3, true)] {
         let s = setup::<T>(n, jitter, (13, 10), walls, corrected, FluxKind::Hll);
-        let op = s.op(SphHr::new(s.flux));
+        let op = s.op(scheme(s.flux));
         let real = op.cloud().real_len();
         let h = depths_at_level(&s.z, &T::from_ratio(3, 25));
         let zero = vec![T::zero(); h.len()];
@@ -66,12 +67,24 @@ fn dry_lake_at_rest<T: Real>(n: usize) {
 
 #[test]
 fn dry_lake_at_rest_f64() {
-    dry_lake_at_rest::<f64>(16);
+    dry_lake_at_rest::<f64, _>(16, SphHr::new);
 }
 
 #[test]
 fn dry_lake_at_rest_quad() {
-    dry_lake_at_rest::<Quad>(10);
+    dry_lake_at_rest::<Quad, _>(10, SphHr::new);
+}
+
+/// `sph-hr2`: its slopes vanish at rest (H^f = H, h^f = 0 where dry; see `plane/slopes.rs`),
+/// so the same bounds hold.
+#[test]
+fn dry_lake_at_rest_second_order_f64() {
+    dry_lake_at_rest::<f64, _>(16, SphHr2::new);
+}
+
+#[test]
+fn dry_lake_at_rest_second_order_quad() {
+    dry_lake_at_rest::<Quad, _>(10, SphHr2::new);
 }
 
 /// One Euler step of a random moving state with random dry patches on a random cloud in a
@@ -79,8 +92,13 @@ fn dry_lake_at_rest_quad() {
 /// terms of that size), every rate is finite, and with Δt = ½ δ/λ (CFL ½, the condition of
 /// the positivity proof in [`SphHr`]) every depth stays ≥ 0 and a particle that was dry
 /// and whose neighbours are all dry stays exactly dry.
-fn dry_step<T: Real>(s: &Setup<T>, level: f64, seed: u64, cfl: &T) -> Result<(), TestCaseError> {
-    let op = s.op(SphHr::new(s.flux));
+fn dry_step<T: Real, S: PairScheme<T, Plane>>(
+    s: &Setup<T>,
+    scheme: fn(FluxKind) -> S,
+    (level, seed): (f64, u64),
+    cfl: &T,
+) -> Result<(), TestCaseError> {
+    let op = s.op(scheme(s.flux));
     let cloud = op.cloud();
     let real = cloud.real_len();
     let mut random = crate::jitter::SplitMix64(seed);
@@ -166,7 +184,8 @@ type DryCase = (f64, bool, f64, (u64, bool), usize);
 
 /// [`dry_step`] on `cases` random cases of n × n clouds at the CFL number `cfl`; the
 /// runner's outcome.
-fn dry_steps<T: Real>(
+fn dry_steps<T: Real, S: PairScheme<T, Plane>>(
+    scheme: fn(FluxKind) -> S,
     cases: u32,
     n: usize,
     cfl: T,
@@ -216,36 +235,58 @@ fn dry_steps<T: Real>(
                     .collect();
                 s.z.extend(ghosts);
             }
-            dry_step(&s, level, seed, &cfl)
+            dry_step(&s, scheme, (level, seed), &cfl)
         },
     )
 }
 
 #[test]
 fn dry_steps_conserve_mass_and_stay_nonnegative_f64() {
-    dry_steps::<f64>(48, 12, 0.5).unwrap();
+    dry_steps::<f64, _>(SphHr::new, 48, 12, 0.5).unwrap();
 }
 
 #[test]
 fn dry_steps_conserve_mass_and_stay_nonnegative_quad() {
-    dry_steps::<Quad>(6, 10, Quad::from_ratio(1, 2)).unwrap();
+    dry_steps::<Quad, _>(SphHr::new, 6, 10, Quad::from_ratio(1, 2)).unwrap();
+}
+
+/// `sph-hr2` at CFL ½ of its own CFL length δ₂ (the condition of its positivity proof).
+#[test]
+fn dry_steps_second_order_conserve_mass_and_stay_nonnegative_f64() {
+    dry_steps::<f64, _>(SphHr2::new, 48, 12, 0.5).unwrap();
+}
+
+#[test]
+fn dry_steps_second_order_conserve_mass_and_stay_nonnegative_quad() {
+    dry_steps::<Quad, _>(SphHr2::new, 6, 10, Quad::from_ratio(1, 2)).unwrap();
 }
 
 /// The CFL bound matters: the same cases at CFL 2 (4 × the bound of the positivity proof)
-/// drive a depth negative, so the test above can fail.
+/// drive a depth negative, so the tests above can fail; for `sph-hr2` at CFL 3 (its δ₂
+/// carries the bound of the slopes' worst case, so the cases need a larger factor).
 #[test]
-fn dry_steps_at_cfl_2_go_negative() {
-    let failure = dry_steps::<f64>(48, 12, 2.0).expect_err("CFL 2 kept every depth ≥ 0");
-    assert!(failure.to_string().contains("h = "), "{failure}");
+fn dry_steps_above_the_bound_go_negative() {
+    for result in [
+        dry_steps::<f64, _>(SphHr::new, 48, 12, 2.0),
+        dry_steps::<f64, _>(SphHr2::new, 48, 12, 3.0),
+    ] {
+        let failure = result.expect_err("CFL 2 kept every depth ≥ 0");
+        assert!(failure.to_string().contains("h = "), "{failure}");
+    }
 }
 
-/// 1 and 2 threads give the same bits for `sph-hr` with dry patches.
+/// 1 and 2 threads give the same bits for `sph-hr` and `sph-hr2` with dry patches.
 #[test]
 fn dry_threads_give_the_same_bits() {
+    dry_threads::<_>(SphHr::new);
+    dry_threads::<_>(SphHr2::new);
+}
+
+fn dry_threads<S: PairScheme<f64, Plane>>(scheme: fn(FluxKind) -> S) {
     let walls = [AxisBoundary::Walls; 2];
     let s = setup::<f64>(40, 0.3, (13, 10), walls, true, FluxKind::Hll);
     assert!(s.pairs.len() >= 4096, "the parallel path must run");
-    let op = s.op(SphHr::new(s.flux));
+    let op = s.op(scheme(s.flux));
     let n = s.cloud.len();
     let h: Vec<f64> = (0..n)
         .map(|i| (0.15 - s.z[i] + 0.01 * (i % 7) as f64).max(0.0))

@@ -8,7 +8,9 @@
 
 mod cloud;
 mod geometry;
+pub(crate) mod hull;
 mod pairs;
+mod slopes;
 mod space;
 mod voronoi;
 mod weights;
@@ -16,9 +18,12 @@ mod weights;
 pub use cloud::{PlanarCloud, PlanarImage};
 pub use geometry::{AxisBoundary, GeometryError, Lattice, PlanarParticles, Rectangle};
 pub use pairs::{build_planar_pairs, planar_row_sums, PlanarPair};
-pub use space::{PlanarLink, Plane};
+pub use space::{PlanarLink, Plane, PlaneAround};
 pub use voronoi::{voronoi_volumes, PlanarVolumes};
-pub use weights::{check_surrounded, correct_planar_weights, PlanarCorrection, PlanarWeightError};
+pub use weights::{
+    check_surrounded, correct_planar_weights, normalize_planar_moments, PlanarCorrection,
+    PlanarNormalization, PlanarWeightError,
+};
 
 use crate::{OperatorError, PairOperator, PairScheme};
 use wbsph_kernels::{Kernel, PlanarKernel};

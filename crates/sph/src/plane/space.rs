@@ -13,6 +13,61 @@ use wbsph_riemann::{
     flux_rotated, flux_rotated_into, NumericalFlux, PlanarFlux, PlanarState, RotatedScratch,
 };
 
+/// What a planar per-particle pass sees of the neighbours
+/// ([`PairScheme::complete`](crate::PairScheme::complete)): the cloud, its pairs and every
+/// real particle's pairs in the gather's order ([`PlaneAround::sides`]).
+#[derive(Debug)]
+pub struct PlaneAround<'a, T: Real> {
+    /// The particles, ghosts included.
+    pub cloud: &'a PlanarCloud<T>,
+    /// The pairs, as built (their offsets x_R − x_L exact as computed).
+    pub pairs: &'a [PlanarPair<T>],
+    pub(crate) sweep: &'a GroupedSweep,
+}
+
+// By hand: the derives would ask T: Copy.
+impl<T: Real> Clone for PlaneAround<'_, T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<T: Real> Copy for PlaneAround<'_, T> {}
+
+impl<'a, T: Real> PlaneAround<'a, T> {
+    /// Real particle `i`'s pairs in quarter-turn groups, as (pair index, whether `i` is its
+    /// left particle): sums in this order and grouping ([`PlaneAround::sum`]) turn with the
+    /// cloud bit for bit.
+    pub fn sides(&self, i: usize) -> impl Iterator<Item = (usize, bool)> + 'a {
+        crate::sweep::plan_sides(self.sweep.plan(i))
+    }
+
+    /// Σ_j value(pair, i is left) over real particle `i`'s pairs, in the gather's order and
+    /// grouping (a rotated cloud gives the rotated sums bit for bit).
+    pub fn sum(&self, i: usize, value: impl Fn((usize, bool)) -> T) -> T {
+        crate::sweep::gather_sum(self.sweep.plan(i), |(k, left)| value((k as usize, left)))
+    }
+
+    /// [`sum`](Self::sum) of `K` values per side at once; `value` also gets the side's
+    /// position in [`sides`](Self::sides)' order.
+    pub fn sums<const K: usize>(
+        &self,
+        i: usize,
+        value: impl Fn(usize, (usize, bool)) -> [T; K],
+    ) -> [T; K] {
+        crate::sweep::gather_sums(self.sweep.plan(i), |position, (k, left)| {
+            value(position, (k as usize, left))
+        })
+    }
+
+    /// Whether real particle `i` is strictly surrounded by its neighbours (0 inside the
+    /// convex hull of its offsets), if the operator was built for a scheme that reads
+    /// neighbours; `false` otherwise.
+    pub fn surrounded(&self, i: usize) -> bool {
+        self.sweep.surrounded(i)
+    }
+}
+
 /// The plane: particles (x, y) in a rectangle, pairs with the scalar weight c_LR ≥ 0 and
 /// the unit normal n_LR, fluxes solved on the normal components and rotated back
 /// ([`flux_rotated_into`]), and particles adding their pairs in quarter-turn groups
@@ -81,6 +136,9 @@ impl Geometry for Plane {
     type FluxScratch<T: Real> = RotatedScratch<T>;
     type Sweep<T: Real> = GroupedSweep;
     type Frame<T: Real> = Vector2<T>;
+    type Around<'a, T: Real + 'a> = PlaneAround<'a, T>;
+    /// The period along each axis, `None` along walls.
+    type Wrap<T: Real> = [Option<T>; 2];
 
     /// L real, R a real particle after L or a ghost, c_LR finite and ≥ 0.
     fn check_pairs<T: Real>(
@@ -163,6 +221,38 @@ impl Geometry for Plane {
     #[inline(always)]
     fn frame<T: Real>(link: &PlanarLink<T>) -> &Vector2<T> {
         &link.normal
+    }
+
+    fn origin<T: Real>() -> Vector2<T> {
+        Vector2::new(T::zero(), T::zero())
+    }
+
+    fn wrap<T: Real>(cloud: &PlanarCloud<T>) -> [Option<T>; 2] {
+        cloud.periods()
+    }
+
+    /// The minimum image: a periodic axis's offset is moved by a period into
+    /// [−P/2, P/2] (pairs are shorter than P/3).
+    #[inline(always)]
+    fn half_offset<T: Real>(
+        left: &Vector2<T>,
+        right: &Vector2<T>,
+        periods: &[Option<T>; 2],
+    ) -> [T; 2] {
+        core::array::from_fn(|axis| {
+            let mut d = right[axis].clone() - &left[axis];
+            if let Some(period) = &periods[axis] {
+                let mut half_period = period.clone();
+                half_period.halve();
+                if d > half_period {
+                    d -= period;
+                } else if d < -half_period {
+                    d += period;
+                }
+            }
+            d.halve();
+            d
+        })
     }
 
     #[inline(always)]

@@ -89,6 +89,70 @@ fn relative_residual<T: Real>(
     worst
 }
 
+/// The range of the first moments m_i that [`normalize_planar_moments`] divided by.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarNormalization<T> {
+    /// min over real particles of m_i.
+    pub smallest: T,
+    /// max over real particles of m_i.
+    pub largest: T,
+}
+
+/// Scales the kernel weights c_LR of `pairs` so that the discrete first moment is the
+/// identity on average: c_LR ← 2 c_LR / (m_L + m_R), with
+///
+/// m_i = ½ tr M_i = (1/(2ω_i)) Σ_j c_ij r_ij,   M_i = (1/ω_i) Σ_j c_ij n_ij ⊗ (x_j − x_i),
+///
+/// the mean eigenvalue of the moment the pressure gradient is consistent with (TWO-D.md's
+/// caveat). A kernel's lattice sum is not its integral: with the cubic spline on a square
+/// lattice m = 1.0131 at ℓ = Δx, 1.0105 at 1.3 Δx and 0.851 at 0.8 Δx, so the scheme's
+/// gravity waves run by √m too fast (or slow), an error that does not shrink with Δx at a
+/// fixed ℓ/Δx. The scale is symmetric in L and R, so mass and momentum stay conserved; on
+/// a lattice every m_i is the same up to rounding (ghosts take their source's), so the
+/// row sums stay zero and the lake at rest stays balanced. Sums run in the gather's
+/// quarter-turn order: a turned lattice gets the turned weights bit for bit.
+pub fn normalize_planar_moments<T: Real>(
+    cloud: &PlanarCloud<T>,
+    pairs: &mut [PlanarPair<T>],
+) -> PlanarNormalization<T> {
+    let plan = crate::sweep::gather_plan(cloud, pairs);
+    let real = cloud.real_len();
+    let mut moments: Vec<T> = (0..real)
+        .map(|i| {
+            let sum = crate::sweep::gather_sum(&plan[i], |(k, _)| {
+                let p = &pairs[k as usize];
+                p.weight.clone() * &p.distance
+            });
+            let mut m = sum / &cloud.volumes()[i];
+            m.halve();
+            m
+        })
+        .collect();
+    let range = PlanarNormalization {
+        smallest: moments
+            .iter()
+            .cloned()
+            .reduce(|a, b| a.min(b))
+            .expect("real particles"),
+        largest: moments
+            .iter()
+            .cloned()
+            .reduce(|a, b| a.max(b))
+            .expect("real particles"),
+    };
+    let ghosts: Vec<T> = (cloud.images().iter())
+        .map(|g| moments[g.source].clone())
+        .collect();
+    moments.extend(ghosts);
+    let two = T::from_int(2);
+    for p in pairs.iter_mut() {
+        // m_L + m_R and m_R + m_L: the same bits, whichever end is real.
+        let scale = two.clone() / (moments[p.left].clone() + &moments[p.right]);
+        p.weight *= &scale;
+    }
+    range
+}
+
 /// Checks that every real particle is surrounded: the widest gap between the directions to
 /// its neighbours (ghosts included) is below π.
 pub fn check_surrounded<T: Real>(

@@ -6,7 +6,7 @@
 //! | `sph-hu` | `sph_hu.rs` | free surface | line, plane | no |
 //! | `sph-fwb` | `sph_fwb.rs` | sided pairs (`sided.rs`) | line | no |
 //! | `sph-hr` | `sph_hr.rs` | sided pairs | line, plane | yes |
-//! | `sph-hr2` | `sph_hr2.rs` | sided pairs | line | yes |
+//! | `sph-hr2` | `sph_hr2.rs` (plane's slopes: `plane/slopes.rs`) | sided pairs | line, plane | yes |
 //!
 //! A family is what its schemes share, written once: the free-surface schemes the paper's
 //! flux (7) on V = (H, H u) upwinded by X = h/H, each with its own topography source; the
@@ -28,7 +28,9 @@ pub use sph_hr::{
     hydrostatic_pair, hydrostatic_terms, Hydrostatic, HydrostaticConstants, HydrostaticNode,
     HydrostaticTerms, SphHr,
 };
-pub use sph_hr2::{minmod, Hydrostatic2, SlopeNode, SphHr2};
+pub use sph_hr2::{
+    minmod, Hydrostatic2, PointOf, SlopeConstants, SlopeGeometry, SlopeNode, Slopes, SphHr2,
+};
 pub use sph_hu::{PairwiseSource, PairwiseTerms, SphHu};
 pub use surface::{
     FluxTerms, GravityConstants, SurfaceNode, SurfaceScheme, SurfaceScratch, SurfaceSource,

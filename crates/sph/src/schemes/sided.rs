@@ -68,25 +68,30 @@ pub trait SidedPairs<T: Real, G: Geometry = Line>: Clone + Debug + Send + Sync {
     type Node: Clone + Debug + Send + Sync;
     /// Values derived from g once.
     type Constants: Clone + Debug + Send + Sync;
-    /// The constants for gravity `g`.
-    fn constants(&self, g: &T) -> Self::Constants;
+    /// The constants for gravity `g` on `cloud`.
+    fn constants(&self, g: &T, cloud: &G::Cloud<T>) -> Self::Constants;
     /// Checks past the weights' signs.
     fn check(&self, cloud: &G::Cloud<T>, pairs: &[G::Pair<T>]) -> Result<(), OperatorError> {
         let _ = (cloud, pairs);
         Ok(())
     }
     /// The scheme's own CFL length, if not δ of the weights.
-    fn cfl_length(&self, cloud: &G::Cloud<T>, pairs: &[G::Pair<T>]) -> Option<T> {
-        let _ = (cloud, pairs);
+    fn cfl_length(
+        &self,
+        cloud: &G::Cloud<T>,
+        pairs: &[G::Pair<T>],
+        sweep: &G::Sweep<T>,
+    ) -> Option<T> {
+        let _ = (cloud, pairs, sweep);
         None
     }
     /// A node to be overwritten.
     fn node(&self) -> Self::Node;
     /// Prepares particle i's node.
     fn prepare(&self, c: &Self::Constants, node: &mut Self::Node, input: NodeInput<'_, T, G>);
-    /// Completes consecutive nodes from their neighbours (see [`PairScheme::complete`]).
-    fn complete(&self, nodes: &mut [Self::Node]) {
-        let _ = nodes;
+    /// Completes nodes from their neighbours (see [`PairScheme::complete`]).
+    fn complete(&self, nodes: &mut [Self::Node], around: G::Around<'_, T>) {
+        let _ = (nodes, around);
     }
     /// The pair's terms on the flux `flux` into `out` (`tmp` a temporary: for 2c_LR in the
     /// plane, [`Geometry::doubled_weight`]).
@@ -158,8 +163,8 @@ impl<T: Real, G: Geometry, F: NumericalFlux, P: SidedPairs<T, G>> PairScheme<T, 
         P::DRY_CAPABLE
     }
 
-    fn constants(&self, g: &T) -> P::Constants {
-        self.pairs.constants(g)
+    fn constants(&self, g: &T, cloud: &G::Cloud<T>) -> P::Constants {
+        self.pairs.constants(g, cloud)
     }
 
     fn check(&self, cloud: &G::Cloud<T>, pairs: &[G::Pair<T>]) -> Result<(), OperatorError> {
@@ -169,8 +174,13 @@ impl<T: Real, G: Geometry, F: NumericalFlux, P: SidedPairs<T, G>> PairScheme<T, 
         self.pairs.check(cloud, pairs)
     }
 
-    fn cfl_length(&self, cloud: &G::Cloud<T>, pairs: &[G::Pair<T>]) -> Option<T> {
-        self.pairs.cfl_length(cloud, pairs)
+    fn cfl_length(
+        &self,
+        cloud: &G::Cloud<T>,
+        pairs: &[G::Pair<T>],
+        sweep: &G::Sweep<T>,
+    ) -> Option<T> {
+        self.pairs.cfl_length(cloud, pairs, sweep)
     }
 
     fn node(&self) -> P::Node {
@@ -190,8 +200,8 @@ impl<T: Real, G: Geometry, F: NumericalFlux, P: SidedPairs<T, G>> PairScheme<T, 
         self.pairs.prepare(c, node, input);
     }
 
-    fn complete(&self, nodes: &mut [P::Node], _at_ends: (bool, bool)) {
-        self.pairs.complete(nodes);
+    fn complete(&self, nodes: &mut [P::Node], around: G::Around<'_, T>) {
+        self.pairs.complete(nodes, around);
     }
 
     #[inline(always)]

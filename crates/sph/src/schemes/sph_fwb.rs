@@ -5,6 +5,7 @@ use super::sided::{LineTerms, SidedPairs, SidedScheme};
 use crate::scheme::NodeInput;
 use crate::space::Line;
 use crate::sweep::Link;
+use crate::Cloud;
 use wbsph_real::Real;
 use wbsph_riemann::{NumericalFlux, State};
 
@@ -168,7 +169,7 @@ impl<T: Real> SidedPairs<T> for FwbParameters<T> {
     /// g.
     type Constants = T;
 
-    fn constants(&self, g: &T) -> T {
+    fn constants(&self, g: &T, _cloud: &Cloud<T>) -> T {
         g.clone()
     }
 

@@ -198,7 +198,7 @@ impl<T: Real, G: Geometry> SidedPairs<T, G> for Hydrostatic {
     type Node = HydrostaticNode<T, G>;
     type Constants = HydrostaticConstants<T>;
 
-    fn constants(&self, g: &T) -> HydrostaticConstants<T> {
+    fn constants(&self, g: &T, _cloud: &G::Cloud<T>) -> HydrostaticConstants<T> {
         HydrostaticConstants::new(g)
     }
 

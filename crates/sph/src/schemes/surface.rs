@@ -226,7 +226,7 @@ impl<T: Real, G: Geometry, F: NumericalFlux, S: SurfaceSource<T, G>> PairScheme<
         S::NAME
     }
 
-    fn constants(&self, g: &T) -> GravityConstants<T> {
+    fn constants(&self, g: &T, _cloud: &G::Cloud<T>) -> GravityConstants<T> {
         GravityConstants::new(g)
     }
 

@@ -4,7 +4,8 @@
 //! run gives the rotated result bit for bit.
 
 use super::{put_rate, Evaluation, Inputs, Sweep};
-use crate::plane::{PlanarCloud, PlanarPair, Plane};
+use crate::plane::hull::strictly_surrounded;
+use crate::plane::{PlanarCloud, PlanarPair, Plane, PlaneAround};
 use crate::scheme::{Accumulators, NodeInput, Particle, ParticleRates, Volume};
 use crate::{PairOperator, PairScheme};
 use nalgebra::Vector2;
@@ -57,7 +58,10 @@ fn quarter_turn_class<T: Real>(d: &Vector2<T>) -> ([T; 2], usize) {
 }
 
 /// The gather plan of every real particle.
-fn gather_plan<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T>]) -> Vec<Vec<GatherGroup>> {
+pub(crate) fn gather_plan<T: Real>(
+    cloud: &PlanarCloud<T>,
+    pairs: &[PlanarPair<T>],
+) -> Vec<Vec<GatherGroup>> {
     let n = cloud.real_len();
     let mut classes: Vec<Vec<([T; 2], usize, Side)>> = vec![Vec::new(); n];
     for (k, p) in pairs.iter().enumerate() {
@@ -105,6 +109,13 @@ fn gather_plan<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T>]) -> Vec<
         .collect()
 }
 
+/// A particle's sides in its plan's order.
+pub(crate) fn plan_sides(plan: &[GatherGroup]) -> impl Iterator<Item = (usize, bool)> + '_ {
+    plan.iter().flat_map(|g| {
+        (g.even.iter().chain(&g.odd)).filter_map(|side| side.map(|(k, left)| (k as usize, left)))
+    })
+}
+
 /// The sum over a particle's plan of one value per side, in the plan's order and grouping.
 pub(crate) fn gather_sum<T: Real>(plan: &[GatherGroup], value: impl Fn(Side) -> T) -> T {
     let half = |sides: &[Option<Side>; 2]| -> Option<T> {
@@ -126,12 +137,55 @@ pub(crate) fn gather_sum<T: Real>(plan: &[GatherGroup], value: impl Fn(Side) -> 
     total
 }
 
+/// [`gather_sum`] of `K` values per side at once, lane by lane (the same sums, in one pass
+/// over the plan); `value` also gets the side's position in [`plan_sides`]' order.
+pub(crate) fn gather_sums<T: Real, const K: usize>(
+    plan: &[GatherGroup],
+    value: impl Fn(usize, Side) -> [T; K],
+) -> [T; K] {
+    let add = |mut a: [T; K], b: &[T; K]| {
+        for (a, b) in a.iter_mut().zip(b) {
+            *a += b;
+        }
+        a
+    };
+    let mut position = 0;
+    let mut half = |sides: &[Option<Side>; 2]| -> Option<[T; K]> {
+        let mut next = |side: Side| {
+            position += 1;
+            value(position - 1, side)
+        };
+        match sides {
+            [Some(a), Some(b)] => {
+                let a = next(*a);
+                Some(add(a, &next(*b)))
+            }
+            [Some(a), None] | [None, Some(a)] => Some(next(*a)),
+            [None, None] => None,
+        }
+    };
+    let mut total: [T; K] = core::array::from_fn(|_| T::zero());
+    for g in plan {
+        let even = half(&g.even);
+        let group = match (even, half(&g.odd)) {
+            (Some(a), Some(b)) => add(a, &b),
+            (Some(a), None) | (None, Some(a)) => a,
+            (None, None) => continue,
+        };
+        total = add(total, &group);
+    }
+    total
+}
+
 /// The plane's sweep: each real particle's pairs in quarter-turn groups (see the module
 /// documentation).
 #[derive(Debug, Clone)]
 pub struct GroupedSweep {
     /// For each real particle, its pairs grouped and ordered for the gather.
     plan: Vec<Vec<GatherGroup>>,
+    /// For a scheme that reads neighbours: whether each real particle is strictly
+    /// surrounded by its neighbours (empty otherwise).
+    surrounded: Vec<bool>,
 }
 
 impl GroupedSweep {
@@ -139,6 +193,28 @@ impl GroupedSweep {
     pub(crate) fn plan(&self, i: usize) -> &[GatherGroup] {
         &self.plan[i]
     }
+
+    /// Whether real particle `i` is strictly surrounded (see [`PlaneAround::surrounded`]).
+    pub(crate) fn surrounded(&self, i: usize) -> bool {
+        self.surrounded.get(i).copied().unwrap_or(false)
+    }
+}
+
+/// Real particle `i`'s offsets x_j − x_i over its pairs (minimum image), in its plan's order.
+pub(crate) fn offsets_around<T: Real>(
+    plan: &[GatherGroup],
+    pairs: &[PlanarPair<T>],
+) -> Vec<Vector2<T>> {
+    plan_sides(plan)
+        .map(|(k, left)| {
+            let d = &pairs[k].offset;
+            if left {
+                d.clone()
+            } else {
+                Vector2::new(-d.x.clone(), -d.y.clone())
+            }
+        })
+        .collect()
 }
 
 /// The gather's temporaries of one task: the sums, two half-group sums, the rates, the
@@ -191,10 +267,16 @@ fn gather_work<T: Real, S: PairScheme<T, Plane>>(scheme: &S) -> GatherWork<T, S>
 impl<T: Real> Sweep<T, Plane> for GroupedSweep {
     type Workspace<S: PairScheme<T, Plane>> = GroupedEvaluation<T, S>;
 
-    fn new(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T>], _halo: usize) -> Self {
-        Self {
-            plan: gather_plan(cloud, pairs),
-        }
+    fn new(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T>], halo: usize) -> Self {
+        let plan = gather_plan(cloud, pairs);
+        let surrounded = if halo > 0 {
+            (plan.iter())
+                .map(|p| strictly_surrounded(&offsets_around(p, pairs)))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Self { plan, surrounded }
     }
 
     fn workspace<S: PairScheme<T, Plane>>(
@@ -253,6 +335,11 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
                 },
         } = eval;
         let real = op.cloud.real_len();
+        let around = PlaneAround {
+            cloud: &op.cloud,
+            pairs: &op.pairs,
+            sweep: &op.sweep,
+        };
         let keep = record.is_some();
         let mut record_slot = record.as_mut().map(|r| &mut r[..real]);
         let gather =
@@ -265,7 +352,7 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
                 |scratch, (i, node)| scheme.prepare(constants, node, input(i), scratch),
             );
             if S::HALO > 0 {
-                scheme.complete(nodes, (true, true));
+                scheme.complete(nodes, around);
             }
             let nodes = &*nodes;
             (terms
@@ -310,7 +397,7 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
                 scheme.prepare(constants, node, input(i), scratch);
             }
             if S::HALO > 0 {
-                scheme.complete(nodes, (true, true));
+                scheme.complete(nodes, around);
             }
             let nodes = &*nodes;
             for ((t, speed), link) in terms.iter_mut().zip(speeds.iter_mut()).zip(&op.links) {

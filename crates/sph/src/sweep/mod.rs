@@ -10,7 +10,7 @@
 mod grouped;
 mod line;
 
-pub(crate) use grouped::gather_sum;
+pub(crate) use grouped::{gather_plan, gather_sum, gather_sums, offsets_around, plan_sides};
 pub use grouped::{GroupedEvaluation, GroupedSweep, GroupedWork};
 pub use line::{LineEvaluation, LineSweep, LineWork, Link};
 
