@@ -94,8 +94,9 @@ struct RunArgs {
     cloud: Option<PathBuf>,
     /// Planar cases: the bottom from an Esri ASCII grid (`.asc`: ncols, nrows, xllcorner or
     /// xllcenter, yllcorner or yllcenter, cellsize or dx and dy, NODATA_value; rows from the
-    /// north), bilinear between cell centres, instead of the case's; it must cover the case's
-    /// rectangle.
+    /// north) or a GeoTIFF (`.tif`: one band, placed by ModelPixelScale and ModelTiepoint,
+    /// GDAL_NODATA), bilinear between cell centres, instead of the case's; it must cover the
+    /// case's rectangle.
     #[arg(long, value_name = "FILE")]
     topography: Option<PathBuf>,
     /// Z = scale · v for each grid value v (−1 for depths positive down) [default: 1].

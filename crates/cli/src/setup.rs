@@ -145,9 +145,23 @@ pub(crate) fn read_terrain<T: Real>(
     let fail = |what: String| CliError::Case(format!("topography file {}: {what}", path.display()));
     let scale: T = parse_at("topography-scale", &file.scale)?;
     let offset: T = parse_at("topography-offset", &file.offset)?;
-    let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read it: {e}")))?;
-    let grid = wbsph::swe::TerrainGrid::from_esri_ascii(&text, &scale, &offset)
-        .map_err(|e| fail(e.to_string()))?;
+    let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read it: {e}")))?;
+    let extension = (path.extension().and_then(|e| e.to_str()))
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    let grid = match extension.as_str() {
+        "tif" | "tiff" => wbsph::swe::TerrainGrid::from_geotiff(&bytes, &scale, &offset),
+        // Anything else is read as an Esri ASCII grid, whatever its extension.
+        _ => {
+            let text = String::from_utf8(bytes).map_err(|e| {
+                fail(format!(
+                    "not a GeoTIFF (.tif), so read as an Esri ASCII grid, which is text: {e}"
+                ))
+            })?;
+            wbsph::swe::TerrainGrid::from_esri_ascii(&text, &scale, &offset)
+        }
+    }
+    .map_err(|e| fail(e.to_string()))?;
     let domain = case.domain::<T>();
     let (low, high) = grid.extent();
     if (0..2).any(|a| low[a] > domain.lower[a] || high[a] < domain.upper[a]) {

@@ -617,7 +617,7 @@ fn planar_islands_stay_dry_and_at_rest() {
 }
 
 /// data/cases/valley-lake-2d.toml: a bottom from an Esri ASCII grid and an initial level of
-/// one's own. `sph-hr` keeps the valley lake at rest (max|u| ≤ 1e-13: round-off; 9.9e-15 is
+/// one's own (and valley-lake-tif-2d.toml: the same grid as a GeoTIFF, the same bits). `sph-hr` keeps the valley lake at rest (max|u| ≤ 1e-13: round-off; 9.9e-15 is
 /// measured after the file's 10 s) with exactly the particles above the level dry; the
 /// summary names the grid and the level. The same grid placed by its centres
 /// (`xllcenter`, `yllcenter` half a cell in) gives the same bits; a run interrupted and
@@ -655,6 +655,33 @@ fn planar_terrain_files_and_levels() {
     assert!(
         std::fs::read(centred_out.join("solution.csv")).unwrap() == text.as_bytes(),
         "the grid by its centres differs from the grid by its corners"
+    );
+
+    // The same grid as a GeoTIFF (data/cases/terrain/valley.tif: valley.asc's numbers as
+    // f64): the same bits in f64.
+    let case = std::fs::read_to_string(&file)
+        .unwrap()
+        .replace("terrain/valley.asc", "terrain/valley.tif");
+    let tif_case = cases_dir().join("valley-lake-tif-2d.toml");
+    assert_eq!(
+        std::fs::read_to_string(&tif_case)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .collect::<Vec<_>>(),
+        case.lines()
+            .filter(|l| !l.starts_with('#'))
+            .collect::<Vec<_>>(),
+        "the .tif case file is the .asc one but for the grid"
+    );
+    let (tif_out, tif_summary) = run_planar_file(&tif_case, &["--t-end", "1"], "planar-valley-tif");
+    assert!(tif_summary["topography"]
+        .as_str()
+        .unwrap()
+        .ends_with("valley.tif"));
+    assert!(
+        std::fs::read(tif_out.join("solution.csv")).unwrap() == text.as_bytes(),
+        "the GeoTIFF gives other bits than the Esri grid"
     );
 
     // Interrupted and resumed: the checkpoint names the grid, and the bits are the whole run's.

@@ -1,5 +1,6 @@
-//! Terrain from a raster: the Esri ASCII grid (`.asc`) parsed at the run's precision, and
-//! its bilinear interpolation to the particles, in the run's float type.
+//! Terrain from a raster: the Esri ASCII grid (`.asc`) parsed at the run's precision, or a
+//! GeoTIFF (`.tif`, [`TerrainGrid::from_geotiff`]), and its bilinear interpolation to the
+//! particles, in the run's float type.
 //!
 //! The grid's values sit at the centres of its cells (the Esri convention: `xllcorner` is
 //! the outer corner of the south-west cell, `xllcenter` its centre); between four centres Z
@@ -10,6 +11,8 @@
 use nalgebra::Vector2;
 use thiserror::Error;
 use wbsph_real::Real;
+
+mod geotiff;
 
 /// A bottom on a regular grid: `ncols × nrows` cell values (south row first), the centre of
 /// the south-west cell and the spacings. Missing cells (`NODATA_value`) are `None`.
@@ -89,6 +92,10 @@ pub enum TerrainError {
         /// The extent.
         y1: String,
     },
+    /// A GeoTIFF that cannot be read as a terrain (its decoder's error, a missing or bad
+    /// GeoTIFF tag, a cell that is not finite, more than one band).
+    #[error("{0}")]
+    Tiff(String),
     /// A cell without data where a point needs it.
     #[error("row {row}, column {column} is NODATA, and ({x}, {y}) needs it")]
     NoData {
