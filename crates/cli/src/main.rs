@@ -62,9 +62,10 @@ struct RunArgs {
     /// A built-in case (lake-at-rest: Figure 1; g1, g2, g3: Goutal–Maurel, Table 1;
     /// dam-break; with dry land, for hr, hr2, sph-hr and sph-hr2: ritter, stoker, thacker,
     /// lake-emerged;
-    /// in the plane, for sph-hu, sph and sph-hr: lake-at-rest-2d, perturbed-lake-2d,
-    /// channel-g3-2d, radial-dam-break; with dry land, for sph-hr: lake-islands-2d,
-    /// thacker-2d) or a case file (`*.toml`, see data/cases/).
+    /// in the plane, for sph-hu, sph, sph-hr and sph-hr2: lake-at-rest-2d, perturbed-lake-2d,
+    /// channel-g3-2d, radial-dam-break; with dry land, for sph-hr and sph-hr2:
+    /// lake-islands-2d, thacker-2d, thacker-radial-2d) or a case file (`*.toml`, see
+    /// data/cases/).
     case: String,
     /// Space discretization: sph (the paper's), hr (hydrostatic reconstruction), hu
     /// (hydrostatic upwind), sph-hu (SPH with a division-free pairwise source), sph-fwb

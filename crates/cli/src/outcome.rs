@@ -536,10 +536,10 @@ pub fn radial_reference(
 }
 
 /// [discharge L2, discharge L∞, depth L1, depth L∞, relative depth L1] of a run against
-/// Thacker's planar solution at its time, computed in the run's type:
+/// Thacker's solution (planar or radial) at its time, computed in the run's type:
 /// √(Σ_i ω_i |q_i − q(x_i, t)|²), max_i |q_i − q(x_i, t)|, Σ_i ω_i |h_i − h(x_i, t)|,
 /// max_i |h_i − h(x_i, t)| and Σ_i ω_i |h_i − h(x_i, t)| / Σ_i ω_i h(x_i, t).
-fn thacker_errors<T: Real>(sim: &dyn Stepper<T>, exact: &wbsph::swe::PlanarThacker<T>) -> [f64; 5] {
+fn thacker_errors<T: Real>(sim: &dyn Stepper<T>, exact: &wbsph::swe::Thacker2d<T>) -> [f64; 5] {
     let state = sim.state();
     let Points::Plane(points) = state.points else {
         unreachable!("a planar run has planar points")

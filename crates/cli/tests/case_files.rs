@@ -793,3 +793,46 @@ fn planar_thacker_converges() {
     }
     assert!(errors[1] < 0.75 * errors[0], "{errors:?}");
 }
+
+/// `sph-hr2` with normalized weights at ℓ = Δx, SSP-RK2, one period, on both of Thacker's
+/// cases: mass to round-off and second-order convergence. Bounds: the figures measured on
+/// 2026-12-17 plus 5 % of them (planar 15.8 % at 25², 4.8 % at 50²; radial 11.3 %, 4.3 %),
+/// and an observed order above 1.2 (1.72 and 1.38 measured).
+#[test]
+fn planar_thacker_second_order() {
+    for (case, bounds) in [
+        ("thacker-2d", [0.166, 0.0507]),
+        ("thacker-radial-2d", [0.119, 0.0457]),
+    ] {
+        let mut errors = Vec::new();
+        for (n, bound) in [25, 50].into_iter().zip(bounds) {
+            let out = scratch(&format!("{case}-hr2-{n}"));
+            let counts = format!("{n}x{n}");
+            let (ok, err) = wbsph(&[
+                "run",
+                case,
+                "--scheme",
+                "sph-hr2",
+                "--weights",
+                "normalized",
+                "--smoothing-ratio",
+                "1",
+                "--particles",
+                &counts,
+                "--integrator",
+                "ssp-rk2",
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            assert!(ok, "{case}: {err}");
+            let s: serde_json::Value =
+                serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+            let e = s["relative_depth_l1"].as_f64().unwrap();
+            assert!(e <= bound, "{case} {n}²: relative depth error {e}");
+            assert!(s["relative_mass_change"].as_f64().unwrap() <= 1e-13, "{s}");
+            errors.push(e);
+        }
+        let order = (errors[0] / errors[1]).log2();
+        assert!(order > 1.2, "{case}: order {order} ({errors:?})");
+    }
+}

@@ -60,7 +60,7 @@ pub use simulation::{Diagnostics, Simulation, VectorOf};
 pub use spec::ModelSpec;
 pub use stepping::norm;
 pub use terrain::{TerrainError, TerrainGrid};
-pub use thacker2d::PlanarThacker;
+pub use thacker2d::{PlanarThacker, RadialThacker, Thacker2d};
 pub use topography::Topography;
 
 #[cfg(test)]

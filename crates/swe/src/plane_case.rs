@@ -2,7 +2,7 @@
 //! weights and operator.
 
 use crate::radial::RadialDamBreak;
-use crate::thacker2d::PlanarThacker;
+use crate::thacker2d::{PlanarThacker, RadialThacker, Thacker2d};
 use crate::{Boundary, Integrator, ModelError, PaperCase, ShallowWater, Simulation, Topography};
 use nalgebra::Vector2;
 use wbsph_kernels::{Kernel, PlanarKernel};
@@ -58,17 +58,23 @@ pub enum PlanarCase {
     /// state at t = 0 to one period, t = 2π/ω ≈ 4.486 s: a moving shoreline, against the
     /// exact solution ([`PlanarThacker`](crate::PlanarThacker)). Default 100 × 100.
     Thacker,
+    /// `thacker-radial-2d`: Thacker's radially symmetric surface breathing in the same
+    /// paraboloid (SWASHES' “radially symmetrical paraboloid”: [0, 4]², a = 1, r₀ = 0.8,
+    /// h₀ = 0.1), from rest at t = 0 to one period, t = 2π/ω ≈ 2.243 s, against the exact
+    /// solution ([`RadialThacker`](crate::RadialThacker)). Default 100 × 100.
+    ThackerRadial,
 }
 
 impl PlanarCase {
     /// Every built-in planar case.
-    pub const ALL: [PlanarCase; 6] = [
+    pub const ALL: [PlanarCase; 7] = [
         PlanarCase::LakeAtRest,
         PlanarCase::PerturbedLake,
         PlanarCase::ChannelG3,
         PlanarCase::RadialDamBreak,
         PlanarCase::LakeIslands,
         PlanarCase::Thacker,
+        PlanarCase::ThackerRadial,
     ];
 
     /// The name the CLI takes.
@@ -80,6 +86,7 @@ impl PlanarCase {
             PlanarCase::RadialDamBreak => "radial-dam-break",
             PlanarCase::LakeIslands => "lake-islands-2d",
             PlanarCase::Thacker => "thacker-2d",
+            PlanarCase::ThackerRadial => "thacker-radial-2d",
         }
     }
 
@@ -104,7 +111,9 @@ impl PlanarCase {
                 [T::from_int(25), T::from_ratio(1, 2)],
                 [AxisBoundary::Open, AxisBoundary::Walls],
             ),
-            PlanarCase::Thacker => ([T::from_int(4), T::from_int(4)], [AxisBoundary::Walls; 2]),
+            PlanarCase::Thacker | PlanarCase::ThackerRadial => {
+                ([T::from_int(4), T::from_int(4)], [AxisBoundary::Walls; 2])
+            }
             PlanarCase::RadialDamBreak => {
                 let two = T::from_int(2);
                 return Rectangle::new(
@@ -124,7 +133,9 @@ impl PlanarCase {
             PlanarCase::LakeAtRest | PlanarCase::LakeIslands => (48, 48),
             PlanarCase::PerturbedLake => (200, 100),
             PlanarCase::ChannelG3 => (200, 4),
-            PlanarCase::RadialDamBreak | PlanarCase::Thacker => (100, 100),
+            PlanarCase::RadialDamBreak | PlanarCase::Thacker | PlanarCase::ThackerRadial => {
+                (100, 100)
+            }
         }
     }
 
@@ -169,19 +180,21 @@ impl PlanarCase {
         }
     }
 
-    /// Thacker's exact solution of `thacker-2d` (g = `gravity`).
-    pub fn thacker<T: Real>(&self, gravity: &T) -> Option<PlanarThacker<T>> {
+    /// Thacker's exact solution of `thacker-2d` or `thacker-radial-2d` (g = `gravity`).
+    pub fn thacker<T: Real>(&self, gravity: &T) -> Option<Thacker2d<T>> {
         match self {
-            PlanarCase::Thacker => Some(PlanarThacker::swashes(gravity)),
+            PlanarCase::Thacker => Some(Thacker2d::Planar(PlanarThacker::swashes(gravity))),
+            PlanarCase::ThackerRadial => Some(Thacker2d::Radial(RadialThacker::swashes(gravity))),
             _ => None,
         }
     }
 
     /// The initial velocity where the depth is `h` (0 where dry), for gravity `gravity`:
-    /// (0, η ω) for `thacker-2d`, at rest for the others.
+    /// (0, η ω) for `thacker-2d`, at rest for the others (`thacker-radial-2d` starts at
+    /// rest too).
     pub fn initial_velocity<T: Real>(&self, h: &T, gravity: &T) -> [T; 2] {
         match self.thacker(gravity) {
-            Some(th) if h.gt_zero() => th.velocity(&T::zero()),
+            Some(Thacker2d::Planar(th)) if h.gt_zero() => th.velocity(&T::zero()),
             _ => [T::zero(), T::zero()],
         }
     }
@@ -217,7 +230,9 @@ impl PlanarCase {
             }
             PlanarCase::ChannelG3 => Topography::goutal_maurel_bump().elevation(&p.x),
             PlanarCase::RadialDamBreak => T::zero(),
-            PlanarCase::Thacker => PlanarThacker::swashes(&T::from_ratio(981, 100)).bottom(p),
+            PlanarCase::Thacker | PlanarCase::ThackerRadial => {
+                PlanarThacker::swashes(&T::from_ratio(981, 100)).bottom(p)
+            }
             PlanarCase::LakeIslands => {
                 // (height, centre x, centre y, 2σ²) of each bump, as exact ratios.
                 type Ratio = (i64, i64);
@@ -259,6 +274,9 @@ impl PlanarCase {
             PlanarCase::Thacker => {
                 PlanarThacker::swashes(&T::from_ratio(981, 100)).surface(p, &T::zero())
             }
+            PlanarCase::ThackerRadial => {
+                RadialThacker::swashes(&T::from_ratio(981, 100)).surface(p, &T::zero())
+            }
             PlanarCase::PerturbedLake => {
                 if p.x > T::from_ratio(1, 20) && p.x < T::from_ratio(3, 20) {
                     T::from_ratio(101, 100)
@@ -275,6 +293,7 @@ impl PlanarCase {
             PlanarCase::LakeAtRest => T::from_int(10),
             PlanarCase::LakeIslands => T::from_int(20),
             PlanarCase::Thacker => PlanarThacker::swashes(&T::from_ratio(981, 100)).period(),
+            PlanarCase::ThackerRadial => RadialThacker::swashes(&T::from_ratio(981, 100)).period(),
             PlanarCase::PerturbedLake => T::from_ratio(12, 25),
             PlanarCase::ChannelG3 => T::from_int(600),
             PlanarCase::RadialDamBreak => T::from_ratio(1, 5),

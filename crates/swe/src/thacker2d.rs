@@ -1,7 +1,8 @@
-//! Thacker's planar surface in a paraboloid (W. C. Thacker, J. Fluid Mech. 107, 1981; the
-//! SWASHES benchmark “planar surface in a paraboloid”, Delestre et al. 2013; GeoClaw's `bowl-slosh`): a free surface
-//! that stays a plane and turns around the bowl's axis, its shoreline a circle that moves,
-//! in the float type `T`.
+//! Thacker's two exact solutions in a paraboloid (W. C. Thacker, J. Fluid Mech. 107, 1981),
+//! in the float type `T`: the planar surface that turns around the bowl's axis (the SWASHES
+//! benchmark “planar surface in a paraboloid”, Delestre et al. 2013; GeoClaw's
+//! `bowl-slosh`), and the radially symmetric curved surface that breathes in and out
+//! (SWASHES' “radially symmetrical paraboloid”). Both have a moving circular shoreline.
 
 use nalgebra::Vector2;
 use wbsph_real::Real;
@@ -88,22 +89,196 @@ impl<T: Real> PlanarThacker<T> {
     }
 }
 
+/// The same bowl Z = h₀ (r²/a² − 1) and the radially symmetric surface
+///
+/// H(r, t) = h₀ (√(1 − A²)/(1 − A cos ωt) − 1 − (r²/a²)((1 − A²)/(1 − A cos ωt)² − 1)),
+/// h = max(0, H − Z),   (u, v) = ω A sin ωt / (2 (1 − A cos ωt)) (x′, y′)   (where h > 0),
+///
+/// with A = (a² − r₀²)/(a² + r₀²), ω = √(8 g h₀)/a and r₀ the shoreline's radius at t = 0,
+/// when the water is at rest: periodic of period 2π/ω. SWASHES' case: [0, 4]², a = 1,
+/// r₀ = 0.8, h₀ = 0.1, centre (2, 2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RadialThacker<T> {
+    /// a.
+    pub radius: T,
+    /// h₀.
+    pub depth: T,
+    /// r₀: the shoreline's radius at t = 0.
+    pub shoreline: T,
+    /// The bowl's axis.
+    pub centre: [T; 2],
+    /// g.
+    pub gravity: T,
+}
+
+impl<T: Real> RadialThacker<T> {
+    /// SWASHES' case: a = 1, r₀ = 0.8, h₀ = 0.1, centre (2, 2) in [0, 4]², g = `gravity`.
+    pub fn swashes(gravity: &T) -> Self {
+        Self {
+            radius: T::one(),
+            depth: T::from_ratio(1, 10),
+            shoreline: T::from_ratio(4, 5),
+            centre: [T::from_int(2), T::from_int(2)],
+            gravity: gravity.clone(),
+        }
+    }
+
+    /// ω = √(8 g h₀)/a.
+    pub fn frequency(&self) -> T {
+        (T::from_int(8) * &self.gravity * &self.depth).sqrt() / &self.radius
+    }
+
+    /// The period 2π/ω.
+    pub fn period(&self) -> T {
+        T::pi() * T::from_int(2) / self.frequency()
+    }
+
+    /// A = (a² − r₀²)/(a² + r₀²).
+    fn eccentricity(&self) -> T {
+        let (a2, r2) = (self.radius.square(), self.shoreline.square());
+        (a2.clone() - &r2) / (a2 + r2)
+    }
+
+    /// Z = h₀ (r²/a² − 1).
+    pub fn bottom(&self, p: &Vector2<T>) -> T {
+        self.bowl().bottom(p)
+    }
+
+    /// The planar solution's bowl (the same Z).
+    fn bowl(&self) -> PlanarThacker<T> {
+        PlanarThacker {
+            radius: self.radius.clone(),
+            depth: self.depth.clone(),
+            amplitude: T::zero(),
+            centre: self.centre.clone(),
+            gravity: self.gravity.clone(),
+        }
+    }
+
+    /// H(r, t) (above the bowl where wet).
+    pub fn surface(&self, p: &Vector2<T>, t: &T) -> T {
+        let a = self.eccentricity();
+        let denominator = T::one() - a.clone() * (self.frequency() * t).cos();
+        let one_minus_a2 = T::one() - a.square();
+        let [dx, dy] = self.bowl().offset(p);
+        let r2 = (dx.square() + dy.square()) / self.radius.square();
+        let first = one_minus_a2.sqrt() / &denominator;
+        let second = one_minus_a2 / denominator.square() - T::one();
+        self.depth.clone() * (first - T::one() - r2 * second)
+    }
+
+    /// (u, v) at `p` and `t` where wet.
+    pub fn velocity(&self, p: &Vector2<T>, t: &T) -> [T; 2] {
+        let a = self.eccentricity();
+        let phase = self.frequency() * t;
+        let rate =
+            self.frequency() * &a * phase.sin() / ((T::one() - a * phase.cos()) * T::from_int(2));
+        self.bowl().offset(p).map(|d| d * &rate)
+    }
+
+    /// h(x, t) and (u, v) where wet, (0, (0, 0)) where dry.
+    pub fn state(&self, p: &Vector2<T>, t: &T) -> (T, [T; 2]) {
+        let h = self.surface(p, t) - self.bottom(p);
+        if !h.gt_zero() {
+            return (T::zero(), [T::zero(), T::zero()]);
+        }
+        (h, self.velocity(p, t))
+    }
+}
+
+/// One of Thacker's solutions in the plane.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Thacker2d<T> {
+    /// The planar surface ([`PlanarThacker`]).
+    Planar(PlanarThacker<T>),
+    /// The radially symmetric surface ([`RadialThacker`]).
+    Radial(RadialThacker<T>),
+}
+
+impl<T: Real> Thacker2d<T> {
+    /// h(x, t) and (u, v) where wet, (0, (0, 0)) where dry.
+    pub fn state(&self, p: &Vector2<T>, t: &T) -> (T, [T; 2]) {
+        match self {
+            Thacker2d::Planar(s) => s.state(p, t),
+            Thacker2d::Radial(s) => s.state(p, t),
+        }
+    }
+
+    /// Z.
+    pub fn bottom(&self, p: &Vector2<T>) -> T {
+        match self {
+            Thacker2d::Planar(s) => s.bottom(p),
+            Thacker2d::Radial(s) => s.bottom(p),
+        }
+    }
+
+    /// The free surface (above the bowl where wet).
+    pub fn surface(&self, p: &Vector2<T>, t: &T) -> T {
+        match self {
+            Thacker2d::Planar(s) => s.surface(p, t),
+            Thacker2d::Radial(s) => s.surface(p, t),
+        }
+    }
+
+    /// The period.
+    pub fn period(&self) -> T {
+        match self {
+            Thacker2d::Planar(s) => s.period(),
+            Thacker2d::Radial(s) => s.period(),
+        }
+    }
+
+    /// g.
+    pub fn gravity(&self) -> &T {
+        match self {
+            Thacker2d::Planar(s) => &s.gravity,
+            Thacker2d::Radial(s) => &s.gravity,
+        }
+    }
+
+    /// h₀.
+    pub fn depth(&self) -> &T {
+        match self {
+            Thacker2d::Planar(s) => &s.depth,
+            Thacker2d::Radial(s) => &s.depth,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use wbsph_real::Quad;
 
-    /// The solution solves the equations: by central differences of step δ in x, y and t,
+    /// Each solution solves the equations: by central differences of step δ in x, y and t,
     /// the residuals of mass and momentum at wet points are O(δ²) (checked at 113 bits with
     /// δ = 1e-6, where the truncation is 1e-12 and the round-off 1e-28: residual ≤ 1e-9 of
     /// the terms' size), and the motion is periodic to round-off.
     #[test]
     fn solves_the_shallow_water_equations() {
         type T = Quad;
-        let th = PlanarThacker::<T>::swashes(&T::from_ratio(981, 100));
+        let g = T::from_ratio(981, 100);
+        let planar = Thacker2d::Planar(PlanarThacker::<T>::swashes(&g));
+        let radial = Thacker2d::Radial(RadialThacker::<T>::swashes(&g));
+        let points = [
+            (1.8, 2.3, 0.4),
+            (1.6, 1.9, 1.9),
+            (2.0, 2.0, 3.1),
+            (2.5, 1.7, 0.7),
+        ];
+        for (th, (x, y, t)) in [&planar, &radial]
+            .into_iter()
+            .flat_map(|th| points.map(|p| (th, p)))
+        {
+            solves_at(th, (x, y, t));
+        }
+    }
+
+    fn solves_at(th: &Thacker2d<Quad>, (x, y, t): (f64, f64, f64)) {
+        type T = Quad;
         let d = T::parse_decimal("1e-6").unwrap();
         let two_d = d.clone() * T::from_int(2);
-        for (x, y, t) in [(1.8, 2.3, 0.4), (1.6, 1.9, 1.9), (2.0, 2.0, 3.1)] {
+        {
             let p = Vector2::new(T::from_f64_rounded(x), T::from_f64_rounded(y));
             let t = T::from_f64_rounded(t);
             let at = |dx: i64, dy: i64, dt: i64| {
@@ -123,7 +298,7 @@ mod tests {
                 };
                 (a - b) / &two_d
             };
-            let g = th.gravity.clone();
+            let g = th.gravity().clone();
             let hf = |a, b, c| at(a, b, c).0;
             let qx = |a, b, c| {
                 let (h, [u, _]) = at(a, b, c);
@@ -158,7 +333,7 @@ mod tests {
                 diff(&qx, 2) + diff(&fxx, 0) + diff(&fxy, 1) + g.clone() * &h * diff(&zf, 0);
             let mom_y =
                 diff(&qy, 2) + diff(&fxy, 0) + diff(&fyy, 1) + g.clone() * &h * diff(&zf, 1);
-            let scale = g.clone() * &h * th.depth.clone();
+            let scale = g.clone() * &h * th.depth().clone();
             let tol = T::parse_decimal("1e-9").unwrap();
             for (name, r) in [("mass", mass), ("x", mom_x), ("y", mom_y)] {
                 assert!(r.abs() <= tol.clone() * &scale, "{name} at ({x}, {y}): {r}");

@@ -52,21 +52,38 @@ const THACKER_COUNTS: [usize; 3] = [25, 50, 100];
 /// GeoClaw 5.14's figures on the same case, as issue 23 quotes them (not rerun here).
 const GEOCLAW: &str = "For scale, GeoClaw 5.14 on the same case (its `bowl-slosh`, uniform grids, second order), **quoted from issue 23, not rerun here**: 9.0 / 6.6 / 6.1 % at 50² / 100² / 200² with its dry tolerance 1e-3, 3.2 / 1.8 / 1.0 % with 1e-6.";
 
-/// The Thacker series: `sph-hr` with kernel weights at ℓ = 1.3 Δx, and `sph-hr2` with the
-/// normalized weights at ℓ = Δx (scheme, weights, ℓ/Δx).
-const THACKER_SERIES: [(Scheme, WeightKind, &str); 2] = [
-    (Scheme::SphHr, WeightKind::Kernel, "1.3"),
-    (Scheme::SphHr2, WeightKind::Normalized, "1"),
+/// The Thacker series (case, scheme, weights, ℓ/Δx): the planar surface on `sph-hr` with
+/// kernel weights at ℓ = 1.3 Δx and on `sph-hr2` with the normalized weights at ℓ = Δx, the
+/// radial one on the latter.
+const THACKER_SERIES: [(PlanarCase, Scheme, WeightKind, &str); 3] = [
+    (
+        PlanarCase::Thacker,
+        Scheme::SphHr,
+        WeightKind::Kernel,
+        "1.3",
+    ),
+    (
+        PlanarCase::Thacker,
+        Scheme::SphHr2,
+        WeightKind::Normalized,
+        "1",
+    ),
+    (
+        PlanarCase::ThackerRadial,
+        Scheme::SphHr2,
+        WeightKind::Normalized,
+        "1",
+    ),
 ];
 
 /// `thacker-2d` with SSP-RK2 on n × n lattices, series by series.
 fn thacker_jobs(dir: &Path) -> Vec<RunOptions> {
     let mut jobs = Vec::new();
-    for (scheme, weights, ratio) in THACKER_SERIES {
+    for (case, scheme, weights, ratio) in THACKER_SERIES {
         for n in THACKER_COUNTS {
             let mut o = options(
                 dir,
-                PlanarCase::Thacker,
+                case,
                 (n, n),
                 Lattice::Square,
                 "0",
@@ -156,11 +173,11 @@ fn thacker_section(
     outcomes: &[PlanarOutcome],
 ) -> Result<String, CliError> {
     let mut md = String::from(
-        "### Thacker's planar surface in a paraboloid, one period
+        "### Thacker's oscillations in a paraboloid, one period
 
 ",
     );
-    md.push_str("`thacker-2d` (Thacker 1981; SWASHES' “planar surface in a paraboloid”): [0, 4]², Z = h₀ (r²/a² − 1), a = 1, h₀ = 0.1, η = 0.5, from the exact state at t = 0 to t = 2π/ω ≈ 4.486 s; the shoreline is a circle that moves around the bowl. SSP-RK2, square lattices, HLL, CFL 0.5 (of each scheme's own CFL length): `sph-hr` (first order in space) with kernel weights at ℓ = 1.3 Δx, and `sph-hr2` (limited least-squares slopes, face states at every pair's middle) with the normalized weights (the kernel's scaled to a unit first moment: on this lattice the cubic spline's moment is 1.0131 at ℓ = Δx, an error that would not shrink with Δx) at ℓ = Δx. Error: Σ_i ω_i |h_i − h(x_i, T)| / Σ_i ω_i h(x_i, T); orders within each scheme. A finished run had h ≥ 0 at every step (a negative depth stops a run).
+    md.push_str("`thacker-2d` (Thacker 1981; SWASHES' “planar surface in a paraboloid”): [0, 4]², Z = h₀ (r²/a² − 1), a = 1, h₀ = 0.1, η = 0.5, from the exact state at t = 0 to t = 2π/ω ≈ 4.486 s; the shoreline is a circle that moves around the bowl. SSP-RK2, square lattices, HLL, CFL 0.5 (of each scheme's own CFL length): `sph-hr` (first order in space) with kernel weights at ℓ = 1.3 Δx, and `sph-hr2` (limited least-squares slopes, face states at every pair's middle) with the normalized weights (the kernel's scaled to a unit first moment: on this lattice the cubic spline's moment is 1.0131 at ℓ = Δx, an error that would not shrink with Δx) at ℓ = Δx. `thacker-radial-2d` (SWASHES' “radially symmetrical paraboloid”): the same bowl, r₀ = 0.8, the curved surface breathing from rest to t = 2π/ω ≈ 2.243 s. Error: Σ_i ω_i |h_i − h(x_i, T)| / Σ_i ω_i h(x_i, T); orders within each series. A finished run had h ≥ 0 at every step (a negative depth stops a run).
 
 ");
     let errors: Vec<f64> = outcomes
@@ -179,7 +196,9 @@ fn thacker_section(
         let f = &s.figures;
         let n = o.counts().0;
         let order = order[k].map_or_else(String::new, |v| format!("{v:.2}"));
+        let case = o.planar_case().map_or("", |c| c.name());
         rows.push(vec![
+            case.to_owned(),
             o.scheme.to_string(),
             format!("{n}²"),
             f.steps.to_string(),
@@ -190,6 +209,7 @@ fn thacker_section(
             format!("{:.1}", f.wall_seconds),
         ]);
         csv.push(vec![
+            case.to_owned(),
             o.scheme.to_string(),
             o.weights.name().to_owned(),
             o.smoothing_ratio.clone(),
@@ -205,6 +225,7 @@ fn thacker_section(
     }
     md.push_str(&table(
         &[
+            "case",
             "scheme",
             "particles",
             "steps",
@@ -220,6 +241,7 @@ fn thacker_section(
         &dir.join("thacker_2d.csv"),
         &csv_bytes(
             &[
+                "case",
                 "scheme",
                 "weights",
                 "smoothing_ratio",
