@@ -205,21 +205,27 @@ fn quarter_turn_gives_the_rotated_bits() {
     }
 }
 
-/// 1D G3 with sph-hu (HLL, cubic spline, ℓ = Δx: nearest neighbours only) on `n` particles.
-/// 1D G3 with the scheme `scheme` (HLL, cubic spline, ℓ = Δx: nearest neighbours only) on
-/// `n` particles.
-fn g3_line<S: PairScheme<f64, Line>>(
+/// The 1D case `case` with the scheme `scheme` (HLL, cubic spline, ℓ = Δx: nearest
+/// neighbours only) on `n` particles.
+fn line_model<S: PairScheme<f64, Line>>(
+    case: PaperCase,
     n: usize,
     scheme: S,
 ) -> ShallowWater<f64, PairOperator<f64, Line, S>> {
-    let spec = PaperCase::G3.spec::<f64>(n);
-    let bottom = spec
-        .bottom_at_particles(&PaperCase::G3.topography())
-        .unwrap();
+    let spec = case.spec::<f64>(n);
+    let bottom = spec.bottom_at_particles(&case.topography()).unwrap();
     spec.build_pairwise(bottom, &CubicSpline, |c, p, g| {
         Ok(PairOperator::with_pairs(c, p, scheme, g)?)
     })
     .unwrap()
+}
+
+/// 1D G3 (see [`line_model`]).
+fn g3_line<S: PairScheme<f64, Line>>(
+    n: usize,
+    scheme: S,
+) -> ShallowWater<f64, PairOperator<f64, Line, S>> {
+    line_model(PaperCase::G3, n, scheme)
 }
 
 /// `channel-g3-2d` on an n × 2 lattice (Δy = Δx = 25/n, ℓ = 0.7 Δx) with `scheme`, starting
@@ -230,7 +236,18 @@ fn g3_channel<S: PairScheme<f64, Plane>>(
     q: &[f64],
     scheme: S,
 ) -> Simulation<f64, PlaneOperator<f64, S>> {
-    let case = PlanarCase::ChannelG3;
+    channel(PlanarCase::ChannelG3, n, h, q, scheme)
+}
+
+/// The channel case `case` on an n × 2 lattice (Δy = Δx, ℓ = 0.7 Δx) with `scheme`,
+/// starting from the 1D state (h, q) copied into every row.
+fn channel<S: PairScheme<f64, Plane>>(
+    case: PlanarCase,
+    n: usize,
+    h: &[f64],
+    q: &[f64],
+    scheme: S,
+) -> Simulation<f64, PlaneOperator<f64, S>> {
     let spec = PlanarSpec::lattice((n, 2), 0.7, WeightKind::Kernel);
     let model = spec.build(case, CubicSpline, scheme).unwrap();
     let rows = |v: &[f64]| [v, v].concat();
@@ -258,9 +275,7 @@ fn channel_rates_match<O: SpatialOperator<f64, Geometry = Line>, S: PairScheme<f
     line: &ShallowWater<f64, O>,
     scheme: S,
 ) {
-    let source = line.operator().name();
     let x = line.positions().to_vec();
-    let n = x.len();
     let bottom = line.bottom().to_vec();
     let h: Vec<f64> = x
         .iter()
@@ -268,14 +283,33 @@ fn channel_rates_match<O: SpatialOperator<f64, Geometry = Line>, S: PairScheme<f
         .map(|(x, z)| 2.0 + 0.2 * (-(x - 7.0) * (x - 7.0)).exp() - z)
         .collect();
     let q: Vec<f64> = x.iter().map(|x| 4.0 + 0.3 * (0.4 * x).sin()).collect();
-    let (dh1, dq1) = rates(line, &h, &q);
-    let mut channel = g3_channel(n, &h, &q, scheme);
+    channel_rates_match_on(line, PlanarCase::ChannelG3, (&h, &q), 2.2, scheme);
+}
+
+/// [`channel_rates_match`] on the channel `case` from the 1D state (h, q), the scale of the
+/// terms being g H²/(2Δx) with H ≤ `level`.
+fn channel_rates_match_on<O, S>(
+    line: &ShallowWater<f64, O>,
+    case: PlanarCase,
+    (h, q): (&[f64], &[f64]),
+    level: f64,
+    scheme: S,
+) where
+    O: SpatialOperator<f64, Geometry = Line>,
+    S: PairScheme<f64, Plane>,
+{
+    let source = line.operator().name();
+    let x = line.positions().to_vec();
+    let n = x.len();
+    let (dh1, dq1) = rates(line, h, q);
+    let length = case.domain::<f64>().length(0);
+    let mut channel = channel(case, n, h, q, scheme);
     let (dh2, [dqx2, dqy2]) = channel.rates();
     let top = (0..n)
         .max_by(|&a, &b| dq1[a].abs().total_cmp(&dq1[b].abs()))
         .unwrap();
     let kappa = dqx2[top] / dq1[top];
-    let scale = 9.81 * 2.2 * 2.2 / 2.0 / (25.0 / n as f64);
+    let scale = 9.81 * level * level / 2.0 / (length / n as f64);
     let mut worst: f64 = 0.0;
     for row in 0..2 {
         for i in 0..n {
@@ -298,6 +332,7 @@ fn channel_rates_match<O: SpatialOperator<f64, Geometry = Line>, S: PairScheme<f
 
 #[test]
 fn channel_rates_are_the_1d_rates_times_one_factor() {
+    channel_rates_match(&g3_line(100, SphHr::new(HllDavis)), SphHr::new(HllDavis));
     channel_rates_match(&g3_line(100, SphHu::new(HllDavis)), SphHu::new(HllDavis));
     channel_rates_match(&g3_line(100, Sph::new(HllDavis)), Sph::new(HllDavis));
 }

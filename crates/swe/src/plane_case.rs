@@ -63,11 +63,15 @@ pub enum PlanarCase {
     /// h₀ = 0.1), from rest at t = 0 to one period, t = 2π/ω ≈ 2.243 s, against the exact
     /// solution ([`RadialThacker`](crate::RadialThacker)). Default 100 × 100.
     ThackerRadial,
+    /// `ritter-channel-2d`: Ritter's dam break onto a dry bed across a walled channel,
+    /// [0, 10] × [0, 0.5], h = 1 | 0 at x = 5, flat, t = 0.5 s: the 1D `ritter` in every row
+    /// (its exact solution is the reference). Default 200 × 10.
+    RitterChannel,
 }
 
 impl PlanarCase {
     /// Every built-in planar case.
-    pub const ALL: [PlanarCase; 7] = [
+    pub const ALL: [PlanarCase; 8] = [
         PlanarCase::LakeAtRest,
         PlanarCase::PerturbedLake,
         PlanarCase::ChannelG3,
@@ -75,6 +79,7 @@ impl PlanarCase {
         PlanarCase::LakeIslands,
         PlanarCase::Thacker,
         PlanarCase::ThackerRadial,
+        PlanarCase::RitterChannel,
     ];
 
     /// The name the CLI takes.
@@ -87,6 +92,7 @@ impl PlanarCase {
             PlanarCase::LakeIslands => "lake-islands-2d",
             PlanarCase::Thacker => "thacker-2d",
             PlanarCase::ThackerRadial => "thacker-radial-2d",
+            PlanarCase::RitterChannel => "ritter-channel-2d",
         }
     }
 
@@ -114,6 +120,10 @@ impl PlanarCase {
             PlanarCase::Thacker | PlanarCase::ThackerRadial => {
                 ([T::from_int(4), T::from_int(4)], [AxisBoundary::Walls; 2])
             }
+            PlanarCase::RitterChannel => (
+                [T::from_int(10), T::from_ratio(1, 2)],
+                [AxisBoundary::Walls; 2],
+            ),
             PlanarCase::RadialDamBreak => {
                 let two = T::from_int(2);
                 return Rectangle::new(
@@ -136,6 +146,7 @@ impl PlanarCase {
             PlanarCase::RadialDamBreak | PlanarCase::Thacker | PlanarCase::ThackerRadial => {
                 (100, 100)
             }
+            PlanarCase::RitterChannel => (200, 10),
         }
     }
 
@@ -203,6 +214,7 @@ impl PlanarCase {
     pub fn line_case(&self) -> Option<PaperCase> {
         match self {
             PlanarCase::ChannelG3 => Some(PaperCase::G3),
+            PlanarCase::RitterChannel => Some(PaperCase::Ritter),
             _ => None,
         }
     }
@@ -229,7 +241,7 @@ impl PlanarCase {
                 T::from_ratio(4, 5) * exponent.exp()
             }
             PlanarCase::ChannelG3 => Topography::goutal_maurel_bump().elevation(&p.x),
-            PlanarCase::RadialDamBreak => T::zero(),
+            PlanarCase::RadialDamBreak | PlanarCase::RitterChannel => T::zero(),
             PlanarCase::Thacker | PlanarCase::ThackerRadial => {
                 PlanarThacker::swashes(&T::from_ratio(981, 100)).bottom(p)
             }
@@ -277,6 +289,8 @@ impl PlanarCase {
             PlanarCase::ThackerRadial => {
                 RadialThacker::swashes(&T::from_ratio(981, 100)).surface(p, &T::zero())
             }
+            // Dry (H = Z = 0) right of the dam.
+            PlanarCase::RitterChannel => T::from_int(i64::from(p.x < T::from_int(5))),
             PlanarCase::PerturbedLake => {
                 if p.x > T::from_ratio(1, 20) && p.x < T::from_ratio(3, 20) {
                     T::from_ratio(101, 100)
@@ -294,6 +308,7 @@ impl PlanarCase {
             PlanarCase::LakeIslands => T::from_int(20),
             PlanarCase::Thacker => PlanarThacker::swashes(&T::from_ratio(981, 100)).period(),
             PlanarCase::ThackerRadial => RadialThacker::swashes(&T::from_ratio(981, 100)).period(),
+            PlanarCase::RitterChannel => PaperCase::Ritter.end_time(),
             PlanarCase::PerturbedLake => T::from_ratio(12, 25),
             PlanarCase::ChannelG3 => T::from_int(600),
             PlanarCase::RadialDamBreak => T::from_ratio(1, 5),
