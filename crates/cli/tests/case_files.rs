@@ -762,6 +762,29 @@ fn planar_terrain_files_and_levels() {
     }
 }
 
+/// `wbsph run CASE --particles NxN --integrator ssp-rk2 ARGS…` into a scratch directory;
+/// its relative depth error after the case's period, once mass is checked to round-off.
+fn thacker_error(case: &str, n: usize, args: &[&str]) -> f64 {
+    let out = scratch(&format!("{case}-{}-{n}", args.join("-")));
+    let counts = format!("{n}x{n}");
+    let mut all = vec![
+        "run",
+        case,
+        "--particles",
+        &counts,
+        "--integrator",
+        "ssp-rk2",
+    ];
+    all.extend(args);
+    all.extend(["--out", out.to_str().unwrap()]);
+    let (ok, err) = wbsph(&all);
+    assert!(ok, "{case}: {err}");
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert!(s["relative_mass_change"].as_f64().unwrap() <= 1e-13, "{s}");
+    s["relative_depth_l1"].as_f64().unwrap()
+}
+
 /// `thacker-2d` on `sph-hr` (first order), SSP-RK2, one period: mass to round-off, and the
 /// relative depth error against Thacker's solution falls with the spacing. Bounds: the
 /// figures measured on 2026-12-17 (76.9 % at 25², 51.6 % at 50²) plus 2 %.
@@ -769,26 +792,8 @@ fn planar_terrain_files_and_levels() {
 fn planar_thacker_converges() {
     let mut errors = Vec::new();
     for (n, bound) in [(25, 0.79), (50, 0.536)] {
-        let out = scratch(&format!("thacker-2d-{n}"));
-        let counts = format!("{n}x{n}");
-        let (ok, err) = wbsph(&[
-            "run",
-            "thacker-2d",
-            "--scheme",
-            "sph-hr",
-            "--particles",
-            &counts,
-            "--integrator",
-            "ssp-rk2",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert!(ok, "{err}");
-        let s: serde_json::Value =
-            serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
-        let e = s["relative_depth_l1"].as_f64().unwrap();
+        let e = thacker_error("thacker-2d", n, &["--scheme", "sph-hr"]);
         assert!(e <= bound, "{n}²: relative depth error {e}");
-        assert!(s["relative_mass_change"].as_f64().unwrap() <= 1e-13, "{s}");
         errors.push(e);
     }
     assert!(errors[1] < 0.75 * errors[0], "{errors:?}");
@@ -800,36 +805,22 @@ fn planar_thacker_converges() {
 /// and an observed order above 1.2 (1.72 and 1.38 measured).
 #[test]
 fn planar_thacker_second_order() {
+    let args = [
+        "--scheme",
+        "sph-hr2",
+        "--weights",
+        "normalized",
+        "--smoothing-ratio",
+        "1",
+    ];
     for (case, bounds) in [
         ("thacker-2d", [0.166, 0.0507]),
         ("thacker-radial-2d", [0.119, 0.0457]),
     ] {
         let mut errors = Vec::new();
         for (n, bound) in [25, 50].into_iter().zip(bounds) {
-            let out = scratch(&format!("{case}-hr2-{n}"));
-            let counts = format!("{n}x{n}");
-            let (ok, err) = wbsph(&[
-                "run",
-                case,
-                "--scheme",
-                "sph-hr2",
-                "--weights",
-                "normalized",
-                "--smoothing-ratio",
-                "1",
-                "--particles",
-                &counts,
-                "--integrator",
-                "ssp-rk2",
-                "--out",
-                out.to_str().unwrap(),
-            ]);
-            assert!(ok, "{case}: {err}");
-            let s: serde_json::Value =
-                serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
-            let e = s["relative_depth_l1"].as_f64().unwrap();
+            let e = thacker_error(case, n, &args);
             assert!(e <= bound, "{case} {n}²: relative depth error {e}");
-            assert!(s["relative_mass_change"].as_f64().unwrap() <= 1e-13, "{s}");
             errors.push(e);
         }
         let order = (errors[0] / errors[1]).log2();

@@ -456,17 +456,21 @@ mod tests {
         }
     }
 
-    /// A fuzz of mutated grid files (3000 cases from a fixed seed: characters deleted,
-    /// duplicated or replaced, lines swapped): parsing and interpolating never panic.
-    #[test]
-    fn mutated_grids_never_panic() {
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
+    /// Marsaglia's xorshift64 from `seed`: the fuzzes' fixed stream of numbers.
+    pub(super) fn xorshift(mut state: u64) -> impl FnMut() -> u64 {
+        move || {
             state ^= state << 13;
             state ^= state >> 7;
             state ^= state << 17;
             state
-        };
+        }
+    }
+
+    /// A fuzz of mutated grid files (3000 cases from a fixed seed: characters deleted,
+    /// duplicated or replaced, lines swapped): parsing and interpolating never panic.
+    #[test]
+    fn mutated_grids_never_panic() {
+        let mut next = xorshift(0x9e37_79b9_7f4a_7c15);
         let alphabet = b" \n-+.0123456789eEnxyNODATA_value";
         let mut parsed = 0;
         for _ in 0..3000 {

@@ -335,13 +335,7 @@ mod tests {
     /// file cut): reading and interpolating never panic; some mutations still read.
     #[test]
     fn mutated_geotiffs_never_panic() {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut next = super::super::tests::xorshift(0x2545_f491_4f6c_dd1d);
         let (mut read, mut failed) = (0, 0);
         for _ in 0..3000 {
             let mut bytes = VALLEY_TIF.to_vec();
