@@ -22,41 +22,46 @@ const VARIABLES: usize = 4;
 ///
 /// σ_i^v = G_i⁻¹ Σ_j c_ij d_ij (v_j − v_i),   G_i = Σ_j c_ij d_ij d_ijᵀ,
 ///
-/// exact for linear fields, then limited (Barth & Jespersen 1989, with the pair's middle
-/// for the bound): s_i^v = φ_i^v σ_i^v with the largest φ ∈ [0, 1] such that every face state
-/// v_i + φ σ·d_ij/2 lies between v_i and the pair's middle (v_i + v_j)/2 —
+/// exact for linear fields, then limited (Barth & Jespersen 1989): s_i^v = φ_i^v σ_i^v with
+/// the largest φ ∈ [0, 1] such that every face state v_i + φ σ·d_ij/2 lies within the
+/// neighbours' range [v_i + m_i, v_i + M_i], m_i = min(0, min_j (v_j − v_i)),
+/// M_i = max(0, max_j (v_j − v_i)):
 ///
-/// φ_i^v = min(1, min_j r_j),  r_j = max(0, v_j − v_i)/(σ·d_ij) if σ·d_ij > 0,
-/// min(0, v_j − v_i)/(σ·d_ij) if σ·d_ij < 0.
+/// φ_i^v = min(1, min_j r_j),  r_j = 2M_i/(σ·d_ij) if σ·d_ij > 0, 2m_i/(σ·d_ij) if σ·d_ij < 0.
 ///
-/// A particle that is not surrounded gets no slope (first order there). The face states
-/// are those of the line, v^f = v + s·d/2 clamped to the interval between v and the middle
-/// (the clamp only catches rounding). All sums run in the gather's quarter-turn order, so a
-/// quarter-turned lattice gives the turned slopes bit for bit.
+/// (Bounding each face by its own pair's middle instead zeroes the slope wherever a
+/// neighbour lies on a level line of the field, where rounding picks the sign of σ·d_ij.)
+/// A particle that is not surrounded gets no slope (first order there). The
+/// face states are those of the line, v^f = v + s·d/2 clamped to the interval between v and
+/// the pair's middle. All sums run in the gather's quarter-turn order, so a quarter-turned
+/// lattice gives the turned slopes bit for bit.
 ///
 /// **Ghosts** take their source's slopes mirrored: s_g = M s_k for h and H, and
 /// ±M s_k for a velocity component negated by the wall (M flips the mirrored axes).
 ///
-/// **Lake at rest**, wet or dry at each particle. At a wet particle every neighbour has
-/// H_j ≥ H_i (wet ones equal, dry ones above the water), so the limiter asks φ σ·d_ij ≥ 0
-/// for every j, and a surrounded particle has some d_ij on each side of any direction:
-/// s^H = 0 and H^f = H (to the rounding of H = h + Z). A dry particle has h_j ≥ h_i = 0, so
-/// s^h = 0 and h^f = 0 on all its pairs. From there the line's argument holds pair by pair,
-/// along n_LR: each side's momentum term is g/2 h_K² n_LR, their sum −g h_i² S_i with the
-/// vector row sum S_i = Σ_j c_ij n_ij (zero on lattices with mirror ghosts, and to round-off
-/// with corrected weights), and a dry particle exchanges nothing and stays exactly dry.
+/// **Lake at rest**, wet or dry at each particle. At a wet particle no neighbour has a lower
+/// H (wet ones are level with it, dry ones above the water), so m_i = 0 and the limiter asks
+/// φ σ·d_ij ≥ 0 for every j; a surrounded particle has some d_ij on each side of any
+/// direction, so s^H = 0 and H^f = H (to the rounding of H = h + Z). A dry particle has
+/// h_j ≥ h_i = 0, so s^h = 0 and h^f = 0 on all its pairs, and its H face lies between its
+/// own H = Z, above the water, and the pair's middle (the clamp). From there the line's
+/// argument holds pair by pair, along n_LR: each side's momentum term is g/2 h_K² n_LR, their
+/// sum −g h_i² S_i with the vector row sum S_i = Σ_j c_ij n_ij (zero on lattices with mirror
+/// ghosts, and to round-off with corrected weights), and a dry particle exchanges nothing
+/// and stays exactly dry.
 ///
 /// **Positivity** (h ≥ 0 after every Euler step, so after every SSP-RK step) holds under
 ///
-/// Δt λ ≤ ½ δ₂,   δ₂ = min_i ω_i / K_i,   K_i = C_i + |b_i| / (2 ρ_i),
+/// Δt λ ≤ ½ δ₂,   δ₂ = min_i ω_i / K_i,   K_i = C_i + M_i / ρ_i,
 ///
-/// with C_i = Σ_j c_ij, b_i = Σ_j c_ij d_ij and ρ_i the distance from x_i to the boundary
-/// of the convex hull of its neighbours (K_i = C_i where i has no slope). On a lattice
-/// b_i = 0, so δ₂ = δ of `sph-hr`: CFL ≤ ½ as there. *Proof.* The limiter gives
-/// s·d_ij ≥ min(0, h_j − h_i) ≥ −h_i for every j, hence |s| ≤ h_i/ρ_i (take the direction
-/// −s/|s|: some d_ij has a component ≥ ρ_i along it). The face depths are
-/// h_ij^f = h_i + s·d_ij/2 (the limiter keeps them in the clamp's interval), so
-/// Σ_j c_ij h_ij^f = h_i C_i + s·b_i/2 ≤ h_i K_i. A positivity preserving flux takes at most
+/// with C_i = Σ_j c_ij, M_i = max over unit e of Σ_j c_ij (e·d_ij)⁺ (the largest half-plane
+/// moment of the weights) and ρ_i the distance from x_i to the boundary of the convex hull
+/// of its neighbours (K_i = C_i where i has no slope). On lattices δ₂ ≈ 0.72 δ of `sph-hr`.
+/// *Proof.* Every h_j ≥ 0, so m_i ≥ −h_i and the limiter gives s·d_ij ≥ 2m_i ≥ −2h_i for
+/// every j, hence |s| ≤ 2h_i/ρ_i (take the direction −s/|s|: some d_ij has a component
+/// ≥ ρ_i along it). The clamp keeps every face depth ≥ 0 and h_ij^f − h_i ≤ (s·d_ij/2)⁺
+/// (it only moves a value towards h_i or to the middle below it), so
+/// Σ_j c_ij h_ij^f ≤ h_i C_i + ½ |s| M_i ≤ h_i K_i. A positivity preserving flux takes at most
 /// 2c_ij λ h_ij* ≤ 2c_ij λ h_ij^f from i through a pair, so
 /// ω_i h_i^{n+1} ≥ h_i (ω_i − 2 Δt λ K_i) ≥ 0. Nothing is clipped.
 impl SlopeGeometry for Plane {
