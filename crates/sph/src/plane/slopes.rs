@@ -8,6 +8,7 @@ use crate::schemes::{SlopeGeometry, SlopeNode, Slopes};
 use crate::sweep::{offsets_around, GroupedSweep};
 use crate::OperatorError;
 use nalgebra::Vector2;
+use rayon::prelude::*;
 use wbsph_real::Real;
 
 /// The variables with slopes: h, H, u_x, u_y.
@@ -66,79 +67,26 @@ const VARIABLES: usize = 4;
 /// ω_i h_i^{n+1} ≥ h_i (ω_i − 2 Δt λ K_i) ≥ 0. Nothing is clipped.
 impl SlopeGeometry for Plane {
     fn limited_slopes<T: Real>(nodes: &mut [SlopeNode<T, Plane>], around: PlaneAround<'_, T>) {
-        let (cloud, pairs) = (around.cloud, around.pairs);
+        let cloud = around.cloud;
         let real = cloud.real_len();
-        let zero = T::zero();
-        // A particle's neighbours: (index, offset x_j − x_i).
-        let mut neighbours: Vec<(usize, [T; 2])> = Vec::new();
-        for i in 0..real {
-            let mut slopes = Slopes::<T, Plane>::zero();
-            if around.surrounded(i) {
-                let nodes = &*nodes;
-                let side = |(k, left): (usize, bool)| {
-                    let p = &pairs[k];
-                    if left {
-                        (p.right, [p.offset.x.clone(), p.offset.y.clone()])
-                    } else {
-                        (p.left, [-p.offset.x.clone(), -p.offset.y.clone()])
-                    }
-                };
-                let here = &nodes[i];
-                // G = Σ c d dᵀ (xx, xy, yy), then Σ c d (v_j − v_i) for h, H, u_x, u_y.
-                let [gxx, gxy, gyy, moments @ ..] = around.sums::<11>(i, |_, s| {
-                    let (j, [dx, dy]) = side(s);
-                    let c = &pairs[s.0].weight;
-                    let (cx, cy) = (c.clone() * &dx, c.clone() * &dy);
-                    let mut out: [T; 11] = core::array::from_fn(|_| T::zero());
-                    out[0] = cx.clone() * &dx;
-                    // c (d_x d_y): the same bits for the quarter-turned d.
-                    out[1] = c.clone() * (dx.clone() * &dy);
-                    out[2] = cy.clone() * &dy;
-                    for v in 0..VARIABLES {
-                        let difference = nodes[j].value(v).clone() - here.value(v);
-                        out[3 + 2 * v] = cx.clone() * &difference;
-                        out[4 + 2 * v] = cy.clone() * &difference;
-                    }
-                    out
-                });
-                neighbours.clear();
-                neighbours.extend(around.sides(i).map(side));
-                let det = gxx.clone() * &gyy - gxy.clone() * &gxy;
-                for v in 0..VARIABLES {
-                    let (bx, by) = (&moments[2 * v], &moments[2 * v + 1]);
-                    let sx = (gyy.clone() * bx - gxy.clone() * by) / &det;
-                    let sy = (gxx.clone() * by - gxy.clone() * bx) / &det;
-                    // φ: the largest factor keeping every face v_i + φ σ·d/2 between the
-                    // neighbours' extremes (v_i included).
-                    let mut low = zero.clone();
-                    let mut high = zero.clone();
-                    for (j, _) in &neighbours {
-                        let difference = nodes[*j].value(v).clone() - here.value(v);
-                        if difference < low {
-                            low = difference;
-                        } else if difference > high {
-                            high = difference;
-                        }
-                    }
-                    low.double();
-                    high.double();
-                    let mut factor = T::one();
-                    for (_, [dx, dy]) in &neighbours {
-                        // The face's rise σ·d/2, doubled, against the doubled extremes.
-                        let rise = sx.clone() * dx + sy.clone() * dy;
-                        let bound = if rise > zero {
-                            &high
-                        } else if rise < zero {
-                            &low
-                        } else {
-                            continue;
-                        };
-                        factor = factor.min(bound.clone() / rise);
-                    }
-                    *slopes_of(&mut slopes, v) = [sx * &factor, sy * &factor];
-                }
-            }
-            nodes[i].slopes = slopes;
+        // Each particle's slopes read only its neighbours' values: computed apart (on
+        // rayon's pool for large clouds, the same bits in any order), then stored.
+        let read = &*nodes;
+        let slopes: Vec<Slopes<T, Plane>> = if real >= PARALLEL_SLOPES {
+            (0..real)
+                .into_par_iter()
+                .map_init(Vec::new, |buffer, i| {
+                    particle_slopes(read, around, i, buffer)
+                })
+                .collect()
+        } else {
+            let mut buffer = Vec::new();
+            (0..real)
+                .map(|i| particle_slopes(read, around, i, &mut buffer))
+                .collect()
+        };
+        for (node, slopes) in nodes.iter_mut().zip(slopes) {
+            node.slopes = slopes;
         }
         for (g, image) in cloud.images().iter().enumerate() {
             let mut slopes = nodes[image.source].slopes.clone();
@@ -241,6 +189,87 @@ fn largest_half_moment<T: Real>(
 /// c of a side's pair.
 fn pairs_weight<T: Real>(around: &PlaneAround<'_, T>, (k, _): (usize, bool)) -> T {
     around.pairs[k].weight.clone()
+}
+
+/// Real particles from which the slope pass runs on rayon's pool.
+const PARALLEL_SLOPES: usize = 1024;
+
+/// Particle `i`'s limited slopes (see [`Plane`'s `SlopeGeometry`](Plane)), `neighbours` a
+/// buffer.
+fn particle_slopes<T: Real>(
+    nodes: &[SlopeNode<T, Plane>],
+    around: PlaneAround<'_, T>,
+    i: usize,
+    neighbours: &mut Vec<(usize, [T; 2])>,
+) -> Slopes<T, Plane> {
+    let pairs = around.pairs;
+    let zero = T::zero();
+    let mut slopes = Slopes::<T, Plane>::zero();
+    if around.surrounded(i) {
+        let side = |(k, left): (usize, bool)| {
+            let p = &pairs[k];
+            if left {
+                (p.right, [p.offset.x.clone(), p.offset.y.clone()])
+            } else {
+                (p.left, [-p.offset.x.clone(), -p.offset.y.clone()])
+            }
+        };
+        let here = &nodes[i];
+        // G = Σ c d dᵀ (xx, xy, yy), then Σ c d (v_j − v_i) for h, H, u_x, u_y.
+        let [gxx, gxy, gyy, moments @ ..] = around.sums::<11>(i, |_, s| {
+            let (j, [dx, dy]) = side(s);
+            let c = &pairs[s.0].weight;
+            let (cx, cy) = (c.clone() * &dx, c.clone() * &dy);
+            let mut out: [T; 11] = core::array::from_fn(|_| T::zero());
+            out[0] = cx.clone() * &dx;
+            // c (d_x d_y): the same bits for the quarter-turned d.
+            out[1] = c.clone() * (dx.clone() * &dy);
+            out[2] = cy.clone() * &dy;
+            for v in 0..VARIABLES {
+                let difference = nodes[j].value(v).clone() - here.value(v);
+                out[3 + 2 * v] = cx.clone() * &difference;
+                out[4 + 2 * v] = cy.clone() * &difference;
+            }
+            out
+        });
+        neighbours.clear();
+        neighbours.extend(around.sides(i).map(side));
+        let det = gxx.clone() * &gyy - gxy.clone() * &gxy;
+        for v in 0..VARIABLES {
+            let (bx, by) = (&moments[2 * v], &moments[2 * v + 1]);
+            let sx = (gyy.clone() * bx - gxy.clone() * by) / &det;
+            let sy = (gxx.clone() * by - gxy.clone() * bx) / &det;
+            // φ: the largest factor keeping every face v_i + φ σ·d/2 between the
+            // neighbours' extremes (v_i included).
+            let mut low = zero.clone();
+            let mut high = zero.clone();
+            for (j, _) in neighbours.iter() {
+                let difference = nodes[*j].value(v).clone() - here.value(v);
+                if difference < low {
+                    low = difference;
+                } else if difference > high {
+                    high = difference;
+                }
+            }
+            low.double();
+            high.double();
+            let mut factor = T::one();
+            for (_, [dx, dy]) in neighbours.iter() {
+                // The face's rise σ·d/2, doubled, against the doubled extremes.
+                let rise = sx.clone() * dx + sy.clone() * dy;
+                let bound = if rise > zero {
+                    &high
+                } else if rise < zero {
+                    &low
+                } else {
+                    continue;
+                };
+                factor = factor.min(bound.clone() / rise);
+            }
+            *slopes_of(&mut slopes, v) = [sx * &factor, sy * &factor];
+        }
+    }
+    slopes
 }
 
 /// The slope of variable `v` (h, H, u_x, u_y).
