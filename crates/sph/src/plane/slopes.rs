@@ -57,7 +57,9 @@ const VARIABLES: usize = 4;
 ///
 /// with C_i = Σ_j c_ij, M_i = max over unit e of Σ_j c_ij (e·d_ij)⁺ (the largest half-plane
 /// moment of the weights) and ρ_i the distance from x_i to the boundary of the convex hull
-/// of its neighbours (K_i = C_i where i has no slope). On lattices δ₂ ≈ 0.72 δ of `sph-hr`.
+/// of its neighbours (K_i = C_i where i has no slope). On square lattices δ₂ ≈ 0.74 δ of
+/// `sph-hr` at ℓ = Δx and 0.82 δ at 1.3 Δx (the step counts of `wbsph run lake-at-rest-2d
+/// --t-end 1`: 76 against 56, 57 against 47).
 /// *Proof.* Every h_j ≥ 0, so m_i ≥ −h_i and the limiter gives s·d_ij ≥ 2m_i ≥ −2h_i for
 /// every j, hence |s| ≤ 2h_i/ρ_i (take the direction −s/|s|: some d_ij has a component
 /// ≥ ρ_i along it). The clamp keeps every face depth ≥ 0 and h_ij^f − h_i ≤ (s·d_ij/2)⁺
@@ -170,7 +172,7 @@ fn largest_half_moment<T: Real>(
                     let along = dot(&normal, d);
                     let inside = along > zero || (along == zero && dot(&tangent, d) > zero);
                     if inside {
-                        let c = &pairs_weight(around, side);
+                        let c = &around.pairs[side.0].weight;
                         [c.clone() * &d.x, c.clone() * &d.y]
                     } else {
                         [T::zero(), T::zero()]
@@ -184,11 +186,6 @@ fn largest_half_moment<T: Real>(
         }
     }
     largest
-}
-
-/// c of a side's pair.
-fn pairs_weight<T: Real>(around: &PlaneAround<'_, T>, (k, _): (usize, bool)) -> T {
-    around.pairs[k].weight.clone()
 }
 
 /// Real particles from which the slope pass runs on rayon's pool.
