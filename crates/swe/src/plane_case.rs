@@ -2,6 +2,7 @@
 //! weights and operator.
 
 use crate::radial::RadialDamBreak;
+use crate::regions::{lay_regions, Region};
 use crate::thacker2d::{PlanarThacker, RadialThacker, Thacker2d};
 use crate::{Boundary, Integrator, ModelError, PaperCase, ShallowWater, Simulation, Topography};
 use nalgebra::Vector2;
@@ -402,23 +403,51 @@ impl<T: Real, S: PairScheme<T, Plane>> PlanarModel<T, S> {
             .iter()
             .zip(self.model.bottom())
             .enumerate()
-            .map(|(index, (p, z))| {
-                let h = surface(p) - z;
-                if h.gt_zero() {
-                    Ok(h)
-                } else if dry_states {
-                    Ok(T::zero())
-                } else {
-                    Err(ModelError::InvalidValue {
-                        field: "h",
-                        index,
-                        x: format!("({}, {})", p.x, p.y),
-                        value: h.to_string(),
-                        requirement: "must be positive: this scheme takes no dry particles (sph-hr with a positivity preserving flux does)",
-                    })
-                }
-            })
+            .map(|(index, (p, z))| depth_taken(dry_states, index, p, surface(p) - z))
             .collect()
+    }
+
+    /// Lays `regions` over the initial state (h, q) (see [`lay_regions`]): each particle
+    /// takes the state of the last region holding it. A particle a region leaves dry is an
+    /// error naming it unless the scheme takes dry particles. Returns the particles each
+    /// region took.
+    pub fn lay_regions(
+        &self,
+        regions: &[Region<T>],
+        h: &mut [T],
+        q: &mut [Vec<T>; 2],
+    ) -> Result<Vec<usize>, ModelError> {
+        let cloud = self.model.operator().cloud();
+        let positions = &cloud.positions()[..cloud.real_len()];
+        let taken = lay_regions(regions, positions, self.model.bottom(), h, q);
+        let dry_states = self.model.operator().dry_states();
+        for (index, (p, h)) in positions.iter().zip(h.iter_mut()).enumerate() {
+            *h = depth_taken(dry_states, index, p, h.clone())?;
+        }
+        Ok(taken)
+    }
+}
+
+/// The initial depth `h` of particle `index` at p: h itself if positive, else 0 (dry) for
+/// a scheme that takes dry particles, and an error naming the particle for the others.
+fn depth_taken<T: Real>(
+    dry_states: bool,
+    index: usize,
+    p: &Vector2<T>,
+    h: T,
+) -> Result<T, ModelError> {
+    if h.gt_zero() {
+        Ok(h)
+    } else if dry_states {
+        Ok(T::zero())
+    } else {
+        Err(ModelError::InvalidValue {
+            field: "h",
+            index,
+            x: format!("({}, {})", p.x, p.y),
+            value: h.to_string(),
+            requirement: "must be positive: this scheme takes no dry particles (sph-hr with a positivity preserving flux does)",
+        })
     }
 }
 
