@@ -35,6 +35,7 @@
 //! plots = ["profile", "series"]
 //! ```
 
+use crate::options::{RegionSpec, ShapeSpec};
 use serde::Deserialize;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -370,6 +371,97 @@ impl Reader<'_> {
             Some(r) => self.decimal(r, key),
             None => Err(self.error(None, key, format!("{table} needs `{key}`"))),
         }
+    }
+
+    /// Region `k` of `[[initial.regions]]`: its shape's keys and no others, a level or a
+    /// depth, the velocity (0 unless given).
+    fn region(&self, k: usize, doc: &RegionDoc) -> Result<RegionSpec, CaseError> {
+        let key = |name: &str| format!("initial.regions[{k}].{name}");
+        let pair = |raw: &[Raw; 2], name: &str| -> Result<[String; 2], CaseError> {
+            Ok([
+                self.decimal(&raw[0], &key(name))?.text,
+                self.decimal(&raw[1], &key(name))?.text,
+            ])
+        };
+        let need = |raw: &Option<[Raw; 2]>, name: &str| match raw {
+            Some(raw) => pair(raw, name),
+            None => Err(self.error(
+                Some(doc.shape.span()),
+                &key(name),
+                format!("a {} region needs `{name}`", doc.shape.get_ref()),
+            )),
+        };
+        let what = format!("a {} region", doc.shape.get_ref());
+        let present = |names: &[&str]| -> Vec<(&'static str, bool)> {
+            let all: [(&'static str, bool); 5] = [
+                ("lower", doc.lower.is_some()),
+                ("upper", doc.upper.is_some()),
+                ("centre", doc.centre.is_some()),
+                ("radius", doc.radius.is_some()),
+                ("vertices", doc.vertices.is_some()),
+            ];
+            all.into_iter()
+                .filter(|(n, _)| !names.contains(n))
+                .collect()
+        };
+        let shape = match doc.shape.get_ref().as_str() {
+            "rectangle" => {
+                self.none_of(&present(&["lower", "upper"]), &what)?;
+                ShapeSpec::Rectangle(need(&doc.lower, "lower")?, need(&doc.upper, "upper")?)
+            }
+            "disc" => {
+                self.none_of(&present(&["centre", "radius"]), &what)?;
+                let radius = self.required(&doc.radius, &key("radius"), &what)?.text;
+                ShapeSpec::Disc(need(&doc.centre, "centre")?, radius)
+            }
+            "polygon" => {
+                self.none_of(&present(&["vertices"]), &what)?;
+                let Some(vertices) = &doc.vertices else {
+                    return Err(self.error(
+                        Some(doc.shape.span()),
+                        &key("vertices"),
+                        "a polygon region needs `vertices = [[x, y], ...]`".to_owned(),
+                    ));
+                };
+                ShapeSpec::Polygon(
+                    (vertices.iter())
+                        .map(|v| pair(v, "vertices"))
+                        .collect::<Result<_, _>>()?,
+                )
+            }
+            other => {
+                return Err(self.error(
+                    Some(doc.shape.span()),
+                    &key("shape"),
+                    format!("shape = \"{other}\": expected rectangle, disc or polygon"),
+                ))
+            }
+        };
+        let fill = match (&doc.level, &doc.depth) {
+            (Some(level), None) => (true, self.decimal(level, &key("level"))?.text),
+            (None, Some(depth)) => (false, self.decimal(depth, &key("depth"))?.text),
+            _ => {
+                return Err(self.error(
+                    Some(doc.shape.span()),
+                    &key("level"),
+                    "give exactly one of `level` (h = max(0, level − Z)) and `depth`".to_owned(),
+                ))
+            }
+        };
+        let velocity = |raw: &Option<Raw>, name: &str| match raw {
+            Some(raw) => Ok(self.decimal(raw, &key(name))?.text),
+            None => Ok("0".to_owned()),
+        };
+        Ok(RegionSpec {
+            shape,
+            fill,
+            velocity: [velocity(&doc.u, "u")?, velocity(&doc.v, "v")?],
+            place: format!(
+                "{}: initial region {k} (line {})",
+                self.path.display(),
+                line_of(self.text, doc.shape.span().start)
+            ),
+        })
     }
 
     fn none_of(&self, present: &[(&str, bool)], what: &str) -> Result<(), CaseError> {
@@ -800,7 +892,7 @@ impl BoundarySource {
 /// dimension = 2
 /// case = "lake-at-rest-2d"    # lake-at-rest-2d, perturbed-lake-2d, channel-g3-2d,
 ///                             # radial-dam-break, lake-islands-2d, thacker-2d
-/// precision = "mp113"         # optional; also: scheme (sph-hu, sph or sph-hr), weights, kernel,
+/// precision = "mp113"         # optional; also: scheme (sph-hu, sph, sph-hr, sph-hr2), weights, kernel,
 /// t_end = 10                  # smoothing_ratio, flux, integrator, cfl
 /// [particles]                 # optional
 /// counts = [48, 48]           # a lattice of nx × ny (or file = "cloud.csv": x,y,volume)
@@ -814,9 +906,22 @@ impl BoundarySource {
 /// offset = 0
 /// [initial]                   # optional: at rest under a level instead of the case's state
 /// level = 1.2                 # h = max(0, level − Z): dry above it (sph-hr)
+/// [[initial.regions]]         # optional, any number, later ones winning
+/// shape = "rectangle"         # lower, upper; or "disc": centre, radius; or "polygon":
+/// lower = [0, 7]              # vertices = [[x, y], ...] (even–odd rule)
+/// upper = [10, 10]
+/// level = 1.5                 # or depth = d
+/// u = 0                       # optional velocity (u, v), 0 by default
+/// [[gauges]]                  # optional, any number: gauges.csv
+/// name = "valley"
+/// x = 5
+/// y = 5
 /// [output]                    # optional
 /// snapshot_every = 1          # VTU snapshots and a PVD series
 /// checkpoint_every = 5
+/// gauge_every = 5             # steps between gauge readings (1 by default)
+/// maxima = true               # max_depth, max_speed, arrival_time columns and maps
+/// arrival_depth = 0.01        # with maxima: reached when h ≥ this (0.001 by default)
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanarFile {
@@ -830,6 +935,10 @@ pub struct PlanarFile {
     pub cloud: Option<PathBuf>,
     /// The terrain grid file, relative to the case file's directory.
     pub topography: Option<PathBuf>,
+    /// `[[initial.regions]]`, in order.
+    pub regions: Vec<RegionSpec>,
+    /// `[[gauges]]`, as `NAME,X,Y`.
+    pub gauges: Vec<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -857,6 +966,8 @@ struct PlanarDoc {
     output: PlanarOutputDoc,
     topography: Option<GridDoc>,
     initial: Option<PlanarInitialDoc>,
+    #[serde(default)]
+    gauges: Vec<GaugeDoc>,
 }
 
 /// A planar file's `[topography]`: a grid file and its scale and offset.
@@ -871,7 +982,34 @@ struct GridDoc {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PlanarInitialDoc {
-    level: Raw,
+    level: Option<Raw>,
+    #[serde(default)]
+    regions: Vec<RegionDoc>,
+}
+
+/// One `[[initial.regions]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RegionDoc {
+    shape: Spanned<String>,
+    lower: Option<[Raw; 2]>,
+    upper: Option<[Raw; 2]>,
+    centre: Option<[Raw; 2]>,
+    radius: Option<Raw>,
+    vertices: Option<Vec<[Raw; 2]>>,
+    level: Option<Raw>,
+    depth: Option<Raw>,
+    u: Option<Raw>,
+    v: Option<Raw>,
+}
+
+/// One `[[gauges]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GaugeDoc {
+    name: Spanned<String>,
+    x: Raw,
+    y: Raw,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -890,6 +1028,9 @@ struct PlanarParticlesDoc {
 struct PlanarOutputDoc {
     snapshot_every: Option<Raw>,
     checkpoint_every: Option<Raw>,
+    gauge_every: Option<Spanned<i64>>,
+    maxima: Option<bool>,
+    arrival_depth: Option<Raw>,
 }
 
 /// Reads `path` as a planar case file if it says `dimension = 2`; `None` for a 1D file
@@ -961,8 +1102,54 @@ pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
             }
         }
     }
+    let mut regions = Vec::new();
     if let Some(initial) = &doc.initial {
-        options.push(("level", r.decimal(&initial.level, "initial.level")?.text));
+        if let Some(level) = &initial.level {
+            options.push(("level", r.decimal(level, "initial.level")?.text));
+        }
+        for (k, region) in initial.regions.iter().enumerate() {
+            regions.push(r.region(k, region)?);
+        }
+    }
+    let out = &doc.output;
+    if let Some(every) = &out.gauge_every {
+        if *every.get_ref() < 1 {
+            return Err(r.error(
+                Some(every.span()),
+                "output.gauge_every",
+                format!("gauge_every = {}: must be at least 1", every.get_ref()),
+            ));
+        }
+        options.push(("gauge-every", every.get_ref().to_string()));
+    }
+    match (out.maxima, &out.arrival_depth) {
+        (Some(true), depth) => {
+            options.push(("maxima", "true".to_owned()));
+            if let Some(d) = depth {
+                options.push(("arrival-depth", r.decimal(d, "output.arrival_depth")?.text));
+            }
+        }
+        (_, Some(d)) => {
+            return Err(r.error(
+                Some(d.span()),
+                "output.arrival_depth",
+                "applies with `maxima = true`".to_owned(),
+            ))
+        }
+        _ => {}
+    }
+    let mut gauges = Vec::new();
+    for g in &doc.gauges {
+        let name = g.name.get_ref();
+        if name.is_empty() || name.contains(',') {
+            return Err(r.error(
+                Some(g.name.span()),
+                "gauges.name",
+                format!("name = \"{name}\": must be non-empty and hold no comma"),
+            ));
+        }
+        let (x, y) = (r.decimal(&g.x, "gauges.x")?, r.decimal(&g.y, "gauges.y")?);
+        gauges.push(format!("{name},{},{}", x.text, y.text));
     }
     Ok(Some(PlanarFile {
         path: path.to_path_buf(),
@@ -970,5 +1157,7 @@ pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
         options,
         cloud,
         topography,
+        regions,
+        gauges,
     }))
 }

@@ -8,6 +8,7 @@ use crate::columns::{solution_rows, vtu_bytes, PLANAR_SOLUTION_HEADER, SOLUTION_
 use crate::error::CliError;
 use crate::output::{csv_bytes, write_atomically};
 use crate::stepper::{Points, Stepper};
+use crate::watch::{GaugeAt, GaugeSpec, MaximaPlan, SavedMaxima, Watch, GAUGES_HEADER};
 use serde::{Deserialize, Serialize};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -56,6 +57,16 @@ pub struct OutputPlan {
     pub progress: bool,
     /// Behave as if Ctrl-C came after this many steps (for tests of the interrupt path).
     pub interrupt_after_steps: Option<u64>,
+    /// Gauges read into `gauges.csv` (planar runs).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub gauges: Vec<GaugeSpec>,
+    /// Steps between gauge readings (`None`: every step); the end is always read.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gauge_every: Option<u64>,
+    /// Per-particle maxima (max depth, max speed, arrival time) as columns of
+    /// `solution.csv`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub maxima: Option<MaximaPlan>,
 }
 
 /// A snapshot written: its index in the series, its time (text) and its file.
@@ -92,6 +103,10 @@ pub struct SavedState {
     pub series: Vec<Vec<String>>,
     /// Snapshots written so far.
     pub snapshots: Vec<Snapshot>,
+    /// Rows of `gauges.csv` so far.
+    pub gauges: Vec<Vec<String>>,
+    /// The per-particle maxima so far, if asked for.
+    pub maxima: Option<SavedMaxima>,
 }
 
 /// A line run's checkpoint state, as stored.
@@ -107,6 +122,12 @@ pub struct LineSaved {
     series: Vec<Vec<String>>,
     /// (index, time).
     snapshots: Vec<(u64, String)>,
+    /// Rows of `gauges.csv` so far (none before gauges existed).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    gauges: Vec<Vec<String>>,
+    /// The per-particle maxima so far, if asked for.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    maxima: Option<SavedMaxima>,
 }
 
 /// A planar run's checkpoint state, as stored.
@@ -125,6 +146,12 @@ pub struct PlanarSaved {
     /// The time series (checkpoints from before the planar series have none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     series: Vec<Vec<String>>,
+    /// Rows of `gauges.csv` so far (none before gauges existed).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    gauges: Vec<Vec<String>>,
+    /// The per-particle maxima so far, if asked for.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    maxima: Option<SavedMaxima>,
 }
 
 /// The stored forms of [`SavedState`]: the plane's has `qx`, `qy`.
@@ -154,6 +181,8 @@ impl From<SavedForm> for SavedState {
                         time,
                     })
                     .collect(),
+                gauges: s.gauges,
+                maxima: s.maxima,
             },
             SavedForm::Plane(s) => SavedState {
                 time: s.time,
@@ -171,6 +200,8 @@ impl From<SavedForm> for SavedState {
                         file,
                     })
                     .collect(),
+                gauges: s.gauges,
+                maxima: s.maxima,
             },
         }
     }
@@ -191,6 +222,8 @@ impl From<SavedState> for SavedForm {
                 momentum_initial: s.momentum_initial.into_iter().next().unwrap_or_default(),
                 series: s.series,
                 snapshots: s.snapshots.into_iter().map(|s| (s.index, s.time)).collect(),
+                gauges: s.gauges,
+                maxima: s.maxima,
             }),
             Some(second) => {
                 let mut m = s.momentum_initial.into_iter();
@@ -207,6 +240,8 @@ impl From<SavedState> for SavedForm {
                         .map(|s| (s.time.parse().unwrap_or(f64::NAN), s.file))
                         .collect(),
                     series: s.series,
+                    gauges: s.gauges,
+                    maxima: s.maxima,
                 })
             }
         }
@@ -229,6 +264,12 @@ pub struct DriveReport {
     pub step_seconds: f64,
     /// In the plane: (t, (x, y, H − H(0), |u|) per particle) at every snapshot, for maps.
     pub snapshot_fields: Vec<(f64, Vec<[f64; 4]>)>,
+    /// Where the gauges read.
+    pub gauges: Vec<GaugeAt>,
+    /// Rows of `gauges.csv`.
+    pub gauge_rows: Vec<Vec<String>>,
+    /// The per-particle maxima at the end, if asked for.
+    pub maxima: Option<SavedMaxima>,
 }
 
 /// Mass and momentum at t = 0, as text (a resumed run's are the original run's).
@@ -240,7 +281,12 @@ pub struct Start {
     pub momentum: Vec<String>,
 }
 
-fn state_of<T: Real>(sim: &dyn Stepper<T>, start: &Start, report: &DriveReport) -> SavedState {
+fn state_of<T: Real>(
+    sim: &dyn Stepper<T>,
+    start: &Start,
+    report: &DriveReport,
+    watch: &Watch<T>,
+) -> SavedState {
     let text = |v: &[T]| v.iter().map(|x| x.to_string()).collect();
     let state = sim.state();
     SavedState {
@@ -253,6 +299,8 @@ fn state_of<T: Real>(sim: &dyn Stepper<T>, start: &Start, report: &DriveReport) 
         momentum_initial: start.momentum.clone(),
         series: report.series.clone(),
         snapshots: report.snapshots.clone(),
+        gauges: watch.rows().to_vec(),
+        maxima: watch.saved_maxima(),
     }
 }
 
@@ -388,11 +436,21 @@ pub fn drive<T: Real>(
         series: previous.map(|p| p.series.clone()).unwrap_or_default(),
         step_seconds: 0.0,
         snapshot_fields: Vec::new(),
+        gauges: Vec::new(),
+        gauge_rows: Vec::new(),
+        maxima: None,
     };
     // A planar series starts with the initial state.
     if planar && snapshot_every.is_some() && previous.is_none() {
         snapshots.write(sim, &mut report)?;
     }
+    let mut watch = Watch::new(
+        sim,
+        &plan.gauges,
+        plan.gauge_every.unwrap_or(1),
+        plan.maxima.as_ref(),
+        previous,
+    )?;
     let tolerance = steady_tolerance.map(T::from_f64_rounded);
     let bar = progress_bar(plan, sim.time().as_f64(), t_end.as_f64());
     let clock = Instant::now();
@@ -400,17 +458,19 @@ pub fn drive<T: Real>(
     let mut last_draw = Instant::now();
     let mut next_snapshot = next_mark(sim.time(), &snapshot_every);
     let mut next_checkpoint = next_mark(sim.time(), &checkpoint_every);
-    let write_checkpoint =
-        |sim: &dyn Stepper<T>, report: &DriveReport| -> Result<PathBuf, CliError> {
-            let state = state_of(sim, start, report);
-            let document = serde_json::json!({ "version": 1, "run": run, "state": state });
-            let path = dir.join("checkpoint.json");
-            write_atomically(
-                &path,
-                &serde_json::to_vec_pretty(&document).expect("serializable"),
-            )?;
-            Ok(path)
-        };
+    let write_checkpoint = |sim: &dyn Stepper<T>,
+                            report: &DriveReport,
+                            watch: &Watch<T>|
+     -> Result<PathBuf, CliError> {
+        let state = state_of(sim, start, report, watch);
+        let document = serde_json::json!({ "version": 1, "run": run, "state": state });
+        let path = dir.join("checkpoint.json");
+        write_atomically(
+            &path,
+            &serde_json::to_vec_pretty(&document).expect("serializable"),
+        )?;
+        Ok(path)
+    };
     while *sim.time() < *t_end {
         // Only snapshots shorten a step (to land on their times, as documented with the
         // option); checkpoints are taken at the first step at or past their times, so that
@@ -439,6 +499,9 @@ pub fn drive<T: Real>(
             }
             return Err(CliError::Simulation(error));
         }
+        if !watch.is_idle() {
+            watch.observe(sim, false);
+        }
         if let Some(every) = plan.series_every {
             if sim.steps() % every == 0 {
                 let d = sim.diagnostics();
@@ -460,14 +523,14 @@ pub fn drive<T: Real>(
             .as_ref()
             .is_some_and(|mark| *sim.time() >= *mark)
         {
-            write_checkpoint(sim, &report)?;
+            write_checkpoint(sim, &report, &watch)?;
             next_checkpoint = next_mark(sim.time(), &checkpoint_every);
         }
         let asked = plan
             .interrupt_after_steps
             .is_some_and(|n| sim.steps() - steps_at_start >= n);
         if INTERRUPTED.load(Ordering::SeqCst) || asked {
-            let path = write_checkpoint(sim, &report)?;
+            let path = write_checkpoint(sim, &report, &watch)?;
             if let Some(bar) = &bar {
                 bar.abandon();
             }
@@ -508,10 +571,20 @@ pub fn drive<T: Real>(
         };
         write_atomically(&dir.join("series.csv"), &csv_bytes(header, &report.series))?;
     }
+    watch.finish(sim);
+    if plan.dir.is_some() && !watch.gauges().is_empty() {
+        write_atomically(
+            &dir.join("gauges.csv"),
+            &csv_bytes(&GAUGES_HEADER, watch.rows()),
+        )?;
+    }
     if plan.checkpoint_every.is_some() {
-        write_checkpoint(sim, &report)?;
+        write_checkpoint(sim, &report, &watch)?;
     }
     snapshots.finish(&report)?;
+    report.gauges = watch.gauges().to_vec();
+    report.gauge_rows = watch.rows().to_vec();
+    report.maxima = watch.saved_maxima();
     Ok(report)
 }
 

@@ -35,3 +35,5 @@ pub mod setup;
 pub mod simulate;
 /// A running simulation behind one vtable.
 pub mod stepper;
+/// Gauges and per-particle maxima over a run.
+pub mod watch;

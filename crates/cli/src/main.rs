@@ -179,9 +179,28 @@ struct RunArgs {
     /// writes one and stops.
     #[arg(long, value_name = "T")]
     checkpoint_every: Option<String>,
+    /// Planar runs: a gauge NAME,X,Y (repeat for more): the state of the particle nearest to
+    /// (X, Y) over time, every digit, in DIR/gauges.csv (t, gauge, h, u, v, H).
+    #[arg(long = "gauge", value_name = "NAME,X,Y")]
+    gauges: Vec<String>,
+    /// Read the gauges every K steps [default: every step]; the end is always read.
+    #[arg(long, value_name = "K")]
+    gauge_every: Option<u64>,
+    /// Track each particle's largest depth, largest speed and arrival time over the run, as
+    /// the columns max_depth, max_speed, arrival_time of solution.csv (and, in the plane,
+    /// map_max_depth.png and map_arrival_time.png).
+    #[arg(long)]
+    maxima: bool,
+    /// With --maxima: a particle is reached when its depth first is at least D metres
+    /// [default: 0.001].
+    #[arg(long, value_name = "D", requires = "maxima")]
+    arrival_depth: Option<String>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// A planar case file's initial regions (no command-line form).
+    #[arg(skip)]
+    regions: Vec<wbsph_cli::options::RegionSpec>,
     /// Threads of the run (the SPH pair loop and, from 32768 particles, the state update; nothing else runs on more); the results are the same bits for any number.
     #[arg(long, default_value_t = 1)]
     threads: usize,
@@ -200,6 +219,22 @@ struct ResumeArgs {
     /// A new end time (default: the run's).
     #[arg(long, allow_negative_numbers = true)]
     t_end: Option<String>,
+    /// Planar runs: a gauge NAME,X,Y (repeat for more): the state of the particle nearest to
+    /// (X, Y) over time, every digit, in DIR/gauges.csv (t, gauge, h, u, v, H).
+    #[arg(long = "gauge", value_name = "NAME,X,Y")]
+    gauges: Vec<String>,
+    /// Read the gauges every K steps [default: every step]; the end is always read.
+    #[arg(long, value_name = "K")]
+    gauge_every: Option<u64>,
+    /// Track each particle's largest depth, largest speed and arrival time over the run, as
+    /// the columns max_depth, max_speed, arrival_time of solution.csv (and, in the plane,
+    /// map_max_depth.png and map_arrival_time.png).
+    #[arg(long)]
+    maxima: bool,
+    /// With --maxima: a particle is reached when its depth first is at least D metres
+    /// [default: 0.001].
+    #[arg(long, value_name = "D", requires = "maxima")]
+    arrival_depth: Option<String>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -306,8 +341,36 @@ fn case_source(text: &str) -> Result<setup::CaseSource, error::CliError> {
 }
 
 /// Options from the command line, then from the case file, then the paper's defaults.
+/// The gauges (`--gauge`) and maxima (`--maxima`, `--arrival-depth`) of `args`.
+fn watched(
+    args: &RunArgs,
+) -> Result<
+    (
+        Vec<wbsph_cli::watch::GaugeSpec>,
+        Option<wbsph_cli::watch::MaximaPlan>,
+    ),
+    error::CliError,
+> {
+    let gauges = (args.gauges.iter())
+        .map(|g| wbsph_cli::watch::GaugeSpec::parse(g))
+        .collect::<Result<Vec<_>, _>>()?;
+    let maxima = args.maxima.then(|| wbsph_cli::watch::MaximaPlan {
+        arrival_depth: (args.arrival_depth.clone())
+            .unwrap_or_else(|| wbsph_cli::watch::DEFAULT_ARRIVAL_DEPTH.to_owned()),
+    });
+    Ok((gauges, maxima))
+}
+
 fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> {
     let case = case_source(&args.case)?;
+    let watched = watched(args)?;
+    if let Some(g) = args.gauges.first() {
+        return Err(error::CliError::option(
+            "gauge",
+            g,
+            "gauges apply to the planar cases; on the line, read a particle's row in the snapshots",
+        ));
+    }
     let file = match &case {
         setup::CaseSource::File(f) => Some(f.clone()),
         _ => None,
@@ -415,6 +478,9 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
             checkpoint_every: args.checkpoint_every.clone(),
             progress: !args.quiet,
             interrupt_after_steps: args.interrupt_after_steps,
+            gauges: watched.0.clone(),
+            gauge_every: args.gauge_every,
+            maxima: watched.1.clone(),
         },
         resume: None,
         layout: Default::default(),
@@ -482,6 +548,7 @@ fn planar_options(
     let not_planar = |option: &'static str, value: String, reason: &str| {
         Err(error::CliError::option(option, &value, reason))
     };
+    let watched = watched(args)?;
     let planar_scheme = match args.scheme {
         None => scheme::Scheme::SphHu,
         Some(scheme) if scheme.has_planar_form() => scheme,
@@ -547,6 +614,7 @@ fn planar_options(
                     .unwrap_or_else(|| "0".to_owned()),
             }),
         level: args.level.clone(),
+        regions: args.regions.clone(),
     };
     Ok(simulate::RunOptions {
         precision: args.precision.unwrap_or(defaults.precision),
@@ -572,6 +640,9 @@ fn planar_options(
             checkpoint_every: args.checkpoint_every.clone(),
             progress: !args.quiet,
             interrupt_after_steps: args.interrupt_after_steps,
+            gauges: watched.0.clone(),
+            gauge_every: args.gauge_every,
+            maxima: watched.1.clone(),
         },
         ..defaults
     })
@@ -671,6 +742,13 @@ fn planar_case(
             "level" => {
                 merged.level.get_or_insert(value);
             }
+            "gauge-every" if merged.gauge_every.is_none() => {
+                merged.gauge_every = Some(parse(key, &value, in_file)?)
+            }
+            "maxima" => merged.maxima = true,
+            "arrival-depth" => {
+                merged.arrival_depth.get_or_insert(value);
+            }
             _ => {}
         }
     }
@@ -680,6 +758,10 @@ fn planar_case(
     if merged.topography.is_none() {
         merged.topography = file.topography.clone();
     }
+    if merged.gauges.is_empty() {
+        merged.gauges = file.gauges.clone();
+    }
+    merged.regions = file.regions.clone();
     Ok(Some((case, merged)))
 }
 

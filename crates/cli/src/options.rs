@@ -7,6 +7,7 @@ use crate::error::CliError;
 use crate::precision::Precision;
 use crate::scheme::Scheme;
 use crate::setup::CaseSource;
+use crate::watch::{GaugeSpec, MaximaPlan};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use wbsph::kernels::KernelKind;
@@ -37,6 +38,8 @@ pub struct PlanarLayout {
     /// The initial free surface H = level (h = max(0, level − Z)) instead of the case's
     /// initial state (decimal text).
     pub level: Option<String>,
+    /// Regions laid over the initial state, later ones winning (a planar case file's).
+    pub regions: Vec<RegionSpec>,
 }
 
 /// A bottom from a grid file: `--topography FILE` (an Esri ASCII grid, `.asc`), each value
@@ -51,6 +54,84 @@ pub struct TerrainFile {
     pub offset: String,
 }
 
+/// An initial region as given in a planar case file (`[[initial.regions]]`): its shape, level
+/// or depth and velocity, every number as decimal text, and where it was written.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RegionSpec {
+    /// The shape.
+    pub shape: ShapeSpec,
+    /// `level = L` (true) or `depth = d` (false), and the value.
+    pub fill: (bool, String),
+    /// (u, v).
+    pub velocity: [String; 2],
+    /// Where it was written (`FILE: region k, line n`), for errors.
+    pub place: String,
+}
+
+/// A region's shape, as given.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ShapeSpec {
+    /// `lower`, `upper`.
+    Rectangle([String; 2], [String; 2]),
+    /// `centre`, `radius`.
+    Disc([String; 2], String),
+    /// `vertices`.
+    Polygon(Vec<[String; 2]>),
+}
+
+impl ShapeSpec {
+    /// `rectangle`, `disc` or `polygon`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ShapeSpec::Rectangle(..) => "rectangle",
+            ShapeSpec::Disc(..) => "disc",
+            ShapeSpec::Polygon(_) => "polygon",
+        }
+    }
+}
+
+impl RegionSpec {
+    /// The region at precision `T`, or an error naming where it was written, the field and
+    /// the value.
+    pub fn at<T: Real>(&self) -> Result<wbsph::swe::Region<T>, CliError> {
+        use wbsph::swe::{Fill, Region, Shape};
+        let fail = |e: wbsph::swe::RegionError| CliError::Case(format!("{}: {e}", self.place));
+        let number = |field: &str, text: &str| {
+            T::parse_decimal(text)
+                .map_err(|e| CliError::Case(format!("{}: {field} = {text}: {e}", self.place)))
+        };
+        let point = |field: &str, p: &[String; 2]| -> Result<nalgebra::Vector2<T>, CliError> {
+            Ok(nalgebra::Vector2::new(
+                number(field, &p[0])?,
+                number(field, &p[1])?,
+            ))
+        };
+        let shape = match &self.shape {
+            ShapeSpec::Rectangle(lower, upper) => {
+                Shape::rectangle(point("lower", lower)?, point("upper", upper)?)
+            }
+            ShapeSpec::Disc(centre, radius) => {
+                Shape::disc(point("centre", centre)?, number("radius", radius)?)
+            }
+            ShapeSpec::Polygon(vertices) => Shape::polygon(
+                (vertices.iter())
+                    .map(|v| point("vertices", v))
+                    .collect::<Result<_, _>>()?,
+            ),
+        }
+        .map_err(fail)?;
+        let fill = match &self.fill {
+            (true, level) => Fill::Level(number("level", level)?),
+            (false, depth) => Fill::Depth(number("depth", depth)?),
+        };
+        let velocity = [
+            number("u", &self.velocity[0])?,
+            number("v", &self.velocity[1])?,
+        ];
+        Region::new(shape, fill, velocity).map_err(fail)
+    }
+}
+
 impl Default for PlanarLayout {
     fn default() -> Self {
         Self {
@@ -62,6 +143,7 @@ impl Default for PlanarLayout {
             volumes: PlanarVolumes::Uniform,
             terrain: None,
             level: None,
+            regions: Vec::new(),
         }
     }
 }
@@ -239,6 +321,15 @@ pub struct PlanarRecord {
     /// The initial level, as given.
     #[serde(default)]
     pub level: Option<String>,
+    /// Gauges (none before #23's gauges).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub gauges: Vec<GaugeSpec>,
+    /// Steps between gauge readings.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gauge_every: Option<u64>,
+    /// Per-particle maxima.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub maxima: Option<MaximaPlan>,
 }
 
 /// The scheme of a planar checkpoint that names none.
@@ -346,6 +437,9 @@ impl StoredRun {
                 snapshot_every: r.snapshot_every.clone(),
                 checkpoint_every: r.checkpoint_every.clone(),
                 series_every: r.series_every,
+                gauges: r.gauges.clone(),
+                gauge_every: r.gauge_every,
+                maxima: r.maxima.clone(),
                 ..OutputPlan::default()
             },
         }
@@ -358,6 +452,11 @@ impl StoredRun {
             StoredRun::Plane(r) => r.steady_tolerance,
         }
     }
+}
+
+/// A decimal as f64 (NaN if not one: never inside a rectangle).
+fn decimal_or_nan(text: &str) -> f64 {
+    f64::parse_decimal(text).unwrap_or(f64::NAN)
 }
 
 impl RunOptions {
@@ -392,6 +491,9 @@ impl RunOptions {
                 topography: (l.terrain.as_ref())
                     .map(|t| (t.path.clone(), t.scale.clone(), t.offset.clone())),
                 level: l.level.clone(),
+                gauges: self.plan.gauges.clone(),
+                gauge_every: self.plan.gauge_every,
+                maxima: self.plan.maxima.clone(),
             });
         }
         StoredRun::Line(RunRecord {
@@ -540,6 +642,42 @@ impl RunOptions {
                 "0",
                 "at least 1 thread is needed",
             ));
+        }
+        if let Some(m) = &self.plan.maxima {
+            check(
+                "arrival-depth",
+                &m.arrival_depth,
+                |v| v > 0.0,
+                "must be positive",
+            )?;
+        }
+        if self.plan.gauge_every == Some(0) {
+            return Err(CliError::option("gauge-every", "0", "must be at least 1"));
+        }
+        if let Some(case) = self.planar_case() {
+            let domain = case.domain::<f64>();
+            for g in &self.plan.gauges {
+                let (x, y) = (decimal_or_nan(&g.x), decimal_or_nan(&g.y));
+                let inside = domain.lower[0] <= x
+                    && x <= domain.upper[0]
+                    && domain.lower[1] <= y
+                    && y <= domain.upper[1];
+                if !inside {
+                    return Err(CliError::option(
+                        "gauge",
+                        &format!("{},{},{}", g.name, g.x, g.y),
+                        &format!(
+                            "({}, {}) lies outside the case's rectangle [{}, {}] × [{}, {}]",
+                            g.x,
+                            g.y,
+                            domain.lower[0],
+                            domain.upper[0],
+                            domain.lower[1],
+                            domain.upper[1]
+                        ),
+                    ));
+                }
+            }
         }
         if self.plan.series_every == Some(0) {
             return Err(CliError::option(

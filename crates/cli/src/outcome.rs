@@ -10,6 +10,7 @@ use crate::options::RunOptions;
 use crate::output::{csv_bytes, write_atomically};
 use crate::precision::Precision;
 use crate::stepper::{Diagnostics, Points, Stepper};
+use crate::watch::{GaugeAt, SavedMaxima, MAXIMA_HEADER};
 use serde::Serialize;
 use std::path::Path;
 use wbsph::real::Real;
@@ -113,8 +114,11 @@ pub type PlanarFullPrecision = FullPrecision<[String; 2]>;
 /// A finished run.
 #[derive(Debug, Clone)]
 pub struct Outcome {
-    /// Rows x, z, h, u, q, H as text, one per real particle.
+    /// Rows x, z, h, u, q, H as text, one per real particle (and the maxima's columns when
+    /// asked for).
     pub rows: Vec<Vec<String>>,
+    /// The header of `rows`.
+    pub header: Vec<&'static str>,
     /// Per-particle f64 values for tables and plots.
     pub profile: Profile,
     /// Summary.
@@ -178,6 +182,12 @@ pub struct PlanarSummary {
     /// The initial level (at rest, h = max(0, level − Z)), if given.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub level: Option<String>,
+    /// Initial regions laid over the initial state, in order, with the particles each took.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub regions: Vec<RegionTaken>,
+    /// Where the gauges read (gauges.csv).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub gauges: Vec<GaugeAt>,
     /// `kernel` or `corrected`.
     pub weights: String,
     /// Pairs (ghost pairs included).
@@ -237,6 +247,12 @@ pub struct PlanarSummary {
 pub struct PlanarOutcome {
     /// Rows of solution.csv.
     pub rows: Vec<Vec<String>>,
+    /// Their header.
+    pub header: Vec<&'static str>,
+    /// The per-particle maxima, if tracked.
+    pub maxima: Option<SavedMaxima>,
+    /// Rows of `gauges.csv` (t, gauge, h, u, v, H).
+    pub gauge_rows: Vec<Vec<String>>,
     /// The summary.
     pub summary: PlanarSummary,
     /// (x, y, H − H(0), |u|) per particle in f64, for maps.
@@ -283,7 +299,7 @@ pub(crate) fn line_outcome<T: Real>(
     } = run;
     let last = sim.diagnostics();
     let (_, steady_residual) = sim.residual();
-    let rows = solution_rows(&*sim);
+    let mut rows = solution_rows(&*sim);
     let state = sim.state();
     let Points::Line(x) = state.points else {
         unreachable!("a line run has line points")
@@ -360,12 +376,23 @@ pub(crate) fn line_outcome<T: Real>(
             max_abs_u: max_abs_velocity.to_string(),
         },
     };
+    let header = with_maxima(&SOLUTION_HEADER, &mut rows, &report);
     Ok(Outcome {
         rows,
+        header,
         profile,
         summary,
         series: report.series,
     })
+}
+
+/// An initial region in the summary: its shape and the particles it took.
+#[derive(Debug, Clone, Serialize)]
+pub struct RegionTaken {
+    /// `rectangle`, `disc` or `polygon`.
+    pub shape: &'static str,
+    /// Particles whose initial state it set (0: probably misplaced).
+    pub particles: usize,
 }
 
 /// What a planar run knows of its set-up, for the summary: the case, the pair count, the
@@ -382,6 +409,8 @@ pub(crate) struct PlanarSetup<T: Real> {
     pub gravity: T,
     /// What the correction reported.
     pub correction: Option<PlanarCorrection<T>>,
+    /// The particles each initial region took.
+    pub regions_taken: Vec<usize>,
 }
 
 /// The planar run's outcome: rows, fields for maps, summary with its error norms.
@@ -406,7 +435,7 @@ pub(crate) fn planar_outcome<T: Real>(
         (None, Some(e)) => Some([e[0], e[1], e[2], e[3]]),
         (None, None) => line_case_errors(&*sim, case, &setup.gravity),
     };
-    let rows = solution_rows(&*sim);
+    let mut rows = solution_rows(&*sim);
     let fields = planar_fields(&*sim);
     let layout = &options.layout;
     let counts = layout.counts.unwrap_or(case.default_counts());
@@ -435,6 +464,13 @@ pub(crate) fn planar_outcome<T: Real>(
         volumes: layout.volumes.name().to_owned(),
         topography: (layout.terrain.as_ref()).map(|t| t.path.display().to_string()),
         level: layout.level.clone(),
+        regions: (layout.regions.iter().zip(&setup.regions_taken))
+            .map(|(r, &particles)| RegionTaken {
+                shape: r.shape.name(),
+                particles,
+            })
+            .collect(),
+        gauges: report.gauges.clone(),
         weights: options.weights.name().to_owned(),
         pairs: setup.pairs,
         kernel: options.kernel.to_string(),
@@ -476,13 +512,34 @@ pub(crate) fn planar_outcome<T: Real>(
             max_abs_u: d.max_abs_velocity.to_string(),
         },
     };
+    let header = with_maxima(&PLANAR_SOLUTION_HEADER, &mut rows, &report);
     Ok(PlanarOutcome {
         rows,
+        header,
         summary,
         fields,
         snapshot_fields: report.snapshot_fields,
         series: report.series,
+        maxima: report.maxima,
+        gauge_rows: report.gauge_rows,
     })
+}
+
+/// The solution's header, and its rows with the maxima's columns appended if the run
+/// tracked them.
+fn with_maxima(
+    base: &[&'static str],
+    rows: &mut [Vec<String>],
+    report: &DriveReport,
+) -> Vec<&'static str> {
+    let mut header = base.to_vec();
+    if let Some(m) = &report.maxima {
+        header.extend(MAXIMA_HEADER);
+        for (i, row) in rows.iter_mut().enumerate() {
+            row.extend([m.depth[i].clone(), m.speed[i].clone(), m.arrival[i].clone()]);
+        }
+    }
+    header
 }
 
 /// [discharge L2, discharge L∞, depth L1, depth L∞] of a case that reproduces a 1D one across
@@ -600,7 +657,7 @@ fn radial_errors<T: Real>(
 
 /// Writes `DIR/solution.csv` and `DIR/summary.json`, each whole or not at all.
 pub fn write_outcome(outcome: &Outcome, out: &Path) -> Result<(), CliError> {
-    let csv = csv_bytes(&SOLUTION_HEADER, &outcome.rows);
+    let csv = csv_bytes(&outcome.header, &outcome.rows);
     write_atomically(&out.join("solution.csv"), &csv)?;
     let json = serde_json::to_vec_pretty(&outcome.summary).expect("serializable summary");
     write_atomically(&out.join("summary.json"), &json)
@@ -721,7 +778,8 @@ pub fn draw_case_plots(plots: &[String], outcome: &Outcome, out: &Path) -> Resul
 
 /// Maps of H − H(0) (diverging scale) and |u| at the end, one square per particle, into
 /// `out/map_free_surface.png` and `out/map_speed.png` (each whole or not at all): what a
-/// planar `wbsph run` draws beside its solution.
+/// planar `wbsph run` draws beside its solution; with maxima also `map_max_depth.png` and
+/// `map_arrival_time.png`.
 pub fn draw_end_maps(
     outcome: &PlanarOutcome,
     case: PlanarCase,
@@ -742,12 +800,31 @@ pub fn draw_end_maps(
         };
         draw_maps(&out.join(stem), &[panel], extent, spacing, diverging)?;
     }
+    if let Some(m) = &outcome.maxima {
+        let value = |text: &String| text.parse::<f64>().unwrap_or(f64::NAN);
+        for (stem, title, column) in [
+            ("map_max_depth", "largest depth h", &m.depth),
+            (
+                "map_arrival_time",
+                "arrival time (blank: never)",
+                &m.arrival,
+            ),
+        ] {
+            let panel = MapPanel {
+                title: format!("{title} over [0, {t}] s"),
+                points: (outcome.fields.iter().zip(column))
+                    .map(|(f, v)| [f[0], f[1], value(v)])
+                    .collect(),
+            };
+            draw_maps(&out.join(stem), &[panel], extent, spacing, false)?;
+        }
+    }
     Ok(())
 }
 
 /// Writes solution.csv and summary.json into `out`, each whole or not at all.
 pub fn write_planar_outcome(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError> {
-    let csv = csv_bytes(&PLANAR_SOLUTION_HEADER, &outcome.rows);
+    let csv = csv_bytes(&outcome.header, &outcome.rows);
     write_atomically(&out.join("solution.csv"), &csv)?;
     let json = serde_json::to_vec_pretty(&outcome.summary).expect("serializable summary");
     write_atomically(&out.join("summary.json"), &json)

@@ -190,8 +190,14 @@ fn build_line<T: Real, F: NumericalFlux + 'static>(
     }
 }
 
-/// A planar simulation at its start, its pair count and its weight correction's report.
-type PlanarStart<T> = (Box<dyn Stepper<T>>, usize, Option<PlanarCorrection<T>>);
+/// A planar simulation at its start, its pair count, its weight correction's report and the
+/// particles each initial region took.
+type PlanarStart<T> = (
+    Box<dyn Stepper<T>>,
+    usize,
+    Option<PlanarCorrection<T>>,
+    Vec<usize>,
+);
 
 /// A planar case's model on `scheme`, started.
 fn build_planar<T: Real, S: PairScheme<T, Plane> + 'static>(
@@ -214,22 +220,26 @@ fn build_planar<T: Real, S: PairScheme<T, Plane> + 'static>(
     };
     let pairs = model.operator().pairs().len();
     let correction = model.correction.clone();
-    let (h, q) = match &layout.level {
+    let (mut h, mut q) = match &layout.level {
         None => {
             let h = model.initial_depth(case)?;
             let q = model.initial_discharge(case, &h);
-            (h, q.to_vec())
+            (h, q)
         }
         Some(text) => {
             // At rest under the level.
             let level: T = parse_at("level", text)?;
             let h = model.initial_depth_under(|_| level.clone())?;
             let n = h.len();
-            (h, vec![vec![T::zero(); n]; 2])
+            (h, [vec![T::zero(); n], vec![T::zero(); n]])
         }
     };
-    let sim = start(options, model.model, (h, q), cfl)?;
-    Ok((sim, pairs, correction))
+    let regions = (layout.regions.iter())
+        .map(|r| r.at::<T>())
+        .collect::<Result<Vec<_>, _>>()?;
+    let taken = model.lay_regions(&regions, &mut h, &mut q)?;
+    let sim = start(options, model.model, (h, q.to_vec()), cfl)?;
+    Ok((sim, pairs, correction, taken))
 }
 
 /// A line case on the flux [`RunFloat::with_line_flux`] gives.
@@ -255,7 +265,7 @@ fn build<T: RunFloat>(options: &RunOptions) -> Result<Built<T>, CliError> {
         // costs far more than the match (no difference in `wbsph bench`'s 2D figures), and
         // one planar loop per scheme and precision is compiled instead of five.
         let flux = options.flux;
-        let (sim, pairs, correction) = match options.scheme {
+        let (sim, pairs, correction, regions_taken) = match options.scheme {
             Scheme::Sph => build_planar(options, case, Sph::new(flux), cfl)?,
             Scheme::SphHr => build_planar(options, case, SphHr::new(flux), cfl)?,
             Scheme::SphHr2 => build_planar(options, case, SphHr2::new(flux), cfl)?,
@@ -269,6 +279,7 @@ fn build<T: RunFloat>(options: &RunOptions) -> Result<Built<T>, CliError> {
             smoothing_ratio: spec.smoothing_ratio,
             gravity: spec.gravity,
             correction,
+            regions_taken,
         };
         return Ok(Built {
             sim,

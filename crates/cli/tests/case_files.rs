@@ -827,3 +827,197 @@ fn planar_thacker_second_order() {
         assert!(order > 1.2, "{case}: order {order} ({errors:?})");
     }
 }
+
+/// The rows of a CSV file as (header, rows of fields).
+fn csv_rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(str::to_owned).collect())
+        .collect();
+    (header, rows)
+}
+
+/// data/cases/valley-dam-break-2d.toml, a flood of one's own: a reservoir laid as a region
+/// over a pond under a level, gauges and per-particle maxima. Checked on a coarse cloud for
+/// 1 s: the mass to round-off (≤ 1e-13, closed walls), h ≥ 0 everywhere; the region took the
+/// particles north of the dam; each gauge's rows are its particle's state (the last one
+/// equals that particle's row of solution.csv, digit for digit), read at t = 0, every 5
+/// steps and at the end; max_depth ≥ the final h, and a particle has an arrival time exactly
+/// when its max_depth reached the arrival depth. Watching changes no bit of the solution; a
+/// run interrupted and resumed writes the same solution, maxima and gauges; bad regions and
+/// gauges are errors naming the key and value.
+#[test]
+fn planar_flood_regions_gauges_and_maxima() {
+    let file = cases_dir().join("valley-dam-break-2d.toml");
+    let extra = ["--particles", "24x24", "--t-end", "1"];
+    let (out, summary) = run_planar_file(&file, &extra, "flood");
+    assert!(
+        summary["relative_mass_change"].as_f64().unwrap() <= 1e-13,
+        "{summary}"
+    );
+    let regions = summary["regions"].as_array().unwrap();
+    assert_eq!(regions.len(), 1);
+    assert_eq!(regions[0]["shape"], "rectangle");
+    // y ≥ 7 on a 24 × 24 lattice of [0, 10]²: rows 17..23 (centres 7.29 … 9.79).
+    assert_eq!(regions[0]["particles"], 24 * 7);
+    let steps = summary["steps"].as_u64().unwrap();
+
+    let (header, rows) = csv_rows(&out.join("solution.csv"));
+    let column = |name: &str| header.iter().position(|c| c == name).unwrap();
+    let (h, max_depth, arrival) = (column("h"), column("max_depth"), column("arrival_time"));
+    let value = |row: &[String], k: usize| row[k].parse::<f64>().unwrap();
+    let mut reached = 0;
+    for row in &rows {
+        assert!(
+            value(row, h) >= 0.0 && value(row, max_depth) >= value(row, h),
+            "{row:?}"
+        );
+        let arrived = !row[arrival].is_empty();
+        assert_eq!(arrived, value(row, max_depth) >= 0.01, "{row:?}");
+        reached += usize::from(arrived);
+    }
+    assert!(
+        reached > 24 * 7 && reached < rows.len(),
+        "{reached} reached"
+    );
+
+    let (gauge_header, gauge_rows) = csv_rows(&out.join("gauges.csv"));
+    assert_eq!(gauge_header, ["t", "gauge", "h", "u", "v", "H"]);
+    let gauges = summary["gauges"].as_array().unwrap();
+    assert_eq!(gauges.len(), 4);
+    let readings = 1 + steps / 5 + u64::from(steps % 5 != 0);
+    assert_eq!(gauge_rows.len() as u64, 4 * readings);
+    for (k, g) in gauges.iter().enumerate() {
+        let particle = &rows[g["particle"].as_u64().unwrap() as usize];
+        let first = &gauge_rows[k];
+        let last = &gauge_rows[gauge_rows.len() - 4 + k];
+        assert_eq!((first[0].as_str(), &first[1]), ("0", &last[1]));
+        assert_eq!(last[0], "1");
+        for (name, reading) in ["h", "u", "v", "H"].iter().zip(&last[2..]) {
+            assert_eq!(
+                &particle[column(name)],
+                reading,
+                "gauge {}: {name}",
+                last[1]
+            );
+        }
+    }
+    // The reservoir's gauge starts under its region's level (H = (1.5 − Z) + Z, to ε).
+    let reservoir: f64 = gauge_rows[0][5].parse().unwrap();
+    assert!(
+        (reservoir - 1.5).abs() <= 2.0 * f64::EPSILON * 1.5,
+        "{reservoir}"
+    );
+
+    // `reproduce wetdry2d`'s job is this case file's run, bit for bit.
+    let job_dir = scratch("flood-job");
+    let job = wbsph_cli::reproduce::valley_flood(&job_dir, (24, 24), "1").unwrap();
+    let outcome = wbsph_cli::simulate::simulate_planar(&job).unwrap();
+    assert!(
+        outcome.rows == rows,
+        "reproduce's valley flood differs from the case file's"
+    );
+    assert!(outcome.gauge_rows == gauge_rows);
+
+    // Unwatched: the same file without gauges and maxima gives the same state, bit for bit.
+    let dir = scratch("flood-files");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let unwatched = text[..text.find("[[gauges]]").unwrap()].replace(
+        "file = \"terrain/valley.asc\"",
+        &format!(
+            "file = \"{}\"",
+            cases_dir().join("terrain/valley.asc").display()
+        ),
+    );
+    let plain = dir.join("plain.toml");
+    std::fs::write(&plain, unwatched).unwrap();
+    let (plain_out, _) = run_planar_file(&plain, &extra, "flood-plain");
+    let (plain_header, plain_rows) = csv_rows(&plain_out.join("solution.csv"));
+    assert_eq!(plain_header[..], header[..9]);
+    assert!(rows.iter().zip(&plain_rows).all(|(a, b)| a[..9] == b[..]));
+    assert!(!plain_out.join("gauges.csv").exists());
+
+    // Interrupted and resumed: the same solution, maxima and gauges.
+    let part = scratch("flood-part");
+    let mut args = vec![
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        part.to_str().unwrap(),
+    ];
+    args.extend(extra);
+    args.extend(["--checkpoint-every", "0.2", "--interrupt-after-steps", "7"]);
+    let (ok, err) = wbsph(&args);
+    assert!(!ok && err.contains("checkpoint"), "{err}");
+    let (ok, err) = wbsph(&["resume", part.to_str().unwrap(), "--quiet"]);
+    assert!(ok, "{err}");
+    for name in ["solution.csv", "gauges.csv"] {
+        assert!(
+            std::fs::read(out.join(name)).unwrap() == std::fs::read(part.join(name)).unwrap(),
+            "the resumed flood's {name} differs"
+        );
+    }
+
+    // Bad regions and gauges.
+    let head = "dimension = 2\ncase = \"lake-at-rest-2d\"\nscheme = \"sph-hr\"\n";
+    for (text, needle) in [
+        (
+            "[[initial.regions]]\nshape = \"square\"\nlower = [0, 0]\nupper = [1, 1]\nlevel = 1\n",
+            "shape = \"square\": expected rectangle, disc or polygon",
+        ),
+        (
+            "[[initial.regions]]\nshape = \"rectangle\"\nlower = [0, 0]\nlevel = 1\n",
+            "initial.regions[0].upper",
+        ),
+        (
+            "[[initial.regions]]\nshape = \"disc\"\ncentre = [1, 1]\nradius = 1\nlevel = 1\ndepth = 1\n",
+            "give exactly one of `level`",
+        ),
+        (
+            "[[initial.regions]]\nshape = \"disc\"\ncentre = [1, 1]\nradius = 1\nupper = [2, 2]\ndepth = 1\n",
+            "`upper` is not a parameter of a disc region",
+        ),
+        (
+            "[[initial.regions]]\nshape = \"disc\"\ncentre = [1, 1]\nradius = -1\ndepth = 1\n",
+            "initial region 0 (line 5): radius = -1: must be positive and finite",
+        ),
+        (
+            "[[initial.regions]]\nshape = \"polygon\"\nvertices = [[0, 0], [1, 1]]\ndepth = 1\n",
+            "vertices = 2 vertices: a polygon needs at least 3",
+        ),
+        (
+            "[[initial.regions]]\nshape = \"rectangle\"\nlower = [0, 0]\nupper = [1, 1]\ndepth = -0.5\n",
+            "depth = -0.5: must be finite and not negative",
+        ),
+        (
+            "[[gauges]]\nname = \"far\"\nx = 12\ny = 5\n",
+            "(12, 5) lies outside the case's rectangle",
+        ),
+        ("[[gauges]]\nname = \"a,b\"\nx = 1\ny = 5\n", "hold no comma"),
+        ("[output]\narrival_depth = 0.1\n", "applies with `maxima = true`"),
+    ] {
+        let path = dir.join("bad.toml");
+        std::fs::write(&path, format!("{head}{text}")).unwrap();
+        let (ok, err) = wbsph(&["check", path.to_str().unwrap()]);
+        assert!(!ok && err.contains(needle), "{needle}: {err}");
+    }
+    // A region that leaves particles dry is refused by a scheme without dry states.
+    let path = dir.join("dry.toml");
+    let dry = "dimension = 2\ncase = \"lake-at-rest-2d\"\n[[initial.regions]]\nshape = \"disc\"\ncentre = [5, 5]\nradius = 1\ndepth = 0\n";
+    std::fs::write(&path, dry).unwrap();
+    let (ok, err) = wbsph(&["check", path.to_str().unwrap()]);
+    assert!(!ok && err.contains("takes no dry particles"), "{err}");
+    // Gauges are planar; on the line they are refused by name.
+    let (ok, err) = wbsph(&["run", "g1", "--gauge", "a,1,2"]);
+    assert!(
+        !ok && err.contains("--gauge") && err.contains("planar"),
+        "{err}"
+    );
+}

@@ -103,7 +103,8 @@ pub fn draw_maps(
                 .map_err(|e| e.to_string())?;
             let half = spacing / 2.0;
             chart
-                .draw_series(panel.points.iter().map(|v| {
+                // A point without a value (a particle never reached) is left blank.
+                .draw_series(panel.points.iter().filter(|v| v[2].is_finite()).map(|v| {
                     let t = if diverging {
                         0.5 + v[2] / (2.0 * scale)
                     } else {

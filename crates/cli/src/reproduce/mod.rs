@@ -17,6 +17,8 @@ mod twod;
 mod wetdry;
 mod wetdry2d;
 
+pub use wetdry2d::valley_flood;
+
 use crate::error::CliError;
 use crate::output::write_atomically;
 use core::str::FromStr;

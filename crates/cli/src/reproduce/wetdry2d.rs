@@ -3,7 +3,8 @@
 //! weights and on the ±30 % jittered cloud with corrected weights: the water at rest to
 //! round-off and the islands' particles exactly dry. Thacker's planar surface in a
 //! paraboloid (`thacker-2d`) after one period against the exact solution at 25², 50², 100²,
-//! on `sph-hr` and `sph-hr2`.
+//! on `sph-hr` and `sph-hr2`. The terrain example: a dam break in a valley from a grid file,
+//! with gauges and the largest depth and arrival maps.
 
 use super::convergence::orders;
 use super::map::{draw_maps, MapPanel};
@@ -163,6 +164,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         md.push_str("Map: `islands_speed.png` (|u| at t = 20 s on the jittered 48 × 48 cloud with corrected weights).\n\n");
     }
     md.push_str(&thacker_section(dir, &thacker, &thacker_outcomes)?);
+    md.push_str(&valley_section(dir)?);
     Ok(md)
 }
 
@@ -259,5 +261,171 @@ fn thacker_section(
     )?;
     md.push_str(&format!("
 First order in space, `sph-hr`'s error converges slowly and is mostly the damping of the oscillation: at 100² it grows in proportion to time (8 % after a quarter period, 16 % after half, measured with `wbsph run thacker-2d --scheme sph-hr --particles 100x100 --integrator ssp-rk2 --t-end 1.1214`). The issue's bound, ≤ 3 % at 100² and an order ≥ 0.8, is for `sph-hr2`. With the kernel weights at ℓ = Δx `sph-hr2` stalls near 4–6 % (4.3 % at 50², 5.9 % at 100²: the waves run √1.0131 too fast, a phase error that grows with the resolution as the damping shrinks) (`wbsph run thacker-2d --scheme sph-hr2 --integrator ssp-rk2 --smoothing-ratio 1 --particles 50x50`, then 100x100). {GEOCLAW}\n\n"));
+    Ok(md)
+}
+
+/// The terrain example's grid (Z = 0.08 (x − 5)² + 0.05 y at the centres of 21 × 21 cells
+/// of 0.5 m), as shipped beside data/cases/valley-dam-break-2d.toml.
+const VALLEY_GRID: &str = include_str!("../../../../data/cases/terrain/valley.asc");
+
+/// The flood of `data/cases/valley-dam-break-2d.toml` (a reservoir at 1.5 m north of
+/// y = 7 m over a pond at 0.2 m, in the walled valley of terrain/valley.asc; `sph-hr2`,
+/// normalized weights, ℓ = Δx, SSP-RK2; four gauges read every 5 steps; maxima with an
+/// arrival depth of 1 cm) on an `counts` lattice to `t_end`, its grid written into `dir`:
+/// the same run as the case file's, which a test checks bit for bit.
+pub fn valley_flood(
+    dir: &Path,
+    counts: (usize, usize),
+    t_end: &str,
+) -> Result<RunOptions, CliError> {
+    use crate::options::{RegionSpec, ShapeSpec, TerrainFile};
+    use crate::watch::{GaugeSpec, MaximaPlan};
+    let grid = dir.join("valley.asc");
+    write_atomically(&grid, VALLEY_GRID.as_bytes())?;
+    let mut o = options(
+        dir,
+        PlanarCase::LakeAtRest,
+        counts,
+        Lattice::Square,
+        "0",
+        WeightKind::Normalized,
+        Precision::F64,
+        Integrator::SspRk2,
+        None,
+    );
+    o.scheme = Scheme::SphHr2;
+    o.smoothing_ratio = "1".to_owned();
+    o.t_end = Some(t_end.to_owned());
+    o.layout.terrain = Some(TerrainFile {
+        path: grid,
+        scale: "1".to_owned(),
+        offset: "0".to_owned(),
+    });
+    o.layout.level = Some("0.2".to_owned());
+    let pair = |x: &str, y: &str| [x.to_owned(), y.to_owned()];
+    o.layout.regions = vec![RegionSpec {
+        shape: ShapeSpec::Rectangle(pair("0", "7"), pair("10", "10")),
+        fill: (true, "1.5".to_owned()),
+        velocity: pair("0", "0"),
+        place: "reproduce wetdry2d: the reservoir".to_owned(),
+    }];
+    o.plan.gauges = [
+        ("reservoir", "5", "8.5"),
+        ("valley", "5", "5"),
+        ("bank", "3.5", "5"),
+        ("pond", "5", "1"),
+    ]
+    .map(|(name, x, y)| GaugeSpec {
+        name: name.to_owned(),
+        x: x.to_owned(),
+        y: y.to_owned(),
+    })
+    .to_vec();
+    o.plan.gauge_every = Some(5);
+    o.plan.maxima = Some(MaximaPlan {
+        arrival_depth: "0.01".to_owned(),
+    });
+    o.plan.dir = Some(
+        dir.join("runs")
+            .join(format!("valley-dam-break-2d-{}x{}", counts.0, counts.1)),
+    );
+    Ok(o)
+}
+
+/// The terrain example: the valley flood at 80 × 80 for 6 s, its gauges (largest depth,
+/// when, arrival) and its maps.
+fn valley_section(dir: &Path) -> Result<String, CliError> {
+    use super::plot::{draw, Mark, Panel, Series};
+    let job = valley_flood(dir, (80, 80), "6")?;
+    let out = run_all(std::slice::from_ref(&job))?.remove(0);
+    let s = &out.summary;
+    let mut md = String::from("### A flood of one's own: the valley dam break\n\n");
+    md.push_str(&format!("`data/cases/valley-dam-break-2d.toml`: the walled square [0, 10 m]² over the Esri grid `terrain/valley.asc` (also shipped as `valley.tif`, the same bits), Z = 0.08 (x − 5)² + 0.05 y bilinear between the cells' centres; at rest under H = 0.2 m (the pond at the valley's foot, dry above), and a rectangle region y ≥ 7 m at H = 1.5 m (the reservoir, {} particles); the dam vanishes at t = 0. `sph-hr2`, normalized weights, ℓ = Δx, SSP-RK2, 80 × 80, t = 6 s: {} steps, mass change {}, h ≥ 0 at every step (a negative depth stops a run). Gauges read the nearest particle every 5 steps (`runs/valley-dam-break-2d-80x80/gauges.csv`); arrival: the first time h ≥ 1 cm.\n\n", s.regions.first().map_or(0, |r| r.particles), s.figures.steps, sci(s.figures.relative_mass_change)));
+    let mut rows = Vec::new();
+    let mut panel_series = Vec::new();
+    for g in &s.gauges {
+        let readings: Vec<(f64, f64)> = (out.gauge_rows.iter())
+            .filter(|r| r[1] == g.name)
+            .map(|r| {
+                (
+                    r[0].parse().unwrap_or(f64::NAN),
+                    r[2].parse().unwrap_or(f64::NAN),
+                )
+            })
+            .collect();
+        let (t_max, h_max) = readings
+            .iter()
+            .fold((0.0, f64::NEG_INFINITY), |best, &(t, h)| {
+                if h > best.1 {
+                    (t, h)
+                } else {
+                    best
+                }
+            });
+        let arrival = readings.iter().find(|(_, h)| *h >= 0.01).map(|(t, _)| *t);
+        let last = readings.last().map_or(f64::NAN, |r| r.1);
+        rows.push(vec![
+            g.name.clone(),
+            format!("({}, {})", g.position[0], g.position[1]),
+            format!("{h_max:.4}"),
+            format!("{t_max:.3}"),
+            arrival.map_or("never".to_owned(), |t| format!("{t:.3}")),
+            format!("{last:.4}"),
+        ]);
+        let (t, h): (Vec<f64>, Vec<f64>) = readings.into_iter().unzip();
+        panel_series.push(Series::new(g.name.clone(), &t, &h, Mark::Line));
+    }
+    md.push_str(&table(
+        &[
+            "gauge",
+            "at",
+            "largest h (m)",
+            "at t (s)",
+            "arrival (s)",
+            "h at 6 s",
+        ],
+        &rows,
+    ));
+    draw(
+        &dir.join("valley_gauges"),
+        &[Panel {
+            title: "valley dam break: depth at the gauges".to_owned(),
+            x_label: "t (s)".to_owned(),
+            y_label: "h (m)".to_owned(),
+            log_x: false,
+            log_y: false,
+            series: panel_series,
+        }],
+    )?;
+    if let Some(m) = &out.maxima {
+        let value = |text: &String| text.parse::<f64>().unwrap_or(f64::NAN);
+        for (stem, title, column) in [
+            (
+                "valley_max_depth",
+                "largest depth h over [0, 6] s",
+                &m.depth,
+            ),
+            (
+                "valley_arrival_time",
+                "arrival time (h ≥ 1 cm; blank: never)",
+                &m.arrival,
+            ),
+        ] {
+            let panel = MapPanel {
+                title: title.to_owned(),
+                points: (out.fields.iter().zip(column))
+                    .map(|(f, v)| [f[0], f[1], value(v)])
+                    .collect(),
+            };
+            draw_maps(
+                &dir.join(stem),
+                &[panel],
+                ([0.0, 0.0], [10.0, 10.0]),
+                10.0 / 80.0,
+                false,
+            )?;
+        }
+    }
+    md.push_str("\nMaps: `valley_max_depth.png`, `valley_arrival_time.png`; gauges: `valley_gauges.png`/`.svg`. The same run is `wbsph run data/cases/valley-dam-break-2d.toml`, which also draws the maps beside its solution.\n\n");
     Ok(md)
 }
