@@ -1021,3 +1021,23 @@ fn planar_flood_regions_gauges_and_maxima() {
         "{err}"
     );
 }
+
+/// Thacker's planar shoreline (`reproduce wetdry2d`'s reading): on 50 × 50, `sph-hr2` with
+/// normalized weights keeps the water deeper than τ = 1e-3 within two spacings of the exact
+/// extent at every step of the period (the bound; 1.37 spacings measured), and the
+/// run is the table's (relative depth error 4.8 %, ≤ 6 % asserted).
+#[test]
+fn planar_thacker_shoreline_within_two_spacings() {
+    let track = wbsph_cli::reproduce::track_planar_shoreline(50).unwrap();
+    let dx = 4.0 / 50.0;
+    assert!(
+        track.worst[1] <= 2.0 * dx,
+        "{} spacings",
+        track.worst[1] / dx
+    );
+    assert!(
+        track.rows.len() > 100 && track.relative_error <= 0.06,
+        "{}",
+        track.relative_error
+    );
+}

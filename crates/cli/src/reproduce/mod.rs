@@ -17,7 +17,7 @@ mod twod;
 mod wetdry;
 mod wetdry2d;
 
-pub use wetdry2d::valley_flood;
+pub use wetdry2d::{track_planar_shoreline, valley_flood, PlanarShoreTrack};
 
 use crate::error::CliError;
 use crate::output::write_atomically;

@@ -164,6 +164,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         md.push_str("Map: `islands_speed.png` (|u| at t = 20 s on the jittered 48 × 48 cloud with corrected weights).\n\n");
     }
     md.push_str(&thacker_section(dir, &thacker, &thacker_outcomes)?);
+    md.push_str(&planar_shoreline_section(dir)?);
     md.push_str(&valley_section(dir)?);
     Ok(md)
 }
@@ -427,5 +428,185 @@ fn valley_section(dir: &Path) -> Result<String, CliError> {
         }
     }
     md.push_str("\nMaps: `valley_max_depth.png`, `valley_arrival_time.png`; gauges: `valley_gauges.png`/`.svg`. The same run is `wbsph run data/cases/valley-dam-break-2d.toml`, which also draws the maps beside its solution.\n\n");
+    Ok(md)
+}
+
+/// The dry tolerances Thacker's planar shoreline is read with (the line's: Clawpack's 1e-6,
+/// then 1e-3, the issue's, and 1e-2).
+const SHORE_TOLERANCES: [f64; 3] = [1e-6, 1e-3, 1e-2];
+
+/// One planar Thacker run's shoreline against the exact one at every step: per tolerance τ
+/// the largest distance by which a particle lies on the wrong side of the exact extent of
+/// the water deeper than τ (wet, h > τ, outside it, or dry inside it); the rows
+/// (t, those distances) and the final depths on the row nearest y = 2 with the exact ones.
+pub struct PlanarShoreTrack {
+    /// The lattice's n.
+    pub n: usize,
+    /// (t, the wrong-side distance at each of the tolerances 1e-6, 1e-3, 1e-2) per step.
+    pub rows: Vec<[f64; 4]>,
+    /// The largest distance at each tolerance over the period, in metres.
+    pub worst: [f64; 3],
+    /// (x, h, exact h) on the row nearest y = 2 at the end.
+    pub section: Vec<[f64; 3]>,
+    /// Σ ω |h − h_exact| / Σ ω h_exact at the end.
+    pub relative_error: f64,
+}
+
+/// `thacker-2d` on `sph-hr2` with normalized weights, ℓ = Δx, SSP-RK2, CFL 0.5 on n × n:
+/// the run of the Thacker table above, step by step (the same bits: the CLI builds it so).
+pub fn track_planar_shoreline(n: usize) -> Result<PlanarShoreTrack, CliError> {
+    use wbsph::sph::SphHr2;
+    use wbsph::swe::PlanarSpec;
+    let case = PlanarCase::Thacker;
+    let spec = PlanarSpec::lattice((n, n), 1.0, WeightKind::Normalized);
+    let scheme = SphHr2::new(wbsph::riemann::FluxKind::Hll);
+    let model = spec.build(case, wbsph::kernels::KernelKind::Cubic, scheme)?;
+    let exact = wbsph::swe::PlanarThacker::swashes(&spec.gravity);
+    let mut sim = model.into_simulation(case, 0.5, Integrator::SspRk2)?;
+    let points: Vec<[f64; 2]> = (sim.model().positions().iter())
+        .map(|p| [p.x, p.y])
+        .collect();
+    let volumes = sim.model().volumes().to_vec();
+    let mut rows = Vec::new();
+    let mut worst = [0.0f64; 3];
+    let (a, h0, eta) = (exact.radius, exact.depth, exact.amplitude);
+    sim.run_until(&exact.period(), |s| {
+        // The water deeper than τ is the disc of radius a √(1 − τ/h₀) about the bowl's
+        // axis moved by η (cos ωt, sin ωt): h = (h₀/a²)(a² − |x′ − η e(t)|²).
+        let phase = exact.frequency() * s.time();
+        let c = [2.0 + eta * phase.cos(), 2.0 + eta * phase.sin()];
+        let mut off = [0.0f64; 3];
+        for (k, tau) in SHORE_TOLERANCES.into_iter().enumerate() {
+            let radius = a * (1.0 - tau / h0).sqrt();
+            for (p, h) in points.iter().zip(s.depth()) {
+                let r = ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt();
+                let wrong = if *h > tau { r - radius } else { radius - r };
+                off[k] = off[k].max(wrong);
+            }
+            worst[k] = worst[k].max(off[k]);
+        }
+        rows.push([*s.time(), off[0], off[1], off[2]]);
+        Ok(())
+    })?;
+    let t = *sim.time();
+    let dx = 4.0 / n as f64;
+    let row_y = 2.0 - dx / 2.0;
+    let section = (points.iter().zip(sim.depth()))
+        .filter(|(p, _)| (p[1] - row_y).abs() < dx / 4.0)
+        .map(|(p, h)| {
+            [
+                p[0],
+                *h,
+                exact.state(&nalgebra::Vector2::new(p[0], p[1]), &t).0,
+            ]
+        })
+        .collect();
+    let (mut error, mut total) = (0.0, 0.0);
+    for ((p, h), w) in points.iter().zip(sim.depth()).zip(&volumes) {
+        let h_exact = exact.state(&nalgebra::Vector2::new(p[0], p[1]), &t).0;
+        error += w * (h - h_exact).abs();
+        total += w * h_exact;
+    }
+    Ok(PlanarShoreTrack {
+        n,
+        rows,
+        worst,
+        section,
+        relative_error: error / total,
+    })
+}
+
+/// Thacker's planar shoreline over one period, read at every step, and a cross-section at
+/// the end, at 50² and 100².
+fn planar_shoreline_section(dir: &Path) -> Result<String, CliError> {
+    use super::par_map;
+    use super::plot::{draw, Mark, Panel, Series};
+    let tracks: Vec<PlanarShoreTrack> = par_map(&[50, 100], |&n| track_planar_shoreline(n))
+        .into_iter()
+        .collect::<Result<_, _>>()?;
+    let mut md = String::from("### Thacker's planar shoreline over a period\n\n");
+    md.push_str("`thacker-2d` on `sph-hr2`, normalized weights, ℓ = Δx, SSP-RK2, CFL 0.5 (the runs of the table above, step by step, built by the library as the CLI builds them). The exact water deeper than τ is the disc of radius a √(1 − τ/h₀) about (2, 2) + η (cos ωt, sin ωt); read at every step, the largest distance by which a particle lies on the wrong side of it (wet, h > τ, outside it, or dry, h ≤ τ, inside it), in spacings Δx: the planar form of the line's extents at τ. The issue asks for at most two spacings at τ = 1e-3 throughout.\n\n");
+    let mut table_rows = Vec::new();
+    let mut csv = Vec::new();
+    for t in &tracks {
+        let dx = 4.0 / t.n as f64;
+        let mut row = vec![
+            format!("{0} × {0}", t.n),
+            format!("{:.2} %", 100.0 * t.relative_error),
+        ];
+        row.extend(t.worst.iter().map(|w| format!("{:.2}", w / dx)));
+        table_rows.push(row);
+        for r in &t.rows {
+            let mut line = vec![t.n.to_string()];
+            line.extend(r.iter().map(|v| v.to_string()));
+            csv.push(line);
+        }
+    }
+    md.push_str(&table(
+        &[
+            "lattice",
+            "relative depth error at T",
+            "worst, τ = 1e-6",
+            "τ = 1e-3",
+            "τ = 1e-2",
+        ],
+        &table_rows,
+    ));
+    write_atomically(
+        &dir.join("thacker_2d_shoreline.csv"),
+        &csv_bytes(
+            &[
+                "n",
+                "t",
+                "wrong_side_1e-6",
+                "wrong_side_1e-3",
+                "wrong_side_1e-2",
+            ],
+            &csv,
+        ),
+    )?;
+    let mut panels = Vec::new();
+    let mut over_time = Vec::new();
+    for t in &tracks {
+        let dx = 4.0 / t.n as f64;
+        let time: Vec<f64> = t.rows.iter().map(|r| r[0]).collect();
+        let off: Vec<f64> = t.rows.iter().map(|r| r[2] / dx).collect();
+        over_time.push(Series::new(
+            format!("{0}², τ = 1e-3", t.n),
+            &time,
+            &off,
+            Mark::Line,
+        ));
+    }
+    panels.push(Panel {
+        title: "thacker-2d: wrong-side distance of the shoreline".to_owned(),
+        x_label: "t (s)".to_owned(),
+        y_label: "spacings".to_owned(),
+        log_x: false,
+        log_y: false,
+        series: over_time,
+    });
+    if let Some(t) = tracks.last() {
+        let x: Vec<f64> = t.section.iter().map(|s| s[0]).collect();
+        let h: Vec<f64> = t.section.iter().map(|s| s[1]).collect();
+        let exact: Vec<f64> = t.section.iter().map(|s| s[2]).collect();
+        panels.push(Panel {
+            title: format!(
+                "thacker-2d at T, row y = {:.2}, {1} × {1}",
+                2.0 - 2.0 / t.n as f64,
+                t.n
+            ),
+            x_label: "x".to_owned(),
+            y_label: "h".to_owned(),
+            log_x: false,
+            log_y: false,
+            series: vec![
+                Series::new("sph-hr2", &x, &h, Mark::Points),
+                Series::new("exact", &x, &exact, Mark::Line),
+            ],
+        });
+    }
+    draw(&dir.join("thacker_2d_shoreline"), &panels)?;
+    md.push_str("\nFiles: `thacker_2d_shoreline.csv` (every step), `thacker_2d_shoreline.svg`/`.png` (the distance at τ = 1e-3 against t, and the cross-section at T against the exact depth).\n\n");
     Ok(md)
 }
