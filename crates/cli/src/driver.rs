@@ -8,7 +8,7 @@ use crate::columns::{solution_rows, vtu_bytes, PLANAR_SOLUTION_HEADER, SOLUTION_
 use crate::error::CliError;
 use crate::output::{csv_bytes, write_atomically};
 use crate::stepper::{Points, Stepper};
-use crate::watch::{GaugeAt, GaugeSpec, MaximaPlan, SavedMaxima, Watch, GAUGES_HEADER};
+use crate::watch::{GaugeAt, SavedMaxima, Watch, WatchPlan, GAUGES_HEADER};
 use serde::{Deserialize, Serialize};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -57,16 +57,9 @@ pub struct OutputPlan {
     pub progress: bool,
     /// Behave as if Ctrl-C came after this many steps (for tests of the interrupt path).
     pub interrupt_after_steps: Option<u64>,
-    /// Gauges read into `gauges.csv` (planar runs).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub gauges: Vec<GaugeSpec>,
-    /// Steps between gauge readings (`None`: every step); the end is always read.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gauge_every: Option<u64>,
-    /// Per-particle maxima (max depth, max speed, arrival time) as columns of
-    /// `solution.csv`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub maxima: Option<MaximaPlan>,
+    /// Gauges and per-particle maxima.
+    #[serde(flatten)]
+    pub watch: WatchPlan,
 }
 
 /// A snapshot written: its index in the series, its time (text) and its file.
@@ -444,13 +437,7 @@ pub fn drive<T: Real>(
     if planar && snapshot_every.is_some() && previous.is_none() {
         snapshots.write(sim, &mut report)?;
     }
-    let mut watch = Watch::new(
-        sim,
-        &plan.gauges,
-        plan.gauge_every.unwrap_or(1),
-        plan.maxima.as_ref(),
-        previous,
-    )?;
+    let mut watch = Watch::new(sim, &plan.watch, previous)?;
     let tolerance = steady_tolerance.map(T::from_f64_rounded);
     let bar = progress_bar(plan, sim.time().as_f64(), t_end.as_f64());
     let clock = Instant::now();

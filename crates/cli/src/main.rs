@@ -219,22 +219,6 @@ struct ResumeArgs {
     /// A new end time (default: the run's).
     #[arg(long, allow_negative_numbers = true)]
     t_end: Option<String>,
-    /// Planar runs: a gauge NAME,X,Y (repeat for more): the state of the particle nearest to
-    /// (X, Y) over time, every digit, in DIR/gauges.csv (t, gauge, h, u, v, H).
-    #[arg(long = "gauge", value_name = "NAME,X,Y")]
-    gauges: Vec<String>,
-    /// Read the gauges every K steps [default: every step]; the end is always read.
-    #[arg(long, value_name = "K")]
-    gauge_every: Option<u64>,
-    /// Track each particle's largest depth, largest speed and arrival time over the run, as
-    /// the columns max_depth, max_speed, arrival_time of solution.csv (and, in the plane,
-    /// map_max_depth.png and map_arrival_time.png).
-    #[arg(long)]
-    maxima: bool,
-    /// With --maxima: a particle is reached when its depth first is at least D metres
-    /// [default: 0.001].
-    #[arg(long, value_name = "D", requires = "maxima")]
-    arrival_depth: Option<String>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -340,17 +324,9 @@ fn case_source(text: &str) -> Result<setup::CaseSource, error::CliError> {
     ))
 }
 
-/// Options from the command line, then from the case file, then the paper's defaults.
-/// The gauges (`--gauge`) and maxima (`--maxima`, `--arrival-depth`) of `args`.
-fn watched(
-    args: &RunArgs,
-) -> Result<
-    (
-        Vec<wbsph_cli::watch::GaugeSpec>,
-        Option<wbsph_cli::watch::MaximaPlan>,
-    ),
-    error::CliError,
-> {
+/// The gauges (`--gauge`, `--gauge-every`) and maxima (`--maxima`, `--arrival-depth`) of
+/// `args`.
+fn watched(args: &RunArgs) -> Result<wbsph_cli::watch::WatchPlan, error::CliError> {
     let gauges = (args.gauges.iter())
         .map(|g| wbsph_cli::watch::GaugeSpec::parse(g))
         .collect::<Result<Vec<_>, _>>()?;
@@ -358,9 +334,14 @@ fn watched(
         arrival_depth: (args.arrival_depth.clone())
             .unwrap_or_else(|| wbsph_cli::watch::DEFAULT_ARRIVAL_DEPTH.to_owned()),
     });
-    Ok((gauges, maxima))
+    Ok(wbsph_cli::watch::WatchPlan {
+        gauges,
+        gauge_every: args.gauge_every,
+        maxima,
+    })
 }
 
+/// Options from the command line, then from the case file, then the paper's defaults.
 fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> {
     let case = case_source(&args.case)?;
     let watched = watched(args)?;
@@ -478,9 +459,7 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
             checkpoint_every: args.checkpoint_every.clone(),
             progress: !args.quiet,
             interrupt_after_steps: args.interrupt_after_steps,
-            gauges: watched.0.clone(),
-            gauge_every: args.gauge_every,
-            maxima: watched.1.clone(),
+            watch: watched.clone(),
         },
         resume: None,
         layout: Default::default(),
@@ -640,9 +619,7 @@ fn planar_options(
             checkpoint_every: args.checkpoint_every.clone(),
             progress: !args.quiet,
             interrupt_after_steps: args.interrupt_after_steps,
-            gauges: watched.0.clone(),
-            gauge_every: args.gauge_every,
-            maxima: watched.1.clone(),
+            watch: watched.clone(),
         },
         ..defaults
     })

@@ -7,7 +7,7 @@ use crate::error::CliError;
 use crate::precision::Precision;
 use crate::scheme::Scheme;
 use crate::setup::CaseSource;
-use crate::watch::{GaugeSpec, MaximaPlan};
+use crate::watch::WatchPlan;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use wbsph::kernels::KernelKind;
@@ -321,15 +321,9 @@ pub struct PlanarRecord {
     /// The initial level, as given.
     #[serde(default)]
     pub level: Option<String>,
-    /// Gauges (none before #23's gauges).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub gauges: Vec<GaugeSpec>,
-    /// Steps between gauge readings.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gauge_every: Option<u64>,
-    /// Per-particle maxima.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub maxima: Option<MaximaPlan>,
+    /// Gauges and maxima (none in checkpoints from before them).
+    #[serde(flatten)]
+    pub watch: WatchPlan,
 }
 
 /// The scheme of a planar checkpoint that names none.
@@ -437,9 +431,7 @@ impl StoredRun {
                 snapshot_every: r.snapshot_every.clone(),
                 checkpoint_every: r.checkpoint_every.clone(),
                 series_every: r.series_every,
-                gauges: r.gauges.clone(),
-                gauge_every: r.gauge_every,
-                maxima: r.maxima.clone(),
+                watch: r.watch.clone(),
                 ..OutputPlan::default()
             },
         }
@@ -491,9 +483,7 @@ impl RunOptions {
                 topography: (l.terrain.as_ref())
                     .map(|t| (t.path.clone(), t.scale.clone(), t.offset.clone())),
                 level: l.level.clone(),
-                gauges: self.plan.gauges.clone(),
-                gauge_every: self.plan.gauge_every,
-                maxima: self.plan.maxima.clone(),
+                watch: self.plan.watch.clone(),
             });
         }
         StoredRun::Line(RunRecord {
@@ -643,7 +633,7 @@ impl RunOptions {
                 "at least 1 thread is needed",
             ));
         }
-        if let Some(m) = &self.plan.maxima {
+        if let Some(m) = &self.plan.watch.maxima {
             check(
                 "arrival-depth",
                 &m.arrival_depth,
@@ -651,12 +641,12 @@ impl RunOptions {
                 "must be positive",
             )?;
         }
-        if self.plan.gauge_every == Some(0) {
+        if self.plan.watch.gauge_every == Some(0) {
             return Err(CliError::option("gauge-every", "0", "must be at least 1"));
         }
         if let Some(case) = self.planar_case() {
             let domain = case.domain::<f64>();
-            for g in &self.plan.gauges {
+            for g in &self.plan.watch.gauges {
                 let (x, y) = (decimal_or_nan(&g.x), decimal_or_nan(&g.y));
                 let inside = domain.lower[0] <= x
                     && x <= domain.upper[0]

@@ -51,6 +51,22 @@ impl GaugeSpec {
     }
 }
 
+/// What a run watches: gauges, how often they are read, and per-particle maxima. Part of
+/// the run's [`OutputPlan`](crate::driver::OutputPlan) and of a planar checkpoint's record.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct WatchPlan {
+    /// Gauges read into `gauges.csv` (planar runs).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub gauges: Vec<GaugeSpec>,
+    /// Steps between gauge readings (`None`: every step); the end is always read.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gauge_every: Option<u64>,
+    /// Per-particle maxima (max depth, max speed, arrival time) as columns of
+    /// `solution.csv`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub maxima: Option<MaximaPlan>,
+}
+
 /// Per-particle maxima asked for: the depth at which a particle counts as reached.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct MaximaPlan {
@@ -128,15 +144,18 @@ fn nearest<T: Real>(points: &[nalgebra::Vector2<T>], g: &nalgebra::Vector2<T>) -
 }
 
 impl<T: Real> Watch<T> {
-    /// The watch of `plan`'s gauges (read every `every` steps) and maxima, continuing a
-    /// resumed run's records, or starting from the state at t = 0.
+    /// The watch of `plan`'s gauges and maxima, continuing a resumed run's records, or
+    /// starting from the state at t = 0.
     pub fn new(
         sim: &dyn Stepper<T>,
-        gauges: &[GaugeSpec],
-        every: u64,
-        maxima: Option<&MaximaPlan>,
+        plan: &WatchPlan,
         previous: Option<&SavedState>,
     ) -> Result<Self, CliError> {
+        let (gauges, every, maxima) = (
+            &plan.gauges,
+            plan.gauge_every.unwrap_or(1),
+            plan.maxima.as_ref(),
+        );
         let state = sim.state();
         let located = match (state.points, gauges.is_empty()) {
             (_, true) => Vec::new(),

@@ -310,7 +310,7 @@ pub fn valley_flood(
         velocity: pair("0", "0"),
         place: "reproduce wetdry2d: the reservoir".to_owned(),
     }];
-    o.plan.gauges = [
+    o.plan.watch.gauges = [
         ("reservoir", "5", "8.5"),
         ("valley", "5", "5"),
         ("bank", "3.5", "5"),
@@ -322,8 +322,8 @@ pub fn valley_flood(
         y: y.to_owned(),
     })
     .to_vec();
-    o.plan.gauge_every = Some(5);
-    o.plan.maxima = Some(MaximaPlan {
+    o.plan.watch.gauge_every = Some(5);
+    o.plan.watch.maxima = Some(MaximaPlan {
         arrival_depth: "0.01".to_owned(),
     });
     o.plan.dir = Some(
