@@ -905,7 +905,9 @@ impl BoundarySource {
 /// scale = -1                  # Z = scale · v + offset (depths positive down: −1)
 /// offset = 0
 /// [initial]                   # optional: at rest under a level instead of the case's state
-/// level = 1.2                 # h = max(0, level − Z): dry above it (sph-hr)
+/// level = 1.2                 # h = max(0, level − Z): dry above it (sph-hr); or
+///                             # level_file = "levels.asc" / depth_file = "depths.asc": a
+///                             # grid (.asc or .tif) of levels or of depths, at rest
 /// [[initial.regions]]         # optional, any number, later ones winning
 /// shape = "rectangle"         # lower, upper; or "disc": centre, radius; or "polygon":
 /// lower = [0, 7]              # vertices = [[x, y], ...] (even–odd rule)
@@ -939,6 +941,9 @@ pub struct PlanarFile {
     pub regions: Vec<RegionSpec>,
     /// `[[gauges]]`, as `NAME,X,Y`.
     pub gauges: Vec<String>,
+    /// `[initial] level_file` (true) or `depth_file` (false), relative to the case file's
+    /// directory.
+    pub initial_grid: Option<(bool, PathBuf)>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -983,6 +988,8 @@ struct GridDoc {
 #[serde(deny_unknown_fields)]
 struct PlanarInitialDoc {
     level: Option<Raw>,
+    level_file: Option<Spanned<String>>,
+    depth_file: Option<Spanned<String>>,
     #[serde(default)]
     regions: Vec<RegionDoc>,
 }
@@ -1103,9 +1110,27 @@ pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
         }
     }
     let mut regions = Vec::new();
+    let mut initial_grid = None;
     if let Some(initial) = &doc.initial {
+        let given = [
+            ("level", initial.level.is_some()),
+            ("level_file", initial.level_file.is_some()),
+            ("depth_file", initial.depth_file.is_some()),
+        ];
+        if given.iter().filter(|(_, g)| *g).count() > 1 {
+            return Err(r.error(
+                None,
+                "initial",
+                "give at most one of `level`, `level_file` and `depth_file`".to_owned(),
+            ));
+        }
         if let Some(level) = &initial.level {
             options.push(("level", r.decimal(level, "initial.level")?.text));
+        }
+        for (is_level, file) in [(true, &initial.level_file), (false, &initial.depth_file)] {
+            if let Some(f) = file {
+                initial_grid = Some((is_level, base.join(f.get_ref())));
+            }
         }
         for (k, region) in initial.regions.iter().enumerate() {
             regions.push(r.region(k, region)?);
@@ -1159,5 +1184,6 @@ pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
         topography,
         regions,
         gauges,
+        initial_grid,
     }))
 }

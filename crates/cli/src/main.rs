@@ -201,6 +201,9 @@ struct RunArgs {
     /// A planar case file's initial regions (no command-line form).
     #[arg(skip)]
     regions: Vec<wbsph_cli::options::RegionSpec>,
+    /// A planar case file's initial grid of levels or depths (no command-line form).
+    #[arg(skip)]
+    initial_grid: Option<(bool, PathBuf)>,
     /// Threads of the run (the SPH pair loop and, from 32768 particles, the state update; nothing else runs on more); the results are the same bits for any number.
     #[arg(long, default_value_t = 1)]
     threads: usize,
@@ -594,6 +597,7 @@ fn planar_options(
             }),
         level: args.level.clone(),
         regions: args.regions.clone(),
+        initial_grid: args.initial_grid.clone(),
     };
     Ok(simulate::RunOptions {
         precision: args.precision.unwrap_or(defaults.precision),
@@ -739,6 +743,7 @@ fn planar_case(
         merged.gauges = file.gauges.clone();
     }
     merged.regions = file.regions.clone();
+    merged.initial_grid = file.initial_grid.clone();
     Ok(Some((case, merged)))
 }
 

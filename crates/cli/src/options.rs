@@ -40,6 +40,10 @@ pub struct PlanarLayout {
     pub level: Option<String>,
     /// Regions laid over the initial state, later ones winning (a planar case file's).
     pub regions: Vec<RegionSpec>,
+    /// The initial state at rest from a grid file instead of the case's or the level (a
+    /// planar case file's `[initial] level_file` or `depth_file`): `(true, file)` a grid of
+    /// levels (h = max(0, L − Z)), `(false, file)` a grid of depths.
+    pub initial_grid: Option<(bool, PathBuf)>,
 }
 
 /// A bottom from a grid file: `--topography FILE` (an Esri ASCII grid, `.asc`), each value
@@ -144,6 +148,7 @@ impl Default for PlanarLayout {
             terrain: None,
             level: None,
             regions: Vec::new(),
+            initial_grid: None,
         }
     }
 }

@@ -182,6 +182,9 @@ pub struct PlanarSummary {
     /// The initial level (at rest, h = max(0, level − Z)), if given.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub level: Option<String>,
+    /// The grid file the initial state came from (`levels from FILE`, `depths from FILE`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial_grid: Option<String>,
     /// Initial regions laid over the initial state, in order, with the particles each took.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub regions: Vec<RegionTaken>,
@@ -464,6 +467,10 @@ pub(crate) fn planar_outcome<T: Real>(
         volumes: layout.volumes.name().to_owned(),
         topography: (layout.terrain.as_ref()).map(|t| t.path.display().to_string()),
         level: layout.level.clone(),
+        initial_grid: (layout.initial_grid.as_ref()).map(|(is_level, path)| {
+            let kind = if *is_level { "levels" } else { "depths" };
+            format!("{kind} from {}", path.display())
+        }),
         regions: (layout.regions.iter().zip(&setup.regions_taken))
             .map(|(r, &particles)| RegionTaken {
                 shape: r.shape.name(),

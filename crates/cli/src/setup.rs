@@ -141,8 +141,19 @@ pub(crate) fn read_terrain<T: Real>(
     file: &crate::options::TerrainFile,
     case: PlanarCase,
 ) -> Result<wbsph::swe::TerrainGrid<T>, CliError> {
+    read_grid(file, case, "topography file")
+}
+
+/// Reads a grid file (`.tif`/`.tiff` as GeoTIFF, anything else as an Esri ASCII grid) at
+/// precision `T`, each value v as scale · v + offset, and checks that it covers the case's
+/// rectangle; errors begin with `label` and the file.
+pub(crate) fn read_grid<T: Real>(
+    file: &crate::options::TerrainFile,
+    case: PlanarCase,
+    label: &str,
+) -> Result<wbsph::swe::TerrainGrid<T>, CliError> {
     let path = &file.path;
-    let fail = |what: String| CliError::Case(format!("topography file {}: {what}", path.display()));
+    let fail = |what: String| CliError::Case(format!("{label} {}: {what}", path.display()));
     let scale: T = parse_at("topography-scale", &file.scale)?;
     let offset: T = parse_at("topography-offset", &file.offset)?;
     let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read it: {e}")))?;

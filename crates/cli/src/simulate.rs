@@ -220,13 +220,30 @@ fn build_planar<T: Real, S: PairScheme<T, Plane> + 'static>(
     };
     let pairs = model.operator().pairs().len();
     let correction = model.correction.clone();
-    let (mut h, mut q) = match &layout.level {
-        None => {
+    let (mut h, mut q) = match (&layout.initial_grid, &layout.level) {
+        (Some((is_level, path)), _) => {
+            let file = crate::options::TerrainFile {
+                path: path.clone(),
+                scale: "1".to_owned(),
+                offset: "0".to_owned(),
+            };
+            let label = if *is_level {
+                "initial level file"
+            } else {
+                "initial depth file"
+            };
+            let grid = crate::setup::read_grid::<T>(&file, case, label)?;
+            let h = initial_from_grid(&model, &grid, *is_level)
+                .map_err(|e| CliError::Case(format!("{label} {}: {e}", path.display())))?;
+            let n = h.len();
+            (h, [vec![T::zero(); n], vec![T::zero(); n]])
+        }
+        (None, None) => {
             let h = model.initial_depth(case)?;
             let q = model.initial_discharge(case, &h);
             (h, q)
         }
-        Some(text) => {
+        (None, Some(text)) => {
             // At rest under the level.
             let level: T = parse_at("level", text)?;
             let h = model.initial_depth_under(|_| level.clone())?;
@@ -240,6 +257,35 @@ fn build_planar<T: Real, S: PairScheme<T, Plane> + 'static>(
     let taken = model.lay_regions(&regions, &mut h, &mut q)?;
     let sim = start(options, model.model, (h, q.to_vec()), cfl)?;
     Ok((sim, pairs, correction, taken))
+}
+
+/// The depths at rest read off `grid` at the real particles: h = max(0, L − Z) from a grid
+/// of levels, h = d from a grid of depths (finite and not negative, or an error naming the
+/// particle). Dry particles are checked by the scheme afterwards (`lay_regions`).
+fn initial_from_grid<T: Real, S: PairScheme<T, Plane>>(
+    model: &wbsph::swe::PlanarModel<T, S>,
+    grid: &wbsph::swe::TerrainGrid<T>,
+    is_level: bool,
+) -> Result<Vec<T>, String> {
+    let cloud = model.operator().cloud();
+    let positions = &cloud.positions()[..cloud.real_len()];
+    (positions.iter().zip(model.model.bottom()).enumerate())
+        .map(|(i, (p, z))| {
+            let v = grid
+                .elevation(p)
+                .map_err(|e| format!("particle {i} at ({}, {}): {e}", p.x, p.y))?;
+            if is_level {
+                Ok((v - z).max(T::zero()))
+            } else if v.is_finite() && v >= T::zero() {
+                Ok(v)
+            } else {
+                Err(format!(
+                    "particle {i} at ({}, {}): depth {v}: must be finite and not negative",
+                    p.x, p.y
+                ))
+            }
+        })
+        .collect()
 }
 
 /// A line case on the flux [`RunFloat::with_line_flux`] gives.

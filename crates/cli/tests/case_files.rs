@@ -1041,3 +1041,79 @@ fn planar_thacker_shoreline_within_two_spacings() {
         track.relative_error
     );
 }
+
+/// `[initial] level_file` and `depth_file`: the initial state at rest from a grid, read at
+/// the run's precision. A grid of levels 1 over the valley is the valley lake (at rest to
+/// round-off, max|u| ≤ 1e-13, the banks above 1 m exactly dry); a grid of depths 0.25 over
+/// lake-at-rest-2d's [0, 10]² holds 25 m³ (to a few ε); a negative depth (here the
+/// bilinear value near a cell of −0.5), a grid that does not cover the rectangle and two
+/// initial states at once are errors naming them.
+#[test]
+fn planar_initial_states_from_grids() {
+    let dir = scratch("initial-grids");
+    let grid = |value: &str| {
+        let row = format!("{value} {value} {value}\n");
+        format!(
+            "ncols 3\nnrows 3\nxllcorner 0\nyllcorner 0\ncellsize 5\n{}",
+            row.repeat(3)
+        )
+    };
+    std::fs::write(dir.join("levels.asc"), grid("1")).unwrap();
+    std::fs::write(dir.join("depths.asc"), grid("0.25")).unwrap();
+    std::fs::write(
+        dir.join("negative.asc"),
+        grid("0.25").replacen("0.25", "-0.5", 1),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("small.asc"),
+        "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 1\n1 1\n",
+    )
+    .unwrap();
+    let valley = cases_dir().join("terrain/valley.asc");
+    let write_case = |name: &str, initial: &str| {
+        let path = dir.join(name);
+        let text = format!(
+            "dimension = 2\ncase = \"lake-at-rest-2d\"\nscheme = \"sph-hr\"\n[particles]\ncounts = [20, 20]\n[topography]\nfile = \"{}\"\n[initial]\n{initial}\n",
+            valley.display()
+        );
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    let levels = write_case("levels.toml", "level_file = \"levels.asc\"");
+    let (out, summary) = run_planar_file(&levels, &["--t-end", "1"], "initial-levels");
+    assert!(summary["max_abs_u"].as_f64().unwrap() <= 1e-13, "{summary}");
+    assert!(summary["initial_grid"]
+        .as_str()
+        .unwrap()
+        .starts_with("levels from"));
+    let (dry, wet) = dry_and_wet(&out, 1.0);
+    assert!(dry > 0 && wet > 0, "{dry} dry, {wet} wet");
+
+    let depths = write_case("depths.toml", "depth_file = \"depths.asc\"");
+    let (_, summary) = run_planar_file(&depths, &["--t-end", "0.1"], "initial-depths");
+    let mass = summary["mass_initial"].as_f64().unwrap();
+    assert!((mass - 25.0).abs() <= 400.0 * f64::EPSILON * 25.0, "{mass}");
+
+    for (name, initial, needle) in [
+        (
+            "negative.toml",
+            "depth_file = \"negative.asc\"",
+            "negative.asc: particle 360 at (0.25, 9.25): depth -0.0125",
+        ),
+        (
+            "small.toml",
+            "level_file = \"small.asc\"",
+            "small.asc: the grid's extent [0, 2] × [0, 2] does not cover",
+        ),
+        (
+            "both.toml",
+            "level = 1\nlevel_file = \"levels.asc\"",
+            "at most one of `level`, `level_file` and `depth_file`",
+        ),
+    ] {
+        let path = write_case(name, initial);
+        let (ok, err) = wbsph(&["check", path.to_str().unwrap()]);
+        assert!(!ok && err.contains(needle), "{needle}: {err}");
+    }
+}
