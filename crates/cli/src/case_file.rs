@@ -907,7 +907,9 @@ impl BoundarySource {
 /// [initial]                   # optional: at rest under a level instead of the case's state
 /// level = 1.2                 # h = max(0, level − Z): dry above it (sph-hr); or
 ///                             # level_file = "levels.asc" / depth_file = "depths.asc": a
-///                             # grid (.asc or .tif) of levels or of depths, at rest
+///                             # grid (.asc or .tif) of levels or of depths, at rest; or
+///                             # particles = "state.csv": x,y,h,u,v per particle, in the
+///                             # cloud's order (a solution.csv's columns of the same cloud)
 /// [[initial.regions]]         # optional, any number, later ones winning
 /// shape = "rectangle"         # lower, upper; or "disc": centre, radius; or "polygon":
 /// lower = [0, 7]              # vertices = [[x, y], ...] (even–odd rule)
@@ -944,6 +946,8 @@ pub struct PlanarFile {
     /// `[initial] level_file` (true) or `depth_file` (false), relative to the case file's
     /// directory.
     pub initial_grid: Option<(bool, PathBuf)>,
+    /// `[initial] particles`: a file `x,y,h,u,v`, relative to the case file's directory.
+    pub initial_particles: Option<PathBuf>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -990,6 +994,7 @@ struct PlanarInitialDoc {
     level: Option<Raw>,
     level_file: Option<Spanned<String>>,
     depth_file: Option<Spanned<String>>,
+    particles: Option<Spanned<String>>,
     #[serde(default)]
     regions: Vec<RegionDoc>,
 }
@@ -1111,19 +1116,23 @@ pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
     }
     let mut regions = Vec::new();
     let mut initial_grid = None;
+    let mut initial_particles = None;
     if let Some(initial) = &doc.initial {
         let given = [
             ("level", initial.level.is_some()),
             ("level_file", initial.level_file.is_some()),
             ("depth_file", initial.depth_file.is_some()),
+            ("particles", initial.particles.is_some()),
         ];
         if given.iter().filter(|(_, g)| *g).count() > 1 {
             return Err(r.error(
                 None,
                 "initial",
-                "give at most one of `level`, `level_file` and `depth_file`".to_owned(),
+                "give at most one of `level`, `level_file`, `depth_file` and `particles`"
+                    .to_owned(),
             ));
         }
+        initial_particles = (initial.particles.as_ref()).map(|f| base.join(f.get_ref()));
         if let Some(level) = &initial.level {
             options.push(("level", r.decimal(level, "initial.level")?.text));
         }
@@ -1185,5 +1194,6 @@ pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
         regions,
         gauges,
         initial_grid,
+        initial_particles,
     }))
 }

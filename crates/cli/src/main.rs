@@ -204,6 +204,9 @@ struct RunArgs {
     /// A planar case file's initial grid of levels or depths (no command-line form).
     #[arg(skip)]
     initial_grid: Option<(bool, PathBuf)>,
+    /// A planar case file's initial particle file (no command-line form).
+    #[arg(skip)]
+    initial_particles: Option<PathBuf>,
     /// Threads of the run (the SPH pair loop and, from 32768 particles, the state update; nothing else runs on more); the results are the same bits for any number.
     #[arg(long, default_value_t = 1)]
     threads: usize,
@@ -598,6 +601,7 @@ fn planar_options(
         level: args.level.clone(),
         regions: args.regions.clone(),
         initial_grid: args.initial_grid.clone(),
+        initial_particles: args.initial_particles.clone(),
     };
     Ok(simulate::RunOptions {
         precision: args.precision.unwrap_or(defaults.precision),
@@ -744,6 +748,7 @@ fn planar_case(
     }
     merged.regions = file.regions.clone();
     merged.initial_grid = file.initial_grid.clone();
+    merged.initial_particles = file.initial_particles.clone();
     Ok(Some((case, merged)))
 }
 

@@ -44,6 +44,9 @@ pub struct PlanarLayout {
     /// planar case file's `[initial] level_file` or `depth_file`): `(true, file)` a grid of
     /// levels (h = max(0, L − Z)), `(false, file)` a grid of depths.
     pub initial_grid: Option<(bool, PathBuf)>,
+    /// The initial state per particle from a file `x,y,h,u,v` (a planar case file's
+    /// `[initial] particles`): the real particles in the cloud's order, at their positions.
+    pub initial_particles: Option<PathBuf>,
 }
 
 /// A bottom from a grid file: `--topography FILE` (an Esri ASCII grid, `.asc`), each value
@@ -149,6 +152,7 @@ impl Default for PlanarLayout {
             level: None,
             regions: Vec::new(),
             initial_grid: None,
+            initial_particles: None,
         }
     }
 }

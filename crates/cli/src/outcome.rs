@@ -182,7 +182,8 @@ pub struct PlanarSummary {
     /// The initial level (at rest, h = max(0, level − Z)), if given.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub level: Option<String>,
-    /// The grid file the initial state came from (`levels from FILE`, `depths from FILE`).
+    /// The file the initial state came from (`levels from FILE`, `depths from FILE`,
+    /// `particles from FILE`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_grid: Option<String>,
     /// Initial regions laid over the initial state, in order, with the particles each took.
@@ -467,10 +468,14 @@ pub(crate) fn planar_outcome<T: Real>(
         volumes: layout.volumes.name().to_owned(),
         topography: (layout.terrain.as_ref()).map(|t| t.path.display().to_string()),
         level: layout.level.clone(),
-        initial_grid: (layout.initial_grid.as_ref()).map(|(is_level, path)| {
-            let kind = if *is_level { "levels" } else { "depths" };
-            format!("{kind} from {}", path.display())
-        }),
+        initial_grid: match (&layout.initial_particles, &layout.initial_grid) {
+            (Some(path), _) => Some(format!("particles from {}", path.display())),
+            (None, Some((is_level, path))) => {
+                let kind = if *is_level { "levels" } else { "depths" };
+                Some(format!("{kind} from {}", path.display()))
+            }
+            (None, None) => None,
+        },
         regions: (layout.regions.iter().zip(&setup.regions_taken))
             .map(|(r, &particles)| RegionTaken {
                 shape: r.shape.name(),

@@ -188,36 +188,58 @@ pub(crate) fn read_grid<T: Real>(
 /// Reads a cloud file: a CSV with the header `x,y,volume` and one row per particle, the
 /// values parsed at the run's precision. Errors name the file, the line and the value.
 pub fn read_cloud<T: Real>(path: &Path) -> Result<(Vec<nalgebra::Vector2<T>>, Vec<T>), CliError> {
-    let fail = |what: String| CliError::Case(format!("{}: {what}", path.display()));
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| fail(format!("cannot read the cloud file: {e}")))?;
+    let rows = read_particle_rows::<T>(path, &["x", "y", "volume"], "the cloud file")?;
+    Ok(rows
+        .into_iter()
+        .map(|r| {
+            let mut r = r.into_iter();
+            let mut next = || r.next().expect("three columns");
+            let (x, y, volume) = (next(), next(), next());
+            (nalgebra::Vector2::new(x, y), volume)
+        })
+        .unzip())
+}
+
+/// Reads a CSV file with exactly the header `columns` and at least one row, every value
+/// parsed at precision `T`; errors name the file (`what` when it cannot be read), the line,
+/// the column and the text.
+pub(crate) fn read_particle_rows<T: Real>(
+    path: &Path,
+    columns: &[&str],
+    what: &str,
+) -> Result<Vec<Vec<T>>, CliError> {
+    let fail = |message: String| CliError::Case(format!("{}: {message}", path.display()));
+    let text =
+        std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read {what}: {e}")))?;
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_reader(text.as_bytes());
     let header = reader.headers().map_err(|e| fail(e.to_string()))?.clone();
-    let columns: Vec<&str> = header.iter().collect();
-    if columns != ["x", "y", "volume"] {
+    let found: Vec<&str> = header.iter().collect();
+    if found != columns {
         return Err(fail(format!(
-            "the header must be x,y,volume, not {}",
-            columns.join(",")
+            "the header must be {}, not {}",
+            columns.join(","),
+            found.join(",")
         )));
     }
-    let (mut positions, mut volumes) = (Vec::new(), Vec::new());
+    let mut rows = Vec::new();
     for (k, record) in reader.records().enumerate() {
         let line = k + 2;
         let record = record.map_err(|e| fail(format!("line {line}: {e}")))?;
-        let value = |i: usize| -> Result<T, CliError> {
-            let text = record.get(i).unwrap_or("");
-            T::parse_decimal(text)
-                .map_err(|e| fail(format!("line {line}: {} = `{text}`: {e}", columns[i])))
-        };
-        positions.push(nalgebra::Vector2::new(value(0)?, value(1)?));
-        volumes.push(value(2)?);
+        let row = (0..columns.len())
+            .map(|i| {
+                let text = record.get(i).unwrap_or("");
+                T::parse_decimal(text)
+                    .map_err(|e| fail(format!("line {line}: {} = `{text}`: {e}", columns[i])))
+            })
+            .collect::<Result<Vec<T>, CliError>>()?;
+        rows.push(row);
     }
-    if positions.is_empty() {
+    if rows.is_empty() {
         return Err(fail("no particles".to_owned()));
     }
-    Ok((positions, volumes))
+    Ok(rows)
 }
 
 fn prepare_file<T: Real>(

@@ -221,6 +221,10 @@ fn build_planar<T: Real, S: PairScheme<T, Plane> + 'static>(
     let pairs = model.operator().pairs().len();
     let correction = model.correction.clone();
     let (mut h, mut q) = match (&layout.initial_grid, &layout.level) {
+        _ if layout.initial_particles.is_some() => {
+            let path = layout.initial_particles.as_ref().expect("matched");
+            initial_from_particles(&model, path)?
+        }
         (Some((is_level, path)), _) => {
             let file = crate::options::TerrainFile {
                 path: path.clone(),
@@ -286,6 +290,64 @@ fn initial_from_grid<T: Real, S: PairScheme<T, Plane>>(
             }
         })
         .collect()
+}
+
+/// The initial state per particle from the file `x,y,h,u,v` at `path`: one row per real
+/// particle, in the cloud's order and at its position (the same numbers at the run's
+/// precision), h finite and not negative, q = h u.
+fn initial_from_particles<T: Real, S: PairScheme<T, Plane>>(
+    model: &wbsph::swe::PlanarModel<T, S>,
+    path: &std::path::Path,
+) -> Result<(Vec<T>, [Vec<T>; 2]), CliError> {
+    let fail = |message: String| CliError::Case(format!("{}: {message}", path.display()));
+    let rows = crate::setup::read_particle_rows::<T>(
+        path,
+        &["x", "y", "h", "u", "v"],
+        "the initial particle file",
+    )?;
+    let cloud = model.operator().cloud();
+    let positions = &cloud.positions()[..cloud.real_len()];
+    if rows.len() != positions.len() {
+        return Err(fail(format!(
+            "{} rows for {} particles: one row per particle, in the cloud's order",
+            rows.len(),
+            positions.len()
+        )));
+    }
+    let mut h = Vec::with_capacity(rows.len());
+    let (mut qx, mut qy) = (
+        Vec::with_capacity(rows.len()),
+        Vec::with_capacity(rows.len()),
+    );
+    for (k, (row, p)) in rows.into_iter().zip(positions).enumerate() {
+        let mut row = row.into_iter();
+        let mut next = || row.next().expect("five columns");
+        let (x, y, depth, u, v) = (next(), next(), next(), next(), next());
+        if !(x == p.x && y == p.y) {
+            return Err(fail(format!(
+                "line {}: ({x}, {y}) is not particle {k}'s position ({}, {}): the rows list the cloud's particles in its order",
+                k + 2,
+                p.x,
+                p.y
+            )));
+        }
+        if !(depth.is_finite() && depth >= T::zero()) {
+            return Err(fail(format!(
+                "line {}: h = {depth}: must be finite and not negative",
+                k + 2
+            )));
+        }
+        if !(u.is_finite() && v.is_finite()) {
+            return Err(fail(format!(
+                "line {}: (u, v) = ({u}, {v}): must be finite",
+                k + 2
+            )));
+        }
+        qx.push(depth.clone() * &u);
+        qy.push(depth.clone() * &v);
+        h.push(depth);
+    }
+    Ok((h, [qx, qy]))
 }
 
 /// A line case on the flux [`RunFloat::with_line_flux`] gives.

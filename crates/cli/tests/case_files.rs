@@ -1109,11 +1109,96 @@ fn planar_initial_states_from_grids() {
         (
             "both.toml",
             "level = 1\nlevel_file = \"levels.asc\"",
-            "at most one of `level`, `level_file` and `depth_file`",
+            "at most one of `level`, `level_file`, `depth_file` and `particles`",
         ),
     ] {
         let path = write_case(name, initial);
         let (ok, err) = wbsph(&["check", path.to_str().unwrap()]);
+        assert!(!ok && err.contains(needle), "{needle}: {err}");
+    }
+}
+
+/// `[initial] particles = "state.csv"` (x,y,h,u,v per particle): a flood's state at t = 1 s
+/// written as such a file from its solution.csv starts a run whose mass is that state's to
+/// the last digit (the depths are read back exactly); a file of another cloud, rows out of
+/// order and a negative depth are errors naming the line.
+#[test]
+fn planar_initial_state_from_a_particle_file() {
+    let file = cases_dir().join("valley-dam-break-2d.toml");
+    let extra = ["--particles", "24x24", "--t-end", "1"];
+    let (out, first) = run_planar_file(&file, &extra, "flood-state");
+    let (header, rows) = csv_rows(&out.join("solution.csv"));
+    let column = |name: &str| header.iter().position(|c| c == name).unwrap();
+    let picked = ["x", "y", "h", "u", "v"].map(column);
+    let lines: Vec<String> = rows
+        .iter()
+        .map(|r| picked.map(|k| r[k].as_str()).join(","))
+        .collect();
+    let dir = scratch("flood-state-files");
+    let write = |name: &str, lines: &[String]| {
+        let path = dir.join(name);
+        std::fs::write(&path, format!("x,y,h,u,v\n{}\n", lines.join("\n"))).unwrap();
+        path
+    };
+    write("state.csv", &lines);
+    let text = std::fs::read_to_string(&file).unwrap();
+    let body = text[..text.find("[initial]").unwrap()].replace(
+        "file = \"terrain/valley.asc\"",
+        &format!(
+            "file = \"{}\"",
+            cases_dir().join("terrain/valley.asc").display()
+        ),
+    );
+    let case = dir.join("from-state.toml");
+    std::fs::write(
+        &case,
+        format!("{body}[initial]\nparticles = \"state.csv\"\n"),
+    )
+    .unwrap();
+    let (_, second) = run_planar_file(
+        &case,
+        &["--particles", "24x24", "--t-end", "0.1"],
+        "from-state",
+    );
+    assert!(first["full_precision"]["mass_final"].is_string());
+    assert_eq!(
+        second["full_precision"]["mass_initial"], first["full_precision"]["mass_final"],
+        "the state read back has another mass"
+    );
+    assert_eq!(
+        second["initial_grid"].as_str().unwrap().split(' ').next(),
+        Some("particles")
+    );
+
+    let mut swapped = lines.clone();
+    swapped.swap(0, 1);
+    write("swapped.csv", &swapped);
+    let mut negative = lines.clone();
+    let mut fields: Vec<String> = negative[3].split(',').map(str::to_owned).collect();
+    fields[2] = "-0.25".to_owned();
+    negative[3] = fields.join(",");
+    write("negative.csv", &negative);
+    for (state, args, needle) in [
+        (
+            "state.csv",
+            vec!["--particles", "25x25"],
+            "576 rows for 625 particles",
+        ),
+        (
+            "swapped.csv",
+            vec!["--particles", "24x24"],
+            "line 2: (0.625",
+        ),
+        (
+            "negative.csv",
+            vec!["--particles", "24x24"],
+            "line 5: h = -0.25: must be finite and not negative",
+        ),
+    ] {
+        std::fs::write(&case, format!("{body}[initial]\nparticles = \"{state}\"\n")).unwrap();
+        let mut all = vec!["check", case.to_str().unwrap()];
+        all.extend(args);
+        let (ok, err) = wbsph(&all);
         assert!(!ok && err.contains(needle), "{needle}: {err}");
     }
 }
