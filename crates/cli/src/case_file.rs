@@ -891,7 +891,11 @@ impl BoundarySource {
 /// ```toml
 /// dimension = 2
 /// case = "lake-at-rest-2d"    # lake-at-rest-2d, perturbed-lake-2d, channel-g3-2d,
-///                             # radial-dam-break, lake-islands-2d, thacker-2d
+///                             # radial-dam-break, lake-islands-2d, thacker-2d, ...; without
+///                             # it terrain-2d: walls, a bottom from [topography], H = 0
+/// [domain]                    # optional: the rectangle instead of the case's (walls);
+/// lower = [0, 0]              # terrain-2d's is by default its grid's extent
+/// upper = [10, 10]
 /// precision = "mp113"         # optional; also: scheme (sph-hu, sph, sph-hr, sph-hr2), weights, kernel,
 /// t_end = 10                  # smoothing_ratio, flux, integrator, cfl
 /// [particles]                 # optional
@@ -948,6 +952,8 @@ pub struct PlanarFile {
     pub initial_grid: Option<(bool, PathBuf)>,
     /// `[initial] particles`: a file `x,y,h,u,v`, relative to the case file's directory.
     pub initial_particles: Option<PathBuf>,
+    /// `[domain] lower, upper`.
+    pub domain: Option<[[String; 2]; 2]>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -956,7 +962,8 @@ struct PlanarDoc {
     /// Checked on the table before this document is read (2); named so the key is accepted.
     #[serde(rename = "dimension")]
     _dimension: Spanned<i64>,
-    case: Spanned<String>,
+    case: Option<Spanned<String>>,
+    domain: Option<PlanarDomainDoc>,
     /// A label for the reader of the file; the run does not use it.
     #[serde(rename = "name")]
     _name: Option<String>,
@@ -977,6 +984,14 @@ struct PlanarDoc {
     initial: Option<PlanarInitialDoc>,
     #[serde(default)]
     gauges: Vec<GaugeDoc>,
+}
+
+/// A planar file's `[domain]`: its rectangle.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlanarDomainDoc {
+    lower: [Raw; 2],
+    upper: [Raw; 2],
 }
 
 /// A planar file's `[topography]`: a grid file and its scale and offset.
@@ -1185,9 +1200,22 @@ pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
         let (x, y) = (r.decimal(&g.x, "gauges.x")?, r.decimal(&g.y, "gauges.y")?);
         gauges.push(format!("{name},{},{}", x.text, y.text));
     }
+    let domain = match &doc.domain {
+        None => None,
+        Some(d) => {
+            let pair = |raw: &[Raw; 2], key: &str| -> Result<[String; 2], CaseError> {
+                Ok([r.decimal(&raw[0], key)?.text, r.decimal(&raw[1], key)?.text])
+            };
+            Some([
+                pair(&d.lower, "domain.lower")?,
+                pair(&d.upper, "domain.upper")?,
+            ])
+        }
+    };
     Ok(Some(PlanarFile {
         path: path.to_path_buf(),
-        case: doc.case.get_ref().clone(),
+        case: (doc.case.as_ref()).map_or_else(|| "terrain-2d".to_owned(), |c| c.get_ref().clone()),
+        domain,
         options,
         cloud,
         topography,

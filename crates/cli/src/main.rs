@@ -116,6 +116,10 @@ struct RunArgs {
         requires = "topography"
     )]
     topography_offset: Option<String>,
+    /// Planar cases: the rectangle [X0, X1] × [Y0, Y1] with walls instead of the case's
+    /// (terrain-2d: by default its --topography grid's extent).
+    #[arg(long, value_name = "X0,Y0,X1,Y1", allow_hyphen_values = true)]
+    domain: Option<String>,
     /// Planar cases: start at rest with the free surface at this level, h = max(0, level − Z)
     /// (dry above it: sph-hr), instead of the case's initial state.
     #[arg(long, value_name = "L", allow_negative_numbers = true)]
@@ -514,6 +518,7 @@ fn options_of(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> {
             args.topography.as_ref().map(|c| c.display().to_string()),
         ),
         ("level", args.level.clone()),
+        ("domain", args.domain.clone()),
     ];
     if let Some((option, Some(value))) = planar_only.into_iter().find(|(_, v)| v.is_some()) {
         let reason = format!(
@@ -523,6 +528,25 @@ fn options_of(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> {
         return Err(error::CliError::option(option, &value, &reason));
     }
     run_options(args)
+}
+
+/// `X0,Y0,X1,Y1` as [[X0, Y0], [X1, Y1]] (decimal text, checked to be four finite numbers;
+/// the rectangle itself is checked at the run's precision).
+fn parse_domain(text: &str) -> Result<[[String; 2]; 2], error::CliError> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let numbers = parts.len() == 4
+        && parts
+            .iter()
+            .all(|p| <f64 as wbsph::real::Real>::parse_decimal(p).is_ok_and(f64::is_finite));
+    if !numbers {
+        return Err(error::CliError::option(
+            "domain",
+            text,
+            "expected X0,Y0,X1,Y1: four finite decimal numbers",
+        ));
+    }
+    let t = |k: usize| parts[k].to_owned();
+    Ok([[t(0), t(1)], [t(2), t(3)]])
 }
 
 /// The options of a planar case, or an error naming an option that does not apply to it.
@@ -535,6 +559,8 @@ fn planar_options(
     };
     let watched = watched(args)?;
     let planar_scheme = match args.scheme {
+        // A terrain of one's own has dry land: the scheme that takes it.
+        None if case == wbsph::swe::PlanarCase::Terrain => scheme::Scheme::SphHr,
         None => scheme::Scheme::SphHu,
         Some(scheme) if scheme.has_planar_form() => scheme,
         Some(other) => return not_planar("scheme", other.to_string(), scheme::PLANAR_SCHEMES),
@@ -602,6 +628,10 @@ fn planar_options(
         regions: args.regions.clone(),
         initial_grid: args.initial_grid.clone(),
         initial_particles: args.initial_particles.clone(),
+        domain: match &args.domain {
+            Some(text) => Some(parse_domain(text)?),
+            None => None,
+        },
     };
     Ok(simulate::RunOptions {
         precision: args.precision.unwrap_or(defaults.precision),
@@ -746,6 +776,10 @@ fn planar_case(
     if merged.gauges.is_empty() {
         merged.gauges = file.gauges.clone();
     }
+    if merged.domain.is_none() {
+        merged.domain =
+            (file.domain.as_ref()).map(|[l, u]| format!("{},{},{},{}", l[0], l[1], u[0], u[1]));
+    }
     merged.regions = file.regions.clone();
     merged.initial_grid = file.initial_grid.clone();
     merged.initial_particles = file.initial_particles.clone();
@@ -817,10 +851,7 @@ fn finish_run(
         }
         simulate::RunOutcome::Plane(outcome) => {
             outcome::write_planar_outcome(&outcome, out)?;
-            let case = options
-                .planar_case()
-                .expect("a planar outcome has a planar case");
-            outcome::draw_end_maps(&outcome, case, out)?;
+            outcome::draw_end_maps(&outcome, out)?;
             let s = &outcome.summary;
             println!(
                 "{} {} {} ({} bits), {} particles ({}, {} weights), {} pairs: {} steps to t = {} in {:.2} s ({:.2} s in the steps, {} thread(s)); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, relative mass change {:.2e}, steady residual {:.2e}; wrote {}",

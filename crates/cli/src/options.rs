@@ -47,6 +47,9 @@ pub struct PlanarLayout {
     /// The initial state per particle from a file `x,y,h,u,v` (a planar case file's
     /// `[initial] particles`): the real particles in the cloud's order, at their positions.
     pub initial_particles: Option<PathBuf>,
+    /// The rectangle `[lower, upper]` (decimal text) instead of the case's, walls on every
+    /// side (`--domain`, a planar case file's `[domain]`).
+    pub domain: Option<[[String; 2]; 2]>,
 }
 
 /// A bottom from a grid file: `--topography FILE` (an Esri ASCII grid, `.asc`), each value
@@ -153,6 +156,7 @@ impl Default for PlanarLayout {
             regions: Vec::new(),
             initial_grid: None,
             initial_particles: None,
+            domain: None,
         }
     }
 }
@@ -333,6 +337,9 @@ pub struct PlanarRecord {
     /// Gauges and maxima (none in checkpoints from before them).
     #[serde(flatten)]
     pub watch: WatchPlan,
+    /// The rectangle, if the run gave its own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub domain: Option<[[String; 2]; 2]>,
 }
 
 /// The scheme of a planar checkpoint that names none.
@@ -343,6 +350,8 @@ fn sph_hu() -> String {
 /// The options a checkpoint stores: a planar record (it has `dimension = 2`) or a line one.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
+// Read once per resume: the size of the planar record does not matter.
+#[allow(clippy::large_enum_variant)]
 pub enum StoredRun {
     /// A planar run's.
     Plane(PlanarRecord),
@@ -422,6 +431,12 @@ impl StoredRun {
                 if let Some(level) = &r.level {
                     push("level", level);
                 }
+                if let Some([lower, upper]) = &r.domain {
+                    push(
+                        "domain",
+                        &format!("{},{},{},{}", lower[0], lower[1], upper[0], upper[1]),
+                    );
+                }
                 if let Some(t) = t_end.map(str::to_owned).or(r.t_end.clone()) {
                     push("t-end", &t);
                 }
@@ -453,11 +468,6 @@ impl StoredRun {
             StoredRun::Plane(r) => r.steady_tolerance,
         }
     }
-}
-
-/// A decimal as f64 (NaN if not one: never inside a rectangle).
-fn decimal_or_nan(text: &str) -> f64 {
-    f64::parse_decimal(text).unwrap_or(f64::NAN)
 }
 
 impl RunOptions {
@@ -493,6 +503,7 @@ impl RunOptions {
                     .map(|t| (t.path.clone(), t.scale.clone(), t.offset.clone())),
                 level: l.level.clone(),
                 watch: self.plan.watch.clone(),
+                domain: l.domain.clone(),
             });
         }
         StoredRun::Line(RunRecord {
@@ -652,31 +663,6 @@ impl RunOptions {
         }
         if self.plan.watch.gauge_every == Some(0) {
             return Err(CliError::option("gauge-every", "0", "must be at least 1"));
-        }
-        if let Some(case) = self.planar_case() {
-            let domain = case.domain::<f64>();
-            for g in &self.plan.watch.gauges {
-                let (x, y) = (decimal_or_nan(&g.x), decimal_or_nan(&g.y));
-                let inside = domain.lower[0] <= x
-                    && x <= domain.upper[0]
-                    && domain.lower[1] <= y
-                    && y <= domain.upper[1];
-                if !inside {
-                    return Err(CliError::option(
-                        "gauge",
-                        &format!("{},{},{}", g.name, g.x, g.y),
-                        &format!(
-                            "({}, {}) lies outside the case's rectangle [{}, {}] × [{}, {}]",
-                            g.x,
-                            g.y,
-                            domain.lower[0],
-                            domain.upper[0],
-                            domain.lower[1],
-                            domain.upper[1]
-                        ),
-                    ));
-                }
-            }
         }
         if self.plan.series_every == Some(0) {
             return Err(CliError::option(

@@ -168,6 +168,8 @@ pub struct PlanarSummary {
     pub cloud: String,
     /// [nx, ny] (of the lattice; unused with a cloud file).
     pub lattice_counts: [usize; 2],
+    /// The rectangle [[x₀, y₀], [x₁, y₁]].
+    pub domain: [[f64; 2]; 2],
     /// `square` or `hex`.
     pub lattice: String,
     /// Jitter in spacings.
@@ -404,6 +406,10 @@ pub struct RegionTaken {
 pub(crate) struct PlanarSetup<T: Real> {
     /// The case.
     pub case: PlanarCase,
+    /// The run's rectangle (the case's, or one's own).
+    pub domain: wbsph::sph::plane::Rectangle<T>,
+    /// The lattice's counts.
+    pub counts: (usize, usize),
     /// Pairs (ghost pairs included).
     pub pairs: usize,
     /// Jitter (spacings) and ℓ/Δx of the spec.
@@ -442,7 +448,8 @@ pub(crate) fn planar_outcome<T: Real>(
     let mut rows = solution_rows(&*sim);
     let fields = planar_fields(&*sim);
     let layout = &options.layout;
-    let counts = layout.counts.unwrap_or(case.default_counts());
+    let counts = setup.counts;
+    let domain = &setup.domain;
     let correction = setup.correction.as_ref();
     let summary = PlanarSummary {
         case: case.name().to_owned(),
@@ -462,6 +469,10 @@ pub(crate) fn planar_outcome<T: Real>(
             ),
         },
         lattice_counts: [counts.0, counts.1],
+        domain: [
+            [domain.lower[0].as_f64(), domain.lower[1].as_f64()],
+            [domain.upper[0].as_f64(), domain.upper[1].as_f64()],
+        ],
         lattice: layout.lattice.name().to_owned(),
         jitter: setup.jitter.as_f64(),
         seed: layout.seed,
@@ -792,15 +803,12 @@ pub fn draw_case_plots(plots: &[String], outcome: &Outcome, out: &Path) -> Resul
 /// `out/map_free_surface.png` and `out/map_speed.png` (each whole or not at all): what a
 /// planar `wbsph run` draws beside its solution; with maxima also `map_max_depth.png` and
 /// `map_arrival_time.png`.
-pub fn draw_end_maps(
-    outcome: &PlanarOutcome,
-    case: PlanarCase,
-    out: &Path,
-) -> Result<(), CliError> {
+pub fn draw_end_maps(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError> {
     use crate::reproduce::map::{draw_maps, MapPanel};
-    let domain = case.domain::<f64>();
-    let extent = (domain.lower, domain.upper);
-    let spacing = (domain.area() / outcome.fields.len().max(1) as f64).sqrt();
+    let [lower, upper] = outcome.summary.domain;
+    let extent = (lower, upper);
+    let area = (upper[0] - lower[0]) * (upper[1] - lower[1]);
+    let spacing = (area / outcome.fields.len().max(1) as f64).sqrt();
     let t = outcome.summary.figures.t_end;
     for (stem, title, k, diverging) in [
         ("map_free_surface", "H − H(0)", 2, true),

@@ -9,7 +9,7 @@ use crate::options::RunOptions;
 use std::path::Path;
 use std::sync::Arc;
 use wbsph::real::Real;
-use wbsph::sph::plane::PlanarParticles;
+use wbsph::sph::plane::{PlanarParticles, Rectangle};
 use wbsph::sph::{Particles, VolumeKind};
 use wbsph::swe::{ExactCase, ModelSpec, PaperCase, PlanarCase, PlanarSpec};
 
@@ -105,6 +105,18 @@ pub(crate) fn parse_at<T: Real>(option: &'static str, text: &str) -> Result<T, C
     T::parse_decimal(text).map_err(|e| CliError::option(option, text, &e.to_string()))
 }
 
+/// The lattice of a planar run unless given: the case's; for `terrain-2d` 64 along x and
+/// as many along y as keep the spacings about equal.
+pub(crate) fn default_counts<T: Real>(case: PlanarCase, domain: &Rectangle<T>) -> (usize, usize) {
+    match case {
+        PlanarCase::Terrain => {
+            let ratio = domain.length(1).as_f64() / domain.length(0).as_f64();
+            (64, ((64.0 * ratio).round() as usize).max(2))
+        }
+        _ => case.default_counts(),
+    }
+}
+
 /// The planar spec of `options` at precision `T`: the case's lattice (its counts unless
 /// given), jitter and seed, or the cloud file's particles (checked against the case's
 /// rectangle); the volumes, weights and ℓ/Δx.
@@ -113,17 +125,19 @@ pub(crate) fn planar_spec<T: Real>(
     case: PlanarCase,
 ) -> Result<PlanarSpec<T>, CliError> {
     let layout = &options.layout;
+    let domain = planar_domain::<T>(options, case)?;
     let given = match &layout.cloud {
         None => None,
         Some(path) => {
             let (positions, volumes) = read_cloud::<T>(path)?;
-            let domain = case.domain::<T>();
             let particles = PlanarParticles::new(positions, volumes, &domain)
                 .map_err(|e| CliError::Case(format!("{}: {e}", path.display())))?;
             Some(particles)
         }
     };
-    let counts = layout.counts.unwrap_or(case.default_counts());
+    let counts = layout
+        .counts
+        .unwrap_or_else(|| default_counts(case, &domain));
     let ratio = parse_at("smoothing-ratio", &options.smoothing_ratio)?;
     Ok(PlanarSpec {
         lattice: layout.lattice,
@@ -131,25 +145,59 @@ pub(crate) fn planar_spec<T: Real>(
         seed: layout.seed,
         given,
         volumes: layout.volumes,
+        domain: Some(domain),
         ..PlanarSpec::lattice(counts, ratio, options.weights)
     })
 }
 
-/// The terrain of `file` at precision `T`, checked to cover `case`'s rectangle: errors name
+/// The terrain of `file` at precision `T`, checked to cover `domain` if given: errors name
 /// the file and the line, key, row and column, or the extents.
 pub(crate) fn read_terrain<T: Real>(
     file: &crate::options::TerrainFile,
-    case: PlanarCase,
+    domain: Option<&Rectangle<T>>,
 ) -> Result<wbsph::swe::TerrainGrid<T>, CliError> {
-    read_grid(file, case, "topography file")
+    read_grid(file, domain, "topography file")
+}
+
+/// The rectangle of a planar run at precision `T`: `--domain` / `[domain]` if given (walls
+/// on every side), else for `terrain-2d` the extent of its terrain grid, else the case's.
+pub(crate) fn planar_domain<T: Real>(
+    options: &RunOptions,
+    case: PlanarCase,
+) -> Result<Rectangle<T>, CliError> {
+    let layout = &options.layout;
+    let walls = [wbsph::sph::plane::AxisBoundary::Walls; 2];
+    let corners = match (&layout.domain, case, &layout.terrain) {
+        (Some([lower, upper]), _, _) => {
+            let at = |p: &[String; 2]| -> Result<[T; 2], CliError> {
+                Ok([parse_at("domain", &p[0])?, parse_at("domain", &p[1])?])
+            };
+            (at(lower)?, at(upper)?)
+        }
+        (None, PlanarCase::Terrain, Some(file)) => read_terrain::<T>(file, None)?.extent(),
+        (None, PlanarCase::Terrain, None) => {
+            return Err(CliError::option(
+                "topography",
+                "",
+                "terrain-2d needs a bottom or a rectangle: give --topography FILE (the rectangle is then the grid's extent) or --domain X0,Y0,X1,Y1",
+            ))
+        }
+        (None, _, _) => return Ok(case.domain::<T>()),
+    };
+    let text = format!(
+        "[{}, {}] × [{}, {}]",
+        corners.0[0], corners.1[0], corners.0[1], corners.1[1]
+    );
+    Rectangle::new(corners.0, corners.1, walls)
+        .map_err(|e| CliError::option("domain", &text, &e.to_string()))
 }
 
 /// Reads a grid file (`.tif`/`.tiff` as GeoTIFF, anything else as an Esri ASCII grid) at
-/// precision `T`, each value v as scale · v + offset, and checks that it covers the case's
-/// rectangle; errors begin with `label` and the file.
+/// precision `T`, each value v as scale · v + offset, and checks that it covers `domain`
+/// (if given); errors begin with `label` and the file.
 pub(crate) fn read_grid<T: Real>(
     file: &crate::options::TerrainFile,
-    case: PlanarCase,
+    domain: Option<&Rectangle<T>>,
     label: &str,
 ) -> Result<wbsph::swe::TerrainGrid<T>, CliError> {
     let path = &file.path;
@@ -173,11 +221,13 @@ pub(crate) fn read_grid<T: Real>(
         }
     }
     .map_err(|e| fail(e.to_string()))?;
-    let domain = case.domain::<T>();
+    let Some(domain) = domain else {
+        return Ok(grid);
+    };
     let (low, high) = grid.extent();
     if (0..2).any(|a| low[a] > domain.lower[a] || high[a] < domain.upper[a]) {
         return Err(fail(format!(
-            "the grid's extent [{}, {}] × [{}, {}] does not cover the case's rectangle [{}, {}] × [{}, {}]",
+            "the grid's extent [{}, {}] × [{}, {}] does not cover the run's rectangle [{}, {}] × [{}, {}]",
             low[0], high[0], low[1], high[1],
             domain.lower[0], domain.upper[0], domain.lower[1], domain.upper[1]
         )));

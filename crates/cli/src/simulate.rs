@@ -207,11 +207,13 @@ fn build_planar<T: Real, S: PairScheme<T, Plane> + 'static>(
     cfl: T,
 ) -> Result<PlanarStart<T>, CliError> {
     let spec = planar_spec::<T>(options, case)?;
+    let domain = spec.domain.clone().unwrap_or_else(|| case.domain());
+    check_gauges(options, &domain)?;
     let layout = &options.layout;
     let model = match &layout.terrain {
         None => spec.build(case, options.kernel, scheme)?,
         Some(file) => {
-            let grid = crate::setup::read_terrain::<T>(file, case)?;
+            let grid = crate::setup::read_terrain::<T>(file, Some(&domain))?;
             let bottom = |p: &nalgebra::Vector2<T>| grid.elevation(p);
             (spec.build_over(case, options.kernel, scheme, bottom)).map_err(|e| {
                 CliError::Case(format!("topography file {}: {e}", file.path.display()))
@@ -236,7 +238,7 @@ fn build_planar<T: Real, S: PairScheme<T, Plane> + 'static>(
             } else {
                 "initial depth file"
             };
-            let grid = crate::setup::read_grid::<T>(&file, case, label)?;
+            let grid = crate::setup::read_grid::<T>(&file, Some(&domain), label)?;
             let h = initial_from_grid(&model, &grid, *is_level)
                 .map_err(|e| CliError::Case(format!("{label} {}: {e}", path.display())))?;
             let n = h.len();
@@ -290,6 +292,29 @@ fn initial_from_grid<T: Real, S: PairScheme<T, Plane>>(
             }
         })
         .collect()
+}
+
+/// Every gauge inside the run's rectangle, at the run's precision, or an error naming it.
+fn check_gauges<T: Real>(
+    options: &RunOptions,
+    domain: &wbsph::sph::plane::Rectangle<T>,
+) -> Result<(), CliError> {
+    for g in &options.plan.watch.gauges {
+        let (x, y): (T, T) = (parse_at("gauge", &g.x)?, parse_at("gauge", &g.y)?);
+        let inside = (domain.lower[0] <= x && x <= domain.upper[0])
+            && (domain.lower[1] <= y && y <= domain.upper[1]);
+        if !inside {
+            return Err(CliError::option(
+                "gauge",
+                &format!("{},{},{}", g.name, g.x, g.y),
+                &format!(
+                    "({}, {}) lies outside the run's rectangle [{}, {}] × [{}, {}]",
+                    g.x, g.y, domain.lower[0], domain.upper[0], domain.lower[1], domain.upper[1]
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The initial state per particle from the file `x,y,h,u,v` at `path`: one row per real
@@ -382,6 +407,8 @@ fn build<T: RunFloat>(options: &RunOptions) -> Result<Built<T>, CliError> {
         };
         let setup = PlanarSetup {
             case,
+            domain: spec.domain.clone().unwrap_or_else(|| case.domain()),
+            counts: spec.counts,
             pairs,
             jitter: spec.jitter,
             smoothing_ratio: spec.smoothing_ratio,

@@ -998,7 +998,7 @@ fn planar_flood_regions_gauges_and_maxima() {
         ),
         (
             "[[gauges]]\nname = \"far\"\nx = 12\ny = 5\n",
-            "(12, 5) lies outside the case's rectangle",
+            "(12, 5) lies outside the run's rectangle [0, 10] × [0, 10]",
         ),
         ("[[gauges]]\nname = \"a,b\"\nx = 1\ny = 5\n", "hold no comma"),
         ("[output]\narrival_depth = 0.1\n", "applies with `maxima = true`"),
@@ -1201,4 +1201,100 @@ fn planar_initial_state_from_a_particle_file() {
         let (ok, err) = wbsph(&all);
         assert!(!ok && err.contains(needle), "{needle}: {err}");
     }
+}
+
+/// data/cases/valley-own-2d.toml: a planar case file without a built-in case is
+/// `terrain-2d`, a walled rectangle that is by default its grid's extent ([0, 10.5]² for
+/// valley.asc), on `sph-hr`: at rest to round-off (max|u| ≤ 1e-13) with the banks above 1 m
+/// exactly dry. `[domain]` cuts a rectangle of one's own out of the grid; a run on it,
+/// interrupted and resumed, ends bit for bit where the whole run does (the checkpoint keeps
+/// the rectangle); a rectangle the grid does not cover, a bad `[domain]` and terrain-2d with
+/// neither grid nor rectangle are errors naming them.
+#[test]
+fn planar_terrain_of_ones_own() {
+    let file = cases_dir().join("valley-own-2d.toml");
+    let (out, summary) = run_planar_file(&file, &["--particles", "21x21", "--t-end", "1"], "own");
+    assert_eq!(summary["case"], "terrain-2d");
+    assert_eq!(summary["scheme"], "sph-hr");
+    assert_eq!(
+        summary["domain"],
+        serde_json::json!([[0.0, 0.0], [10.5, 10.5]])
+    );
+    assert!(summary["max_abs_u"].as_f64().unwrap() <= 1e-13, "{summary}");
+    let (dry, wet) = dry_and_wet(&out, 1.0);
+    assert!(dry > 0 && wet > 0, "{dry} dry, {wet} wet");
+
+    let dir = scratch("own-files");
+    let grid = cases_dir().join("terrain/valley.asc");
+    let body = |domain: &str| {
+        format!(
+            "dimension = 2\nt_end = 1\n{domain}\n[topography]\nfile = \"{}\"\n[initial]\nlevel = 1\n",
+            grid.display()
+        )
+    };
+    let cut = dir.join("cut.toml");
+    std::fs::write(&cut, body("[domain]\nlower = [1, 1]\nupper = [9, 5]")).unwrap();
+    let (_, summary) = run_planar_file(&cut, &["--particles", "16x8"], "own-cut");
+    assert_eq!(
+        summary["domain"],
+        serde_json::json!([[1.0, 1.0], [9.0, 5.0]])
+    );
+    assert!(summary["max_abs_u"].as_f64().unwrap() <= 1e-13, "{summary}");
+
+    let common = [
+        "run",
+        "terrain-2d",
+        "--topography",
+        grid.to_str().unwrap(),
+        "--domain",
+        "1,1,9,5",
+        "--particles",
+        "16x8",
+        "--level",
+        "1.5",
+        "--t-end",
+        "1",
+    ];
+    let run = |dir: &Path, extra: &[&str]| {
+        let mut all: Vec<&str> = common.to_vec();
+        all.extend(["--out", dir.to_str().unwrap()]);
+        all.extend(extra);
+        wbsph(&all)
+    };
+    let (full, part) = (scratch("own-full"), scratch("own-part"));
+    let (ok, err) = run(&full, &[]);
+    assert!(ok, "{err}");
+    let (ok, err) = run(
+        &part,
+        &["--checkpoint-every", "0.5", "--interrupt-after-steps", "5"],
+    );
+    assert!(!ok && err.contains("checkpoint"), "{err}");
+    let (ok, err) = wbsph(&["resume", part.to_str().unwrap(), "--quiet"]);
+    assert!(ok, "{err}");
+    assert!(
+        std::fs::read(full.join("solution.csv")).unwrap()
+            == std::fs::read(part.join("solution.csv")).unwrap(),
+        "the resumed run on its own rectangle differs"
+    );
+
+    for (domain, needle) in [
+        (
+            "[domain]\nlower = [1, 1]\nupper = [12, 5]",
+            "does not cover the run's rectangle [1, 12] × [1, 5]",
+        ),
+        (
+            "[domain]\nlower = [1, 1]\nupper = [0, 5]",
+            "option --domain",
+        ),
+        ("[domain]\nlower = [1, 1]\nuper = [9, 5]", "uper"),
+    ] {
+        std::fs::write(&cut, body(domain)).unwrap();
+        let (ok, err) = wbsph(&["check", cut.to_str().unwrap()]);
+        assert!(!ok && err.contains(needle), "{needle}: {err}");
+    }
+    let (ok, err) = wbsph(&["check", "terrain-2d"]);
+    assert!(
+        !ok && err.contains("terrain-2d needs a bottom or a rectangle"),
+        "{err}"
+    );
 }

@@ -68,11 +68,17 @@ pub enum PlanarCase {
     /// [0, 10] × [0, 0.5], h = 1 | 0 at x = 5, flat, t = 0.5 s: the 1D `ritter` in every row
     /// (its exact solution is the reference). Default 200 × 10.
     RitterChannel,
+    /// `terrain-2d`: a walled rectangle of one's own, flat (Z = 0) unless a bottom is given
+    /// (a terrain grid: the rectangle is then by default the grid's extent), still water at
+    /// the level 0 (the sea level of a terrain whose sea lies below 0: dry where Z ≥ 0) unless
+    /// another initial state is given, t = 10 s. Its rectangle here is the unit square; a
+    /// run gives its own ([`PlanarSpec::domain`]).
+    Terrain,
 }
 
 impl PlanarCase {
     /// Every built-in planar case.
-    pub const ALL: [PlanarCase; 8] = [
+    pub const ALL: [PlanarCase; 9] = [
         PlanarCase::LakeAtRest,
         PlanarCase::PerturbedLake,
         PlanarCase::ChannelG3,
@@ -81,6 +87,7 @@ impl PlanarCase {
         PlanarCase::Thacker,
         PlanarCase::ThackerRadial,
         PlanarCase::RitterChannel,
+        PlanarCase::Terrain,
     ];
 
     /// The name the CLI takes.
@@ -94,6 +101,7 @@ impl PlanarCase {
             PlanarCase::Thacker => "thacker-2d",
             PlanarCase::ThackerRadial => "thacker-radial-2d",
             PlanarCase::RitterChannel => "ritter-channel-2d",
+            PlanarCase::Terrain => "terrain-2d",
         }
     }
 
@@ -121,6 +129,7 @@ impl PlanarCase {
             PlanarCase::Thacker | PlanarCase::ThackerRadial => {
                 ([T::from_int(4), T::from_int(4)], [AxisBoundary::Walls; 2])
             }
+            PlanarCase::Terrain => ([T::one(), T::one()], [AxisBoundary::Walls; 2]),
             PlanarCase::RitterChannel => (
                 [T::from_int(10), T::from_ratio(1, 2)],
                 [AxisBoundary::Walls; 2],
@@ -148,6 +157,7 @@ impl PlanarCase {
                 (100, 100)
             }
             PlanarCase::RitterChannel => (200, 10),
+            PlanarCase::Terrain => (64, 64),
         }
     }
 
@@ -242,7 +252,9 @@ impl PlanarCase {
                 T::from_ratio(4, 5) * exponent.exp()
             }
             PlanarCase::ChannelG3 => Topography::goutal_maurel_bump().elevation(&p.x),
-            PlanarCase::RadialDamBreak | PlanarCase::RitterChannel => T::zero(),
+            PlanarCase::RadialDamBreak | PlanarCase::RitterChannel | PlanarCase::Terrain => {
+                T::zero()
+            }
             PlanarCase::Thacker | PlanarCase::ThackerRadial => {
                 PlanarThacker::swashes(&T::from_ratio(981, 100)).bottom(p)
             }
@@ -270,6 +282,7 @@ impl PlanarCase {
     pub fn initial_level<T: Real>(&self) -> T {
         match self {
             PlanarCase::ChannelG3 => T::from_int(2),
+            PlanarCase::Terrain => T::zero(),
             _ => T::one(),
         }
     }
@@ -280,6 +293,7 @@ impl PlanarCase {
         match self {
             PlanarCase::LakeAtRest | PlanarCase::LakeIslands => T::one(),
             PlanarCase::ChannelG3 => T::from_int(2),
+            PlanarCase::Terrain => T::zero(),
             PlanarCase::RadialDamBreak => {
                 let inside = p.x.square() + p.y.square() < T::from_ratio(1, 4);
                 T::from_int(if inside { 2 } else { 1 })
@@ -305,7 +319,7 @@ impl PlanarCase {
     /// The end time in seconds.
     pub fn t_end<T: Real>(&self) -> T {
         match self {
-            PlanarCase::LakeAtRest => T::from_int(10),
+            PlanarCase::LakeAtRest | PlanarCase::Terrain => T::from_int(10),
             PlanarCase::LakeIslands => T::from_int(20),
             PlanarCase::Thacker => PlanarThacker::swashes(&T::from_ratio(981, 100)).period(),
             PlanarCase::ThackerRadial => RadialThacker::swashes(&T::from_ratio(981, 100)).period(),
@@ -340,6 +354,8 @@ pub struct PlanarSpec<T: Real> {
     /// Uniform volumes (the lattice's Δx Δy, or the given cloud's own) or the Voronoi cells
     /// of the positions clipped to the rectangle ([`voronoi_volumes`]).
     pub volumes: PlanarVolumes,
+    /// The rectangle (and its side kinds) instead of the case's: a terrain of one's own.
+    pub domain: Option<Rectangle<T>>,
 }
 
 /// A built planar model of the scheme `S`: the model (operator, bottom, ghosts, the case's
@@ -466,6 +482,7 @@ impl<T: Real> PlanarSpec<T> {
             gravity: T::from_ratio(981, 100),
             given: None,
             volumes: PlanarVolumes::Uniform,
+            domain: None,
         }
     }
 
@@ -496,7 +513,7 @@ impl<T: Real> PlanarSpec<T> {
         if !(self.smoothing_ratio.is_finite() && self.smoothing_ratio.gt_zero()) {
             return Err(ModelError::SmoothingRatio(self.smoothing_ratio.to_string()));
         }
-        let domain = case.domain::<T>();
+        let domain = self.domain.clone().unwrap_or_else(|| case.domain::<T>());
         let (nx, ny) = self.counts;
         let (particles, spacing) = match &self.given {
             Some(given) => {
