@@ -168,8 +168,10 @@ pub struct PlanarSummary {
     pub cloud: String,
     /// [nx, ny] (of the lattice; unused with a cloud file).
     pub lattice_counts: [usize; 2],
-    /// The rectangle [[x₀, y₀], [x₁, y₁]].
-    pub domain: [[f64; 2]; 2],
+    /// The rectangle [[x₀, y₀], [x₁, y₁]] of a run that gave its own (`--domain`,
+    /// `terrain-2d`; absent otherwise: the case's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub domain: Option<[[f64; 2]; 2]>,
     /// `square` or `hex`.
     pub lattice: String,
     /// Jitter in spacings.
@@ -259,6 +261,8 @@ pub struct PlanarOutcome {
     pub maxima: Option<SavedMaxima>,
     /// Rows of `gauges.csv` (t, gauge, h, u, v, H).
     pub gauge_rows: Vec<Vec<String>>,
+    /// The run's rectangle [[x₀, y₀], [x₁, y₁]], for maps.
+    pub extent: [[f64; 2]; 2],
     /// The summary.
     pub summary: PlanarSummary,
     /// (x, y, H − H(0), |u|) per particle in f64, for maps.
@@ -450,6 +454,10 @@ pub(crate) fn planar_outcome<T: Real>(
     let layout = &options.layout;
     let counts = setup.counts;
     let domain = &setup.domain;
+    let extent = [
+        [domain.lower[0].as_f64(), domain.lower[1].as_f64()],
+        [domain.upper[0].as_f64(), domain.upper[1].as_f64()],
+    ];
     let correction = setup.correction.as_ref();
     let summary = PlanarSummary {
         case: case.name().to_owned(),
@@ -469,10 +477,7 @@ pub(crate) fn planar_outcome<T: Real>(
             ),
         },
         lattice_counts: [counts.0, counts.1],
-        domain: [
-            [domain.lower[0].as_f64(), domain.lower[1].as_f64()],
-            [domain.upper[0].as_f64(), domain.upper[1].as_f64()],
-        ],
+        domain: (layout.domain.is_some() || case == PlanarCase::Terrain).then_some(extent),
         lattice: layout.lattice.name().to_owned(),
         jitter: setup.jitter.as_f64(),
         seed: layout.seed,
@@ -545,6 +550,7 @@ pub(crate) fn planar_outcome<T: Real>(
         series: report.series,
         maxima: report.maxima,
         gauge_rows: report.gauge_rows,
+        extent,
     })
 }
 
@@ -805,7 +811,7 @@ pub fn draw_case_plots(plots: &[String], outcome: &Outcome, out: &Path) -> Resul
 /// `map_arrival_time.png`.
 pub fn draw_end_maps(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError> {
     use crate::reproduce::map::{draw_maps, MapPanel};
-    let [lower, upper] = outcome.summary.domain;
+    let [lower, upper] = outcome.extent;
     let extent = (lower, upper);
     let area = (upper[0] - lower[0]) * (upper[1] - lower[1]);
     let spacing = (area / outcome.fields.len().max(1) as f64).sqrt();
