@@ -835,11 +835,14 @@ fn finish_run(
     out: &std::path::Path,
 ) -> Result<(), error::CliError> {
     match simulate::run(options)? {
-        simulate::RunOutcome::Line(outcome) => {
-            outcome::write_outcome(&outcome, out)?;
+        simulate::RunOutcome::Line(mut outcome) => {
+            let clock = std::time::Instant::now();
+            outcome::write_solution(&outcome.header, &outcome.rows, out)?;
             if let setup::CaseSource::File(file) = &options.case {
                 outcome::draw_case_plots(&file.plots, &outcome, out)?;
             }
+            outcome.summary.figures.output_seconds = Some(clock.elapsed().as_secs_f64());
+            outcome::write_summary(&outcome.summary, out)?;
             let s = &outcome.summary;
             let norm = |v: Option<f64>| v.map_or("n/a".to_owned(), |v| format!("{v:.3e}"));
             println!(
@@ -849,15 +852,19 @@ fn finish_run(
                 s.figures.max_abs_free_surface_deviation, norm(s.discharge_l2), norm(s.discharge_linf), s.steady_residual, out.display()
             );
         }
-        simulate::RunOutcome::Plane(outcome) => {
-            outcome::write_planar_outcome(&outcome, out)?;
+        simulate::RunOutcome::Plane(mut outcome) => {
+            let clock = std::time::Instant::now();
+            outcome::write_solution(&outcome.header, &outcome.rows, out)?;
             outcome::draw_end_maps(&outcome, out)?;
+            outcome.summary.figures.output_seconds = Some(clock.elapsed().as_secs_f64());
+            outcome::write_summary(&outcome.summary, out)?;
             let s = &outcome.summary;
+            let f = &s.figures;
             println!(
-                "{} {} {} ({} bits), {} particles ({}, {} weights), {} pairs: {} steps to t = {} in {:.2} s ({:.2} s in the steps, {} thread(s)); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, relative mass change {:.2e}, steady residual {:.2e}; wrote {}",
+                "{} {} {} ({} bits), {} particles ({}, {} weights), {} pairs: {} steps to t = {} in {:.2} s ({:.2} s set-up, {:.2} s in the steps, {} thread(s); then {:.2} s of output); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, relative mass change {:.2e}, steady residual {:.2e}; wrote {}",
                 s.case, s.scheme, s.precision, s.precision_bits, s.particles, s.cloud, s.weights, s.pairs,
-                s.figures.steps, s.figures.t_end, s.figures.wall_seconds, s.figures.loop_seconds, s.figures.threads, s.figures.max_abs_u, s.figures.max_abs_free_surface_deviation,
-                s.figures.relative_mass_change, s.steady_residual, out.display()
+                f.steps, f.t_end, f.wall_seconds, f.setup_seconds, f.loop_seconds, f.threads, f.output_seconds.unwrap_or(0.0), f.max_abs_u, f.max_abs_free_surface_deviation,
+                f.relative_mass_change, s.steady_residual, out.display()
             );
         }
     }

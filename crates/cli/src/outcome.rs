@@ -77,6 +77,14 @@ pub struct Figures {
     /// Wall-clock seconds of the time steps alone, without the side outputs, the progress
     /// bar and the set-up: the figure to compare between runs.
     pub loop_seconds: f64,
+    /// Wall-clock seconds of the set-up alone: particles, pairs, weights, model and initial
+    /// state (part of `wall_seconds`).
+    pub setup_seconds: f64,
+    /// Wall-clock seconds of the output after the run: `solution.csv`, maps and plots (not
+    /// part of `wall_seconds`; absent where the runner writes the files itself, as
+    /// `reproduce` does).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub output_seconds: Option<f64>,
     /// Threads the run used (`--threads`: the pair loop of `sph` and the state update of
     /// runs with 32768 particles or more run in parallel; the others on one).
     pub threads: usize,
@@ -287,6 +295,8 @@ pub(crate) struct Ended<'a, T: Real> {
     pub start_values: (T, Vec<T>),
     /// When the run began, for `wall_seconds`.
     pub started: std::time::Instant,
+    /// Seconds of the set-up.
+    pub setup_seconds: f64,
 }
 
 /// A decimal option as f64, for the summary (NaN if not a number).
@@ -306,6 +316,7 @@ pub(crate) fn line_outcome<T: Real>(
         start,
         start_values: (mass0_t, momentum0_t),
         started,
+        setup_seconds,
     } = run;
     let last = sim.diagnostics();
     let (_, steady_residual) = sim.residual();
@@ -364,6 +375,8 @@ pub(crate) fn line_outcome<T: Real>(
             t_end: sim.time().as_f64(),
             wall_seconds,
             loop_seconds: report.step_seconds,
+            setup_seconds,
+            output_seconds: None,
             threads: rayon::current_num_threads(),
             max_abs_u: max_abs_velocity.as_f64(),
             max_abs_free_surface_deviation: max_free_surface_deviation.as_f64(),
@@ -439,6 +452,7 @@ pub(crate) fn planar_outcome<T: Real>(
         start: _,
         start_values: (mass0, momentum0),
         started,
+        setup_seconds,
     } = run;
     let case = setup.case;
     let d = sim.diagnostics();
@@ -511,6 +525,8 @@ pub(crate) fn planar_outcome<T: Real>(
             t_end: sim.time().as_f64(),
             wall_seconds: started.elapsed().as_secs_f64(),
             loop_seconds: report.step_seconds,
+            setup_seconds,
+            output_seconds: None,
             threads: rayon::current_num_threads(),
             max_abs_u: d.max_abs_velocity.as_f64(),
             max_abs_free_surface_deviation: d.max_free_surface_deviation.as_f64(),
@@ -686,9 +702,18 @@ fn radial_errors<T: Real>(
 
 /// Writes `DIR/solution.csv` and `DIR/summary.json`, each whole or not at all.
 pub fn write_outcome(outcome: &Outcome, out: &Path) -> Result<(), CliError> {
-    let csv = csv_bytes(&outcome.header, &outcome.rows);
-    write_atomically(&out.join("solution.csv"), &csv)?;
-    let json = serde_json::to_vec_pretty(&outcome.summary).expect("serializable summary");
+    write_solution(&outcome.header, &outcome.rows, out)?;
+    write_summary(&outcome.summary, out)
+}
+
+/// Writes `DIR/solution.csv`, whole or not at all.
+pub fn write_solution(header: &[&str], rows: &[Vec<String>], out: &Path) -> Result<(), CliError> {
+    write_atomically(&out.join("solution.csv"), &csv_bytes(header, rows))
+}
+
+/// Writes `DIR/summary.json`, whole or not at all.
+pub fn write_summary(summary: &impl Serialize, out: &Path) -> Result<(), CliError> {
+    let json = serde_json::to_vec_pretty(summary).expect("serializable summary");
     write_atomically(&out.join("summary.json"), &json)
 }
 
@@ -850,8 +875,6 @@ pub fn draw_end_maps(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError
 
 /// Writes solution.csv and summary.json into `out`, each whole or not at all.
 pub fn write_planar_outcome(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError> {
-    let csv = csv_bytes(&outcome.header, &outcome.rows);
-    write_atomically(&out.join("solution.csv"), &csv)?;
-    let json = serde_json::to_vec_pretty(&outcome.summary).expect("serializable summary");
-    write_atomically(&out.join("summary.json"), &json)
+    write_solution(&outcome.header, &outcome.rows, out)?;
+    write_summary(&outcome.summary, out)
 }

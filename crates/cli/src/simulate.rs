@@ -461,6 +461,7 @@ fn end_time<T: Real>(options: &RunOptions, case_end: Option<T>) -> Result<T, Cli
 fn execute<T: RunFloat>(options: &RunOptions) -> Result<RunOutcome, CliError> {
     let started = Instant::now();
     let Built { mut sim, info } = build::<T>(options)?;
+    let setup_seconds = started.elapsed().as_secs_f64();
     let case_end = match &info {
         CaseInfo::Line { case_end, .. } => case_end.clone(),
         CaseInfo::Plane(setup) => Some(setup.case.t_end::<T>()),
@@ -509,6 +510,7 @@ fn execute<T: RunFloat>(options: &RunOptions) -> Result<RunOutcome, CliError> {
         start,
         start_values: (mass0, momentum0),
         started,
+        setup_seconds,
     };
     Ok(match &info {
         CaseInfo::Line { exact, .. } => RunOutcome::Line(line_outcome(ended, exact.as_ref())?),

@@ -67,6 +67,10 @@ fn run_writes_solution_and_summary() {
         0.0 < steps && steps <= wall,
         "loop {steps} s, wall {wall} s"
     );
+    // Set-up and steps are parts of the run apart; the output is timed after it.
+    let setup = s["setup_seconds"].as_f64().unwrap();
+    assert!(0.0 < setup && setup + steps <= wall, "set-up {setup} s");
+    assert!(s["output_seconds"].as_f64().unwrap() > 0.0);
     assert_eq!(s["threads"], 1);
     assert!(s["max_abs_u"].as_f64().unwrap() < 1e-13);
     assert!(!dir.read_dir().unwrap().any(|e| e
@@ -370,6 +374,8 @@ fn planar_run_writes_solution_summary_and_snapshots() {
         "row_residual_corrected",
         "wall_seconds",
         "loop_seconds",
+        "setup_seconds",
+        "output_seconds",
         "threads",
     ] {
         assert!(s.get(key).is_some(), "summary lacks {key}");
