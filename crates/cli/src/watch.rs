@@ -121,7 +121,7 @@ struct Maxima<T> {
 pub(crate) struct Watch<T> {
     gauges: Vec<GaugeAt>,
     every: u64,
-    /// The gauges' particles at the run's precision were found once; the rows so far.
+    /// Rows of `gauges.csv` so far (a resumed run continues its checkpoint's).
     rows: Vec<Vec<String>>,
     maxima: Option<Maxima<T>>,
 }
