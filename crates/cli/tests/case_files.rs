@@ -553,6 +553,50 @@ fn run_planar_file(file: &Path, extra: &[&str], name: &str) -> (PathBuf, serde_j
     (out, summary.unwrap())
 }
 
+/// Runs `wbsph ARGS` whole into a scratch directory `name`-full, then interrupted after
+/// `steps` steps with checkpoints every `every` s into `name`-part and resumed there, and
+/// asserts that the resumed run wrote each of `files` byte for byte as the whole run did.
+/// Returns the whole run's directory.
+fn assert_resumed_run_is_whole(
+    args: &[&str],
+    every: &str,
+    steps: &str,
+    files: &[&str],
+    name: &str,
+) -> PathBuf {
+    let run = |dir: &Path, extra: &[&str]| {
+        let mut all: Vec<&str> = args.to_vec();
+        all.extend(["--out", dir.to_str().unwrap()]);
+        all.extend(extra);
+        wbsph(&all)
+    };
+    let (full, part) = (
+        scratch(&format!("{name}-full")),
+        scratch(&format!("{name}-part")),
+    );
+    let (ok, err) = run(&full, &[]);
+    assert!(ok, "{err}");
+    let (ok, err) = run(
+        &part,
+        &[
+            "--checkpoint-every",
+            every,
+            "--interrupt-after-steps",
+            steps,
+        ],
+    );
+    assert!(!ok && err.contains("checkpoint"), "{err}");
+    let (ok, err) = wbsph(&["resume", part.to_str().unwrap(), "--quiet"]);
+    assert!(ok, "{err}");
+    for file in files {
+        assert!(
+            std::fs::read(full.join(file)).unwrap() == std::fs::read(part.join(file)).unwrap(),
+            "{name}: the resumed run's {file} differs"
+        );
+    }
+    full
+}
+
 /// The particles of `out`'s solution.csv at rest under `level`: (dry, wet), asserting that
 /// those with Z ≥ level are dry bit for bit (h written `0`) and the others wet.
 fn dry_and_wet(out: &Path, level: f64) -> (usize, usize) {
@@ -704,25 +748,7 @@ fn planar_terrain_files_and_levels() {
         "--t-end",
         "1",
     ];
-    let run = |dir: &std::path::Path, extra: &[&str]| {
-        let mut all: Vec<&str> = common.to_vec();
-        all.extend(["--out", dir.to_str().unwrap()]);
-        all.extend(extra);
-        wbsph(&all)
-    };
-    let (full, part) = (scratch("valley-full"), scratch("valley-part"));
-    let (ok, err) = run(&full, &[]);
-    assert!(ok, "{err}");
-    let extra = ["--checkpoint-every", "0.5", "--interrupt-after-steps", "10"];
-    let (ok, err) = run(&part, &extra);
-    assert!(!ok && err.contains("checkpoint"), "{err}");
-    let (ok, err) = wbsph(&["resume", part.to_str().unwrap(), "--quiet"]);
-    assert!(ok, "{err}");
-    assert!(
-        std::fs::read(full.join("solution.csv")).unwrap()
-            == std::fs::read(part.join("solution.csv")).unwrap(),
-        "the resumed terrain run differs"
-    );
+    assert_resumed_run_is_whole(&common, "0.5", "10", &["solution.csv"], "valley");
 
     // Bad grids and keys.
     let bad_grid = dir.join("bad.asc");
@@ -945,25 +971,14 @@ fn planar_flood_regions_gauges_and_maxima() {
     assert!(!plain_out.join("gauges.csv").exists());
 
     // Interrupted and resumed: the same solution, maxima and gauges.
-    let part = scratch("flood-part");
-    let mut args = vec![
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        part.to_str().unwrap(),
-    ];
+    let mut args = vec!["run", file.to_str().unwrap()];
     args.extend(extra);
-    args.extend(["--checkpoint-every", "0.2", "--interrupt-after-steps", "7"]);
-    let (ok, err) = wbsph(&args);
-    assert!(!ok && err.contains("checkpoint"), "{err}");
-    let (ok, err) = wbsph(&["resume", part.to_str().unwrap(), "--quiet"]);
-    assert!(ok, "{err}");
-    for name in ["solution.csv", "gauges.csv"] {
-        assert!(
-            std::fs::read(out.join(name)).unwrap() == std::fs::read(part.join(name)).unwrap(),
-            "the resumed flood's {name} differs"
-        );
-    }
+    let whole =
+        assert_resumed_run_is_whole(&args, "0.2", "7", &["solution.csv", "gauges.csv"], "flood");
+    assert!(
+        std::fs::read(whole.join("solution.csv")).unwrap()
+            == std::fs::read(out.join("solution.csv")).unwrap()
+    );
 
     // Bad regions and gauges.
     let head = "dimension = 2\ncase = \"lake-at-rest-2d\"\nscheme = \"sph-hr\"\n";
@@ -1255,27 +1270,7 @@ fn planar_terrain_of_ones_own() {
         "--t-end",
         "1",
     ];
-    let run = |dir: &Path, extra: &[&str]| {
-        let mut all: Vec<&str> = common.to_vec();
-        all.extend(["--out", dir.to_str().unwrap()]);
-        all.extend(extra);
-        wbsph(&all)
-    };
-    let (full, part) = (scratch("own-full"), scratch("own-part"));
-    let (ok, err) = run(&full, &[]);
-    assert!(ok, "{err}");
-    let (ok, err) = run(
-        &part,
-        &["--checkpoint-every", "0.5", "--interrupt-after-steps", "5"],
-    );
-    assert!(!ok && err.contains("checkpoint"), "{err}");
-    let (ok, err) = wbsph(&["resume", part.to_str().unwrap(), "--quiet"]);
-    assert!(ok, "{err}");
-    assert!(
-        std::fs::read(full.join("solution.csv")).unwrap()
-            == std::fs::read(part.join("solution.csv")).unwrap(),
-        "the resumed run on its own rectangle differs"
-    );
+    assert_resumed_run_is_whole(&common, "0.5", "5", &["solution.csv"], "own");
 
     for (domain, needle) in [
         (
