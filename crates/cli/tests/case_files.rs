@@ -942,7 +942,12 @@ fn planar_flood_regions_gauges_and_maxima() {
         "{reservoir}"
     );
 
-    // `reproduce wetdry2d`'s job is this case file's run, bit for bit.
+    // `reproduce wetdry2d`'s job is this case file's run, bit for bit, on the grid it makes.
+    assert_eq!(
+        wbsph_cli::reproduce::valley_grid(),
+        std::fs::read_to_string(cases_dir().join("terrain/valley.asc")).unwrap(),
+        "reproduce's valley grid is not the shipped valley.asc"
+    );
     let job_dir = scratch("flood-job");
     let job = wbsph_cli::reproduce::valley_flood(&job_dir, (24, 24), "1").unwrap();
     let outcome = wbsph_cli::simulate::simulate_planar(&job).unwrap();

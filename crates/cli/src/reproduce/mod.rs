@@ -17,7 +17,7 @@ mod twod;
 mod wetdry;
 mod wetdry2d;
 
-pub use wetdry2d::{track_planar_shoreline, valley_flood, PlanarShoreTrack};
+pub use wetdry2d::{track_planar_shoreline, valley_flood, valley_grid, PlanarShoreTrack};
 
 use crate::error::CliError;
 use crate::output::write_atomically;

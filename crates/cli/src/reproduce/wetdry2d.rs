@@ -265,9 +265,33 @@ First order in space, `sph-hr`'s error converges slowly and is mostly the dampin
     Ok(md)
 }
 
-/// The terrain example's grid (Z = 0.08 (x − 5)² + 0.05 y at the centres of 21 × 21 cells
-/// of 0.5 m), as shipped beside data/cases/valley-dam-break-2d.toml.
-const VALLEY_GRID: &str = include_str!("../../../../data/cases/terrain/valley.asc");
+/// The terrain example's grid as an Esri ASCII grid: Z = 0.08 (x − 5)² + 0.05 y at the
+/// centres of 21 × 21 cells of 0.5 m from (0, 0), rows from the north, each value exact in
+/// decimal (10⁴ Z = 50 (2i − 19)² + 125 (2j + 1) at column i, row j from the south): the
+/// text of data/cases/terrain/valley.asc (a test checks it byte for byte), made here so
+/// that the packaged tool needs no file from the repository.
+pub fn valley_grid() -> String {
+    let decimal = |tenths_of_milli: i64| {
+        let (whole, fraction) = (tenths_of_milli / 10_000, tenths_of_milli % 10_000);
+        if fraction == 0 {
+            whole.to_string()
+        } else {
+            let digits = format!("{fraction:04}");
+            format!("{whole}.{}", digits.trim_end_matches('0'))
+        }
+    };
+    let mut text = String::from(
+        "ncols 21\nnrows 21\nxllcorner 0\nyllcorner 0\ncellsize 0.5\nNODATA_value -9999\n",
+    );
+    for j in (0..21i64).rev() {
+        let row: Vec<String> = (0..21i64)
+            .map(|i| decimal(50 * (2 * i - 19).pow(2) + 125 * (2 * j + 1)))
+            .collect();
+        text.push_str(&row.join(" "));
+        text.push('\n');
+    }
+    text
+}
 
 /// The flood of `data/cases/valley-dam-break-2d.toml` (a reservoir at 1.5 m north of
 /// y = 7 m over a pond at 0.2 m, in the walled valley of terrain/valley.asc; `sph-hr2`,
@@ -282,7 +306,7 @@ pub fn valley_flood(
     use crate::options::{RegionSpec, ShapeSpec, TerrainFile};
     use crate::watch::{GaugeSpec, MaximaPlan};
     let grid = dir.join("valley.asc");
-    write_atomically(&grid, VALLEY_GRID.as_bytes())?;
+    write_atomically(&grid, valley_grid().as_bytes())?;
     let mut o = options(
         dir,
         PlanarCase::LakeAtRest,
