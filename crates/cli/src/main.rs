@@ -781,8 +781,11 @@ fn planar_case(
             (file.domain.as_ref()).map(|[l, u]| format!("{},{},{},{}", l[0], l[1], u[0], u[1]));
     }
     merged.regions = file.regions.clone();
-    merged.initial_grid = file.initial_grid.clone();
-    merged.initial_particles = file.initial_particles.clone();
+    // A --level on the command line wins over the file's initial state, whatever its form.
+    if args.level.is_none() {
+        merged.initial_grid = file.initial_grid.clone();
+        merged.initial_particles = file.initial_particles.clone();
+    }
     Ok(Some((case, merged)))
 }
 

@@ -830,6 +830,34 @@ pub fn draw_case_plots(plots: &[String], outcome: &Outcome, out: &Path) -> Resul
     Ok(())
 }
 
+/// With maxima, the maps `PREFIXmax_depth.png` (the largest depth over the run) and
+/// `PREFIXarrival_time.png` (blank where never reached) in `out`; nothing without.
+pub fn draw_maxima_maps(outcome: &PlanarOutcome, out: &Path, prefix: &str) -> Result<(), CliError> {
+    use crate::reproduce::map::{draw_maps, MapPanel};
+    let Some(m) = &outcome.maxima else {
+        return Ok(());
+    };
+    let [lower, upper] = outcome.extent;
+    let area = (upper[0] - lower[0]) * (upper[1] - lower[1]);
+    let spacing = (area / outcome.fields.len().max(1) as f64).sqrt();
+    let t = outcome.summary.figures.t_end;
+    let value = |text: &String| text.parse::<f64>().unwrap_or(f64::NAN);
+    for (name, title, column) in [
+        ("max_depth", "largest depth h", &m.depth),
+        ("arrival_time", "arrival time (blank: never)", &m.arrival),
+    ] {
+        let panel = MapPanel {
+            title: format!("{title} over [0, {t}] s"),
+            points: (outcome.fields.iter().zip(column))
+                .map(|(f, v)| [f[0], f[1], value(v)])
+                .collect(),
+        };
+        let stem = out.join(format!("{prefix}{name}"));
+        draw_maps(&stem, &[panel], (lower, upper), spacing, false)?;
+    }
+    Ok(())
+}
+
 /// Maps of H − H(0) (diverging scale) and |u| at the end, one square per particle, into
 /// `out/map_free_surface.png` and `out/map_speed.png` (each whole or not at all): what a
 /// planar `wbsph run` draws beside its solution; with maxima also `map_max_depth.png` and
@@ -851,25 +879,7 @@ pub fn draw_end_maps(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError
         };
         draw_maps(&out.join(stem), &[panel], extent, spacing, diverging)?;
     }
-    if let Some(m) = &outcome.maxima {
-        let value = |text: &String| text.parse::<f64>().unwrap_or(f64::NAN);
-        for (stem, title, column) in [
-            ("map_max_depth", "largest depth h", &m.depth),
-            (
-                "map_arrival_time",
-                "arrival time (blank: never)",
-                &m.arrival,
-            ),
-        ] {
-            let panel = MapPanel {
-                title: format!("{title} over [0, {t}] s"),
-                points: (outcome.fields.iter().zip(column))
-                    .map(|(f, v)| [f[0], f[1], value(v)])
-                    .collect(),
-            };
-            draw_maps(&out.join(stem), &[panel], extent, spacing, false)?;
-        }
-    }
+    draw_maxima_maps(outcome, out, "map_")?;
     Ok(())
 }
 

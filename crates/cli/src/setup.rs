@@ -117,15 +117,20 @@ pub(crate) fn default_counts<T: Real>(case: PlanarCase, domain: &Rectangle<T>) -
     }
 }
 
-/// The planar spec of `options` at precision `T`: the case's lattice (its counts unless
-/// given), jitter and seed, or the cloud file's particles (checked against the case's
-/// rectangle); the volumes, weights and ℓ/Δx.
+/// The planar spec of `options` at precision `T`: the run's rectangle (checked to be covered
+/// by `terrain`, the grid of `--topography` read once by the caller), the case's lattice
+/// (its counts unless given), jitter and seed, or the cloud file's particles (checked
+/// against the rectangle); the volumes, weights and ℓ/Δx.
 pub(crate) fn planar_spec<T: Real>(
     options: &RunOptions,
     case: PlanarCase,
+    terrain: Option<&wbsph::swe::TerrainGrid<T>>,
 ) -> Result<PlanarSpec<T>, CliError> {
     let layout = &options.layout;
-    let domain = planar_domain::<T>(options, case)?;
+    let domain = planar_domain::<T>(options, case, terrain)?;
+    if let (Some(grid), Some(file)) = (terrain, &layout.terrain) {
+        check_covers(grid, &domain, "topography file", &file.path)?;
+    }
     let given = match &layout.cloud {
         None => None,
         Some(path) => {
@@ -150,31 +155,31 @@ pub(crate) fn planar_spec<T: Real>(
     })
 }
 
-/// The terrain of `file` at precision `T`, checked to cover `domain` if given: errors name
-/// the file and the line, key, row and column, or the extents.
+/// The terrain of `file` at precision `T`: errors name the file and the line, key, row and
+/// column.
 pub(crate) fn read_terrain<T: Real>(
     file: &crate::options::TerrainFile,
-    domain: Option<&Rectangle<T>>,
 ) -> Result<wbsph::swe::TerrainGrid<T>, CliError> {
-    read_grid(file, domain, "topography file")
+    read_grid(file, "topography file")
 }
 
 /// The rectangle of a planar run at precision `T`: `--domain` / `[domain]` if given (walls
 /// on every side), else for `terrain-2d` the extent of its terrain grid, else the case's.
-pub(crate) fn planar_domain<T: Real>(
+fn planar_domain<T: Real>(
     options: &RunOptions,
     case: PlanarCase,
+    terrain: Option<&wbsph::swe::TerrainGrid<T>>,
 ) -> Result<Rectangle<T>, CliError> {
     let layout = &options.layout;
     let walls = [wbsph::sph::plane::AxisBoundary::Walls; 2];
-    let corners = match (&layout.domain, case, &layout.terrain) {
+    let corners = match (&layout.domain, case, terrain) {
         (Some([lower, upper]), _, _) => {
             let at = |p: &[String; 2]| -> Result<[T; 2], CliError> {
                 Ok([parse_at("domain", &p[0])?, parse_at("domain", &p[1])?])
             };
             (at(lower)?, at(upper)?)
         }
-        (None, PlanarCase::Terrain, Some(file)) => read_terrain::<T>(file, None)?.extent(),
+        (None, PlanarCase::Terrain, Some(grid)) => grid.extent(),
         (None, PlanarCase::Terrain, None) => {
             return Err(CliError::option(
                 "topography",
@@ -193,11 +198,10 @@ pub(crate) fn planar_domain<T: Real>(
 }
 
 /// Reads a grid file (`.tif`/`.tiff` as GeoTIFF, anything else as an Esri ASCII grid) at
-/// precision `T`, each value v as scale · v + offset, and checks that it covers `domain`
-/// (if given); errors begin with `label` and the file.
+/// precision `T`, each value v as scale · v + offset; errors begin with `label` and the
+/// file.
 pub(crate) fn read_grid<T: Real>(
     file: &crate::options::TerrainFile,
-    domain: Option<&Rectangle<T>>,
     label: &str,
 ) -> Result<wbsph::swe::TerrainGrid<T>, CliError> {
     let path = &file.path;
@@ -208,7 +212,7 @@ pub(crate) fn read_grid<T: Real>(
     let extension = (path.extension().and_then(|e| e.to_str()))
         .map(str::to_ascii_lowercase)
         .unwrap_or_default();
-    let grid = match extension.as_str() {
+    match extension.as_str() {
         "tif" | "tiff" => wbsph::swe::TerrainGrid::from_geotiff(&bytes, &scale, &offset),
         // Anything else is read as an Esri ASCII grid, whatever its extension.
         _ => {
@@ -220,19 +224,27 @@ pub(crate) fn read_grid<T: Real>(
             wbsph::swe::TerrainGrid::from_esri_ascii(&text, &scale, &offset)
         }
     }
-    .map_err(|e| fail(e.to_string()))?;
-    let Some(domain) = domain else {
-        return Ok(grid);
-    };
+    .map_err(|e| fail(e.to_string()))
+}
+
+/// Checks that `grid`, read from `path`, covers `domain`; the error begins with `label` and
+/// the file.
+pub(crate) fn check_covers<T: Real>(
+    grid: &wbsph::swe::TerrainGrid<T>,
+    domain: &Rectangle<T>,
+    label: &str,
+    path: &Path,
+) -> Result<(), CliError> {
     let (low, high) = grid.extent();
     if (0..2).any(|a| low[a] > domain.lower[a] || high[a] < domain.upper[a]) {
-        return Err(fail(format!(
-            "the grid's extent [{}, {}] × [{}, {}] does not cover the run's rectangle [{}, {}] × [{}, {}]",
+        return Err(CliError::Case(format!(
+            "{label} {}: the grid's extent [{}, {}] × [{}, {}] does not cover the run's rectangle [{}, {}] × [{}, {}]",
+            path.display(),
             low[0], high[0], low[1], high[1],
             domain.lower[0], domain.upper[0], domain.lower[1], domain.upper[1]
         )));
     }
-    Ok(grid)
+    Ok(())
 }
 
 /// Reads a cloud file: a CSV with the header `x,y,volume` and one row per particle, the

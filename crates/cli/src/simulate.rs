@@ -23,7 +23,8 @@ use wbsph::sph::{
     SphHr, SphHr2, SphHu,
 };
 use wbsph::swe::{
-    ExactCase, Integrator, ModelError, PlanarCase, ShallowWater, ShortSupport, Simulation, VectorOf,
+    ExactCase, Integrator, ModelError, PlanarCase, PlanarSpec, ShallowWater, ShortSupport,
+    Simulation, TerrainGrid, VectorOf,
 };
 
 pub use crate::options::{Disorder, PlanarLayout, RunOptions, RunRecord, StoredRun};
@@ -199,63 +200,56 @@ type PlanarStart<T> = (
     Vec<usize>,
 );
 
-/// A planar case's model on `scheme`, started.
+/// A planar case's model on `scheme` over `spec` (and the terrain grid, if any), started.
 fn build_planar<T: Real, S: PairScheme<T, Plane> + 'static>(
     options: &RunOptions,
-    case: PlanarCase,
+    (case, spec, terrain): (PlanarCase, &PlanarSpec<T>, Option<&TerrainGrid<T>>),
     scheme: S,
     cfl: T,
 ) -> Result<PlanarStart<T>, CliError> {
-    let spec = planar_spec::<T>(options, case)?;
     let domain = spec.domain.clone().unwrap_or_else(|| case.domain());
     check_gauges(options, &domain)?;
     let layout = &options.layout;
-    let model = match &layout.terrain {
-        None => spec.build(case, options.kernel, scheme)?,
-        Some(file) => {
-            let grid = crate::setup::read_terrain::<T>(file, Some(&domain))?;
+    let model = match (terrain, &layout.terrain) {
+        (Some(grid), Some(file)) => {
             let bottom = |p: &nalgebra::Vector2<T>| grid.elevation(p);
             (spec.build_over(case, options.kernel, scheme, bottom)).map_err(|e| {
                 CliError::Case(format!("topography file {}: {e}", file.path.display()))
             })?
         }
+        _ => spec.build(case, options.kernel, scheme)?,
     };
     let pairs = model.operator().pairs().len();
     let correction = model.correction.clone();
-    let (mut h, mut q) = match (&layout.initial_grid, &layout.level) {
-        _ if layout.initial_particles.is_some() => {
-            let path = layout.initial_particles.as_ref().expect("matched");
-            initial_from_particles(&model, path)?
-        }
-        (Some((is_level, path)), _) => {
-            let file = crate::options::TerrainFile {
-                path: path.clone(),
-                scale: "1".to_owned(),
-                offset: "0".to_owned(),
-            };
-            let label = if *is_level {
-                "initial level file"
-            } else {
-                "initial depth file"
-            };
-            let grid = crate::setup::read_grid::<T>(&file, Some(&domain), label)?;
-            let h = initial_from_grid(&model, &grid, *is_level)
-                .map_err(|e| CliError::Case(format!("{label} {}: {e}", path.display())))?;
-            let n = h.len();
-            (h, [vec![T::zero(); n], vec![T::zero(); n]])
-        }
-        (None, None) => {
-            let h = model.initial_depth(case)?;
-            let q = model.initial_discharge(case, &h);
-            (h, q)
-        }
-        (None, Some(text)) => {
-            // At rest under the level.
-            let level: T = parse_at("level", text)?;
-            let h = model.initial_depth_under(|_| level.clone())?;
-            let n = h.len();
-            (h, [vec![T::zero(); n], vec![T::zero(); n]])
-        }
+    let at_rest = |h: Vec<T>| {
+        let n = h.len();
+        (h, [vec![T::zero(); n], vec![T::zero(); n]])
+    };
+    let (mut h, mut q) = if let Some(path) = &layout.initial_particles {
+        initial_from_particles(&model, path)?
+    } else if let Some((is_level, path)) = &layout.initial_grid {
+        let file = crate::options::TerrainFile {
+            path: path.clone(),
+            scale: "1".to_owned(),
+            offset: "0".to_owned(),
+        };
+        let label = if *is_level {
+            "initial level file"
+        } else {
+            "initial depth file"
+        };
+        let grid = crate::setup::read_grid::<T>(&file, label)?;
+        crate::setup::check_covers(&grid, &domain, label, path)?;
+        let h = initial_from_grid(&model, &grid, *is_level)
+            .map_err(|e| CliError::Case(format!("{label} {}: {e}", path.display())))?;
+        at_rest(h)
+    } else if let Some(text) = &layout.level {
+        let level: T = parse_at("level", text)?;
+        at_rest(model.initial_depth_under(|_| level.clone())?)
+    } else {
+        let h = model.initial_depth(case)?;
+        let q = model.initial_discharge(case, &h);
+        (h, q)
     };
     let regions = (layout.regions.iter())
         .map(|r| r.at::<T>())
@@ -393,17 +387,23 @@ impl<T: Real> FluxBody<T> for LineBody<'_, T> {
 fn build<T: RunFloat>(options: &RunOptions) -> Result<Built<T>, CliError> {
     let cfl: T = parse_at("cfl", &options.cfl)?;
     if let CaseSource::Planar(case) = options.case {
-        let spec = planar_spec::<T>(options, case)?;
+        // The terrain grid and the cloud file are read once, at the run's precision.
+        let terrain = match &options.layout.terrain {
+            Some(file) => Some(crate::setup::read_terrain::<T>(file)?),
+            None => None,
+        };
+        let spec = planar_spec::<T>(options, case, terrain.as_ref())?;
+        let on = (case, &spec, terrain.as_ref());
         // The flux is `FluxKind` itself, matched per pair, at every precision: a planar pair
         // costs far more than the match (no difference in `wbsph bench`'s 2D figures), and
         // one planar loop per scheme and precision is compiled instead of five.
         let flux = options.flux;
         let (sim, pairs, correction, regions_taken) = match options.scheme {
-            Scheme::Sph => build_planar(options, case, Sph::new(flux), cfl)?,
-            Scheme::SphHr => build_planar(options, case, SphHr::new(flux), cfl)?,
-            Scheme::SphHr2 => build_planar(options, case, SphHr2::new(flux), cfl)?,
+            Scheme::Sph => build_planar(options, on, Sph::new(flux), cfl)?,
+            Scheme::SphHr => build_planar(options, on, SphHr::new(flux), cfl)?,
+            Scheme::SphHr2 => build_planar(options, on, SphHr2::new(flux), cfl)?,
             // `RunOptions::check` refuses the schemes without a planar form.
-            _ => build_planar(options, case, SphHu::new(flux), cfl)?,
+            _ => build_planar(options, on, SphHu::new(flux), cfl)?,
         };
         let setup = PlanarSetup {
             case,

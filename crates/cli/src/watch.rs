@@ -134,13 +134,14 @@ fn parse<T: Real>(what: &str, text: &str) -> Result<T, CliError> {
 fn nearest<T: Real>(points: &[nalgebra::Vector2<T>], g: &nalgebra::Vector2<T>) -> usize {
     let distance =
         |p: &nalgebra::Vector2<T>| (p.x.clone() - &g.x).square() + (p.y.clone() - &g.y).square();
-    let mut best = 0;
-    for i in 1..points.len() {
-        if distance(&points[i]) < distance(&points[best]) {
-            best = i;
+    let mut best = (0, distance(&points[0]));
+    for (i, p) in points.iter().enumerate().skip(1) {
+        let d = distance(p);
+        if d < best.1 {
+            best = (i, d);
         }
     }
-    best
+    best.0
 }
 
 impl<T: Real> Watch<T> {

@@ -1109,6 +1109,13 @@ fn planar_initial_states_from_grids() {
         .starts_with("levels from"));
     let (dry, wet) = dry_and_wet(&out, 1.0);
     assert!(dry > 0 && wet > 0, "{dry} dry, {wet} wet");
+    // The command line's --level wins over the file's initial state.
+    let extra = ["--t-end", "0.1", "--level", "0.5"];
+    let (_, summary) = run_planar_file(&levels, &extra, "initial-levels-cli");
+    assert!(
+        summary.get("initial_grid").is_none() && summary["level"] == "0.5",
+        "{summary}"
+    );
 
     let depths = write_case("depths.toml", "depth_file = \"depths.asc\"");
     let (_, summary) = run_planar_file(&depths, &["--t-end", "0.1"], "initial-depths");

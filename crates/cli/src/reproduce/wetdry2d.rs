@@ -422,35 +422,7 @@ fn valley_section(dir: &Path) -> Result<String, CliError> {
             series: panel_series,
         }],
     )?;
-    if let Some(m) = &out.maxima {
-        let value = |text: &String| text.parse::<f64>().unwrap_or(f64::NAN);
-        for (stem, title, column) in [
-            (
-                "valley_max_depth",
-                "largest depth h over [0, 6] s",
-                &m.depth,
-            ),
-            (
-                "valley_arrival_time",
-                "arrival time (h ≥ 1 cm; blank: never)",
-                &m.arrival,
-            ),
-        ] {
-            let panel = MapPanel {
-                title: title.to_owned(),
-                points: (out.fields.iter().zip(column))
-                    .map(|(f, v)| [f[0], f[1], value(v)])
-                    .collect(),
-            };
-            draw_maps(
-                &dir.join(stem),
-                &[panel],
-                ([0.0, 0.0], [10.0, 10.0]),
-                10.0 / 80.0,
-                false,
-            )?;
-        }
-    }
+    crate::outcome::draw_maxima_maps(&out, dir, "valley_")?;
     md.push_str("\nMaps: `valley_max_depth.png`, `valley_arrival_time.png`; gauges: `valley_gauges.png`/`.svg`. The same run is `wbsph run data/cases/valley-dam-break-2d.toml`, which also draws the maps beside its solution.\n\n");
     Ok(md)
 }
