@@ -197,7 +197,7 @@ pub struct PlanarSummary {
     /// The file the initial state came from (`levels from FILE`, `depths from FILE`,
     /// `particles from FILE`).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub initial_grid: Option<String>,
+    pub initial_file: Option<String>,
     /// Initial regions laid over the initial state, in order, with the particles each took.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub regions: Vec<RegionTaken>,
@@ -498,7 +498,7 @@ pub(crate) fn planar_outcome<T: Real>(
         volumes: layout.volumes.name().to_owned(),
         topography: (layout.terrain.as_ref()).map(|t| t.path.display().to_string()),
         level: layout.level.clone(),
-        initial_grid: match (&layout.initial_particles, &layout.initial_grid) {
+        initial_file: match (&layout.initial_particles, &layout.initial_grid) {
             (Some(path), _) => Some(format!("particles from {}", path.display())),
             (None, Some((is_level, path))) => {
                 let kind = if *is_level { "levels" } else { "depths" };

@@ -1103,7 +1103,7 @@ fn planar_initial_states_from_grids() {
     let levels = write_case("levels.toml", "level_file = \"levels.asc\"");
     let (out, summary) = run_planar_file(&levels, &["--t-end", "1"], "initial-levels");
     assert!(summary["max_abs_u"].as_f64().unwrap() <= 1e-13, "{summary}");
-    assert!(summary["initial_grid"]
+    assert!(summary["initial_file"]
         .as_str()
         .unwrap()
         .starts_with("levels from"));
@@ -1113,7 +1113,7 @@ fn planar_initial_states_from_grids() {
     let extra = ["--t-end", "0.1", "--level", "0.5"];
     let (_, summary) = run_planar_file(&levels, &extra, "initial-levels-cli");
     assert!(
-        summary.get("initial_grid").is_none() && summary["level"] == "0.5",
+        summary.get("initial_file").is_none() && summary["level"] == "0.5",
         "{summary}"
     );
 
@@ -1193,7 +1193,7 @@ fn planar_initial_state_from_a_particle_file() {
         "the state read back has another mass"
     );
     assert_eq!(
-        second["initial_grid"].as_str().unwrap().split(' ').next(),
+        second["initial_file"].as_str().unwrap().split(' ').next(),
         Some("particles")
     );
 
