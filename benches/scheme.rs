@@ -34,7 +34,7 @@ fn evaluation<T: Real>(c: &mut Criterion, name: &str, particles: usize) {
         h[i] = T::from_int(2) - &model.bottom()[k];
         q[i] = T::from_ratio(442, 100);
     }
-    model.fill_ghosts(&mut h, core::slice::from_mut(&mut q));
+    model.fill_ghosts(&T::zero(), &mut h, core::slice::from_mut(&mut q));
     let mut ws = model.operator().workspace();
     let mut group = c.benchmark_group(format!("evaluate/{name}"));
     group.throughput(Throughput::Elements(particles as u64));
@@ -65,7 +65,7 @@ fn threads(c: &mut Criterion) {
         h[i] = 2.0 - model.bottom()[k];
         q[i] = 4.42;
     }
-    model.fill_ghosts(&mut h, core::slice::from_mut(&mut q));
+    model.fill_ghosts(&0.0, &mut h, core::slice::from_mut(&mut q));
     let mut group = c.benchmark_group("evaluate_threads/f64/N=100000");
     group.throughput(Throughput::Elements(particles as u64));
     for threads in [1, 2] {

@@ -400,3 +400,43 @@ fn side_conditions_are_checked() {
         "{message}"
     );
 }
+
+/// In the plane, a side forced by a constant hydrograph is the constant inflow bit for bit
+/// (channel-g3-2d's inflow, 100 SSP-RK2 steps), and a constant level at the channel's
+/// outflow depth keeps the channel's outflow side at that level's depth.
+#[test]
+fn planar_constant_forcing_is_the_constant_condition() {
+    use wbsph_swe::TimeSeries;
+    let case = PlanarCase::ChannelG3;
+    let built = |lower: Boundary<f64>, upper: Boundary<f64>| {
+        let spec = PlanarSpec {
+            sides: vec![(0, lower, upper)],
+            ..PlanarSpec::lattice((50, 2), 0.7, WeightKind::Kernel)
+        };
+        spec.build(case, CubicSpline, SphHu::new(HllDavis)).unwrap()
+    };
+    let run = |model: wbsph_swe::PlanarModel<f64, SphHu<HllDavis>>| {
+        let mut sim = model.into_simulation(case, 0.5, Integrator::SspRk2).unwrap();
+        for _ in 0..100 {
+            sim.advance(&600.0).unwrap();
+        }
+        sim
+    };
+    let inflow = run(built(
+        Boundary::Inflow { discharge: 4.42 },
+        Boundary::Outflow { depth: 2.0 },
+    ));
+    let forced = built(
+        Boundary::Hydrograph {
+            discharge: TimeSeries::new(vec![(0.0, 4.42), (600.0, 4.42)]).unwrap(),
+        },
+        Boundary::Level {
+            level: TimeSeries::constant(2.0).unwrap(),
+        },
+    );
+    assert!(forced.model.is_forced());
+    let forced = run(forced);
+    assert_eq!(inflow.depth(), forced.depth());
+    // The outflow's depth 2 over the channel's flat end is the level 2 there.
+    assert_eq!(inflow.discharge(), forced.discharge());
+}

@@ -698,7 +698,7 @@ impl<T: Real> DryJob<T> for Rates<T> {
         let (mut h, mut q) = (vec![T::zero(); n], vec![T::zero(); n]);
         h[real.clone()].clone_from_slice(&self.h);
         q[real.clone()].clone_from_slice(&self.q);
-        model.fill_ghosts(&mut h, core::slice::from_mut(&mut q));
+        model.fill_ghosts(&T::zero(), &mut h, core::slice::from_mut(&mut q));
         let mut ws = op.workspace();
         op.evaluate(&h, [&q], model.cloud_bottom(), &mut ws);
         (ws.dh()[real.clone()].to_vec(), ws.dq(0)[real].to_vec())

@@ -206,7 +206,7 @@ pub fn rates<T: Real, O: SpatialOperator<T, Geometry = Line>>(
         hc[i] = h[k].clone();
         qc[i] = q[k].clone();
     }
-    model.fill_ghosts(&mut hc, core::slice::from_mut(&mut qc));
+    model.fill_ghosts(&T::zero(), &mut hc, core::slice::from_mut(&mut qc));
     let mut ws = model.operator().workspace();
     model
         .operator()

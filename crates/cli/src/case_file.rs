@@ -28,7 +28,8 @@
 //! level = 2
 //! [boundary]
 //! left = { kind = "inflow", discharge = 4.42 }   # wall, periodic, transmissive, inflow, outflow (depth)
-//! right = { kind = "outflow", depth = 2 }
+//! right = { kind = "outflow", depth = 2 }         # level (level = H, or file = "t,level" table);
+//!                                                 # inflow with file = "t,discharge" table
 //! [output]                    # optional
 //! snapshot_every = 60         # seconds of simulated time: a CSV per snapshot
 //! series_every = 100          # steps: a row of series.csv (t, dt, mass, momentum, max|u|, residual)
@@ -41,7 +42,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 use wbsph::real::Real;
-use wbsph::swe::{Boundary, Topography};
+use wbsph::swe::{Boundary, TimeSeries, Topography};
 
 /// A value as written in the file, with its place.
 type Raw = Spanned<toml::Value>;
@@ -161,6 +162,8 @@ struct BoundaryDoc {
     kind: Spanned<String>,
     discharge: Option<Raw>,
     depth: Option<Raw>,
+    level: Option<Raw>,
+    file: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -236,6 +239,36 @@ pub enum BoundarySource {
     Inflow(Decimal),
     /// Imposed depth.
     Outflow(Decimal),
+    /// Imposed discharge from a table `t,discharge` (a hydrograph).
+    Hydrograph(Table),
+    /// Imposed free-surface level: a constant or a table `t,level` (a wave maker).
+    Level(SeriesSource),
+}
+
+/// A quantity constant in time or given by a table `t,value`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum SeriesSource {
+    /// The same value at every time.
+    Constant(Decimal),
+    /// A table (t, value), linear between rows.
+    Table(Table),
+}
+
+impl SeriesSource {
+    /// The series at precision `T`: times increasing, every number finite.
+    pub fn at<T: Real>(&self) -> Result<TimeSeries<T>, String> {
+        match self {
+            SeriesSource::Constant(v) => {
+                TimeSeries::constant(at(v)?).map_err(|e| format!("{}: {e}", v.place))
+            }
+            SeriesSource::Table(table) => {
+                let rows = numeric_table::<T>(table)?;
+                let rows = rows.into_iter().map(|(t, mut v)| (t, v.remove(0)));
+                TimeSeries::new(rows.collect())
+                    .map_err(|e| format!("{}: {e}", table.file.display()))
+            }
+        }
+    }
 }
 
 /// A validated case file: everything as text, ready to be built at any precision.
@@ -462,6 +495,90 @@ impl Reader<'_> {
                 line_of(self.text, doc.shape.span().start)
             ),
         })
+    }
+
+    /// A planar `[sides]` as `--side` words: `x=open`, `x-lower=level:FILE` ...
+    fn side_words(&self, sides: &SidesDoc, base: &Path) -> Result<Vec<String>, CaseError> {
+        let mut words = Vec::new();
+        for (axis, kind) in [("x", &sides.x), ("y", &sides.y)] {
+            if let Some(kind) = kind {
+                match kind.get_ref().as_str() {
+                    "walls" | "open" | "periodic" => {
+                        words.push(format!("{axis}={}", kind.get_ref()))
+                    }
+                    other => {
+                        return Err(self.error(
+                            Some(kind.span()),
+                            &format!("sides.{axis}"),
+                            format!("`{other}`: expected walls, open or periodic"),
+                        ))
+                    }
+                }
+            }
+        }
+        let each = [
+            ("x_lower", &sides.x_lower),
+            ("x_upper", &sides.x_upper),
+            ("y_lower", &sides.y_lower),
+            ("y_upper", &sides.y_upper),
+        ];
+        for (key, doc) in each {
+            let Some(b) = doc else { continue };
+            let kind = b.kind.get_ref().as_str();
+            let what = format!("sides.{key} {kind}");
+            let given = [
+                ("discharge", b.discharge.is_some()),
+                ("depth", b.depth.is_some()),
+                ("level", b.level.is_some()),
+                ("file", b.file.is_some()),
+            ];
+            let only = |keys: &[&str]| {
+                let others: Vec<(&str, bool)> = (given.iter())
+                    .filter(|(k, _)| !keys.contains(k))
+                    .copied()
+                    .collect();
+                self.none_of(&others, &what)
+            };
+            let file = || {
+                let f = b.file.as_ref().expect("checked");
+                base.join(f.get_ref()).display().to_string()
+            };
+            let condition = match kind {
+                "transmissive" => {
+                    only(&[])?;
+                    "transmissive".to_owned()
+                }
+                "inflow" if b.file.is_some() => {
+                    only(&["file"])?;
+                    format!("inflow:{}", file())
+                }
+                "inflow" => {
+                    only(&["discharge"])?;
+                    format!("inflow:{}", self.required(&b.discharge, "discharge", &what)?.text)
+                }
+                "outflow" => {
+                    only(&["depth"])?;
+                    format!("outflow:{}", self.required(&b.depth, "depth", &what)?.text)
+                }
+                "level" if b.file.is_some() => {
+                    only(&["file"])?;
+                    format!("level:{}", file())
+                }
+                "level" => {
+                    only(&["level"])?;
+                    format!("level:{}", self.required(&b.level, "level", &what)?.text)
+                }
+                other => {
+                    return Err(self.error(
+                        Some(b.kind.span()),
+                        &format!("sides.{key}.kind"),
+                        format!("`{other}`: expected transmissive, inflow, outflow or level (walls and periodicity are an axis's kind: x = \"walls\")"),
+                    ))
+                }
+            };
+            words.push(format!("{}={condition}", key.replace('_', "-")));
+        }
+        Ok(words)
     }
 
     fn none_of(&self, present: &[(&str, bool)], what: &str) -> Result<(), CaseError> {
@@ -709,24 +826,54 @@ pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
     let boundary = |b: &BoundaryDoc, side: &str| -> Result<BoundarySource, CaseError> {
         let kind = b.kind.get_ref().as_str();
         let what = format!("{side} boundary {kind}");
+        let given = [
+            ("discharge", b.discharge.is_some()),
+            ("depth", b.depth.is_some()),
+            ("level", b.level.is_some()),
+            ("file", b.file.is_some()),
+        ];
+        // Every key but those the kind takes is an error naming it.
+        let only = |keys: &[&str]| {
+            let others: Vec<(&str, bool)> = (given.iter())
+                .filter(|(key, _)| !keys.contains(key))
+                .copied()
+                .collect();
+            r.none_of(&others, &what)
+        };
+        let series = |column: &str| -> Result<Table, CaseError> {
+            let file = b.file.as_ref().expect("checked by the caller");
+            r.table(file, "file", &["t", column])
+        };
         Ok(match kind {
             "wall" | "periodic" | "transmissive" => {
-                r.none_of(&[("discharge", b.discharge.is_some()), ("depth", b.depth.is_some())], &what)?;
+                only(&[])?;
                 match kind {
                     "wall" => BoundarySource::Wall,
                     "periodic" => BoundarySource::Periodic,
                     _ => BoundarySource::Transmissive,
                 }
             }
+            "inflow" if b.file.is_some() => {
+                only(&["file"])?;
+                BoundarySource::Hydrograph(series("discharge")?)
+            }
             "inflow" => {
-                r.none_of(&[("depth", b.depth.is_some())], &what)?;
+                only(&["discharge"])?;
                 BoundarySource::Inflow(r.required(&b.discharge, "discharge", &what)?)
             }
             "outflow" => {
-                r.none_of(&[("discharge", b.discharge.is_some())], &what)?;
+                only(&["depth"])?;
                 BoundarySource::Outflow(r.required(&b.depth, "depth", &what)?)
             }
-            other => return Err(r.error(Some(b.kind.span()), "kind", format!("unknown {side} boundary `{other}` (expected one of: wall, periodic, transmissive, inflow, outflow)"))),
+            "level" if b.file.is_some() => {
+                only(&["file"])?;
+                BoundarySource::Level(SeriesSource::Table(series("level")?))
+            }
+            "level" => {
+                only(&["level"])?;
+                BoundarySource::Level(SeriesSource::Constant(r.required(&b.level, "level", &what)?))
+            }
+            other => return Err(r.error(Some(b.kind.span()), "kind", format!("unknown {side} boundary `{other}` (expected one of: wall, periodic, transmissive, inflow, outflow, level)"))),
         })
     };
     let boundaries = (
@@ -880,6 +1027,12 @@ impl BoundarySource {
             BoundarySource::Transmissive => Boundary::Transmissive,
             BoundarySource::Inflow(q) => Boundary::Inflow { discharge: at(q)? },
             BoundarySource::Outflow(h) => Boundary::Outflow { depth: at(h)? },
+            BoundarySource::Hydrograph(table) => Boundary::Hydrograph {
+                discharge: SeriesSource::Table(table.clone()).at()?,
+            },
+            BoundarySource::Level(series) => Boundary::Level {
+                level: series.at()?,
+            },
         })
     }
 }
@@ -920,6 +1073,11 @@ impl BoundarySource {
 /// upper = [10, 10]
 /// level = 1.5                 # or depth = d
 /// u = 0                       # optional velocity (u, v), 0 by default
+/// [sides]                     # optional: axis kinds (walls, open, periodic) and the
+/// x = "open"                  # conditions of open sides (transmissive by default):
+/// x_lower = { kind = "level", file = "wave.csv" }   # level (level = H or file: t,level),
+/// x_upper = { kind = "transmissive" }               # inflow (discharge = q or file:
+///                             # t,discharge), outflow (depth); x_lower … y_upper
 /// [[gauges]]                  # optional, any number: gauges.csv
 /// name = "valley"
 /// x = 5
@@ -954,6 +1112,8 @@ pub struct PlanarFile {
     pub initial_particles: Option<PathBuf>,
     /// `[domain] lower, upper`.
     pub domain: Option<[[String; 2]; 2]>,
+    /// `[sides]`, as `--side` words (series files relative to the case file's directory).
+    pub sides: Vec<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -984,6 +1144,19 @@ struct PlanarDoc {
     initial: Option<PlanarInitialDoc>,
     #[serde(default)]
     gauges: Vec<GaugeDoc>,
+    sides: Option<SidesDoc>,
+}
+
+/// A planar file's `[sides]`: axis kinds and side conditions.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SidesDoc {
+    x: Option<Spanned<String>>,
+    y: Option<Spanned<String>>,
+    x_lower: Option<BoundaryDoc>,
+    x_upper: Option<BoundaryDoc>,
+    y_lower: Option<BoundaryDoc>,
+    y_upper: Option<BoundaryDoc>,
 }
 
 /// A planar file's `[domain]`: its rectangle.
@@ -1212,8 +1385,13 @@ pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
             ])
         }
     };
+    let sides = match &doc.sides {
+        None => Vec::new(),
+        Some(sides) => r.side_words(sides, base)?,
+    };
     Ok(Some(PlanarFile {
         path: path.to_path_buf(),
+        sides,
         case: (doc.case.as_ref()).map_or_else(|| "terrain-2d".to_owned(), |c| c.get_ref().clone()),
         domain,
         options,

@@ -31,6 +31,8 @@ pub mod reproduce;
 pub mod scheme;
 /// Cases made concrete at a precision.
 pub mod setup;
+/// The sides of a planar run as given: kinds and (forced) conditions.
+pub mod sides;
 /// One run at one precision, scheme, flux and geometry.
 pub mod simulate;
 /// A running simulation behind one vtable.

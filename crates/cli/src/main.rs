@@ -120,6 +120,13 @@ struct RunArgs {
     /// (terrain-2d: by default its --topography grid's extent).
     #[arg(long, value_name = "X0,Y0,X1,Y1", allow_hyphen_values = true)]
     domain: Option<String>,
+    /// Planar cases: a side kind AXIS=walls|open|periodic (x=open), or a condition on one side
+    /// of an axis, which opens it: AXIS-SIDE=transmissive|inflow:Q|outflow:H|level:L, where
+    /// Q and L may be a CSV file t,discharge or t,level (a hydrograph, a wave maker: linear
+    /// between rows, at the run's precision). Repeat for more; the other side of an axis
+    /// with one condition is transmissive.
+    #[arg(long = "side", value_name = "SPEC")]
+    sides: Vec<String>,
     /// Planar cases: start at rest with the free surface at this level, h = max(0, level − Z)
     /// (dry above it: sph-hr), instead of the case's initial state.
     #[arg(long, value_name = "L", allow_negative_numbers = true)]
@@ -519,6 +526,7 @@ fn options_of(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> {
         ),
         ("level", args.level.clone()),
         ("domain", args.domain.clone()),
+        ("side", args.sides.first().cloned()),
     ];
     if let Some((option, Some(value))) = planar_only.into_iter().find(|(_, v)| v.is_some()) {
         let reason = format!(
@@ -557,10 +565,22 @@ fn planar_options(
     let not_planar = |option: &'static str, value: String, reason: &str| {
         Err(error::CliError::option(option, &value, reason))
     };
-    let watched = watched(args)?;
+    let mut watched = watched(args)?;
+    if watched.gauges.is_empty() {
+        // The case's own gauges (Briggs et al.'s on the conical island), unless given.
+        watched.gauges = (case.gauges().iter())
+            .map(|(name, x, y)| wbsph_cli::watch::GaugeSpec::parse(&format!("{name},{x},{y}")))
+            .collect::<Result<_, _>>()?;
+    }
     let planar_scheme = match args.scheme {
         // A terrain of one's own has dry land: the scheme that takes it.
-        None if case == wbsph::swe::PlanarCase::Terrain => scheme::Scheme::SphHr,
+        None if matches!(
+            case,
+            wbsph::swe::PlanarCase::Terrain | wbsph::swe::PlanarCase::ConicalIsland
+        ) =>
+        {
+            scheme::Scheme::SphHr
+        }
         None => scheme::Scheme::SphHu,
         Some(scheme) if scheme.has_planar_form() => scheme,
         Some(other) => return not_planar("scheme", other.to_string(), scheme::PLANAR_SCHEMES),
@@ -632,6 +652,7 @@ fn planar_options(
             Some(text) => Some(parse_domain(text)?),
             None => None,
         },
+        sides: args.sides.clone(),
     };
     Ok(simulate::RunOptions {
         precision: args.precision.unwrap_or(defaults.precision),
@@ -780,6 +801,8 @@ fn planar_case(
         merged.domain =
             (file.domain.as_ref()).map(|[l, u]| format!("{},{},{},{}", l[0], l[1], u[0], u[1]));
     }
+    // The file's sides first, so that the command line's win (a later word wins).
+    merged.sides = [file.sides.clone(), merged.sides].concat();
     merged.regions = file.regions.clone();
     // A --level on the command line wins over the file's initial state, whatever its form.
     if args.level.is_none() {

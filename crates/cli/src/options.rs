@@ -50,6 +50,9 @@ pub struct PlanarLayout {
     /// The rectangle `[lower, upper]` (decimal text) instead of the case's, walls on every
     /// side (`--domain`, a planar case file's `[domain]`).
     pub domain: Option<[[String; 2]; 2]>,
+    /// Side kinds and conditions as given (`--side x=open`, `--side x-lower=level:wave.csv`,
+    /// a planar case file's `[sides]`), applied in order (see [`crate::sides`]).
+    pub sides: Vec<String>,
 }
 
 /// A bottom from a grid file: `--topography FILE` (an Esri ASCII grid, `.asc`), each value
@@ -157,6 +160,7 @@ impl Default for PlanarLayout {
             initial_grid: None,
             initial_particles: None,
             domain: None,
+            sides: Vec::new(),
         }
     }
 }
@@ -340,6 +344,10 @@ pub struct PlanarRecord {
     /// The rectangle, if the run gave its own.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub domain: Option<[[String; 2]; 2]>,
+    /// Side kinds and conditions, as given (`--side`); the series files are read again on
+    /// resume.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sides: Vec<String>,
 }
 
 /// The scheme of a planar checkpoint that names none.
@@ -437,6 +445,9 @@ impl StoredRun {
                         &format!("{},{},{},{}", lower[0], lower[1], upper[0], upper[1]),
                     );
                 }
+                for side in &r.sides {
+                    push("side", side);
+                }
                 if let Some(t) = t_end.map(str::to_owned).or(r.t_end.clone()) {
                     push("t-end", &t);
                 }
@@ -504,6 +515,7 @@ impl RunOptions {
                 level: l.level.clone(),
                 watch: self.plan.watch.clone(),
                 domain: l.domain.clone(),
+                sides: l.sides.clone(),
             });
         }
         StoredRun::Line(RunRecord {

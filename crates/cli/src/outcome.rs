@@ -201,6 +201,9 @@ pub struct PlanarSummary {
     /// Initial regions laid over the initial state, in order, with the particles each took.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub regions: Vec<RegionTaken>,
+    /// The side kinds and conditions the run gave (`--side` words, `[sides]`), in order.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub sides: Vec<String>,
     /// Where the gauges read (gauges.csv).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub gauges: Vec<GaugeAt>,
@@ -506,6 +509,7 @@ pub(crate) fn planar_outcome<T: Real>(
             }
             (None, None) => None,
         },
+        sides: layout.sides.clone(),
         regions: (layout.regions.iter().zip(&setup.regions_taken))
             .map(|(r, &particles)| RegionTaken {
                 shape: r.shape.name(),
@@ -830,6 +834,22 @@ pub fn draw_case_plots(plots: &[String], outcome: &Outcome, out: &Path) -> Resul
     Ok(())
 }
 
+/// The cell a map draws per particle: (Δx, Δy) of a lattice run (so that a lattice whose
+/// spacings differ leaves no seams), else the mean spacing √(area/N) on both axes.
+pub fn map_cell(outcome: &PlanarOutcome) -> [f64; 2] {
+    let [lower, upper] = outcome.extent;
+    let (width, height) = (upper[0] - lower[0], upper[1] - lower[1]);
+    let n = outcome.fields.len().max(1);
+    let spacing = (width * height / n as f64).sqrt();
+    let [nx, ny] = outcome.summary.lattice_counts;
+    let lattice = outcome.summary.cloud.contains("square") && nx * ny == n;
+    if lattice && width / nx as f64 != height / ny as f64 {
+        [width / nx as f64, height / ny as f64]
+    } else {
+        [spacing; 2]
+    }
+}
+
 /// With maxima, the maps `PREFIXmax_depth.png` (the largest depth over the run) and
 /// `PREFIXarrival_time.png` (blank where never reached) in `out`; nothing without.
 pub fn draw_maxima_maps(outcome: &PlanarOutcome, out: &Path, prefix: &str) -> Result<(), CliError> {
@@ -838,8 +858,7 @@ pub fn draw_maxima_maps(outcome: &PlanarOutcome, out: &Path, prefix: &str) -> Re
         return Ok(());
     };
     let [lower, upper] = outcome.extent;
-    let area = (upper[0] - lower[0]) * (upper[1] - lower[1]);
-    let spacing = (area / outcome.fields.len().max(1) as f64).sqrt();
+    let cell = map_cell(outcome);
     let t = outcome.summary.figures.t_end;
     let value = |text: &String| text.parse::<f64>().unwrap_or(f64::NAN);
     for (name, title, column) in [
@@ -853,7 +872,7 @@ pub fn draw_maxima_maps(outcome: &PlanarOutcome, out: &Path, prefix: &str) -> Re
                 .collect(),
         };
         let stem = out.join(format!("{prefix}{name}"));
-        draw_maps(&stem, &[panel], (lower, upper), spacing, false)?;
+        draw_maps(&stem, &[panel], (lower, upper), cell, false)?;
     }
     Ok(())
 }
@@ -866,8 +885,7 @@ pub fn draw_end_maps(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError
     use crate::reproduce::map::{draw_maps, MapPanel};
     let [lower, upper] = outcome.extent;
     let extent = (lower, upper);
-    let area = (upper[0] - lower[0]) * (upper[1] - lower[1]);
-    let spacing = (area / outcome.fields.len().max(1) as f64).sqrt();
+    let cell = map_cell(outcome);
     let t = outcome.summary.figures.t_end;
     for (stem, title, k, diverging) in [
         ("map_free_surface", "H − H(0)", 2, true),
@@ -877,7 +895,7 @@ pub fn draw_end_maps(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError
             title: format!("{title} at t = {t} s"),
             points: outcome.fields.iter().map(|f| [f[0], f[1], f[k]]).collect(),
         };
-        draw_maps(&out.join(stem), &[panel], extent, spacing, diverging)?;
+        draw_maps(&out.join(stem), &[panel], extent, cell, diverging)?;
     }
     draw_maxima_maps(outcome, out, "map_")?;
     Ok(())

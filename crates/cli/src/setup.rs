@@ -127,7 +127,13 @@ pub(crate) fn planar_spec<T: Real>(
     terrain: Option<&wbsph::swe::TerrainGrid<T>>,
 ) -> Result<PlanarSpec<T>, CliError> {
     let layout = &options.layout;
-    let domain = planar_domain::<T>(options, case, terrain)?;
+    let sides = crate::sides::parse_sides::<T>(&layout.sides)?;
+    let mut domain = planar_domain::<T>(options, case, terrain)?;
+    for (boundary, kind) in domain.boundaries.iter_mut().zip(sides.kinds) {
+        if let Some(kind) = kind {
+            *boundary = kind;
+        }
+    }
     if let (Some(grid), Some(file)) = (terrain, &layout.terrain) {
         check_covers(grid, &domain, "topography file", &file.path)?;
     }
@@ -151,6 +157,7 @@ pub(crate) fn planar_spec<T: Real>(
         given,
         volumes: layout.volumes,
         domain: Some(domain),
+        sides: sides.side_conditions(),
         ..PlanarSpec::lattice(counts, ratio, options.weights)
     })
 }

@@ -1305,3 +1305,257 @@ fn planar_terrain_of_ones_own() {
         "{err}"
     );
 }
+
+/// `data/cases/conical-island.toml` drives its wave maker from conical-island/wave.csv,
+/// which is the built-in case's series in decimals (checked byte for byte), so its f64 run
+/// is `reproduce wetdry2d`'s job bit for bit, gauges included; by t = 8 s the wave maker has
+/// let in the volume of the simple wave it imposes, to the discretization's 3 % (measured
+/// +2.6 %, +1.7 %, +1.4 % at 40 × 42, 80 × 84, 130 × 138: the ghosts spread the side over a
+/// kernel support).
+#[test]
+fn conical_island_case_file_is_the_built_in_case() {
+    let shipped = cases_dir().join("conical-island/wave.csv");
+    let generated = wbsph_cli::reproduce::conical_wave_csv();
+    if std::fs::read_to_string(&shipped).ok().as_deref() != Some(generated.as_str()) {
+        let fresh = scratch("conical-wave").join("wave.csv");
+        std::fs::write(&fresh, &generated).unwrap();
+        panic!(
+            "{} is not the built-in case's series: the generated one is in {}",
+            shipped.display(),
+            fresh.display()
+        );
+    }
+    let file = cases_dir().join("conical-island.toml");
+    let extra = ["--particles", "40x42", "--t-end", "8"];
+    let (out, summary) = run_planar_file(&file, &extra, "conical-file");
+    let (_, rows) = csv_rows(&out.join("solution.csv"));
+    let (_, gauge_rows) = csv_rows(&out.join("gauges.csv"));
+    assert_eq!(summary["gauges"].as_array().unwrap().len(), 4);
+    assert_eq!(
+        summary["sides"][1],
+        "x-lower=level:".to_owned()
+            + file
+                .parent()
+                .unwrap()
+                .join("conical-island/wave.csv")
+                .to_str()
+                .unwrap()
+    );
+
+    let dir = scratch("conical-job");
+    let mut job = wbsph_cli::reproduce::conical_island_run(&dir, (40, 42));
+    job.t_end = Some("8".to_owned());
+    let outcome = wbsph_cli::simulate::simulate_planar(&job).unwrap();
+    assert!(
+        outcome.rows == rows,
+        "reproduce's conical island differs from the case file's"
+    );
+    assert!(outcome.gauge_rows == gauge_rows);
+
+    // The volume the wave maker let in, against the discharge of the simple wave it makes,
+    // q = (d + η) 2 (√(g (d + η)) − √(g d)) (the outgoing invariant of the still water
+    // kept), over the series: width × ∫ q dt by the trapezoid rule on 1 ms.
+    let island = wbsph::swe::PlanarCase::conical_island::<f64>();
+    let (d, g) = (island.depth, island.gravity);
+    let discharge = |t: f64| {
+        let h = island.wave_level(&t);
+        h * 2.0 * ((g * h).sqrt() - (g * d).sqrt())
+    };
+    let dt = 1e-3;
+    let steps = (2.0 * island.crest_time / dt).round() as usize;
+    let integral: f64 = (0..steps)
+        .map(|k| 0.5 * dt * (discharge(k as f64 * dt) + discharge((k + 1) as f64 * dt)))
+        .sum();
+    let figures = &outcome.summary.figures;
+    let gained = figures.mass_final - figures.mass_initial;
+    let expected = wbsph::swe::ConicalIsland::<f64>::basin()[1] * integral;
+    let error = gained / expected - 1.0;
+    assert!(
+        error.abs() <= 0.03,
+        "gained {gained}, expected {expected}: {error:e}"
+    );
+}
+
+/// Sides of one's own in the plane (`--side`, `[sides]`): a constant level series keeps a
+/// lake at rest (u to round-off: every particle's H is the level, so every pair is
+/// hydrostatic), a rising one lets water in and a checkpointed run resumes to the same bits
+/// (the stage times come from the resumed time); bad words and files are named.
+#[test]
+fn planar_sides_of_ones_own() {
+    let dir = scratch("sides-files");
+    let level = dir.join("level.csv");
+    std::fs::write(&level, "t,level\n0,1\n1,1\n").unwrap();
+    let rising = dir.join("rising.csv");
+    std::fs::write(&rising, "t,level\n0,1\n0.4,1.05\n2,1.05\n").unwrap();
+    let side = |file: &Path| format!("x-lower=level:{}", file.display());
+    let base = [
+        "run",
+        "terrain-2d",
+        "--domain",
+        "0,0,6,1",
+        "--particles",
+        "30x5",
+        "--level",
+        "1",
+        "--t-end",
+        "1",
+    ];
+    // At rest under its own level, with the far side an outflow at the same depth.
+    let out = scratch("sides-rest");
+    let still = side(&level);
+    let mut args = base.to_vec();
+    args.extend(["--side", &still, "--side", "x-upper=outflow:1"]);
+    args.extend(["--out", out.to_str().unwrap()]);
+    let (ok, err) = wbsph(&args);
+    assert!(ok, "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    // The kernel weights' vector row sums vanish to round-off on the lattice: 22 ε with
+    // walls, 208 ε with transmissive sides, 64 ε here (measured).
+    let u = summary["max_abs_u"].as_f64().unwrap();
+    assert!(u <= 128.0 * f64::EPSILON, "max |u| = {u:e}");
+    assert_eq!(summary["sides"][0].as_str().unwrap(), still);
+
+    // Rising: water comes in; interrupted and resumed, the same bits.
+    let up = side(&rising);
+    let mut args = base.to_vec();
+    args.extend(["--side", &up]);
+    let whole = assert_resumed_run_is_whole(&args, "0.2", "9", &["solution.csv"], "sides");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(whole.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["relative_mass_change"].as_f64().unwrap() > 1e-3);
+
+    // Bad words, files and keys.
+    let missing = dir.join("missing.csv");
+    let backwards = dir.join("backwards.csv");
+    std::fs::write(&backwards, "t,level\n0,1\n2,1.1\n1,1\n").unwrap();
+    let wrong_column = dir.join("wrong.csv");
+    std::fs::write(&wrong_column, "t,depth\n0,1\n").unwrap();
+    for (sides, needle) in [
+        (vec!["z=open"], "axis `z`: expected x or y".to_owned()),
+        (vec!["x=closed"], "kind `closed`".to_owned()),
+        (
+            vec!["x-left=level:1"],
+            "side `left`: expected lower or upper".to_owned(),
+        ),
+        (vec!["x-lower"], "expected AXIS=KIND".to_owned()),
+        (
+            vec!["x=walls", "x-lower=level:1"],
+            "a side condition on x needs an open axis, not walls".to_owned(),
+        ),
+        (vec!["x-lower=level"], "level needs a value".to_owned()),
+        (vec!["x-lower=wall"], "condition `wall`".to_owned()),
+        (
+            vec!["x-upper=outflow:deep"],
+            "outflow depth `deep` is not a decimal".to_owned(),
+        ),
+        (
+            vec![&format!("x-lower=level:{}", missing.display())],
+            format!("{}", missing.display()),
+        ),
+        (
+            vec![&format!("x-lower=level:{}", backwards.display())],
+            "does not increase".to_owned(),
+        ),
+        (
+            vec![&format!("x-lower=level:{}", wrong_column.display())],
+            "level".to_owned(),
+        ),
+        (vec!["x-upper=outflow:-1"], "outflow depth -1".to_owned()),
+    ] {
+        let mut args = base.to_vec();
+        for s in &sides {
+            args.extend(["--side", s]);
+        }
+        let (ok, err) = wbsph(&args);
+        assert!(!ok && err.contains(&needle), "{sides:?}: {err}");
+    }
+    let (ok, err) = wbsph(&["run", "g3", "--side", "x=open"]);
+    assert!(
+        !ok && err.contains("--side") && err.contains("planar"),
+        "{err}"
+    );
+    let file = dir.join("bad-sides.toml");
+    std::fs::write(
+        &file,
+        "dimension = 2\ncase = \"lake-at-rest-2d\"\n[sides]\nx_lower = { kind = \"wall\" }\n",
+    )
+    .unwrap();
+    let (ok, err) = wbsph(&["check", file.to_str().unwrap()]);
+    assert!(
+        !ok && err.contains("sides.x_lower.kind") && err.contains("an axis's kind"),
+        "{err}"
+    );
+}
+
+/// On the line, a case file's `level` side (constant, or a table) keeps a lake at rest over
+/// a bottom that reaches the side, and an `inflow` from a constant `t,discharge` table is
+/// the constant inflow bit for bit.
+#[test]
+fn line_level_and_hydrograph_sides() {
+    let dir = scratch("line-sides");
+    std::fs::write(dir.join("q.csv"), "t,discharge\n0,4.42\n1,4.42\n").unwrap();
+    std::fs::write(dir.join("level.csv"), "t,level\n0,2\n5,2\n").unwrap();
+    let g3 = std::fs::read_to_string(cases_dir().join("g3.toml")).unwrap();
+    let hydrograph = g3.replace(
+        "{ kind = \"inflow\", discharge = 4.42 }",
+        "{ kind = \"inflow\", file = \"q.csv\" }",
+    );
+    assert_ne!(hydrograph, g3, "g3.toml's inflow is written as expected");
+    let (a, b) = (dir.join("g3.toml"), dir.join("g3-hydrograph.toml"));
+    std::fs::write(&a, &g3).unwrap();
+    std::fs::write(&b, &hydrograph).unwrap();
+    let run = |file: &Path, name: &str| {
+        let out = scratch(name);
+        let (ok, err) = wbsph(&[
+            "run",
+            file.to_str().unwrap(),
+            "--t-end",
+            "5",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(ok, "{err}");
+        out
+    };
+    let (ra, rb) = (run(&a, "line-inflow"), run(&b, "line-hydrograph"));
+    assert!(
+        std::fs::read(ra.join("solution.csv")).unwrap()
+            == std::fs::read(rb.join("solution.csv")).unwrap()
+    );
+    for (left, right) in [
+        (
+            "{ kind = \"level\", level = 2 }",
+            "{ kind = \"level\", file = \"level.csv\" }",
+        ),
+        (
+            "{ kind = \"level\", file = \"level.csv\" }",
+            "{ kind = \"wall\" }",
+        ),
+    ] {
+        let lake = format!(
+            "t_end = 5\n[domain]\na = 0\nb = 25\n[particles]\ncount = 100\n[topography]\nprofile = \"sine-exponential\"\namplitude = 0.5\n[initial]\nkind = \"lake-at-rest\"\nlevel = 2\n[boundary]\nleft = {left}\nright = {right}\n"
+        );
+        let file = dir.join("lake.toml");
+        std::fs::write(&file, lake).unwrap();
+        let out = run(&file, "line-level");
+        let summary: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+        let u = summary["max_abs_u"].as_f64().unwrap();
+        assert!(u <= 1e-14, "{left} | {right}: max |u| = {u:e}");
+    }
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        g3.replace(
+            "{ kind = \"inflow\", discharge = 4.42 }",
+            "{ kind = \"level\", level = 2, depth = 1 }",
+        ),
+    )
+    .unwrap();
+    let (ok, err) = wbsph(&["check", bad.to_str().unwrap()]);
+    assert!(
+        !ok && err.contains("`depth` is not a parameter of left boundary level"),
+        "{err}"
+    );
+}

@@ -49,7 +49,7 @@ fn rates<T: Real, O: SpatialOperator<T, Geometry = Line>>(
         hc[i] = h[k].clone();
         qc[i] = q[k].clone();
     }
-    m.fill_ghosts(&mut hc, core::slice::from_mut(&mut qc));
+    m.fill_ghosts(&T::zero(), &mut hc, core::slice::from_mut(&mut qc));
     let mut ws = m.operator().workspace();
     m.operator().evaluate(&hc, [&qc], m.cloud_bottom(), &mut ws);
     (

@@ -1,3 +1,4 @@
+use crate::TimeSeries;
 use core::fmt;
 use wbsph_real::Real;
 
@@ -54,10 +55,25 @@ pub enum Boundary<T> {
         /// Imposed depth h_b > 0.
         depth: T,
     },
+    /// Imposed discharge q_b(t) from a time series (a hydrograph): [`Inflow`](Self::Inflow)
+    /// with the discharge of the series at the time of each stage.
+    Hydrograph {
+        /// q_b(t), positive into the domain on the left.
+        discharge: TimeSeries<T>,
+    },
+    /// Imposed free-surface level H_b(t) from a time series (a wave maker, a tide): the
+    /// ghost's depth is h_b = H_b(t) − Z_g over its own bottom Z_g, with the velocity from
+    /// the outgoing invariant as at an [`Outflow`](Self::Outflow), while the flow at the
+    /// nearest particle is subcritical and wet and h_b > 0; otherwise transmissive. A lake at
+    /// rest under a constant level H_b stays at rest: h_b + Z_g = H_b and u_b = u_n = 0.
+    Level {
+        /// H_b(t).
+        level: TimeSeries<T>,
+    },
 }
 
 impl<T> Boundary<T> {
-    /// Name: `wall`, `periodic`, `transmissive`, `inflow`, `outflow`.
+    /// Name: `wall`, `periodic`, `transmissive`, `inflow`, `outflow`, `hydrograph`, `level`.
     pub fn name(&self) -> &'static str {
         match self {
             Boundary::Wall => "wall",
@@ -65,7 +81,26 @@ impl<T> Boundary<T> {
             Boundary::Transmissive => "transmissive",
             Boundary::Inflow { .. } => "inflow",
             Boundary::Outflow { .. } => "outflow",
+            Boundary::Hydrograph { .. } => "hydrograph",
+            Boundary::Level { .. } => "level",
         }
+    }
+
+    /// The condition imposes a state on its ghosts from the nearest particle (inflow,
+    /// outflow, hydrograph, level) rather than copying their sources.
+    pub fn imposes_state(&self) -> bool {
+        matches!(
+            self,
+            Boundary::Inflow { .. }
+                | Boundary::Outflow { .. }
+                | Boundary::Hydrograph { .. }
+                | Boundary::Level { .. }
+        )
+    }
+
+    /// The condition depends on time (a hydrograph or a level series).
+    pub fn is_forced(&self) -> bool {
+        matches!(self, Boundary::Hydrograph { .. } | Boundary::Level { .. })
     }
 }
 
@@ -74,28 +109,33 @@ impl<T: fmt::Display> fmt::Display for Boundary<T> {
         match self {
             Boundary::Inflow { discharge } => write!(f, "inflow(q = {discharge})"),
             Boundary::Outflow { depth } => write!(f, "outflow(h = {depth})"),
+            Boundary::Hydrograph { discharge } => write!(f, "hydrograph(q = {discharge})"),
+            Boundary::Level { level } => write!(f, "level(H = {level})"),
             other => f.write_str(other.name()),
         }
     }
 }
 
-/// The state (h_b, q_b) that an inflow or a subcritical outflow side imposes on its ghosts,
-/// from the state (h_n, q_n) of the real particle nearest to it; q is the discharge along the
-/// side's normal axis, in the global frame (positive towards +x). `None` where the ghosts
-/// copy their source instead: other conditions, a dry nearest particle, a supercritical
-/// outflow, or an inflow whose invariant has no subsonic depth.
+/// The state (h_b, q_b) that an inflow, outflow, hydrograph or level side imposes on a
+/// ghost at time `time`, from the state (h_n, q_n) of the real particle nearest to it; q is
+/// the discharge along the side's normal axis, in the global frame (positive towards +x);
+/// `z_ghost` is the ghost's bottom (a level's depth is taken over it). `None` where the
+/// ghost copies its source instead: other conditions, a dry nearest particle, a
+/// supercritical outflow or level, a level at or below the ghost's bottom, or an inflow
+/// whose invariant has no subsonic depth.
 ///
-/// - Inflow q_b: h_b solves q_b/h_b ∓ 2√(g h_b) = u_n ∓ 2√(g h_n) (− on the left), the
-///   outgoing Riemann invariant carried from the domain.
-/// - Outflow h_b while |u_n| < √(g h_n): u_b = u_n ± 2(√(g h_n) − √(g h_b)) (+ on the right).
+/// - Inflow q_b (a hydrograph: q_b(t)): h_b solves q_b/h_b ∓ 2√(g h_b) = u_n ∓ 2√(g h_n)
+///   (− on the left), the outgoing Riemann invariant carried from the domain.
+/// - Outflow h_b (a level: h_b = H_b(t) − Z_g) while |u_n| < √(g h_n):
+///   u_b = u_n ± 2(√(g h_n) − √(g h_b)) (+ on the right).
 pub(crate) fn imposed_state<T: Real>(
     boundary: &Boundary<T>,
     side: Side,
-    g: &T,
+    (g, time, z_ghost): (&T, &T, &T),
     h_n: &T,
     q_n: &T,
 ) -> Option<(T, T)> {
-    if !matches!(boundary, Boundary::Inflow { .. } | Boundary::Outflow { .. }) {
+    if !boundary.imposes_state() {
         return None;
     }
     let zero = T::zero();
@@ -106,16 +146,23 @@ pub(crate) fn imposed_state<T: Real>(
     let c = (g.clone() * h_n).sqrt();
     let s = T::from_int(side.outward());
     let two = T::from_int(2);
+    let inflow = |discharge: &T, u: T| {
+        let invariant = u + s.clone() * &two * &c;
+        depth_from_invariant(discharge, &invariant, side.outward(), g, h_n)
+            .map(|hb| (hb, discharge.clone()))
+    };
+    let subcritical = |depth: &T, u: T| {
+        let cb = (g.clone() * depth).sqrt();
+        let ub = u + s.clone() * &two * (c.clone() - cb);
+        (depth.clone(), depth.clone() * ub)
+    };
     match boundary {
-        Boundary::Inflow { discharge } => {
-            let invariant = u + s * &two * &c;
-            depth_from_invariant(discharge, &invariant, side.outward(), g, h_n)
-                .map(|hb| (hb, discharge.clone()))
-        }
-        Boundary::Outflow { depth } if u.abs() < c => {
-            let cb = (g.clone() * depth).sqrt();
-            let ub = u + s * two * (c - cb);
-            Some((depth.clone(), depth.clone() * ub))
+        Boundary::Inflow { discharge } => inflow(discharge, u),
+        Boundary::Hydrograph { discharge } => inflow(&discharge.at(time), u),
+        Boundary::Outflow { depth } if u.abs() < c => Some(subcritical(depth, u)),
+        Boundary::Level { level } if u.abs() < c => {
+            let depth = level.at(time) - z_ghost;
+            depth.gt_zero().then(|| subcritical(&depth, u))
         }
         _ => None,
     }

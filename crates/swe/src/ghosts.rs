@@ -46,15 +46,21 @@ fn copy_within<T: Clone>(values: &mut [T], from: usize, to: usize) {
 }
 
 /// Sets every ghost entry of cloud-indexed `h` and `q` (one slice per axis) from the real
-/// entries by `rules`.
-pub(crate) fn fill_ghosts<T: Real>(rules: &[GhostRule<T>], g: &T, h: &mut [T], q: &mut [Vec<T>]) {
+/// entries by `rules`, at time `time` (of the forced sides), over the cloud-indexed bottom
+/// `bottom`.
+pub(crate) fn fill_ghosts<T: Real>(
+    rules: &[GhostRule<T>],
+    (g, time, bottom): (&T, &T, &[T]),
+    h: &mut [T],
+    q: &mut [Vec<T>],
+) {
     for rule in rules {
         let imposed = rule.imposed.as_ref().and_then(|imposed| {
             let a = imposed.anchor;
             let state = imposed_state(
                 &imposed.boundary,
                 imposed.side,
-                g,
+                (g, time, &bottom[rule.ghost]),
                 &h[a],
                 &q[imposed.axis][a],
             );
@@ -69,9 +75,10 @@ pub(crate) fn fill_ghosts<T: Real>(rules: &[GhostRule<T>], g: &T, h: &mut [T], q
                     if axis == imposed.axis {
                         continue;
                     }
-                    // The tangential discharge: 0 at an inflow, the anchor's at an outflow.
+                    // The tangential discharge: 0 at an inflow, the anchor's at an outflow
+                    // or a level.
                     q[ghost] = match imposed.boundary {
-                        Boundary::Inflow { .. } => T::zero(),
+                        Boundary::Inflow { .. } | Boundary::Hydrograph { .. } => T::zero(),
                         _ if imposed.reflect_tangential => -q[anchor].clone(),
                         _ => q[anchor].clone(),
                     };

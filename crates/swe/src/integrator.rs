@@ -39,6 +39,33 @@ impl Integrator {
     }
 }
 
+impl Integrator {
+    /// The time of each stage's evaluation as a fraction (numerator, denominator) of Δt past
+    /// t^n: c_0 = 0 and, since a stage U ← a U⁰ + b (U + Δt L(U)) moves its state's time
+    /// from c to b (c + 1), c_{k+1} = b_k (c_k + 1). Euler: 0; SSP-RK2: 0, 1; SSP-RK3:
+    /// 0, 1, ½. A forced side takes its value at t^n + c_k Δt.
+    pub(crate) fn stage_times(&self) -> Vec<(i64, i64)> {
+        let mut times = vec![(0, 1)];
+        for &(_, fresh, denominator) in &self.stages()[..self.stages().len() - 1] {
+            let (num, den) = *times.last().expect("stage 0");
+            // b (c + 1) = fresh/denominator · (num + den)/den
+            let (n, d) = (fresh * (num + den), denominator * den);
+            let g = gcd(n, d);
+            times.push((n / g, d / g));
+        }
+        times
+    }
+}
+
+/// The greatest common divisor of two positive integers.
+fn gcd(a: i64, b: i64) -> i64 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
 impl fmt::Display for Integrator {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())

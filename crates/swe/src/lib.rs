@@ -36,6 +36,7 @@
 
 mod boundary;
 mod cases;
+mod conical;
 mod error;
 pub mod exact;
 mod ghosts;
@@ -44,6 +45,7 @@ mod model;
 mod plane_case;
 pub mod radial;
 mod regions;
+mod series;
 mod simulation;
 mod spec;
 mod stepping;
@@ -53,11 +55,13 @@ mod topography;
 
 pub use boundary::{Boundary, Side};
 pub use cases::{ExactCase, PaperCase};
+pub use conical::ConicalIsland;
 pub use error::{ModelError, ShortSupport, SimulationError};
 pub use integrator::Integrator;
 pub use model::{PointOf, ShallowWater};
 pub use plane_case::{PlanarCase, PlanarModel, PlanarSpec};
 pub use regions::{lay_regions, Fill, Region, RegionError, Shape};
+pub use series::{SeriesError, TimeSeries};
 pub use simulation::{Diagnostics, Simulation, VectorOf};
 pub use spec::ModelSpec;
 pub use stepping::norm;
@@ -75,3 +79,6 @@ mod exact_tests;
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctests;
+
+#[cfg(test)]
+mod forcing_tests;

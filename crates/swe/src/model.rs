@@ -118,9 +118,18 @@ impl<T: Real, O: SpatialOperator<T>> ShallowWater<T, O> {
     }
 
     /// Sets the ghost entries of cloud-indexed `h` and `q` (one vector per axis) from the
-    /// real entries and the boundary conditions.
-    pub fn fill_ghosts(&self, h: &mut [T], q: &mut [Vec<T>]) {
-        fill_ghosts(&self.ghosts, self.operator.gravity(), h, q);
+    /// real entries and the boundary conditions at time `time` (which only a forced side,
+    /// [`Boundary::Hydrograph`] or [`Boundary::Level`], reads).
+    pub fn fill_ghosts(&self, time: &T, h: &mut [T], q: &mut [Vec<T>]) {
+        let context = (self.operator.gravity(), time, &self.bottom[..]);
+        fill_ghosts(&self.ghosts, context, h, q);
+    }
+
+    /// Some side is forced by a time series ([`Boundary::is_forced`]): its ghosts depend on
+    /// the time of each stage.
+    pub fn is_forced(&self) -> bool {
+        (self.ghosts.iter())
+            .any(|rule| (rule.imposed.as_ref()).is_some_and(|imposed| imposed.boundary.is_forced()))
     }
 }
 
@@ -165,7 +174,8 @@ impl<T: Real, O: SpatialOperator<T, Geometry = Plane>> ShallowWater<T, O> {
 
     /// Imposes `lower` and `upper` on the two sides of the open axis `axis` (0 for x, 1 for
     /// y) through their ghosts, as on the line ([`Boundary::Inflow`], [`Boundary::Outflow`],
-    /// or [`Boundary::Transmissive`], the open sides' default). The discharge of an inflow is
+    /// their forced forms [`Boundary::Hydrograph`] and [`Boundary::Level`], or
+    /// [`Boundary::Transmissive`], the open sides' default). The discharge of an inflow is
     /// the component of q along the axis (positive towards +x or +y); the tangential
     /// component is 0 at an inflow and copied from the anchor at an outflow. Each ghost takes
     /// the state imposed from its anchor, the real particle nearest to the ghost's foot on
@@ -208,7 +218,11 @@ impl<T: Real, O: SpatialOperator<T, Geometry = Plane>> ShallowWater<T, O> {
                         "outflow depth {depth} must be positive and finite"
                     )));
                 }
-                Boundary::Inflow { .. } | Boundary::Outflow { .. } | Boundary::Transmissive => {}
+                Boundary::Inflow { .. }
+                | Boundary::Outflow { .. }
+                | Boundary::Hydrograph { .. }
+                | Boundary::Level { .. }
+                | Boundary::Transmissive => {}
                 Boundary::Wall | Boundary::Periodic => {
                     return Err(error(format!(
                         "{} is set by the cloud's rectangle (AxisBoundary), not as a side condition",

@@ -1,6 +1,7 @@
 //! Built-in planar cases and the one-call set-up of a planar model: cloud, ghosts, pairs,
 //! weights and operator.
 
+use crate::conical::ConicalIsland;
 use crate::radial::RadialDamBreak;
 use crate::regions::{lay_regions, Region};
 use crate::thacker2d::{PlanarThacker, RadialThacker, Thacker2d};
@@ -74,11 +75,18 @@ pub enum PlanarCase {
     /// another initial state is given, t = 10 s. Its rectangle here is the unit square; a
     /// run gives its own ([`PlanarSpec::domain`]).
     Terrain,
+    /// `conical-island`: Briggs et al.'s (1995) run-up on a conical island, case B
+    /// ([`ConicalIsland`]): the basin [0, 25.92] × [0, 27.6] at still depth 0.32 m, walls at
+    /// y = 0 and 27.6, the cone (toe radius 3.6 m, crest radius 1.1 m, height 0.625 m) at
+    /// (12.96, 13.80) standing out of the water, a solitary wave of H/d = 0.09 entering
+    /// through x = 0 by a level time series ([`Boundary::Level`], sampled every 0.02 s),
+    /// x = 25.92 transmissive, t = 20 s. Default 130 × 138 (Δx ≈ Δy ≈ 0.2 m).
+    ConicalIsland,
 }
 
 impl PlanarCase {
     /// Every built-in planar case.
-    pub const ALL: [PlanarCase; 9] = [
+    pub const ALL: [PlanarCase; 10] = [
         PlanarCase::LakeAtRest,
         PlanarCase::PerturbedLake,
         PlanarCase::ChannelG3,
@@ -88,6 +96,7 @@ impl PlanarCase {
         PlanarCase::ThackerRadial,
         PlanarCase::RitterChannel,
         PlanarCase::Terrain,
+        PlanarCase::ConicalIsland,
     ];
 
     /// The name the CLI takes.
@@ -102,6 +111,7 @@ impl PlanarCase {
             PlanarCase::ThackerRadial => "thacker-radial-2d",
             PlanarCase::RitterChannel => "ritter-channel-2d",
             PlanarCase::Terrain => "terrain-2d",
+            PlanarCase::ConicalIsland => "conical-island",
         }
     }
 
@@ -130,6 +140,10 @@ impl PlanarCase {
                 ([T::from_int(4), T::from_int(4)], [AxisBoundary::Walls; 2])
             }
             PlanarCase::Terrain => ([T::one(), T::one()], [AxisBoundary::Walls; 2]),
+            PlanarCase::ConicalIsland => (
+                ConicalIsland::<T>::basin(),
+                [AxisBoundary::Open, AxisBoundary::Walls],
+            ),
             PlanarCase::RitterChannel => (
                 [T::from_int(10), T::from_ratio(1, 2)],
                 [AxisBoundary::Walls; 2],
@@ -158,6 +172,7 @@ impl PlanarCase {
             }
             PlanarCase::RitterChannel => (200, 10),
             PlanarCase::Terrain => (64, 64),
+            PlanarCase::ConicalIsland => (130, 138),
         }
     }
 
@@ -184,6 +199,13 @@ impl PlanarCase {
                     depth: T::from_int(2),
                 },
             )),
+            PlanarCase::ConicalIsland => Some((
+                0,
+                Boundary::Level {
+                    level: Self::conical_island::<T>().wave_series(50),
+                },
+                Boundary::Transmissive,
+            )),
             _ => None,
         }
     }
@@ -199,6 +221,20 @@ impl PlanarCase {
                 gravity: gravity.clone(),
             }),
             _ => None,
+        }
+    }
+
+    /// The set-up of `conical-island`: Briggs et al.'s case B at g = 9.81.
+    pub fn conical_island<T: Real>() -> ConicalIsland<T> {
+        ConicalIsland::briggs((9, 100), &T::from_ratio(981, 100))
+    }
+
+    /// The gauges a case is read at by default, as (name, x, y) in decimals: Briggs et al.'s
+    /// 6, 9, 16 and 22 for `conical-island`, none for the others.
+    pub fn gauges(&self) -> &'static [(&'static str, &'static str, &'static str)] {
+        match self {
+            PlanarCase::ConicalIsland => &ConicalIsland::<f64>::GAUGES,
+            _ => &[],
         }
     }
 
@@ -258,6 +294,7 @@ impl PlanarCase {
             PlanarCase::Thacker | PlanarCase::ThackerRadial => {
                 PlanarThacker::swashes(&T::from_ratio(981, 100)).bottom(p)
             }
+            PlanarCase::ConicalIsland => Self::conical_island::<T>().bottom(p),
             PlanarCase::LakeIslands => {
                 // (height, centre x, centre y, 2σ²) of each bump, as exact ratios.
                 type Ratio = (i64, i64);
@@ -283,6 +320,7 @@ impl PlanarCase {
         match self {
             PlanarCase::ChannelG3 => T::from_int(2),
             PlanarCase::Terrain => T::zero(),
+            PlanarCase::ConicalIsland => T::from_ratio(32, 100),
             _ => T::one(),
         }
     }
@@ -294,6 +332,7 @@ impl PlanarCase {
             PlanarCase::LakeAtRest | PlanarCase::LakeIslands => T::one(),
             PlanarCase::ChannelG3 => T::from_int(2),
             PlanarCase::Terrain => T::zero(),
+            PlanarCase::ConicalIsland => T::from_ratio(32, 100),
             PlanarCase::RadialDamBreak => {
                 let inside = p.x.square() + p.y.square() < T::from_ratio(1, 4);
                 T::from_int(if inside { 2 } else { 1 })
@@ -320,7 +359,7 @@ impl PlanarCase {
     pub fn t_end<T: Real>(&self) -> T {
         match self {
             PlanarCase::LakeAtRest | PlanarCase::Terrain => T::from_int(10),
-            PlanarCase::LakeIslands => T::from_int(20),
+            PlanarCase::LakeIslands | PlanarCase::ConicalIsland => T::from_int(20),
             PlanarCase::Thacker => PlanarThacker::swashes(&T::from_ratio(981, 100)).period(),
             PlanarCase::ThackerRadial => RadialThacker::swashes(&T::from_ratio(981, 100)).period(),
             PlanarCase::RitterChannel => PaperCase::Ritter.end_time(),
@@ -356,10 +395,14 @@ pub struct PlanarSpec<T: Real> {
     pub volumes: PlanarVolumes,
     /// The rectangle (and its side kinds) instead of the case's: a terrain of one's own.
     pub domain: Option<Rectangle<T>>,
+    /// Side conditions (axis, lower, upper) of open axes, instead of the case's on their
+    /// axis (see [`ShallowWater::with_side_conditions`]): a wave maker's level series, a
+    /// hydrograph, an outflow.
+    pub sides: Vec<(usize, Boundary<T>, Boundary<T>)>,
 }
 
 /// A built planar model of the scheme `S`: the model (operator, bottom, ghosts, the case's
-/// side conditions) and the weight correction's report (if corrected).
+/// side conditions or the spec's) and the weight correction's report (if corrected).
 #[derive(Debug, Clone)]
 pub struct PlanarModel<T: Real, S: PairScheme<T, Plane>> {
     /// The model.
@@ -483,6 +526,7 @@ impl<T: Real> PlanarSpec<T> {
             given: None,
             volumes: PlanarVolumes::Uniform,
             domain: None,
+            sides: Vec::new(),
         }
     }
 
@@ -569,10 +613,13 @@ impl<T: Real> PlanarSpec<T> {
         };
         let operator = PairOperator::with_pairs(cloud, pairs, scheme, self.gravity.clone())?;
         let model = ShallowWater::planar(operator, bottom, ell_copy)?;
-        let model = match case.side_conditions::<T>() {
+        let mut model = match case.side_conditions::<T>() {
             Some((axis, lower, upper)) => model.with_side_conditions(axis, lower, upper)?,
             None => model,
         };
+        for (axis, lower, upper) in &self.sides {
+            model = model.with_side_conditions(*axis, lower.clone(), upper.clone())?;
+        }
         Ok(PlanarModel { model, correction })
     }
 }

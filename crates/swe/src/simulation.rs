@@ -41,6 +41,8 @@ pub struct Simulation<T: Real, O: SpatialOperator<T>> {
     eval: O::Workspace,
     /// State, time, step count and what a step needs besides the operator.
     core: Stepping<T>,
+    /// A side is forced by a time series: each stage forms its time.
+    forced: bool,
 }
 
 impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
@@ -73,11 +75,17 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             integrator,
         );
         // The state being built starts as a copy of U⁰, ghosts included.
-        model.fill_ghosts(&mut core.h, &mut core.q);
+        model.fill_ghosts(&core.time, &mut core.h, &mut core.q);
         core.h_next.clone_from(&core.h);
         core.q_next.clone_from(&core.q);
         let eval = model.operator().workspace();
-        Ok(Self { model, eval, core })
+        let forced = model.is_forced();
+        Ok(Self {
+            model,
+            eval,
+            core,
+            forced,
+        })
     }
 
     /// Continues a run from a saved state: depths and discharges at the real particles,
@@ -206,8 +214,8 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
     /// The operator's rates at the real particles in the current state, ghosts set from
     /// the boundary conditions first: dh/dt, then dq/dt per axis.
     pub fn rates(&mut self) -> (&[T], VectorOf<T, O, &[T]>) {
-        let (h, q) = self.core.stage_state(0);
-        self.model.fill_ghosts(h, q);
+        let (time, h, q) = self.core.stage_state_at(0, true);
+        self.model.fill_ghosts(time, h, q);
         let q = VectorOf::<T, O, &[T]>::from_fn(|a| &q[a][..]);
         self.model
             .operator()
@@ -246,8 +254,8 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
         let stages = self.core.begin(t_end)?;
         let mut valid = true;
         for stage in 0..stages {
-            let (h, q) = self.core.stage_state(stage);
-            self.model.fill_ghosts(h, q);
+            let (time, h, q) = self.core.stage_state_at(stage, self.forced);
+            self.model.fill_ghosts(time, h, q);
             let q = VectorOf::<T, O, &[T]>::from_fn(|a| &q[a][..]);
             let operator = self.model.operator();
             operator.evaluate(h, q, self.model.cloud_bottom(), &mut self.eval);

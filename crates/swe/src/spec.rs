@@ -452,14 +452,13 @@ impl<T: Real> ModelSpec<T> {
                 ghost: index,
                 source,
                 reflect: [matches!(boundary, Boundary::Wall), false],
-                imposed: matches!(boundary, Boundary::Inflow { .. } | Boundary::Outflow { .. })
-                    .then(|| Imposed {
-                        boundary: boundary.clone(),
-                        side,
-                        axis: 0,
-                        anchor,
-                        reflect_tangential: false,
-                    }),
+                imposed: boundary.imposes_state().then(|| Imposed {
+                    boundary: boundary.clone(),
+                    side,
+                    axis: 0,
+                    anchor,
+                    reflect_tangential: false,
+                }),
             }
         };
         let mut ghosts = Vec::with_capacity(left_sources.len() + right_sources.len());

@@ -141,6 +141,10 @@ pub(crate) struct Stepping<T> {
     /// The operator takes dry states: depths are checked for h ≥ 0 only, not H > 0.
     dry_states: bool,
     zero: T,
+    /// c_k of each stage ([`Integrator::stage_times`]) at the type's precision, and the time
+    /// t^n + c_k Δt of the stage being evaluated (kept up only for a forced model).
+    stage_fractions: Vec<T>,
+    stage_time: T,
 }
 
 impl<T: Real> Stepping<T> {
@@ -204,6 +208,10 @@ impl<T: Real> Stepping<T> {
             update_chunk,
             dry_states,
             zero: T::zero(),
+            stage_fractions: (integrator.stage_times().iter())
+                .map(|&(num, den)| T::from_ratio(num, den))
+                .collect(),
+            stage_time: T::zero(),
         }
     }
 
@@ -267,13 +275,30 @@ impl<T: Real> Stepping<T> {
         (dh_max, dq_max)
     }
 
-    /// The state a stage evaluates: U⁰ at stage 0, the state being built after.
-    pub(crate) fn stage_state(&mut self, stage: usize) -> (&mut Vec<T>, &mut Vec<Vec<T>>) {
-        if stage == 0 {
+    /// The state a stage evaluates (U⁰ at stage 0, the state being built after) and the
+    /// stage's time t^n + c_k Δt, formed (without
+    /// allocating, after the first) only if `forced`: else the time is stale and must not be
+    /// read (an unforced model's ghosts ignore it).
+    pub(crate) fn stage_state_at(
+        &mut self,
+        stage: usize,
+        forced: bool,
+    ) -> (&T, &mut Vec<T>, &mut Vec<Vec<T>>) {
+        if forced {
+            let time = &mut self.stage_time;
+            if stage == 0 {
+                time.clone_from(&self.time);
+            } else {
+                time.assign_mul(&self.step.dt, &self.stage_fractions[stage]);
+                *time += &self.time;
+            }
+        }
+        let (h, q) = if stage == 0 {
             (&mut self.h, &mut self.q)
         } else {
             (&mut self.h_next, &mut self.q_next)
-        }
+        };
+        (&self.stage_time, h, q)
     }
 
     /// Starts a step towards `t_end`; the number of stages.

@@ -87,7 +87,7 @@ fn cloud_state<T: Real, F: NumericalFlux>(
         hc[i] = h[k].clone();
         qc[i] = q[k].clone();
     }
-    model.fill_ghosts(&mut hc, core::slice::from_mut(&mut qc));
+    model.fill_ghosts(&T::zero(), &mut hc, core::slice::from_mut(&mut qc));
     (hc, qc)
 }
 

@@ -43,14 +43,14 @@ fn colour(t: f64, diverging: bool) -> RGBColor {
     }
 }
 
-/// Draws `panels` side by side into `stem.png`, each particle a square of side
-/// `spacing` (in x units), coloured on [−m, m] (diverging, m the largest |value|) or [0, m]
+/// Draws `panels` side by side into `stem.png`, each particle a cell of sides `cell` (Δx,
+/// Δy of a lattice; the mean spacing twice for a cloud), coloured on [−m, m] (diverging, m the largest |value|) or [0, m]
 /// (sequential), with the scale in each title.
 pub fn draw_maps(
     stem: &Path,
     panels: &[MapPanel],
     extent: ([f64; 2], [f64; 2]),
-    spacing: f64,
+    cell: [f64; 2],
     diverging: bool,
 ) -> Result<(), CliError> {
     let path = stem.with_extension("png");
@@ -101,7 +101,7 @@ pub fn draw_maps(
                 .y_labels(5)
                 .draw()
                 .map_err(|e| e.to_string())?;
-            let half = spacing / 2.0;
+            let half = [cell[0] / 2.0, cell[1] / 2.0];
             chart
                 // A point without a value (a particle never reached) is left blank.
                 .draw_series(panel.points.iter().filter(|v| v[2].is_finite()).map(|v| {
@@ -111,7 +111,10 @@ pub fn draw_maps(
                         v[2] / scale
                     };
                     Rectangle::new(
-                        [(v[0] - half, v[1] - half), (v[0] + half, v[1] + half)],
+                        [
+                            (v[0] - half[0], v[1] - half[1]),
+                            (v[0] + half[0], v[1] + half[1]),
+                        ],
                         colour(t, diverging).filled(),
                     )
                 }))

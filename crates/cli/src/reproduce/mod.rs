@@ -12,11 +12,13 @@ mod moving;
 mod paper;
 pub mod plot;
 mod precision_sweep;
+mod runup;
 mod table1;
 mod twod;
 mod wetdry;
 mod wetdry2d;
 
+pub use runup::{conical_island_run, conical_wave_csv, runup_by_sector};
 pub use wetdry2d::{track_planar_shoreline, valley_flood, valley_grid, PlanarShoreTrack};
 
 use crate::error::CliError;

@@ -393,7 +393,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             &stem,
             std::slice::from_ref(panel),
             extent,
-            10.0 / 48.0,
+            [10.0 / 48.0; 2],
             false,
         )?;
     }
@@ -455,7 +455,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         &dir.join("perturbed_lake_lattice"),
         &panels,
         extent,
-        spacing,
+        [spacing; 2],
         true,
     )?;
     let panels: Vec<MapPanel> = jobs
@@ -478,7 +478,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         &dir.join("perturbed_lake_clouds"),
         &panels,
         extent,
-        spacing,
+        [spacing; 2],
         true,
     )?;
     md.push_str(&perturbed_note());

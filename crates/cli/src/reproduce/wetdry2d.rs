@@ -158,7 +158,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             &dir.join("islands_speed"),
             &[panel],
             extent,
-            10.0 / 48.0,
+            [10.0 / 48.0; 2],
             false,
         )?;
         md.push_str("Map: `islands_speed.png` (|u| at t = 20 s on the jittered 48 × 48 cloud with corrected weights).\n\n");
@@ -166,6 +166,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
     md.push_str(&thacker_section(dir, &thacker, &thacker_outcomes)?);
     md.push_str(&planar_shoreline_section(dir)?);
     md.push_str(&valley_section(dir)?);
+    md.push_str(&super::runup::section(dir)?);
     Ok(md)
 }
 
@@ -368,29 +369,13 @@ fn valley_section(dir: &Path) -> Result<String, CliError> {
     md.push_str(&format!("`data/cases/valley-dam-break-2d.toml`: the walled square [0, 10 m]² over the Esri grid `terrain/valley.asc` (also shipped as `valley.tif`, the same bits), Z = 0.08 (x − 5)² + 0.05 y bilinear between the cells' centres; at rest under H = 0.2 m (the pond at the valley's foot, dry above), and a rectangle region y ≥ 7 m at H = 1.5 m (the reservoir, {} particles); the dam vanishes at t = 0. `sph-hr2`, normalized weights, ℓ = Δx, SSP-RK2, 80 × 80, t = 6 s: {} steps, mass change {}, h ≥ 0 at every step (a negative depth stops a run). Gauges read the nearest particle every 5 steps (`runs/valley-dam-break-2d-80x80/gauges.csv`); arrival: the first time h ≥ 1 cm.\n\n", s.regions.first().map_or(0, |r| r.particles), s.figures.steps, sci(s.figures.relative_mass_change)));
     let mut rows = Vec::new();
     let mut panel_series = Vec::new();
-    for g in &s.gauges {
-        let readings: Vec<(f64, f64)> = (out.gauge_rows.iter())
-            .filter(|r| r[1] == g.name)
-            .map(|r| {
-                (
-                    r[0].parse().unwrap_or(f64::NAN),
-                    r[2].parse().unwrap_or(f64::NAN),
-                )
-            })
-            .collect();
-        let (t_max, h_max) = readings
-            .iter()
-            .fold((0.0, f64::NEG_INFINITY), |best, &(t, h)| {
-                if h > best.1 {
-                    (t, h)
-                } else {
-                    best
-                }
-            });
+    let readings = super::runup::gauge_readings(&out, |r| r[2].parse().unwrap_or(f64::NAN));
+    for ((name, readings), g) in readings.into_iter().zip(&s.gauges) {
+        let (t_max, h_max) = super::runup::largest(&readings);
         let arrival = readings.iter().find(|(_, h)| *h >= 0.01).map(|(t, _)| *t);
         let last = readings.last().map_or(f64::NAN, |r| r.1);
         rows.push(vec![
-            g.name.clone(),
+            name.clone(),
             format!("({}, {})", g.position[0], g.position[1]),
             format!("{h_max:.4}"),
             format!("{t_max:.3}"),
@@ -398,7 +383,7 @@ fn valley_section(dir: &Path) -> Result<String, CliError> {
             format!("{last:.4}"),
         ]);
         let (t, h): (Vec<f64>, Vec<f64>) = readings.into_iter().unzip();
-        panel_series.push(Series::new(g.name.clone(), &t, &h, Mark::Line));
+        panel_series.push(Series::new(name, &t, &h, Mark::Line));
     }
     md.push_str(&table(
         &[
