@@ -416,7 +416,9 @@ fn planar_constant_forcing_is_the_constant_condition() {
         spec.build(case, CubicSpline, SphHu::new(HllDavis)).unwrap()
     };
     let run = |model: wbsph_swe::PlanarModel<f64, SphHu<HllDavis>>| {
-        let mut sim = model.into_simulation(case, 0.5, Integrator::SspRk2).unwrap();
+        let mut sim = model
+            .into_simulation(case, 0.5, Integrator::SspRk2)
+            .unwrap();
         for _ in 0..100 {
             sim.advance(&600.0).unwrap();
         }
@@ -439,4 +441,29 @@ fn planar_constant_forcing_is_the_constant_condition() {
     assert_eq!(inflow.depth(), forced.depth());
     // The outflow's depth 2 over the channel's flat end is the level 2 there.
     assert_eq!(inflow.discharge(), forced.discharge());
+}
+
+/// `ritter-channel-2d` against 1D Ritter in the same sense (see [`channel_rates_match`]): a
+/// front running onto dry ground (h = 1 up to x = 4, falling to 0 at x = 6, dry beyond,
+/// moving), 40 × 2 (Δy = Δx = 0.25), for sph-hr: measured 0.51 ε of the largest term.
+/// (`sph-hr2` has no such identity: its planar slopes are least-squares gradients limited by
+/// Barth–Jespersen over all neighbours, not the line's slopes, so its rates differ at first
+/// order in Δx where the state bends.)
+fn ritter_rates_match<O: SpatialOperator<f64, Geometry = Line>, S: PairScheme<f64, Plane>>(
+    line: &ShallowWater<f64, O>,
+    scheme: S,
+) {
+    let x = line.positions().to_vec();
+    let h: Vec<f64> = (x.iter())
+        .map(|&x: &f64| ((6.0 - x) / 2.0).clamp(0.0, 1.0))
+        .collect();
+    let q: Vec<f64> = h.iter().zip(&x).map(|(h, x)| h * (0.3 + 0.1 * x)).collect();
+    channel_rates_match_on(line, PlanarCase::RitterChannel, (&h, &q), 1.0, scheme);
+}
+
+#[test]
+fn ritter_channel_rates_are_the_1d_rates_times_one_factor() {
+    let n = 40;
+    let line = line_model(PaperCase::Ritter, n, SphHr::new(HllDavis));
+    ritter_rates_match(&line, SphHr::new(HllDavis));
 }

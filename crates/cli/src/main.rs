@@ -267,7 +267,7 @@ struct ReproduceArgs {
     #[arg(long, default_value = "results")]
     out: PathBuf,
     /// Also the long sweeps, left out of the default to keep `reproduce all` within its
-    /// budget: `moving` at N = 3200 (about 15 minutes more on 2 cores).
+    /// budget: `moving` at N = 3200 (about 15 minutes more on 2 cores) and `wetdry2d`'s Thacker runs at 200² (about 5 minutes more).
     #[arg(long)]
     long: bool,
 }

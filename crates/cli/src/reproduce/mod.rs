@@ -160,7 +160,7 @@ fn run_one(target: Target, out: &Path, sweep: Sweep) -> Result<String, CliError>
         Target::Moving => moving::reproduce(&dir, sweep)?,
         Target::WetDry => wetdry::reproduce(&dir)?,
         Target::TwoD => twod::reproduce(&dir)?,
-        Target::WetDry2d => wetdry2d::reproduce(&dir)?,
+        Target::WetDry2d => wetdry2d::reproduce(&dir, sweep)?,
         Target::All => unreachable!("expanded by the caller"),
     };
     let markdown = format!(

@@ -23,7 +23,7 @@ const SECTORS: usize = 16;
 
 /// The conical island's run of `reproduce wetdry2d` and of `data/cases/conical-island.toml`
 /// (the same bits, tested): `sph-hr2`, SSP-RK2, kernel weights, ℓ = 1.3 Δx, HLL, CFL 0.5,
-/// f64, the case's gauges read every step, maxima with the arrival depth [`WET_DEPTH`], on
+/// f64, the case's gauges read every step, maxima with the arrival depth 1 mm, on
 /// an `counts` lattice.
 pub fn conical_island_run(dir: &Path, counts: (usize, usize)) -> RunOptions {
     let case = PlanarCase::ConicalIsland;
@@ -97,7 +97,7 @@ pub fn largest(readings: &[(f64, f64)]) -> (f64, f64) {
 
 /// The run-up around the cone, per angular sector θ (0 facing the wave maker, counted
 /// towards +y): the highest bottom Z among the particles the water reached (largest depth
-/// ≥ [`WET_DEPTH`]) and the lowest among those it never reached, both above the still level
+/// ≥ 1 mm) and the lowest among those it never reached, both above the still level
 /// d, within the cone's foot. The true run-up lies between (the lattice resolves it to the
 /// rise of one spacing on the slope, ¼ Δx). Rows: (θ from, θ to, reached, not reached).
 pub fn runup_by_sector(out: &PlanarOutcome) -> Vec<[f64; 4]> {

@@ -10,6 +10,7 @@ use super::convergence::orders;
 use super::map::{draw_maps, MapPanel};
 use super::markdown::{sci, table};
 use super::twod::{lake_csv_header, lake_header, lake_rows, options, run_all, PlanarJob};
+use super::Sweep;
 use crate::error::CliError;
 use crate::outcome::PlanarOutcome;
 use crate::output::{csv_bytes, write_atomically};
@@ -48,7 +49,16 @@ fn jobs(dir: &Path) -> Vec<RunOptions> {
 }
 
 /// Thacker's lattices: n × n.
-const THACKER_COUNTS: [usize; 3] = [25, 50, 100];
+const THACKER_COUNTS: [usize; 4] = [25, 50, 100, 200];
+
+/// The Thacker counts of a sweep: 200² only in the long one (`sph-hr2` there takes about
+/// 4 minutes of one core, past the target's budget).
+fn thacker_counts(sweep: Sweep) -> &'static [usize] {
+    match sweep {
+        Sweep::Default => &THACKER_COUNTS[..THACKER_COUNTS.len() - 1],
+        Sweep::Long => &THACKER_COUNTS,
+    }
+}
 
 /// GeoClaw 5.14's figures on the same case, as issue 23 quotes them (not rerun here).
 const GEOCLAW: &str = "For scale, GeoClaw 5.14 on the same case (its `bowl-slosh`, uniform grids, second order), **quoted from issue 23, not rerun here**: 9.0 / 6.6 / 6.1 % at 50² / 100² / 200² with its dry tolerance 1e-3, 3.2 / 1.8 / 1.0 % with 1e-6.";
@@ -78,10 +88,10 @@ const THACKER_SERIES: [(PlanarCase, Scheme, WeightKind, &str); 3] = [
 ];
 
 /// `thacker-2d` with SSP-RK2 on n × n lattices, series by series.
-fn thacker_jobs(dir: &Path) -> Vec<RunOptions> {
+fn thacker_jobs(dir: &Path, sweep: Sweep) -> Vec<RunOptions> {
     let mut jobs = Vec::new();
     for (case, scheme, weights, ratio) in THACKER_SERIES {
-        for n in THACKER_COUNTS {
+        for &n in thacker_counts(sweep) {
             let mut o = options(
                 dir,
                 case,
@@ -117,12 +127,12 @@ fn dry_counts(out: &PlanarOutcome) -> (usize, usize, usize) {
 }
 
 /// Runs the study.
-pub fn reproduce(dir: &Path) -> Result<String, CliError> {
+pub fn reproduce(dir: &Path, sweep: Sweep) -> Result<String, CliError> {
     let mut md = String::from("## Dry land in the plane\n\n");
     md.push_str("### Lake at rest with islands, t = 20 s\n\n");
     md.push_str("`lake-islands-2d`: H = 1 m in the walled square [0, 10 m]² over Z = 1.5 e^{−((x−3)² + (y−6.5)²)/2} + 1.25 e^{−((x−7)² + (y−3)²)/1.5} + 0.6 e^{−((x−6.5)² + (y−7.5)²)}: two islands and a submerged bump. `sph-hr` (the pairwise hydrostatic reconstruction in each pair's frame), rotated HLL, cubic spline, ℓ = 1.3 Δx, CFL 0.5, explicit Euler. The issue's bounds: max|u| ≤ 1e-13 in f64 and ≤ 1e-30 at 113 bits, on the lattice with kernel weights and on the ±30 % jittered cloud with corrected weights, and the particles above the water exactly dry (h = 0 bit for bit).\n\n");
     let jobs = jobs(dir);
-    let thacker = thacker_jobs(dir);
+    let thacker = thacker_jobs(dir, sweep);
     let all: Vec<RunOptions> = jobs.iter().chain(&thacker).cloned().collect();
     let mut outcomes = run_all(&all)?;
     let thacker_outcomes = outcomes.split_off(jobs.len());
@@ -163,8 +173,9 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         )?;
         md.push_str("Map: `islands_speed.png` (|u| at t = 20 s on the jittered 48 × 48 cloud with corrected weights).\n\n");
     }
-    md.push_str(&thacker_section(dir, &thacker, &thacker_outcomes)?);
+    md.push_str(&thacker_section(dir, &thacker, &thacker_outcomes, sweep)?);
     md.push_str(&planar_shoreline_section(dir)?);
+    md.push_str(&ritter_channel_section(dir)?);
     md.push_str(&valley_section(dir)?);
     md.push_str(&super::runup::section(dir)?);
     Ok(md)
@@ -175,6 +186,7 @@ fn thacker_section(
     dir: &Path,
     jobs: &[RunOptions],
     outcomes: &[PlanarOutcome],
+    sweep: Sweep,
 ) -> Result<String, CliError> {
     let mut md = String::from(
         "### Thacker's oscillations in a paraboloid, one period
@@ -188,7 +200,7 @@ fn thacker_section(
         .iter()
         .map(|o| o.summary.relative_depth_l1.unwrap_or(f64::NAN))
         .collect();
-    let per_series = THACKER_COUNTS.len();
+    let per_series = thacker_counts(sweep).len();
     let order: Vec<Option<f64>> = errors
         .chunks(per_series)
         .flat_map(|series| core::iter::once(None).chain(orders(series).into_iter().map(Some)))
@@ -589,5 +601,101 @@ fn planar_shoreline_section(dir: &Path) -> Result<String, CliError> {
     }
     draw(&dir.join("thacker_2d_shoreline"), &panels)?;
     md.push_str("\nFiles: `thacker_2d_shoreline.csv` (every step), `thacker_2d_shoreline.svg`/`.png` (the distance at τ = 1e-3 against t, and the cross-section at T against the exact depth).\n\n");
+    Ok(md)
+}
+
+/// Ritter's dam break across the walled channel against the line's: `sph-hr` on 200 × 10
+/// at ℓ = 0.7 Δx (the lattice's four axis neighbours: the rates are κ times the 1D rates,
+/// `tests/plane.rs`) with the normalized weights (κ = 1) and the kernel's, and at 1.3 Δx,
+/// each row's depth L1 error against Ritter's exact solution at t = 0.5 s beside the 1D
+/// `sph-hr` run's on the same 200 particles.
+fn ritter_channel_section(dir: &Path) -> Result<String, CliError> {
+    let case = PlanarCase::RitterChannel;
+    let counts = case.default_counts();
+    let runs = [
+        (WeightKind::Normalized, "0.7"),
+        (WeightKind::Kernel, "0.7"),
+        (WeightKind::Normalized, "1.3"),
+    ];
+    let jobs: Vec<RunOptions> = runs
+        .map(|(weights, ratio)| {
+            let mut o = options(
+                dir,
+                case,
+                counts,
+                Lattice::Square,
+                "0",
+                weights,
+                Precision::F64,
+                Integrator::Euler,
+                None,
+            )
+            .renamed(&format!("-ratio{ratio}"));
+            o.scheme = Scheme::SphHr;
+            o.smoothing_ratio = ratio.to_owned();
+            o
+        })
+        .to_vec();
+    let outcomes = run_all(&jobs)?;
+    let line = crate::simulate::simulate(&RunOptions {
+        scheme: Scheme::SphHr,
+        particles: Some(counts.0),
+        ..RunOptions::paper(wbsph::swe::PaperCase::Ritter)
+    })?;
+    let g = 9.81;
+    let t_end: f64 = wbsph::swe::PaperCase::Ritter.end_time();
+    let dam = wbsph::swe::exact::DamBreak::new(1.0, 0.0, 5.0, &g);
+    let spacing = 10.0 / counts.0 as f64;
+    let mut rows = vec![vec![
+        "1D `sph-hr`, 200 particles, ℓ = Δx".to_owned(),
+        line.summary.figures.steps.to_string(),
+        sci(super::measured(line.summary.depth_l1)),
+        "".to_owned(),
+        sci(line.summary.figures.relative_mass_change),
+    ]];
+    for (job, out) in jobs.iter().zip(&outcomes) {
+        let column = |name: &str| out.header.iter().position(|h| *h == name).unwrap_or(0);
+        let (x, y, h) = (column("x"), column("y"), column("h"));
+        let value = |text: &str| text.parse::<f64>().unwrap_or(f64::NAN);
+        // Per row (by y), Σ Δx |h − h_exact|.
+        let mut by_row: Vec<(f64, f64)> = Vec::new();
+        for r in &out.rows {
+            let (xi, yi, hi) = (value(&r[x]), value(&r[y]), value(&r[h]));
+            let error = spacing * (hi - dam.at(&xi, &t_end).0).abs();
+            match by_row.iter_mut().find(|(row, _)| *row == yi) {
+                Some((_, sum)) => *sum += error,
+                None => by_row.push((yi, error)),
+            }
+        }
+        let errors: Vec<f64> = by_row.iter().map(|(_, e)| *e).collect();
+        let low = errors.iter().copied().fold(f64::INFINITY, f64::min);
+        let high = errors.iter().copied().fold(0.0, f64::max);
+        rows.push(vec![
+            format!(
+                "`ritter-channel-2d` `sph-hr`, {} × {}, ℓ = {} Δx, {} weights",
+                counts.0,
+                counts.1,
+                job.smoothing_ratio,
+                job.weights.name()
+            ),
+            out.summary.figures.steps.to_string(),
+            sci(errors.iter().sum::<f64>() / errors.len().max(1) as f64),
+            format!("{} … {}", sci(low), sci(high)),
+            sci(out.summary.figures.relative_mass_change),
+        ]);
+    }
+    let mut md = String::from("### Ritter's dam break across a channel\n\n");
+    md.push_str("`ritter-channel-2d`: h = 1 | 0 at x = 5 m across the walled channel [0, 10] × [0, 0.5] m, flat, t = 0.5 s, against Ritter's exact solution; the 1D `ritter` with the same 200 particles along x beside it. `sph-hr`, rotated HLL, cubic spline, CFL 0.5, explicit Euler. At ℓ = 0.7 Δx a particle has only its four axis neighbours, and for a state that does not vary across the channel the planar rates are κ times the 1D rates (checked to 0.51 ε of the largest term by `tests/plane.rs`, `ritter_channel_rates_are_the_1d_rates_times_one_factor`). With the kernel's weights κ ≈ 0.65 (their first moment on this lattice), so those rows run the line's scheme at 0.65 of its speed, which a steady state (`channel-g3-2d`) does not see but a dam break does; the normalized weights (the first moment scaled to 1) make κ = 1, and their rows then differ from the line only by their shorter CFL length (more steps). Error: the depth L1 error Σ Δx |h − h_exact| of each row (mean over the rows, and the smallest and largest).\n\n");
+    md.push_str(&table(
+        &[
+            "run",
+            "steps",
+            "depth L1 error",
+            "rows from … to",
+            "mass change",
+        ],
+        &rows,
+    ));
+    md.push('\n');
     Ok(md)
 }
