@@ -22,6 +22,23 @@ pub struct Measurement {
     pub updates_per_second: f64,
     /// Pair evaluations (one flux and its terms) per second.
     pub pairs_per_second: f64,
+    /// Seconds to build the model (particles, ghosts, pairs, weights) and its first state.
+    pub setup_seconds: f64,
+}
+
+/// A field of /proc/self/status in bytes (`VmHWM`: the peak resident set), or `None` where
+/// the file is not there (not Linux).
+pub fn resident_bytes(field: &str) -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with(field))?;
+    let kilobytes: f64 = line[field.len()..]
+        .trim_start_matches(':')
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    Some(kilobytes * 1024.0)
 }
 
 /// Times Euler steps of LeVeque's perturbed lake in the plane (planar sph-hu, square
@@ -34,6 +51,7 @@ fn measure_planar<T: Real>(
     use wbsph::sph::SphHu;
     use wbsph::swe::{PlanarCase, PlanarSpec};
     let case = PlanarCase::PerturbedLake;
+    let built = Instant::now();
     let spec = PlanarSpec::lattice(
         (2 * n, n),
         T::from_ratio(13, 10),
@@ -43,6 +61,7 @@ fn measure_planar<T: Real>(
     let pairs = model.operator().pairs().len();
     let particles = model.operator().cloud().real_len();
     let mut sim = model.into_simulation(case, T::from_ratio(1, 2), Integrator::Euler)?;
+    let setup_seconds = built.elapsed().as_secs_f64();
     let end = T::from_int(1_000_000_000);
     sim.advance(&end)?;
     let clock = Instant::now();
@@ -58,6 +77,7 @@ fn measure_planar<T: Real>(
         steps,
         updates_per_second: steps as f64 * particles as f64 / seconds,
         pairs_per_second: steps as f64 * pairs as f64 / seconds,
+        setup_seconds,
     })
 }
 
@@ -75,6 +95,7 @@ fn measure<T: Real>(
     budget: Duration,
 ) -> Result<Measurement, CliError> {
     let case = PaperCase::G3;
+    let built = Instant::now();
     let spec = case.spec::<T>(particles).with_smoothing_ratio(ratio);
     let bottom = spec.bottom_at_particles(&case.topography())?;
     let support = wbsph::kernels::Kernel::support::<T>(&kernel);
@@ -90,6 +111,7 @@ fn measure<T: Real>(
     let (h, q) = case.initial_state(model.positions(), model.bottom());
     let pairs = model.operator().pairs().len();
     let mut sim = Simulation::new(model, h, Some([q]), T::from_ratio(1, 2), Integrator::Euler)?;
+    let setup_seconds = built.elapsed().as_secs_f64();
     let end = T::from_int(1_000_000_000); // never reached: the budget stops the loop
     sim.advance(&end)?; // warm-up
     let clock = Instant::now();
@@ -105,6 +127,7 @@ fn measure<T: Real>(
         steps,
         updates_per_second: steps as f64 * particles as f64 / seconds,
         pairs_per_second: steps as f64 * pairs as f64 / seconds,
+        setup_seconds,
     })
 }
 
@@ -129,12 +152,31 @@ fn f64_config(label: String, particles: usize, ratio: f64, threads: usize) -> Co
 
 /// Runs every configuration `rounds` times, round-robin (so that each is sampled at
 /// several moments of a shared, noisy machine), and keeps each one's best rate: the ratios
-/// printed compare bests measured in the same run. Prints a table; returns the bests.
+/// printed compare bests measured in the same run. With `planar_largest`, first (so that
+/// the process's peak resident set is its own) one planar lattice of about that many
+/// particles, built and stepped once, its peak resident set per particle printed. Prints a
+/// table; returns the bests.
 pub fn bench(
     budget: Duration,
     largest: usize,
     rounds: usize,
+    planar_largest: Option<usize>,
 ) -> Result<Vec<Measurement>, CliError> {
+    if let Some(wanted) = planar_largest {
+        let n = ((wanted as f64 / 2.0).sqrt().round() as usize).max(2);
+        let m = measure_planar::<f64>(
+            "2D f64, cubic, l = 1.3 dx, HLL (largest)",
+            n,
+            Duration::ZERO,
+        )?;
+        let peak = resident_bytes("VmHWM").map_or("unknown".to_owned(), |b| {
+            format!("{:.0} bytes/particle", b / m.particles as f64)
+        });
+        println!(
+            "{:<48} N = {:>8}  set-up {:.1} s, {} steps at {:.3e} particle-updates/s ({:.3e} pairs/s); peak resident set {peak}",
+            m.label, m.particles, m.setup_seconds, m.steps, m.updates_per_second, m.pairs_per_second
+        );
+    }
     let mut configs: Vec<Config> = vec![
         f64_config("f64, cubic, l = dx, HLL".into(), 200, 1.0, 1),
         f64_config("f64, cubic, l = dx, HLL".into(), 20_000, 1.0, 1),

@@ -55,6 +55,11 @@ struct BenchArgs {
     /// serial ones to meet an undisturbed one (see benches/README.md).
     #[arg(long, default_value_t = 6)]
     rounds: usize,
+    /// First, one planar lattice of about N particles (10000000: the 10⁷ configuration),
+    /// built and stepped once (at least 4 Euler steps), with its set-up time and the peak
+    /// resident set per particle.
+    #[arg(long, value_name = "N")]
+    planar_largest: Option<usize>,
 }
 
 #[derive(clap::Args, Clone)]
@@ -309,6 +314,7 @@ fn main() -> ExitCode {
                     std::time::Duration::from_secs_f64(args.seconds),
                     args.largest,
                     args.rounds,
+                    args.planar_largest,
                 )
                 .map(|_| ())
             }
