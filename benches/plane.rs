@@ -1,7 +1,8 @@
 //! Criterion benchmarks of the planar pair loop (#15): one evaluation of planar sph-hu on
 //! LeVeque's perturbed lake (a square lattice, cubic spline, ℓ = 1.3 Δx, HLL), per particle,
 //! in f64 and at 113 bits, and on 1 and 2 threads; and planar sph (the paper's source per
-//! axis) against sph-hu on the same cloud. Run: `cargo bench --bench plane`.
+//! axis) against sph-hu on the same cloud; and the corrected weights' solve in f64 and at
+//! 113 bits. Run: `cargo bench --bench plane`.
 
 use criterion::measurement::WallTime;
 use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion, Throughput};
@@ -91,7 +92,38 @@ fn sources(c: &mut Criterion) {
     group.finish();
 }
 
+/// The corrected weights' Newton solve alone (#24) on lake-islands-2d's 24 × 24 lattice
+/// jittered by ±30 % (seed 7), cubic spline, ℓ = 1.3 Δx: in f64, and at 113 bits (solved in
+/// f64 first, then polished with its linear solves in f64).
+fn corrected_weights(c: &mut Criterion) {
+    fn one<T: Real>(group: &mut BenchmarkGroup<'_, WallTime>, name: &str) {
+        use wbsph::kernels::PlanarKernel;
+        use wbsph::sph::plane::{
+            build_planar_pairs, correct_planar_weights, Lattice, PlanarCloud, PlanarParticles,
+        };
+        let domain = PlanarCase::LakeIslands.domain::<T>();
+        let jitter = T::from_ratio(3, 10);
+        let particles =
+            PlanarParticles::lattice(&domain, 24, 24, Lattice::Square, &jitter, 7).unwrap();
+        let kernel = PlanarKernel::<T, _>::new(CubicSpline);
+        let ell = T::from_ratio(13, 10) * domain.length(0) / T::from_int(24);
+        let cloud = PlanarCloud::new(&particles, &domain, &kernel.reach(&ell)).unwrap();
+        let pairs = build_planar_pairs(&cloud, &kernel, &ell).unwrap();
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let mut pairs = pairs.clone();
+                black_box(correct_planar_weights(&cloud, &mut pairs).unwrap());
+            })
+        });
+    }
+    let mut group = c.benchmark_group("corrected_weights/24x24 jittered");
+    one::<f64>(&mut group, "f64");
+    one::<wbsph::real::Quad>(&mut group, "quad");
+    group.finish();
+}
+
 fn benches(c: &mut Criterion) {
+    corrected_weights(c);
     sources(c);
     evaluation::<f64>(c, "f64", 71);
     evaluation::<wbsph::real::Quad>(c, "quad", 22);

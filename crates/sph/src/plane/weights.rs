@@ -2,7 +2,7 @@
 //! kernel's in the Kullback–Leibler sense whose vector row sums vanish.
 
 use super::cloud::PlanarCloud;
-use super::pairs::{planar_row_sums, PlanarPair};
+use super::pairs::PlanarPair;
 use thiserror::Error;
 use wbsph_real::Real;
 
@@ -67,15 +67,11 @@ fn dot<T: Real>(a: &[T; 2], b: &[T; 2]) -> T {
 }
 
 /// max_i |S_i|/Σ_j c_ij and where, over the real particles.
-fn relative_residual<T: Real>(
-    cloud: &PlanarCloud<T>,
-    pairs: &[PlanarPair<T>],
-    sums: &[[T; 2]],
-) -> (T, usize) {
-    let mut total = vec![T::zero(); cloud.real_len()];
+fn relative_residual<T: Real>(n: usize, pairs: &[PlanarPair<T>], sums: &[[T; 2]]) -> (T, usize) {
+    let mut total = vec![T::zero(); n];
     for p in pairs {
         total[p.left] += &p.weight;
-        if cloud.is_real(p.right) {
+        if p.right < n {
             total[p.right] += &p.weight;
         }
     }
@@ -202,11 +198,20 @@ pub fn check_surrounded<T: Real>(
 /// −J δ = S with −J = Σ_pairs c n nᵀ (2 × 2 blocks, a weighted graph Laplacian), solved by
 /// conjugate gradients preconditioned block-Jacobi (per particle, Σ c n nᵀ over its pairs:
 /// the 2 × 2 diagonal block of −J without the −c n (F n)ᵀ term of a pair with its own mirror
-/// ghost, which keeps it SPD and cheap), in `T`, so the solve
-/// converges at any precision. The constant shift of λ (its null space on a periodic
-/// rectangle) is harmless: CG stays in the range. Steps are damped until the residual
-/// decreases. A solution exists iff every particle is surrounded by its neighbours
-/// ([`check_surrounded`], checked first).
+/// ghost, which keeps it SPD and cheap) to a relative residual of 1e-6 (inexact Newton). The
+/// constant shift of λ (its null space on a periodic rectangle) is harmless: CG stays in the
+/// range. Steps are damped until the residual decreases. A solution exists iff every
+/// particle is surrounded by its neighbours ([`check_surrounded`], checked first).
+///
+/// **Precision.** In f64 (and below) everything runs in `T`, from λ = 0. Above f64 the
+/// problem is first solved in f64 (the pairs' weights and normals rounded to f64), and its
+/// λ, rounded to `T`, starts Newton's method in `T`, whose linear solves then run in f64
+/// too, to a relative residual of 1e-10: a Newton correction needs only a few correct
+/// digits, while S(λ) and the weights are formed in `T`, so the weights still balance to
+/// 32 ε of `T`; should those corrections stall short of it, Newton's method restarts from
+/// the f64 solution with its solves in `T`. At 113 bits that replaces about eight Newton
+/// steps with 600 conjugate-gradient iterations in MPFR by two or three steps whose MPFR
+/// work is the weights' exponentials (`cargo bench --bench plane -- corrected_weights`).
 pub fn correct_planar_weights<T: Real>(
     cloud: &PlanarCloud<T>,
     pairs: &mut [PlanarPair<T>],
@@ -232,13 +237,89 @@ pub fn correct_planar_weights<T: Real>(
             }
         })
         .collect();
+    if T::precision() <= f64::MANTISSA_DIGITS {
+        return newton(n, &ends, pairs, None, Linear::InType).map(|(c, _)| c);
+    }
+    let mut coarse: Vec<PlanarPair<f64>> = (pairs.iter())
+        .map(|p| PlanarPair {
+            left: p.left,
+            right: p.right,
+            normal: nalgebra::Vector2::new(p.normal.x.as_f64(), p.normal.y.as_f64()),
+            offset: nalgebra::Vector2::new(p.offset.x.as_f64(), p.offset.y.as_f64()),
+            distance: p.distance.as_f64(),
+            weight: p.weight.as_f64(),
+        })
+        .collect();
+    let (first, lambda) = newton(n, &ends, &mut coarse, None, Linear::InType)?;
+    let start: Vec<[T; 2]> = (lambda.iter())
+        .map(|l| [T::from_f64_rounded(l[0]), T::from_f64_rounded(l[1])])
+        .collect();
+    let initial_residual = relative_residual(n, pairs, &row_sums(n, pairs)).0;
+    let kernel: Vec<T> = pairs.iter().map(|p| p.weight.clone()).collect();
+    let polished = match newton(n, &ends, pairs, Some(start.clone()), Linear::F64) {
+        Ok((polished, _)) => polished,
+        // The f64 corrections stalled short of the type's round-off (seen on one jittered
+        // periodic cloud at 9e-27): finish from the f64 solution with the solves in `T`.
+        Err(PlanarWeightError::NotConverged { .. }) => {
+            for (p, c) in pairs.iter_mut().zip(kernel) {
+                p.weight = c;
+            }
+            newton(n, &ends, pairs, Some(start), Linear::InType)?.0
+        }
+        Err(other) => return Err(other),
+    };
+    Ok(PlanarCorrection {
+        iterations: first.iterations + polished.iterations,
+        linear_iterations: first.linear_iterations + polished.linear_iterations,
+        initial_residual,
+        ..polished
+    })
+}
+
+/// Where a Newton step's linear system is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Linear {
+    /// In the problem's type, to a relative residual of 1e-6.
+    InType,
+    /// In f64, to a relative residual of 1e-10 (a polish above f64).
+    F64,
+}
+
+/// S_i = Σ_j c_ij n_ij at the `n` real particles ([`planar_row_sums`](super::planar_row_sums) without the cloud: a
+/// pair's right end is real iff its index is below `n`).
+fn row_sums<T: Real>(n: usize, pairs: &[PlanarPair<T>]) -> Vec<[T; 2]> {
+    let mut sums = vec![[T::zero(), T::zero()]; n];
+    // Products into reused temporaries (no MPFR allocation a pair): the same roundings.
+    let (mut cx, mut cy) = (T::zero(), T::zero());
+    for p in pairs {
+        cx.assign_mul(&p.weight, &p.normal.x);
+        cy.assign_mul(&p.weight, &p.normal.y);
+        sums[p.left][0] += &cx;
+        sums[p.left][1] += &cy;
+        if p.right < n {
+            sums[p.right][0] -= &cx;
+            sums[p.right][1] -= &cy;
+        }
+    }
+    sums
+}
+
+/// Newton's method for the corrected weights of `pairs` (see [`correct_planar_weights`])
+/// from λ = `start` (0 if `None`), the weights c⁰ being the pairs' weights on entry; returns
+/// the report and λ.
+fn newton<T: Real>(
+    n: usize,
+    ends: &[RightEnd],
+    pairs: &mut [PlanarPair<T>],
+    start: Option<Vec<[T; 2]>>,
+    linear: Linear,
+) -> Result<(PlanarCorrection<T>, Vec<[T; 2]>), PlanarWeightError> {
     let base: Vec<T> = pairs.iter().map(|p| p.weight.clone()).collect();
     let normals: Vec<[T; 2]> = pairs
         .iter()
         .map(|p| [p.normal.x.clone(), p.normal.y.clone()])
         .collect();
     let zero2 = || [T::zero(), T::zero()];
-    let mut lambda = vec![zero2(); n];
     let set_weights = |lambda: &[[T; 2]], pairs: &mut [PlanarPair<T>]| {
         for (k, p) in pairs.iter_mut().enumerate() {
             let e = ends[k];
@@ -255,15 +336,29 @@ pub fn correct_planar_weights<T: Real>(
             .fold(T::zero(), |acc, s| acc + s[0].square() + s[1].square())
             .sqrt()
     };
-    let mut sums = planar_row_sums(cloud, pairs);
-    let (initial_residual, _) = relative_residual(cloud, pairs, &sums);
+    let initial_residual = relative_residual(n, pairs, &row_sums(n, pairs)).0;
+    let mut lambda = match start {
+        Some(start) => {
+            set_weights(&start, pairs);
+            start
+        }
+        None => vec![zero2(); n],
+    };
+    let mut sums = row_sums(n, pairs);
     let tolerance = T::epsilon() * T::from_int(32);
     let max_iterations = 60;
     let mut linear_iterations = 0;
     let mut iterations = 0;
     let mut stalled = 0;
+    let normals64: Vec<[f64; 2]> = match linear {
+        Linear::F64 => normals
+            .iter()
+            .map(|v| [v[0].as_f64(), v[1].as_f64()])
+            .collect(),
+        Linear::InType => Vec::new(),
+    };
     loop {
-        let (residual, particle) = relative_residual(cloud, pairs, &sums);
+        let (residual, particle) = relative_residual(n, pairs, &sums);
         if residual <= tolerance || (stalled >= 3 && residual <= tolerance.clone() * T::from_int(8))
         {
             let mut low: Option<T> = None;
@@ -273,13 +368,14 @@ pub fn correct_planar_weights<T: Real>(
                 low = Some(low.map_or(r.clone(), |l| l.min(r.clone())));
                 high = Some(high.map_or(r.clone(), |h| h.max(r)));
             }
-            return Ok(PlanarCorrection {
+            let correction = PlanarCorrection {
                 iterations,
                 linear_iterations,
                 initial_residual,
                 row_residual: residual,
                 ratio_range: (low.unwrap_or_else(T::one), high.unwrap_or_else(T::one)),
-            });
+            };
+            return Ok((correction, lambda));
         }
         if iterations == max_iterations || !residual.is_finite() {
             return Err(PlanarWeightError::NotConverged {
@@ -289,20 +385,161 @@ pub fn correct_planar_weights<T: Real>(
             });
         }
         iterations += 1;
+        let weights: Vec<T> = pairs.iter().map(|p| p.weight.clone()).collect();
+        let lefts: Vec<usize> = pairs.iter().map(|p| p.left).collect();
+        let delta = match linear {
+            Linear::InType => {
+                let system = System {
+                    n,
+                    ends,
+                    lefts: &lefts,
+                    weights: &weights,
+                    normals: &normals,
+                };
+                let (delta, used) = system.solve(&sums, &T::from_ratio(1, 1_000_000));
+                linear_iterations += used;
+                delta
+            }
+            Linear::F64 => {
+                let weights64: Vec<f64> = weights.iter().map(T::as_f64).collect();
+                let sums64: Vec<[f64; 2]> = sums
+                    .iter()
+                    .map(|s| [s[0].as_f64(), s[1].as_f64()])
+                    .collect();
+                let system = System {
+                    n,
+                    ends,
+                    lefts: &lefts,
+                    weights: &weights64,
+                    normals: &normals64,
+                };
+                let (delta, used) = system.solve(&sums64, &1e-10);
+                linear_iterations += used;
+                (delta.iter())
+                    .map(|d| [T::from_f64_rounded(d[0]), T::from_f64_rounded(d[1])])
+                    .collect()
+            }
+        };
+        // Damped step: halve until ‖S‖ decreases.
+        let current = norm(&sums);
+        let mut step = T::one();
+        let mut accepted = false;
+        for _ in 0..40 {
+            let trial: Vec<[T; 2]> = lambda
+                .iter()
+                .zip(&delta)
+                .map(|(l, dl)| {
+                    [
+                        l[0].clone() + step.clone() * &dl[0],
+                        l[1].clone() + step.clone() * &dl[1],
+                    ]
+                })
+                .collect();
+            match linear {
+                Linear::InType => set_weights(&trial, pairs),
+                // A polish step is tiny: c ← c exp(y) from the current weights, by its
+                // Taylor polynomial where that is exact to the type's rounding.
+                Linear::F64 => scale_weights(ends, pairs, &weights, (&delta, &step), &normals),
+            }
+            let trial_sums = row_sums(n, pairs);
+            if norm(&trial_sums) < current {
+                lambda = trial;
+                sums = trial_sums;
+                accepted = true;
+                break;
+            }
+            step.halve();
+        }
+        if !accepted {
+            match linear {
+                Linear::InType => set_weights(&lambda, pairs),
+                Linear::F64 => {
+                    for (p, w) in pairs.iter_mut().zip(&weights) {
+                        p.weight.clone_from(w);
+                    }
+                }
+            }
+            stalled += 1;
+        } else {
+            stalled = 0;
+        }
+        if stalled >= 3 {
+            let (residual, particle) = relative_residual(n, pairs, &sums);
+            if !(residual <= tolerance.clone() * T::from_int(8)) {
+                return Err(PlanarWeightError::NotConverged {
+                    iterations,
+                    residual: residual.to_string(),
+                    particle,
+                });
+            }
+        }
+    }
+}
+
+/// The weights after the step `step` δ from the weights `weights`:
+/// c_LR ← c_LR exp(y), y = step (F δ_R − δ_L)·n_LR, by 1 + y + y²/2 + y³/6 where
+/// |y| ≤ (6 ε)^{1/4} (the remainder y⁴/24 is then below ε/4), else by `exp`.
+fn scale_weights<T: Real>(
+    ends: &[RightEnd],
+    pairs: &mut [PlanarPair<T>],
+    weights: &[T],
+    (delta, step): (&[[T; 2]], &T),
+    normals: &[[T; 2]],
+) {
+    let small = (T::epsilon() * T::from_int(6)).sqrt().sqrt();
+    let (half, sixth) = (T::from_ratio(1, 2), T::from_ratio(1, 6));
+    for (k, (p, w)) in pairs.iter_mut().zip(weights).enumerate() {
+        let e = ends[k];
+        let right = flipped(&delta[e.unknown], e.flip);
+        let difference = [
+            right[0].clone() - &delta[p.left][0],
+            right[1].clone() - &delta[p.left][1],
+        ];
+        let y = dot(&difference, &normals[k]) * step;
+        let factor = if y.abs() <= small {
+            let y2 = y.square();
+            T::one() + &y + y2.clone() * &half + y2 * &y * &sixth
+        } else {
+            y.exp()
+        };
+        p.weight = w.clone() * factor;
+    }
+}
+
+/// A Newton step's system −J δ = S at the current weights, in some float type.
+struct System<'a, U> {
+    n: usize,
+    ends: &'a [RightEnd],
+    lefts: &'a [usize],
+    weights: &'a [U],
+    normals: &'a [[U; 2]],
+}
+
+impl<U: Real> System<'_, U> {
+    /// δ by preconditioned CG from 0 to ‖r‖ ≤ `relative` ‖S‖ (or until the curvature
+    /// fails), and the iterations used.
+    fn solve(&self, sums: &[[U; 2]], relative: &U) -> (Vec<[U; 2]>, usize) {
+        let (n, ends, normals) = (self.n, self.ends, self.normals);
+        let zero2 = || [U::zero(), U::zero()];
+        let norm = |v: &[[U; 2]]| {
+            v.iter()
+                .fold(U::zero(), |acc, s| acc + s[0].square() + s[1].square())
+                .sqrt()
+        };
         // The operator A = −J at the current weights, applied to v.
-        let apply = |v: &[[T; 2]], out: &mut [[T; 2]]| {
+        let apply = |v: &[[U; 2]], out: &mut [[U; 2]]| {
             for o in out.iter_mut() {
                 *o = zero2();
             }
-            for (k, p) in pairs.iter().enumerate() {
+            for (k, (left, weight)) in self.lefts.iter().zip(self.weights).enumerate() {
                 let e = ends[k];
                 let nk = &normals[k];
-                let w = dot(nk, &v[p.left]);
+                let w = dot(nk, &v[*left]);
                 let u = dot(nk, &flipped(&v[e.unknown], e.flip));
-                let scale = p.weight.clone() * (w - &u);
+                let scale = weight.clone() * (w - &u);
                 for a in 0..2 {
                     let t = scale.clone() * &nk[a];
-                    out[p.left][a] += &t;
+                    out[*left][a] += &t;
                     if !e.ghost {
                         out[e.unknown][a] -= &t;
                     }
@@ -311,22 +548,22 @@ pub fn correct_planar_weights<T: Real>(
         };
         // Block-Jacobi preconditioner: the inverse of each particle's Σ c n nᵀ (its diagonal
         // block of A, less the own-ghost coupling −c n (F n)ᵀ; still SPD).
-        let mut blocks = vec![[T::zero(), T::zero(), T::zero()]; n];
-        for (k, p) in pairs.iter().enumerate() {
+        let mut blocks = vec![[U::zero(), U::zero(), U::zero()]; n];
+        for (k, (left, weight)) in self.lefts.iter().zip(self.weights).enumerate() {
             let e = ends[k];
             let nk = &normals[k];
-            let mut add = |i: usize, scale: T| {
-                let c = p.weight.clone() * scale;
+            let mut add = |i: usize, scale: U| {
+                let c = weight.clone() * scale;
                 blocks[i][0] += &(c.clone() * &nk[0] * &nk[0]);
                 blocks[i][1] += &(c.clone() * &nk[0] * &nk[1]);
                 blocks[i][2] += &(c * &nk[1] * &nk[1]);
             };
-            add(p.left, T::one());
+            add(*left, U::one());
             if !e.ghost {
-                add(e.unknown, T::one());
+                add(e.unknown, U::one());
             }
         }
-        let precondition = |r: &[[T; 2]], out: &mut [[T; 2]]| {
+        let precondition = |r: &[[U; 2]], out: &mut [[U; 2]]| {
             for (i, b) in blocks.iter().enumerate() {
                 let det = b[0].clone() * &b[2] - b[1].clone() * &b[1];
                 out[i] = [
@@ -335,22 +572,22 @@ pub fn correct_planar_weights<T: Real>(
                 ];
             }
         };
-        // CG on A δ = S to a relative residual of 1e-6 (inexact Newton), or a few ε.
+        let mut iterations = 0;
         let mut delta = vec![zero2(); n];
-        let mut r = sums.clone();
+        let mut r = sums.to_vec();
         let mut z = vec![zero2(); n];
         precondition(&r, &mut z);
         let mut d = z.clone();
         let mut ad = vec![zero2(); n];
         let dotv =
-            |a: &[[T; 2]], b: &[[T; 2]]| a.iter().zip(b).fold(T::zero(), |s, (x, y)| s + dot(x, y));
+            |a: &[[U; 2]], b: &[[U; 2]]| a.iter().zip(b).fold(U::zero(), |s, (x, y)| s + dot(x, y));
         let mut rz = dotv(&r, &z);
-        let target = norm(&sums) * T::from_ratio(1, 1_000_000);
+        let target = norm(sums) * relative;
         for _ in 0..20 * n.max(50) {
             if norm(&r) <= target {
                 break;
             }
-            linear_iterations += 1;
+            iterations += 1;
             apply(&d, &mut ad);
             let curvature = dotv(&d, &ad);
             if !curvature.gt_zero() {
@@ -373,46 +610,6 @@ pub fn correct_planar_weights<T: Real>(
                 }
             }
         }
-        // Damped step: halve until ‖S‖ decreases.
-        let current = norm(&sums);
-        let mut step = T::one();
-        let mut accepted = false;
-        for _ in 0..40 {
-            let trial: Vec<[T; 2]> = lambda
-                .iter()
-                .zip(&delta)
-                .map(|(l, dl)| {
-                    [
-                        l[0].clone() + step.clone() * &dl[0],
-                        l[1].clone() + step.clone() * &dl[1],
-                    ]
-                })
-                .collect();
-            set_weights(&trial, pairs);
-            let trial_sums = planar_row_sums(cloud, pairs);
-            if norm(&trial_sums) < current {
-                lambda = trial;
-                sums = trial_sums;
-                accepted = true;
-                break;
-            }
-            step.halve();
-        }
-        if !accepted {
-            set_weights(&lambda, pairs);
-            stalled += 1;
-        } else {
-            stalled = 0;
-        }
-        if stalled >= 3 {
-            let (residual, particle) = relative_residual(cloud, pairs, &sums);
-            if !(residual <= tolerance.clone() * T::from_int(8)) {
-                return Err(PlanarWeightError::NotConverged {
-                    iterations,
-                    residual: residual.to_string(),
-                    particle,
-                });
-            }
-        }
+        (delta, iterations)
     }
 }
