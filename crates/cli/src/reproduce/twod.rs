@@ -719,6 +719,19 @@ fn radial_section(
     let dam = case.radial_dam(&9.81).expect("a radial case");
     let t_end: f64 = case.t_end();
     let reference = radial_reference(&dam, t_end)?;
+    // The reference's cells (r, h, q) for peers' errors on the same footing
+    // (data/reference/clawpack/radial_dam_break.py reads it).
+    let cells: Vec<Vec<String>> = (reference.depth.iter().zip(&reference.discharge))
+        .enumerate()
+        .map(|(i, (h, q))| {
+            let r = (i as f64 + 0.5) * reference.spacing;
+            vec![r.to_string(), h.to_string(), q.to_string()]
+        })
+        .collect();
+    write_atomically(
+        &dir.join("radial_reference.csv"),
+        &csv_bytes(&["r", "h", "q"], &cells),
+    )?;
     let mut md = String::from("### Radial dam break against the 1D radial reference\n\n");
     md.push_str(&format!("`radial-dam-break`: h = 2 m for r < 0.5 m and 1 m beyond, at rest, flat bottom, walled square [−2, 2]², t = 0.2 s; square lattices, kernel weights, ℓ = 1.3 Δx, SSP-RK2. The reference solves the radial equations ∂_t(rh) + ∂_r(rhu) = 0, ∂_t(rhu) + ∂_r(r(hu² + gh²/2)) = gh²/2 on {} cells of [0, 3 m] (MUSCL-minmod, HLL, SSP-RK2, CFL 0.5; `wbsph::swe::radial`). Errors are ω-weighted over the plane: depth L1 = Σ_i ω_i |h_i − h(r_i)| (m³), discharge L2 = √(Σ_i ω_i |q_i − q(r_i) r̂_i|²); the order is log₂ of the ratio of successive errors.\n\n", RADIAL_REFERENCE_CELLS));
     let mut rows = Vec::new();
