@@ -245,6 +245,20 @@ pub enum BoundarySource {
     Level(SeriesSource),
 }
 
+/// A side condition as a case file writes it (a `BoundaryDoc` read by `Reader::condition`).
+enum Condition<'a> {
+    Wall,
+    Periodic,
+    Transmissive,
+    Inflow(Decimal),
+    /// `inflow` with `file`: a table `t,discharge`.
+    Hydrograph(&'a Spanned<String>),
+    Outflow(Decimal),
+    Level(Decimal),
+    /// `level` with `file`: a table `t,level`.
+    LevelSeries(&'a Spanned<String>),
+}
+
 /// A quantity constant in time or given by a table `t,value`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum SeriesSource {
@@ -524,61 +538,80 @@ impl Reader<'_> {
         ];
         for (key, doc) in each {
             let Some(b) = doc else { continue };
-            let kind = b.kind.get_ref().as_str();
-            let what = format!("sides.{key} {kind}");
-            let given = [
-                ("discharge", b.discharge.is_some()),
-                ("depth", b.depth.is_some()),
-                ("level", b.level.is_some()),
-                ("file", b.file.is_some()),
-            ];
-            let only = |keys: &[&str]| {
-                let others: Vec<(&str, bool)> = (given.iter())
-                    .filter(|(k, _)| !keys.contains(k))
-                    .copied()
-                    .collect();
-                self.none_of(&others, &what)
-            };
-            let file = || {
-                let f = b.file.as_ref().expect("checked");
-                base.join(f.get_ref()).display().to_string()
-            };
-            let condition = match kind {
-                "transmissive" => {
-                    only(&[])?;
-                    "transmissive".to_owned()
-                }
-                "inflow" if b.file.is_some() => {
-                    only(&["file"])?;
-                    format!("inflow:{}", file())
-                }
-                "inflow" => {
-                    only(&["discharge"])?;
-                    format!("inflow:{}", self.required(&b.discharge, "discharge", &what)?.text)
-                }
-                "outflow" => {
-                    only(&["depth"])?;
-                    format!("outflow:{}", self.required(&b.depth, "depth", &what)?.text)
-                }
-                "level" if b.file.is_some() => {
-                    only(&["file"])?;
-                    format!("level:{}", file())
-                }
-                "level" => {
-                    only(&["level"])?;
-                    format!("level:{}", self.required(&b.level, "level", &what)?.text)
-                }
-                other => {
+            let what = format!("sides.{key} {}", b.kind.get_ref());
+            let file = |f: &Spanned<String>| base.join(f.get_ref()).display().to_string();
+            let condition = match self.condition(b, &what)? {
+                Some(Condition::Transmissive) => "transmissive".to_owned(),
+                Some(Condition::Inflow(q)) => format!("inflow:{}", q.text),
+                Some(Condition::Hydrograph(f)) => format!("inflow:{}", file(f)),
+                Some(Condition::Outflow(h)) => format!("outflow:{}", h.text),
+                Some(Condition::Level(level)) => format!("level:{}", level.text),
+                Some(Condition::LevelSeries(f)) => format!("level:{}", file(f)),
+                Some(Condition::Wall | Condition::Periodic) | None => {
                     return Err(self.error(
                         Some(b.kind.span()),
                         &format!("sides.{key}.kind"),
-                        format!("`{other}`: expected transmissive, inflow, outflow or level (walls and periodicity are an axis's kind: x = \"walls\")"),
+                        format!("`{}`: expected transmissive, inflow, outflow or level (walls and periodicity are an axis's kind: x = \"walls\")", b.kind.get_ref()),
                     ))
                 }
             };
             words.push(format!("{}={condition}", key.replace('_', "-")));
         }
         Ok(words)
+    }
+
+    /// The condition `b` gives (`what` names it in errors), with only the keys its kind
+    /// takes: any other key is an error naming it. `None` for an unknown kind.
+    fn condition<'b>(
+        &self,
+        b: &'b BoundaryDoc,
+        what: &str,
+    ) -> Result<Option<Condition<'b>>, CaseError> {
+        let given = [
+            ("discharge", b.discharge.is_some()),
+            ("depth", b.depth.is_some()),
+            ("level", b.level.is_some()),
+            ("file", b.file.is_some()),
+        ];
+        let only = |keys: &[&str]| {
+            let others: Vec<(&str, bool)> = (given.iter())
+                .filter(|(key, _)| !keys.contains(key))
+                .copied()
+                .collect();
+            self.none_of(&others, what)
+        };
+        let kind = b.kind.get_ref().as_str();
+        Ok(Some(match (kind, &b.file) {
+            ("wall" | "periodic" | "transmissive", _) => {
+                only(&[])?;
+                match kind {
+                    "wall" => Condition::Wall,
+                    "periodic" => Condition::Periodic,
+                    _ => Condition::Transmissive,
+                }
+            }
+            ("inflow", Some(file)) => {
+                only(&["file"])?;
+                Condition::Hydrograph(file)
+            }
+            ("inflow", None) => {
+                only(&["discharge"])?;
+                Condition::Inflow(self.required(&b.discharge, "discharge", what)?)
+            }
+            ("outflow", _) => {
+                only(&["depth"])?;
+                Condition::Outflow(self.required(&b.depth, "depth", what)?)
+            }
+            ("level", Some(file)) => {
+                only(&["file"])?;
+                Condition::LevelSeries(file)
+            }
+            ("level", None) => {
+                only(&["level"])?;
+                Condition::Level(self.required(&b.level, "level", what)?)
+            }
+            _ => return Ok(None),
+        }))
     }
 
     fn none_of(&self, present: &[(&str, bool)], what: &str) -> Result<(), CaseError> {
@@ -824,56 +857,22 @@ pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
     };
 
     let boundary = |b: &BoundaryDoc, side: &str| -> Result<BoundarySource, CaseError> {
-        let kind = b.kind.get_ref().as_str();
-        let what = format!("{side} boundary {kind}");
-        let given = [
-            ("discharge", b.discharge.is_some()),
-            ("depth", b.depth.is_some()),
-            ("level", b.level.is_some()),
-            ("file", b.file.is_some()),
-        ];
-        // Every key but those the kind takes is an error naming it.
-        let only = |keys: &[&str]| {
-            let others: Vec<(&str, bool)> = (given.iter())
-                .filter(|(key, _)| !keys.contains(key))
-                .copied()
-                .collect();
-            r.none_of(&others, &what)
-        };
-        let series = |column: &str| -> Result<Table, CaseError> {
-            let file = b.file.as_ref().expect("checked by the caller");
-            r.table(file, "file", &["t", column])
-        };
-        Ok(match kind {
-            "wall" | "periodic" | "transmissive" => {
-                only(&[])?;
-                match kind {
-                    "wall" => BoundarySource::Wall,
-                    "periodic" => BoundarySource::Periodic,
-                    _ => BoundarySource::Transmissive,
-                }
+        let what = format!("{side} boundary {}", b.kind.get_ref());
+        let series = |file: &Spanned<String>, column: &str| r.table(file, "file", &["t", column]);
+        Ok(match r.condition(b, &what)? {
+            Some(Condition::Wall) => BoundarySource::Wall,
+            Some(Condition::Periodic) => BoundarySource::Periodic,
+            Some(Condition::Transmissive) => BoundarySource::Transmissive,
+            Some(Condition::Inflow(q)) => BoundarySource::Inflow(q),
+            Some(Condition::Hydrograph(file)) => {
+                BoundarySource::Hydrograph(series(file, "discharge")?)
             }
-            "inflow" if b.file.is_some() => {
-                only(&["file"])?;
-                BoundarySource::Hydrograph(series("discharge")?)
+            Some(Condition::Outflow(h)) => BoundarySource::Outflow(h),
+            Some(Condition::Level(level)) => BoundarySource::Level(SeriesSource::Constant(level)),
+            Some(Condition::LevelSeries(file)) => {
+                BoundarySource::Level(SeriesSource::Table(series(file, "level")?))
             }
-            "inflow" => {
-                only(&["discharge"])?;
-                BoundarySource::Inflow(r.required(&b.discharge, "discharge", &what)?)
-            }
-            "outflow" => {
-                only(&["depth"])?;
-                BoundarySource::Outflow(r.required(&b.depth, "depth", &what)?)
-            }
-            "level" if b.file.is_some() => {
-                only(&["file"])?;
-                BoundarySource::Level(SeriesSource::Table(series("level")?))
-            }
-            "level" => {
-                only(&["level"])?;
-                BoundarySource::Level(SeriesSource::Constant(r.required(&b.level, "level", &what)?))
-            }
-            other => return Err(r.error(Some(b.kind.span()), "kind", format!("unknown {side} boundary `{other}` (expected one of: wall, periodic, transmissive, inflow, outflow, level)"))),
+            None => return Err(r.error(Some(b.kind.span()), "kind", format!("unknown {side} boundary `{}` (expected one of: wall, periodic, transmissive, inflow, outflow, level)", b.kind.get_ref()))),
         })
     };
     let boundaries = (
