@@ -477,8 +477,9 @@ fn newton<T: Real>(
 }
 
 /// The weights after the step `step` δ from the weights `weights`:
-/// c_LR ← c_LR exp(y), y = step (F δ_R − δ_L)·n_LR, by 1 + y + y²/2 + y³/6 where
-/// |y| ≤ (6 ε)^{1/4} (the remainder y⁴/24 is then below ε/4), else by `exp`.
+/// c_LR ← c_LR exp(y), y = step (F δ_R − δ_L)·n_LR, by the Taylor polynomial 1 + y + …
+/// of the fewest terms whose remainder y^{k+1}/(k+1)! is below ε/4 (up to k = 3; judged on
+/// |y| in f64), else by `exp`. In place, with reused temporaries: no MPFR allocation a pair.
 fn scale_weights<T: Real>(
     ends: &[RightEnd],
     pairs: &mut [PlanarPair<T>],
@@ -486,23 +487,51 @@ fn scale_weights<T: Real>(
     (delta, step): (&[[T; 2]], &T),
     normals: &[[T; 2]],
 ) {
-    let small = (T::epsilon() * T::from_int(6)).sqrt().sqrt();
-    let (half, sixth) = (T::from_ratio(1, 2), T::from_ratio(1, 6));
+    let quarter_epsilon = T::epsilon().as_f64() / 4.0;
+    let (half, third) = (T::from_ratio(1, 2), T::from_ratio(1, 3));
+    let [mut d0, mut d1, mut y, mut term, mut poly] = core::array::from_fn(|_| T::zero());
     for (k, (p, w)) in pairs.iter_mut().zip(weights).enumerate() {
         let e = ends[k];
-        let right = flipped(&delta[e.unknown], e.flip);
-        let difference = [
-            right[0].clone() - &delta[p.left][0],
-            right[1].clone() - &delta[p.left][1],
-        ];
-        let y = dot(&difference, &normals[k]) * step;
-        let factor = if y.abs() <= small {
-            let y2 = y.square();
-            T::one() + &y + y2.clone() * &half + y2 * &y * &sixth
-        } else {
-            y.exp()
-        };
-        p.weight = w.clone() * factor;
+        // d = F δ_R − δ_L, a component at a time.
+        for (a, d) in [&mut d0, &mut d1].into_iter().enumerate() {
+            let (right, left) = (&delta[e.unknown][a], &delta[p.left][a]);
+            if e.flip[a] {
+                d.assign_add(right, left);
+                d.negate();
+            } else {
+                d.assign_sub(right, left);
+            }
+        }
+        y.assign_mul(&d0, &normals[k][0]);
+        term.assign_mul(&d1, &normals[k][1]);
+        y += &term;
+        y *= step;
+        let size = y.as_f64().abs();
+        let terms = (1..=3).find(|&k| {
+            let factorial = [1.0, 2.0, 6.0, 24.0][k];
+            size.powi(k as i32 + 1) / factorial <= quarter_epsilon
+        });
+        match terms {
+            // Horner: y (1 + y/2 (1 + y/3)), then c (1 + that).
+            Some(terms) => {
+                poly.clone_from(&y);
+                if terms >= 2 {
+                    if terms == 3 {
+                        term.assign_mul(&y, &third);
+                        term += &T::one();
+                        term *= &half;
+                    } else {
+                        term.clone_from(&half);
+                    }
+                    term *= &y;
+                    term += &T::one();
+                    poly *= &term;
+                }
+                p.weight.assign_mul(w, &poly);
+                p.weight += w;
+            }
+            None => p.weight = w.clone() * y.exp(),
+        }
     }
 }
 
