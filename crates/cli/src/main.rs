@@ -69,8 +69,8 @@ struct RunArgs {
     /// lake-emerged;
     /// in the plane, for sph-hu, sph, sph-hr and sph-hr2: lake-at-rest-2d, perturbed-lake-2d,
     /// channel-g3-2d, radial-dam-break; with dry land, for sph-hr and sph-hr2:
-    /// lake-islands-2d, thacker-2d, thacker-radial-2d, ritter-channel-2d) or a case file
-    /// (`*.toml`, see data/cases/).
+    /// lake-islands-2d, thacker-2d, thacker-radial-2d, ritter-channel-2d, conical-island, and
+    /// terrain-2d, a rectangle of one's own) or a case file (`*.toml`, see data/cases/).
     case: String,
     /// Space discretization: sph (the paper's), hr (hydrostatic reconstruction), hu
     /// (hydrostatic upwind), sph-hu (SPH with a division-free pairwise source), sph-fwb
