@@ -574,9 +574,7 @@ fn planar_options(
     let mut watched = watched(args)?;
     if watched.gauges.is_empty() {
         // The case's own gauges (Briggs et al.'s on the conical island), unless given.
-        watched.gauges = (case.gauges().iter())
-            .map(|(name, x, y)| wbsph_cli::watch::GaugeSpec::parse(&format!("{name},{x},{y}")))
-            .collect::<Result<_, _>>()?;
+        watched.gauges = wbsph_cli::watch::GaugeSpec::of_case(case);
     }
     let planar_scheme = match args.scheme {
         // A terrain of one's own has dry land: the scheme that takes it.

@@ -33,20 +33,14 @@ impl<T: Real> PlanarSides<T> {
             })
             .collect()
     }
-
-    /// Some side is forced by a time series.
-    pub fn is_forced(&self) -> bool {
-        (self.conditions.iter().flatten()).any(|pair| pair.iter().any(Boundary::is_forced))
-    }
 }
 
 /// Parses `specs` (the words of `--side`, in order; a later word on the same axis or side
 /// wins) at precision `T`, reading the series files. Errors name the word and what is wrong.
 pub fn parse_sides<T: Real>(specs: &[String]) -> Result<PlanarSides<T>, CliError> {
-    let mut kinds: [Option<AxisBoundary>; 2] = [None, None];
+    // Each axis's kind as given, with the word that gave it (for a condition on walls).
+    let mut kinds: [Option<(AxisBoundary, &str)>; 2] = [None, None];
     let mut given: [[Option<Boundary<T>>; 2]; 2] = Default::default();
-    // Where each axis's kind was set explicitly, to tell a condition on walls apart.
-    let mut explicit: [Option<&str>; 2] = [None, None];
     for spec in specs {
         let fail = |reason: String| CliError::option("side", spec, &reason);
         let (key, value) = spec.split_once('=').ok_or_else(|| {
@@ -76,8 +70,7 @@ pub fn parse_sides<T: Real>(specs: &[String]) -> Result<PlanarSides<T>, CliError
                         )))
                     }
                 };
-                kinds[axis] = Some(kind);
-                explicit[axis] = Some(spec);
+                kinds[axis] = Some((kind, spec));
             }
             Some(side) => {
                 let index = match side {
@@ -94,12 +87,13 @@ pub fn parse_sides<T: Real>(specs: &[String]) -> Result<PlanarSides<T>, CliError
         if given[axis].iter().all(Option::is_none) {
             continue;
         }
-        match (kinds[axis], explicit[axis]) {
-            (Some(AxisBoundary::Open) | None, _) => kinds[axis] = Some(AxisBoundary::Open),
-            (Some(kind), word) => {
+        match kinds[axis] {
+            Some((AxisBoundary::Open, _)) => {}
+            None => kinds[axis] = Some((AxisBoundary::Open, "")),
+            Some((kind, word)) => {
                 return Err(CliError::option(
                     "side",
-                    word.unwrap_or_default(),
+                    word,
                     &format!(
                         "a side condition on {} needs an open axis, not {}",
                         ["x", "y"][axis],
@@ -114,7 +108,10 @@ pub fn parse_sides<T: Real>(specs: &[String]) -> Result<PlanarSides<T>, CliError
             upper.unwrap_or(Boundary::Transmissive),
         ]);
     }
-    Ok(PlanarSides { kinds, conditions })
+    Ok(PlanarSides {
+        kinds: kinds.map(|k| k.map(|(kind, _)| kind)),
+        conditions,
+    })
 }
 
 /// One side's condition: `transmissive`, `inflow:V`, `outflow:V` or `level:V`, V a decimal

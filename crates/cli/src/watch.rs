@@ -22,6 +22,18 @@ pub struct GaugeSpec {
 }
 
 impl GaugeSpec {
+    /// The gauges `case` is read at by default ([`PlanarCase::gauges`](wbsph::swe::PlanarCase::gauges): Briggs et al.'s on
+    /// the conical island).
+    pub fn of_case(case: wbsph::swe::PlanarCase) -> Vec<Self> {
+        (case.gauges().iter())
+            .map(|(name, x, y)| GaugeSpec {
+                name: (*name).to_owned(),
+                x: (*x).to_owned(),
+                y: (*y).to_owned(),
+            })
+            .collect()
+    }
+
     /// Parses `NAME,X,Y` (the `--gauge` option).
     pub fn parse(text: &str) -> Result<Self, CliError> {
         let parts: Vec<&str> = text.split(',').map(str::trim).collect();

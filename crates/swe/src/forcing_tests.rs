@@ -31,7 +31,6 @@ fn interpolates<T: Real>() {
     // Halfway down the second segment: 0.3 − ½·0.4 = 0.1.
     let down = s.at(&parse("2"));
     assert!((down - parse("0.1")).abs() <= T::epsilon() * T::from_int(4) * parse("0.3"));
-    assert!(s.range() == (parse("-0.1"), parse("0.3")));
 }
 
 #[test]

@@ -320,7 +320,7 @@ impl PlanarCase {
         match self {
             PlanarCase::ChannelG3 => T::from_int(2),
             PlanarCase::Terrain => T::zero(),
-            PlanarCase::ConicalIsland => T::from_ratio(32, 100),
+            PlanarCase::ConicalIsland => Self::conical_island::<T>().depth,
             _ => T::one(),
         }
     }
@@ -332,7 +332,7 @@ impl PlanarCase {
             PlanarCase::LakeAtRest | PlanarCase::LakeIslands => T::one(),
             PlanarCase::ChannelG3 => T::from_int(2),
             PlanarCase::Terrain => T::zero(),
-            PlanarCase::ConicalIsland => T::from_ratio(32, 100),
+            PlanarCase::ConicalIsland => Self::conical_island::<T>().depth,
             PlanarCase::RadialDamBreak => {
                 let inside = p.x.square() + p.y.square() < T::from_ratio(1, 4);
                 T::from_int(if inside { 2 } else { 1 })

@@ -96,21 +96,6 @@ impl<T: Real> TimeSeries<T> {
         let fraction = (t.clone() - t0) / (t1.clone() - t0);
         v0.clone() + fraction * (v1.clone() - v0)
     }
-
-    /// The smallest and largest value of the rows (the range of v(t)).
-    pub fn range(&self) -> (T, T) {
-        let mut low = self.values[0].clone();
-        let mut high = low.clone();
-        for v in &self.values[1..] {
-            if *v < low {
-                low = v.clone();
-            }
-            if *v > high {
-                high = v.clone();
-            }
-        }
-        (low, high)
-    }
 }
 
 impl<T: fmt::Display> fmt::Display for TimeSeries<T> {

@@ -39,13 +39,7 @@ pub fn conical_island_run(dir: &Path, counts: (usize, usize)) -> RunOptions {
         None,
     );
     o.scheme = Scheme::SphHr2;
-    o.plan.watch.gauges = (case.gauges().iter())
-        .map(|(name, x, y)| GaugeSpec {
-            name: (*name).to_owned(),
-            x: (*x).to_owned(),
-            y: (*y).to_owned(),
-        })
-        .collect();
+    o.plan.watch.gauges = GaugeSpec::of_case(case);
     o.plan.watch.maxima = Some(MaximaPlan {
         arrival_depth: WET_DEPTH.to_string(),
     });

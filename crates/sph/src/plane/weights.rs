@@ -350,6 +350,7 @@ fn newton<T: Real>(
     let mut linear_iterations = 0;
     let mut iterations = 0;
     let mut stalled = 0;
+    let lefts: Vec<usize> = pairs.iter().map(|p| p.left).collect();
     let normals64: Vec<[f64; 2]> = match linear {
         Linear::F64 => normals
             .iter()
@@ -386,7 +387,6 @@ fn newton<T: Real>(
         }
         iterations += 1;
         let weights: Vec<T> = pairs.iter().map(|p| p.weight.clone()).collect();
-        let lefts: Vec<usize> = pairs.iter().map(|p| p.left).collect();
         let delta = match linear {
             Linear::InType => {
                 let system = System {
