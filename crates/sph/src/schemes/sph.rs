@@ -80,6 +80,7 @@ type PaperSums<T, G> = Lanes<T, G, 1, 5>;
 
 impl<T: Real, G: Geometry> SurfaceSource<T, G> for PaperSource {
     const NAME: &'static str = "sph";
+    const READS_DEPTH: bool = false;
     type Terms = PaperTerms<T, G>;
     type Sums = PaperSums<T, G>;
     type Scratch = PaperScratch<T>;

@@ -16,7 +16,8 @@ pub struct SurfaceNode<T: Real, G: Geometry> {
     pub surface: G::State<T>,
     /// X̃_i = h_i/H_i.
     pub fraction: T,
-    /// h_i.
+    /// h_i (left as it was where the source does not read it:
+    /// [`SurfaceSource::READS_DEPTH`]).
     pub depth: T,
     /// Z_i.
     pub bottom: T,
@@ -34,9 +35,15 @@ impl<T: Real, G: Geometry> SurfaceNode<T, G> {
     }
 
     /// Fills the node from h_i, q_i and Z_i: H_i = h_i + Z_i, u_i = q_i/h_i (0 where
-    /// h_i = 0), X̃_i = h_i/H_i (`tmp` a temporary).
+    /// h_i = 0), X̃_i = h_i/H_i, and h_i if `keep_depth` (`tmp` a temporary).
     #[inline(always)]
-    pub fn prepare(&mut self, input: NodeInput<'_, T, G>, (g, zero): (&T, &T), tmp: &mut T) {
+    pub fn prepare(
+        &mut self,
+        input: NodeInput<'_, T, G>,
+        (g, zero): (&T, &T),
+        tmp: &mut T,
+        keep_depth: bool,
+    ) {
         let NodeInput {
             depth,
             discharge,
@@ -51,7 +58,9 @@ impl<T: Real, G: Geometry> SurfaceNode<T, G> {
         );
         self.fraction
             .assign_div(depth, G::state_depth(&self.surface));
-        self.depth.clone_from(depth);
+        if keep_depth {
+            self.depth.clone_from(depth);
+        }
         self.bottom.clone_from(bottom);
     }
 
@@ -141,6 +150,9 @@ pub trait SurfaceSource<T: Real, G: Geometry>:
 {
     /// The scheme's name.
     const NAME: &'static str;
+    /// Whether the source reads the nodes' depths ([`SurfaceNode::depth`]); where not,
+    /// they are not copied (for MPFR types an assignment a particle per evaluation).
+    const READS_DEPTH: bool = true;
     /// One pair's source terms.
     type Terms: Clone + Debug + Send + Sync;
     /// What a particle gathers: the flux's mass and momentum lanes first, then the
@@ -264,7 +276,7 @@ impl<T: Real, G: Geometry, F: NumericalFlux, S: SurfaceSource<T, G>> PairScheme<
         input: NodeInput<'_, T, G>,
         scratch: &mut Self::Scratch,
     ) {
-        node.prepare(input, (&c.g, &c.zero), &mut scratch.tmp);
+        node.prepare(input, (&c.g, &c.zero), &mut scratch.tmp, S::READS_DEPTH);
     }
 
     #[inline(always)]

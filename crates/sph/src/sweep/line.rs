@@ -342,13 +342,21 @@ impl<T: Real, S: PairScheme<T, Line>> Task<'_, T, S> {
             local,
             max_speed: store_max_speed,
         } = store;
-        let mut taken = local.take().expect("the temporaries are always returned");
+        // Moved out field by field into locals of their own: borrowed through one `&mut`
+        // of the whole struct, f64 terms and the running maximum went through the stack
+        // every pair (stored, then reloaded by the shares).
         let Local {
-            terms,
-            scratch,
-            rates,
-            max_speed,
-        } = &mut taken;
+            terms: mut own_terms,
+            scratch: mut own_scratch,
+            rates: mut own_rates,
+            max_speed: mut own_max_speed,
+        } = local.take().expect("the temporaries are always returned");
+        let (terms, scratch, rates, max_speed) = (
+            &mut own_terms,
+            &mut own_scratch,
+            &mut own_rates,
+            &mut own_max_speed,
+        );
         let span = block.span.clone();
         let (nodes, sums) = (&mut nodes[..span.len()], &mut sums[..span.len()]);
         let positions = &op.cloud.positions()[span.clone()];
@@ -409,14 +417,21 @@ impl<T: Real, S: PairScheme<T, Line>> Task<'_, T, S> {
                 put_rate(out, &mut rates.record);
             }
         }
-        *local = Some(taken);
+        *local = Some(Local {
+            terms: own_terms,
+            scratch: own_scratch,
+            rates: own_rates,
+            max_speed: own_max_speed,
+        });
     }
 }
 
 /// Prepares the nodes of a span from its slices (h, q, Z and positions, of one length). A
-/// function of its own: its slice arguments are known not to overlap, which f64 code needs
-/// to vectorize the loop (inlined in the block's evaluation it was vectorized or not by the
-/// accidents of inlining).
+/// function of its own, never inlined: its slice arguments are then known not to overlap,
+/// which f64 code needs to vectorize the loop (inlined in the block's evaluation it was
+/// vectorized or not by the accidents of inlining: the `sph` loop at 200 particles lost 12 %
+/// to a scalar one). One call per block.
+#[inline(never)]
 fn prepare_nodes<T: Real, S: PairScheme<T, Line>>(
     scheme: &S,
     constants: &S::Constants,
