@@ -34,6 +34,12 @@ pub(crate) struct GhostRule<T> {
     pub(crate) imposed: Option<Imposed<T>>,
 }
 
+/// A ghost's imposed (h_b, q_b): solved for it, or the same as an earlier ghost's.
+enum ImposedState<T> {
+    Solved((T, T)),
+    Copied(usize),
+}
+
 /// `values[to] ← values[from]` by `clone_from` (reusing `values[to]`'s storage).
 fn copy_within<T: Clone>(values: &mut [T], from: usize, to: usize) {
     if from < to {
@@ -54,23 +60,49 @@ pub(crate) fn fill_ghosts<T: Real>(
     h: &mut [T],
     q: &mut [Vec<T>],
 ) {
+    // The last imposed rule's ghost and whether it got a state: the next ghost of the same
+    // side, anchor and bottom gets the same (on the line every ghost of a side does), so
+    // each side's Newton solve runs once per evaluation, not once per ghost.
+    let mut last: Option<(&Imposed<T>, usize, bool)> = None;
     for rule in rules {
+        let ghost = rule.ghost;
         let imposed = rule.imposed.as_ref().and_then(|imposed| {
-            let a = imposed.anchor;
-            let state = imposed_state(
-                &imposed.boundary,
-                imposed.side,
-                (g, time, &bottom[rule.ghost]),
-                &h[a],
-                &q[imposed.axis][a],
-            );
+            let same = last.filter(|(before, before_ghost, _)| {
+                (before.side, before.axis, before.anchor)
+                    == (imposed.side, imposed.axis, imposed.anchor)
+                    && bottom[*before_ghost] == bottom[ghost]
+            });
+            let state = match same {
+                Some((_, before_ghost, true)) => Some(ImposedState::Copied(before_ghost)),
+                Some((_, _, false)) => None,
+                None => {
+                    let a = imposed.anchor;
+                    let state = imposed_state(
+                        &imposed.boundary,
+                        imposed.side,
+                        (g, time, &bottom[ghost]),
+                        &h[a],
+                        &q[imposed.axis][a],
+                    );
+                    last = Some((imposed, ghost, state.is_some()));
+                    state.map(ImposedState::Solved)
+                }
+            };
             state.map(|state| (imposed, state))
         });
         match imposed {
-            Some((imposed, (hb, qb))) => {
-                let (ghost, anchor) = (rule.ghost, imposed.anchor);
-                h[ghost] = hb;
-                q[imposed.axis][ghost] = qb;
+            Some((imposed, state)) => {
+                let anchor = imposed.anchor;
+                match state {
+                    ImposedState::Solved((hb, qb)) => {
+                        h[ghost] = hb;
+                        q[imposed.axis][ghost] = qb;
+                    }
+                    ImposedState::Copied(before) => {
+                        copy_within(h, before, ghost);
+                        copy_within(&mut q[imposed.axis], before, ghost);
+                    }
+                }
                 for (axis, q) in q.iter_mut().enumerate() {
                     if axis == imposed.axis {
                         continue;
