@@ -58,7 +58,9 @@ impl<T: Real, G: Geometry> SurfaceNode<T, G> {
         );
         self.fraction
             .assign_div(depth, G::state_depth(&self.surface));
-        if keep_depth {
+        // Stored anyway where a clone is a copy: with a field left out the f64 node loop's
+        // stores have a gap and it is no longer vectorized (12 % of a 200-particle run).
+        if keep_depth || T::CLONE_IS_CHEAP {
             self.depth.clone_from(depth);
         }
         self.bottom.clone_from(bottom);
@@ -151,7 +153,7 @@ pub trait SurfaceSource<T: Real, G: Geometry>:
     /// The scheme's name.
     const NAME: &'static str;
     /// Whether the source reads the nodes' depths ([`SurfaceNode::depth`]); where not,
-    /// they are not copied (for MPFR types an assignment a particle per evaluation).
+    /// MPFR nodes do not copy them (an assignment a particle per evaluation).
     const READS_DEPTH: bool = true;
     /// One pair's source terms.
     type Terms: Clone + Debug + Send + Sync;
