@@ -83,6 +83,9 @@ impl NumericalFlux for FluxKind {
     ) {
         crate::with_flux!(self, f => f.flux_into(left, right, g, scratch, out))
     }
+    // Inlined into the caller's pair loop (the plane's, where it is the flux at every
+    // precision): called, the match's states and results went through memory.
+    #[inline(always)]
     fn flux_into_with_celerities<T: Real>(
         &self,
         left: &State<T>,

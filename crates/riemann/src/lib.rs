@@ -51,7 +51,8 @@ pub use inplace::{
 pub use kind::{FluxKind, UnknownFlux};
 pub use roe::{flux_roe, Roe};
 pub use rotated::{
-    flux_rotated, flux_rotated_into, physical_flux_planar, PlanarFlux, PlanarState, RotatedScratch,
+    flux_rotated, flux_rotated_into, flux_rotated_into_with_celerities, physical_flux_planar,
+    PlanarFlux, PlanarState, RotatedScratch,
 };
 pub use rusanov::{flux_rusanov, Rusanov};
 

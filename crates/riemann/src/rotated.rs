@@ -202,7 +202,38 @@ fn split_into<T: Real>(
 /// ([`NumericalFlux::flux_into`]: HLL (Davis) and Rusanov).
 pub fn flux_rotated_into<T: Real, F: NumericalFlux>(
     flux: &F,
+    states: (&PlanarState<T>, &PlanarState<T>),
+    normal: &Vector2<T>,
+    g: &T,
+    scratch: &mut RotatedScratch<T>,
+    out: &mut PlanarFlux<T>,
+) {
+    rotated_into(flux, states, None, normal, g, scratch, out);
+}
+
+/// [`flux_rotated_into`] with the celerities c = √(g h) of both states given, for callers
+/// that compute them once per particle rather than once per side of every pair (c does not
+/// depend on the normal): [`NumericalFlux::flux_into_with_celerities`] on the normal
+/// states. The same bits as [`flux_rotated_into`] when `celerities` are √(g h_L), √(g h_R),
+/// the product and the root each rounded once.
+pub fn flux_rotated_into_with_celerities<T: Real, F: NumericalFlux>(
+    flux: &F,
+    states: (&PlanarState<T>, &PlanarState<T>),
+    celerities: (&T, &T),
+    normal: &Vector2<T>,
+    g: &T,
+    scratch: &mut RotatedScratch<T>,
+    out: &mut PlanarFlux<T>,
+) {
+    rotated_into(flux, states, Some(celerities), normal, g, scratch, out);
+}
+
+/// The body of both in-place forms (`celerities` known or not).
+#[inline(always)]
+fn rotated_into<T: Real, F: NumericalFlux>(
+    flux: &F,
     (left, right): (&PlanarState<T>, &PlanarState<T>),
+    celerities: Option<(&T, &T)>,
     normal: &Vector2<T>,
     g: &T,
     scratch: &mut RotatedScratch<T>,
@@ -219,7 +250,10 @@ pub fn flux_rotated_into<T: Real, F: NumericalFlux>(
     } = scratch;
     split_into(left, normal, (l, tangential_l, product));
     split_into(right, normal, (r, tangential_r, product));
-    flux.flux_into(l, r, g, flux_scratch, f);
+    match celerities {
+        Some(c) => flux.flux_into_with_celerities(l, r, c, g, flux_scratch, f),
+        None => flux.flux_into(l, r, g, flux_scratch, f),
+    }
     let tangential = if f.mass.ge_zero() {
         &*tangential_l
     } else {

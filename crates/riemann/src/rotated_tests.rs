@@ -126,18 +126,32 @@ fn reduces_to_1d<T: Real>(l: (f64, f64, f64), r: (f64, f64, f64)) {
     }
 }
 
-/// The in-place form gives the bits of the allocating one, for every flux, with one scratch
-/// and one output reused across calls (so stale values would show).
+/// The in-place forms give the bits of the allocating one, for every flux, with one scratch
+/// and one output reused across calls (so stale values would show): without the
+/// celerities, and with c = √(g h) of each state computed once beforehand.
 fn in_place_is_the_same<T: Real>(l: (f64, f64, f64), r: (f64, f64, f64), angle: f64) {
     let (sl, sr) = (planar::<T>(l.0, l.1, l.2), planar::<T>(r.0, r.1, r.2));
     let (n, g) = (normal::<T>(angle), g::<T>());
+    let celerity = |s: &PlanarState<T>| (g.clone() * &s.h).sqrt();
+    let (cl, cr) = (celerity(&sl), celerity(&sr));
     let mut scratch = RotatedScratch::new();
     let mut out = PlanarFlux::zero();
     for kind in FluxKind::ALL {
-        for (a, b) in [(&sl, &sr), (&sr, &sl)] {
+        for ((a, ca), (b, cb)) in [((&sl, &cl), (&sr, &cr)), ((&sr, &cr), (&sl, &cl))] {
             let f = flux_rotated(&kind, a, b, &n, &g);
             flux_rotated_into(&kind, (a, b), &n, &g, &mut scratch, &mut out);
             assert!(out == f, "{kind}: {out:?} vs {f:?}");
+            out = PlanarFlux::zero();
+            flux_rotated_into_with_celerities(
+                &kind,
+                (a, b),
+                (ca, cb),
+                &n,
+                &g,
+                &mut scratch,
+                &mut out,
+            );
+            assert!(out == f, "{kind}, celerities given: {out:?} vs {f:?}");
         }
     }
 }

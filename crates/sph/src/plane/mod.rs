@@ -18,7 +18,7 @@ mod weights;
 pub use cloud::{PlanarCloud, PlanarImage};
 pub use geometry::{AxisBoundary, GeometryError, Lattice, PlanarParticles, Rectangle};
 pub use pairs::{build_planar_pairs, planar_row_sums, PlanarPair};
-pub use space::{PlanarLink, Plane, PlaneAround};
+pub use space::{PlanarLink, PlanarNodeState, Plane, PlaneAround};
 pub use voronoi::{voronoi_volumes, PlanarVolumes};
 pub use weights::{
     check_surrounded, correct_planar_weights, normalize_planar_moments, PlanarCorrection,

@@ -10,8 +10,20 @@ use core::ops::Range;
 use nalgebra::Vector2;
 use wbsph_real::Real;
 use wbsph_riemann::{
-    flux_rotated, flux_rotated_into, NumericalFlux, PlanarFlux, PlanarState, RotatedScratch,
+    flux_rotated, flux_rotated_into_with_celerities, NumericalFlux, PlanarFlux, PlanarState,
+    RotatedScratch,
 };
+
+/// A planar particle's state as the rotated flux takes it, with its celerity √(g H) computed
+/// once per particle rather than once per side of each of its pairs (about ten at
+/// ℓ = 1.3 Δx): it does not depend on the pair's normal.
+#[derive(Debug, Clone)]
+pub struct PlanarNodeState<T: Real> {
+    /// V = (H, u, H u).
+    pub state: PlanarState<T>,
+    /// √(g H), the product and the root each rounded once, as the fluxes compute it.
+    pub celerity: T,
+}
 
 /// What a planar per-particle pass sees of the neighbours
 /// ([`PairScheme::complete`](crate::PairScheme::complete)): the cloud, its pairs and every
@@ -131,7 +143,7 @@ impl Geometry for Plane {
     type Cloud<T: Real> = PlanarCloud<T>;
     type Pair<T: Real> = PlanarPair<T>;
     type Link<T: Real> = PlanarLink<T>;
-    type State<T: Real> = PlanarState<T>;
+    type State<T: Real> = PlanarNodeState<T>;
     type Flux<T: Real> = PlanarFlux<T>;
     type FluxScratch<T: Real> = RotatedScratch<T>;
     type Sweep<T: Real> = GroupedSweep;
@@ -169,18 +181,24 @@ impl Geometry for Plane {
         })
     }
 
-    fn zero_state<T: Real>() -> PlanarState<T> {
-        PlanarState::from_depth_velocity(T::zero(), Vector2::new(T::zero(), T::zero()))
+    fn zero_state<T: Real>() -> PlanarNodeState<T> {
+        PlanarNodeState {
+            state: PlanarState::from_depth_velocity(T::zero(), Vector2::new(T::zero(), T::zero())),
+            celerity: T::zero(),
+        }
     }
 
     #[inline(always)]
     fn set_state<T: Real>(
-        state: &mut PlanarState<T>,
+        node: &mut PlanarNodeState<T>,
         (h, q, z): (&T, [&T; 2], &T),
-        (_g, zero): (&T, &T),
+        (g, zero): (&T, &T),
         _tmp: &mut T,
     ) {
+        let state = &mut node.state;
         state.h.assign_add(h, z);
+        node.celerity.assign_mul(g, &state.h);
+        node.celerity.sqrt_assign();
         let wet = h.gt_zero();
         for (axis, q) in q.into_iter().enumerate() {
             let u = &mut state.velocity[axis];
@@ -194,8 +212,8 @@ impl Geometry for Plane {
     }
 
     #[inline(always)]
-    fn state_depth<T: Real>(state: &PlanarState<T>) -> &T {
-        &state.h
+    fn state_depth<T: Real>(node: &PlanarNodeState<T>) -> &T {
+        &node.state.h
     }
 
     fn zero_flux<T: Real>() -> PlanarFlux<T> {
@@ -209,13 +227,14 @@ impl Geometry for Plane {
     #[inline(always)]
     fn flux_into<T: Real, F: NumericalFlux>(
         flux: &F,
-        states: (&PlanarState<T>, &PlanarState<T>),
+        (l, r): (&PlanarNodeState<T>, &PlanarNodeState<T>),
         link: &PlanarLink<T>,
         g: &T,
         scratch: &mut RotatedScratch<T>,
         out: &mut PlanarFlux<T>,
     ) {
-        flux_rotated_into(flux, states, &link.normal, g, scratch, out);
+        let (states, celerities) = ((&l.state, &r.state), (&l.celerity, &r.celerity));
+        flux_rotated_into_with_celerities(flux, states, celerities, &link.normal, g, scratch, out);
     }
 
     #[inline(always)]
