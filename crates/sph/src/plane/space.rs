@@ -82,8 +82,8 @@ impl<'a, T: Real> PlaneAround<'a, T> {
 
 /// The plane: particles (x, y) in a rectangle, pairs with the scalar weight c_LR ≥ 0 and
 /// the unit normal n_LR, fluxes solved on the normal components and rotated back
-/// ([`flux_rotated_into_with_celerities`]), and particles adding their pairs in quarter-turn groups
-/// ([`GroupedSweep`]).
+/// ([`flux_rotated_into_with_celerities`]), and particles adding their pairs in
+/// quarter-turn groups ([`GroupedSweep`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
 pub struct Plane;
 
