@@ -339,6 +339,11 @@ fn open_boundary_states() {
     assert_eq!(ho, 0.6);
     let outgoing = |h: f64, q: f64| q / h + 2.0 * (g * h).sqrt();
     assert!((outgoing(ho, qo) - outgoing(0.8, 0.9)).abs() < 1e-13);
+    // Every ghost of a side takes its side's state (solved once per side and evaluation),
+    // and there is more than one ghost a side, so the sharing is exercised.
+    assert!(real.start > 1 && hc.len() - real.end > 1);
+    assert!((0..real.start).all(|i| (hc[i], qc[i]) == (hb, qb)));
+    assert!((real.end..hc.len()).all(|i| (hc[i], qc[i]) == (ho, qo)));
     // Supercritical at the outflow: copy (free outflow).
     let q_fast = vec![5.0; 10];
     let (hc, qc) = cloud_state(&model, &h, &q_fast);
