@@ -171,9 +171,9 @@ pub fn section(dir: &Path) -> Result<String, CliError> {
         let (t, eta): (Vec<f64>, Vec<f64>) = readings.iter().copied().unzip();
         series.push(Series::new(name.clone(), &t, &eta, Mark::Line));
     }
-    md.push_str(
-        "Gauges (the nearest particle, every step; η = H − 0.32 m; `runs/.../gauges.csv`):\n\n",
-    );
+    md.push_str(&format!(
+        "Gauges (the nearest particle, every step; η = H − {still} m; `runs/.../gauges.csv`):\n\n"
+    ));
     md.push_str(&table(
         &[
             "gauge",

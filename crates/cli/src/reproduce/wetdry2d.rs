@@ -642,10 +642,11 @@ fn ritter_channel_section(dir: &Path) -> Result<String, CliError> {
         particles: Some(counts.0),
         ..RunOptions::paper(wbsph::swe::PaperCase::Ritter)
     })?;
-    let g = 9.81;
-    let t_end: f64 = wbsph::swe::PaperCase::Ritter.end_time();
-    let dam = wbsph::swe::exact::DamBreak::new(1.0, 0.0, 5.0, &g);
-    let spacing = 10.0 / counts.0 as f64;
+    // The line's case gives the dam, the time and the exact solution (g as the runs take
+    // it, 981/100).
+    let ritter = wbsph::swe::PaperCase::Ritter;
+    let t_end: f64 = ritter.end_time();
+    let exact = ritter.exact(&<f64 as wbsph::real::Real>::from_ratio(981, 100));
     let mut rows = vec![vec![
         "1D `sph-hr`, 200 particles, ℓ = Δx".to_owned(),
         line.summary.figures.steps.to_string(),
@@ -655,13 +656,15 @@ fn ritter_channel_section(dir: &Path) -> Result<String, CliError> {
     ]];
     for (job, out) in jobs.iter().zip(&outcomes) {
         let column = |name: &str| out.header.iter().position(|h| *h == name).unwrap_or(0);
-        let (x, y, h) = (column("x"), column("y"), column("h"));
+        let (x, y, z, h) = (column("x"), column("y"), column("z"), column("h"));
+        let [lower, upper] = out.extent;
+        let spacing = (upper[0] - lower[0]) / counts.0 as f64;
         let value = |text: &str| text.parse::<f64>().unwrap_or(f64::NAN);
         // Per row (by y), Σ Δx |h − h_exact|.
         let mut by_row: Vec<(f64, f64)> = Vec::new();
         for r in &out.rows {
-            let (xi, yi, hi) = (value(&r[x]), value(&r[y]), value(&r[h]));
-            let error = spacing * (hi - dam.at(&xi, &t_end).0).abs();
+            let (xi, yi, zi, hi) = (value(&r[x]), value(&r[y]), value(&r[z]), value(&r[h]));
+            let error = spacing * (hi - exact.at(&xi, &zi, &t_end).0).abs();
             match by_row.iter_mut().find(|(row, _)| *row == yi) {
                 Some((_, sum)) => *sum += error,
                 None => by_row.push((yi, error)),
