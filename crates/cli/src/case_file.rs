@@ -37,15 +37,11 @@
 //! ```
 
 use crate::options::{RegionSpec, ShapeSpec};
-use serde::Deserialize;
 use std::fmt;
 use std::path::{Path, PathBuf};
-use toml::Spanned;
 use wbsph::real::Real;
 use wbsph::swe::{Boundary, TimeSeries, Topography};
-
-/// A value as written in the file, with its place.
-type Raw = Spanned<toml::Value>;
+use wbsph_case_schema::{self as schema, BoundaryDoc, Raw, RegionDoc, SidesDoc, Spanned};
 
 /// An error in a case file or one of its tables: file, place (line, key) and what is wrong.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -75,104 +71,6 @@ impl fmt::Display for CaseError {
 }
 
 impl std::error::Error for CaseError {}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct FileDoc {
-    /// 1 if given (planar files have 2 and are read by [`read_planar_file`]).
-    dimension: Option<Spanned<i64>>,
-    name: Option<String>,
-    precision: Option<Spanned<String>>,
-    scheme: Option<Spanned<String>>,
-    kernel: Option<Spanned<String>>,
-    weights: Option<Spanned<String>>,
-    smoothing_ratio: Option<Raw>,
-    flux: Option<Spanned<String>>,
-    integrator: Option<Spanned<String>>,
-    cfl: Option<Raw>,
-    t_end: Option<Raw>,
-    gravity: Option<Raw>,
-    domain: DomainDoc,
-    particles: ParticlesDoc,
-    topography: TopographyDoc,
-    initial: InitialDoc,
-    boundary: BoundaryPairDoc,
-    #[serde(default)]
-    output: OutputDoc,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct DomainDoc {
-    a: Raw,
-    b: Raw,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ParticlesDoc {
-    count: Option<Spanned<i64>>,
-    file: Option<Spanned<String>>,
-    jitter: Option<Raw>,
-    seed: Option<Spanned<i64>>,
-    volumes: Option<Spanned<String>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TopographyDoc {
-    profile: Spanned<String>,
-    level: Option<Raw>,
-    amplitude: Option<Raw>,
-    height: Option<Raw>,
-    curvature: Option<Raw>,
-    centre: Option<Raw>,
-    position: Option<Raw>,
-    left: Option<Raw>,
-    right: Option<Raw>,
-    file: Option<Spanned<String>>,
-    depth: Option<Raw>,
-    half_width: Option<Raw>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct InitialDoc {
-    kind: Spanned<String>,
-    level: Option<Raw>,
-    slope: Option<Raw>,
-    h: Option<Raw>,
-    u: Option<Raw>,
-    left: Option<Raw>,
-    right: Option<Raw>,
-    position: Option<Raw>,
-    file: Option<Spanned<String>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct BoundaryPairDoc {
-    left: BoundaryDoc,
-    right: BoundaryDoc,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct BoundaryDoc {
-    kind: Spanned<String>,
-    discharge: Option<Raw>,
-    depth: Option<Raw>,
-    level: Option<Raw>,
-    file: Option<Spanned<String>>,
-}
-
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct OutputDoc {
-    snapshot_every: Option<Raw>,
-    series_every: Option<Spanned<i64>>,
-    plots: Option<Vec<Spanned<String>>>,
-}
 
 /// A number as decimal text, with where it came from (for errors at parse time).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -343,9 +241,9 @@ impl Reader<'_> {
         }
     }
 
-    /// The document, or the TOML error at its line.
-    fn parse<D: serde::de::DeserializeOwned>(&self) -> Result<D, CaseError> {
-        toml::from_str(self.text).map_err(|e| {
+    /// The document `parse` reads from the file's text, or the TOML error at its line.
+    fn parse<D>(&self, parse: fn(&str) -> Result<D, schema::Error>) -> Result<D, CaseError> {
+        parse(self.text).map_err(|e| {
             let span = e.span();
             self.error(span, "", e.message().trim().to_owned())
         })
@@ -388,8 +286,8 @@ impl Reader<'_> {
     fn decimal(&self, raw: &Raw, key: &str) -> Result<Decimal, CaseError> {
         let span = raw.span();
         let text = match raw.get_ref() {
-            toml::Value::String(s) => s.trim().to_owned(),
-            toml::Value::Integer(_) | toml::Value::Float(_) => {
+            schema::Value::String(s) => s.trim().to_owned(),
+            schema::Value::Integer(_) | schema::Value::Float(_) => {
                 self.text[span.clone()].trim().replace('_', "")
             }
             other => {
@@ -727,7 +625,7 @@ fn read_text(path: &Path) -> Result<String, CaseError> {
 pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
     let text = read_text(path)?;
     let r = Reader { path, text: &text };
-    let doc: FileDoc = r.parse()?;
+    let doc = r.parse(schema::parse_line)?;
     if let Some(d) = &doc.dimension {
         if *d.get_ref() != 1 {
             return Err(r.error(
@@ -1115,129 +1013,12 @@ pub struct PlanarFile {
     pub sides: Vec<String>,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PlanarDoc {
-    /// Checked on the table before this document is read (2); named so the key is accepted.
-    #[serde(rename = "dimension")]
-    _dimension: Spanned<i64>,
-    case: Option<Spanned<String>>,
-    domain: Option<PlanarDomainDoc>,
-    /// A label for the reader of the file; the run does not use it.
-    #[serde(rename = "name")]
-    _name: Option<String>,
-    precision: Option<Spanned<String>>,
-    scheme: Option<Spanned<String>>,
-    kernel: Option<Spanned<String>>,
-    weights: Option<Spanned<String>>,
-    smoothing_ratio: Option<Raw>,
-    flux: Option<Spanned<String>>,
-    integrator: Option<Spanned<String>>,
-    cfl: Option<Raw>,
-    t_end: Option<Raw>,
-    #[serde(default)]
-    particles: PlanarParticlesDoc,
-    #[serde(default)]
-    output: PlanarOutputDoc,
-    topography: Option<GridDoc>,
-    initial: Option<PlanarInitialDoc>,
-    #[serde(default)]
-    gauges: Vec<GaugeDoc>,
-    sides: Option<SidesDoc>,
-}
-
-/// A planar file's `[sides]`: axis kinds and side conditions.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SidesDoc {
-    x: Option<Spanned<String>>,
-    y: Option<Spanned<String>>,
-    x_lower: Option<BoundaryDoc>,
-    x_upper: Option<BoundaryDoc>,
-    y_lower: Option<BoundaryDoc>,
-    y_upper: Option<BoundaryDoc>,
-}
-
-/// A planar file's `[domain]`: its rectangle.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PlanarDomainDoc {
-    lower: [Raw; 2],
-    upper: [Raw; 2],
-}
-
-/// A planar file's `[topography]`: a grid file and its scale and offset.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct GridDoc {
-    file: Spanned<String>,
-    scale: Option<Raw>,
-    offset: Option<Raw>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PlanarInitialDoc {
-    level: Option<Raw>,
-    level_file: Option<Spanned<String>>,
-    depth_file: Option<Spanned<String>>,
-    particles: Option<Spanned<String>>,
-    #[serde(default)]
-    regions: Vec<RegionDoc>,
-}
-
-/// One `[[initial.regions]]`.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RegionDoc {
-    shape: Spanned<String>,
-    lower: Option<[Raw; 2]>,
-    upper: Option<[Raw; 2]>,
-    centre: Option<[Raw; 2]>,
-    radius: Option<Raw>,
-    vertices: Option<Vec<[Raw; 2]>>,
-    level: Option<Raw>,
-    depth: Option<Raw>,
-    u: Option<Raw>,
-    v: Option<Raw>,
-}
-
-/// One `[[gauges]]`.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct GaugeDoc {
-    name: Spanned<String>,
-    x: Raw,
-    y: Raw,
-}
-
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PlanarParticlesDoc {
-    counts: Option<Spanned<[i64; 2]>>,
-    lattice: Option<Spanned<String>>,
-    jitter: Option<Raw>,
-    seed: Option<Spanned<i64>>,
-    volumes: Option<Spanned<String>>,
-    file: Option<Spanned<String>>,
-}
-
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PlanarOutputDoc {
-    snapshot_every: Option<Raw>,
-    checkpoint_every: Option<Raw>,
-    gauge_every: Option<Spanned<i64>>,
-    maxima: Option<bool>,
-    arrival_depth: Option<Raw>,
-}
-
 /// Reads `path` as a planar case file if it says `dimension = 2`; `None` for a 1D file
 /// (no `dimension`, or 1), which [`read_case_file`] reads.
 pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
     let text = read_text(path)?;
     let r = Reader { path, text: &text };
-    let value: toml::Table = r.parse()?;
+    let value = r.parse(schema::parse_table)?;
     match value.get("dimension") {
         None => return Ok(None),
         Some(d) if d.as_integer() == Some(1) => return Ok(None),
@@ -1250,7 +1031,7 @@ pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
             ))
         }
     }
-    let doc: PlanarDoc = r.parse()?;
+    let doc = r.parse(schema::parse_planar)?;
     let mut options = r.options(
         &[
             ("precision", &doc.precision),
