@@ -62,3 +62,12 @@ impl CliError {
         }
     }
 }
+
+impl From<wbsph_plot::PlotError> for CliError {
+    fn from(e: wbsph_plot::PlotError) -> Self {
+        CliError::Plot {
+            path: e.path,
+            reason: e.reason,
+        }
+    }
+}

@@ -3,7 +3,7 @@
 //! Text needs a TrueType font: `WBSPH_FONT` if set, else DejaVu Sans from the usual system
 //! locations (Debian: package fonts-dejavu-core).
 
-use crate::error::CliError;
+use crate::PlotError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -242,43 +242,19 @@ where
 }
 
 /// Draws `panels` side by side into `stem.svg` and `stem.png`.
-pub fn draw(stem: &Path, panels: &[Panel]) -> Result<(), CliError> {
+pub fn draw(stem: &Path, panels: &[Panel]) -> Result<(), PlotError> {
     let size = (640 * panels.len() as u32, 480);
     for extension in ["svg", "png"] {
-        let path = stem.with_extension(extension);
-        let fail = |reason: String| CliError::Plot {
-            path: path.clone(),
-            reason,
-        };
-        font_ready().map_err(fail)?;
-        if let Some(dir) = path.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| fail(e.to_string()))?;
-        }
-        // The bitmap backend picks the image format from the last extension: keep it.
-        let name = path
-            .file_stem()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let temporary =
-            path.with_file_name(format!(".{name}.tmp-{}.{extension}", std::process::id()));
-        let result = if extension == "svg" {
-            draw_all(
-                SVGBackend::new(&temporary, size).into_drawing_area(),
-                panels,
-            )
-        } else {
-            draw_all(
-                BitMapBackend::new(&temporary, size).into_drawing_area(),
-                panels,
-            )
-        };
-        match result.and_then(|()| std::fs::rename(&temporary, &path).map_err(|e| e.to_string())) {
-            Ok(()) => {}
-            Err(reason) => {
-                let _ = std::fs::remove_file(&temporary);
-                return Err(fail(reason));
+        crate::write_whole(&stem.with_extension(extension), |temporary| {
+            if extension == "svg" {
+                draw_all(SVGBackend::new(temporary, size).into_drawing_area(), panels)
+            } else {
+                draw_all(
+                    BitMapBackend::new(temporary, size).into_drawing_area(),
+                    panels,
+                )
             }
-        }
+        })?;
     }
     Ok(())
 }

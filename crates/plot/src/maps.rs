@@ -1,8 +1,7 @@
 //! Maps of a field over a planar particle cloud: one coloured square per particle, in PNG
 //! (written whole or not at all), several panels side by side with a shared colour scale.
 
-use super::plot::font_ready;
-use crate::error::CliError;
+use crate::PlotError;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -52,16 +51,7 @@ pub fn draw_maps(
     extent: ([f64; 2], [f64; 2]),
     cell: [f64; 2],
     diverging: bool,
-) -> Result<(), CliError> {
-    let path = stem.with_extension("png");
-    let fail = |reason: String| CliError::Plot {
-        path: path.clone(),
-        reason,
-    };
-    font_ready().map_err(fail)?;
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| fail(e.to_string()))?;
-    }
+) -> Result<(), PlotError> {
     let largest = panels
         .iter()
         .flat_map(|p| p.points.iter().map(|v| v[2].abs()))
@@ -73,13 +63,8 @@ pub fn draw_maps(
     let width = 560u32;
     let height = (f64::from(width - 80) * aspect) as u32 + 90;
     let size = (width * panels.len() as u32, height);
-    let name = path
-        .file_stem()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let temporary = path.with_file_name(format!(".{name}.tmp-{}.png", std::process::id()));
-    let result = (|| -> Result<(), String> {
-        let root = BitMapBackend::new(&temporary, size).into_drawing_area();
+    crate::write_whole(&stem.with_extension("png"), |temporary| {
+        let root = BitMapBackend::new(temporary, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         for (area, panel) in root.split_evenly((1, panels.len())).iter().zip(panels) {
             let range = if diverging {
@@ -121,12 +106,5 @@ pub fn draw_maps(
                 .map_err(|e| e.to_string())?;
         }
         root.present().map_err(|e| e.to_string())
-    })();
-    match result.and_then(|()| std::fs::rename(&temporary, &path).map_err(|e| e.to_string())) {
-        Ok(()) => Ok(()),
-        Err(reason) => {
-            let _ = std::fs::remove_file(&temporary);
-            Err(fail(reason))
-        }
-    }
+    })
 }

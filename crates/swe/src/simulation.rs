@@ -48,6 +48,9 @@ pub struct Simulation<T: Real, O: SpatialOperator<T>> {
 impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
     /// Starts at t = 0 from depths `h` and discharges `q` (per axis; zero if `None`) at the
     /// real particles, with CFL number `cfl` ∈ (0, 1].
+    // Called, not inlined: run once, it was compiled twice per operator (here and in
+    // `resume`), which the build after a change in the library pays for.
+    #[inline(never)]
     pub fn new(
         model: ShallowWater<T, O>,
         h: Vec<T>,

@@ -6,17 +6,20 @@
 mod convergence;
 mod disorder;
 mod figures;
-pub mod map;
 mod markdown;
 mod moving;
 mod paper;
-pub mod plot;
 mod precision_sweep;
 mod runup;
 mod table1;
 mod twod;
 mod wetdry;
 mod wetdry2d;
+
+/// The plots' panels, from `wbsph-plot`.
+pub use wbsph_plot::lines as plot;
+/// The plots' maps, from `wbsph-plot`.
+pub use wbsph_plot::maps as map;
 
 pub use runup::{conical_island_run, conical_wave_csv, runup_by_sector};
 pub use wetdry2d::{track_planar_shoreline, valley_flood, valley_grid, PlanarShoreTrack};

@@ -249,5 +249,6 @@ fn draw_runup_map(out: &PlanarOutcome, dir: &Path) -> Result<(), CliError> {
         ([cx - reach, cy - reach], [cx + reach, cy + reach]),
         crate::outcome::map_cell(out),
         false,
-    )
+    )?;
+    Ok(())
 }
