@@ -1,5 +1,6 @@
 //! The engine of the `wbsph` tool: case files, runs at any precision, outputs and the
-//! reproduction of the paper. The binary (`src/main.rs`) is a thin command-line layer on it.
+//! reproduction of the paper, and the command line itself ([`command`]); the binary
+//! (`src/main.rs`) only calls [`command::main`].
 
 #![warn(missing_docs)]
 // `!(x > y)` is deliberate throughout: unlike `x <= y` it is true when x is NaN.
@@ -13,6 +14,8 @@ pub mod bench;
 pub mod case_file;
 /// The columns of a run's state: solution.csv, snapshots, VTU.
 pub mod columns;
+/// The command line: arguments and commands.
+pub mod command;
 /// The time loop with snapshots, series, checkpoints and Ctrl-C.
 pub mod driver;
 /// The tool's errors.
