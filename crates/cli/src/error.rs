@@ -42,14 +42,9 @@ pub enum CliError {
         /// The checkpoint file.
         checkpoint: PathBuf,
     },
-    /// A plot could not be drawn.
-    #[error("cannot draw {path}: {reason}")]
-    Plot {
-        /// The file.
-        path: PathBuf,
-        /// The cause.
-        reason: String,
-    },
+    /// A plot could not be drawn (its file and why).
+    #[error(transparent)]
+    Plot(#[from] wbsph_plot::PlotError),
 }
 
 impl CliError {
@@ -59,15 +54,6 @@ impl CliError {
             option,
             value: value.to_owned(),
             reason: reason.to_owned(),
-        }
-    }
-}
-
-impl From<wbsph_plot::PlotError> for CliError {
-    fn from(e: wbsph_plot::PlotError) -> Self {
-        CliError::Plot {
-            path: e.path,
-            reason: e.reason,
         }
     }
 }
