@@ -66,6 +66,10 @@ pub enum OperatorError {
     /// More particles than the pair loop's 32-bit indices reach.
     #[error("the cloud has {0} particles; a pair operator takes at most 2^32")]
     TooManyParticles(usize),
+    /// More pairs than the sweeps' indices reach (the plane's gather packs a pair index
+    /// and a side in 32 bits).
+    #[error("the cloud has {0} pairs; a pair operator takes fewer than 2^31 - 1")]
+    TooManyPairs(usize),
 }
 
 /// Pairs from which an evaluation runs on rayon's current pool, when it has more than one
@@ -358,8 +362,11 @@ fn connect<T: Real, G: Geometry>(
         return Err(OperatorError::Gravity(gravity.to_string()));
     }
     let len = cloud.len();
-    if u32::try_from(len.saturating_sub(1)).is_err() || u32::try_from(pairs.len()).is_err() {
+    if u32::try_from(len.saturating_sub(1)).is_err() {
         return Err(OperatorError::TooManyParticles(len));
+    }
+    if pairs.len() >= (1 << 31) - 1 {
+        return Err(OperatorError::TooManyPairs(pairs.len()));
     }
     G::check_pairs(cloud, pairs)?;
     let links = pairs

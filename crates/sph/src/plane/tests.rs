@@ -324,7 +324,7 @@ pub(super) fn run<S: PairScheme<f64, Plane>>(
     op: &PlaneOperator<f64, S>,
     threads: usize,
     (h, qx, qy, z): (&[f64], &[f64], &[f64], &[f64]),
-) -> [Vec<u64>; 3] {
+) -> [Vec<u64>; 4] {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -333,7 +333,8 @@ pub(super) fn run<S: PairScheme<f64, Plane>>(
     pool.install(|| {
         let mut eval = op.workspace();
         op.evaluate(h, [qx, qy], z, &mut eval);
-        [bits(eval.dh()), bits(eval.dq(0)), bits(eval.dq(1))]
+        let speed = vec![eval.max_speed().to_bits()];
+        [bits(eval.dh()), bits(eval.dq(0)), bits(eval.dq(1)), speed]
     })
 }
 
@@ -361,6 +362,110 @@ fn threads_give_the_same_bits() {
     assert_eq!(run(&sph_hu, 1, state), run(&sph_hu, 2, state), "sph-hu");
     let sph = s.sph();
     assert_eq!(run(&sph, 1, state), run(&sph, 2, state), "sph");
+}
+
+/// The CFL speed is the largest pair speed, on one thread and on two (each task keeps its
+/// own running maximum): checked against the maximum of every pair's flux speed, computed
+/// here pair by pair.
+#[test]
+fn max_speed_is_the_largest_pair_speed() {
+    use crate::space::Geometry;
+    let s = setup::<f64>(
+        40,
+        0.3,
+        (13, 10),
+        [AxisBoundary::Walls; 2],
+        false,
+        FluxKind::Hll,
+    );
+    let n = s.cloud.len();
+    let h: Vec<f64> = (0..n)
+        .map(|i| 1.5 - s.z[i] + 0.2 * ((i * 37) % 11) as f64)
+        .collect();
+    let qx: Vec<f64> = (0..n).map(|i| 0.3 * ((i % 5) as f64 - 2.0)).collect();
+    let qy: Vec<f64> = (0..n).map(|i| 0.2 * ((i % 3) as f64 - 1.0)).collect();
+    let g = 9.81;
+    let velocity = |i: usize| [qx[i] / h[i], qy[i] / h[i]];
+    let expected = (s.pairs.iter())
+        .map(|p| {
+            let (l, r) = (p.left, p.right);
+            let left = (h[l] + s.z[l], &velocity(l));
+            let right = (h[r] + s.z[r], &velocity(r));
+            Plane::depth_flux(&FluxKind::Hll, left, right, &p.normal, &g).2
+        })
+        .fold(0.0, f64::max);
+    assert!(expected > 1.0, "a flow, not a lake: {expected}");
+    let op = s.sph_hu();
+    for threads in [1, 2] {
+        let speed = f64::from_bits(run(&op, threads, (&h, &qx, &qy, &s.z))[3][0]);
+        assert_eq!(speed, expected, "{threads} thread(s)");
+    }
+}
+
+/// The gather plan holds each real particle's sides once each (its pairs as left, and as
+/// right where it is real), grouped by the offset's quarter-turn class d₀ in increasing
+/// (lexicographic) order, at most two members per half: on a square lattice (of spacing
+/// 1/16, so that its offsets are exact and equal up to quarter turns) and on a jittered
+/// cloud.
+#[test]
+fn gather_plan_holds_every_side_once_by_quarter_turn_class() {
+    use crate::sweep::{gather_plan, plan_sides};
+    for jitter in [0.0, 0.3] {
+        let s = setup::<f64>(
+            16,
+            jitter,
+            (13, 10),
+            [AxisBoundary::Walls; 2],
+            false,
+            FluxKind::Hll,
+        );
+        let plan = gather_plan(&s.cloud, &s.pairs);
+        let real = s.cloud.real_len();
+        let mut expected: Vec<Vec<(usize, bool)>> = vec![Vec::new(); real];
+        for (k, p) in s.pairs.iter().enumerate() {
+            expected[p.left].push((k, true));
+            if p.right < real {
+                expected[p.right].push((k, false));
+            }
+        }
+        let class = |(k, left): (usize, bool)| {
+            let d = s.pairs[k].offset * if left { 1.0 } else { -1.0 };
+            // d = R^k d₀ with d₀ in x > 0, y ≥ 0.
+            let turns = [(d.x, d.y), (d.y, -d.x), (-d.x, -d.y), (-d.y, d.x)];
+            let d0 = turns
+                .into_iter()
+                .find(|&(a, b)| a > 0.0 && b >= 0.0)
+                .unwrap();
+            [d0.0, d0.1]
+        };
+        for (i, expected) in expected.iter_mut().enumerate() {
+            let groups = plan.of(i);
+            let mut sides: Vec<(usize, bool)> = plan_sides(groups).collect();
+            sides.sort();
+            expected.sort();
+            assert_eq!(&sides, expected, "particle {i}");
+            let mut last: Option<[f64; 2]> = None;
+            for group in groups {
+                let members: Vec<(usize, bool)> = (group.even().into_iter().chain(group.odd()))
+                    .flatten()
+                    .map(|(k, left)| (k as usize, left))
+                    .collect();
+                assert!(!members.is_empty(), "particle {i}: an empty group");
+                let d0 = class(members[0]);
+                assert!(members.iter().all(|&m| class(m) == d0), "particle {i}");
+                assert!(
+                    last.is_none_or(|l| l < d0),
+                    "particle {i}: groups out of order"
+                );
+                last = Some(d0);
+            }
+            if jitter == 0.0 && i == real / 2 + 8 {
+                // An inner particle of the lattice: its 20 neighbours at ℓ = 1.3 Δx fall in
+                // five classes, (1,0), (1,1), (2,0), (1,2) and (2,1).
+                assert_eq!((sides.len(), groups.len()), (20, 5), "particle {i}");
+            }
+        }
+    }
 }
 
 /// A particle whose neighbours all lie on one side cannot be balanced: the error names it.

@@ -115,7 +115,7 @@ pub fn normalize_planar_moments<T: Real>(
     let real = cloud.real_len();
     let mut moments: Vec<T> = (0..real)
         .map(|i| {
-            let sum = crate::sweep::gather_sum(&plan[i], |(k, _)| {
+            let sum = crate::sweep::gather_sum(plan.of(i), |(k, _)| {
                 let p = &pairs[k as usize];
                 p.weight.clone() * &p.distance
             });

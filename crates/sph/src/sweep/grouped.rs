@@ -15,6 +15,28 @@ use wbsph_real::Real;
 /// A pair seen from one of its particles: (pair index, whether the particle is its left one).
 pub(crate) type Side = (u32, bool);
 
+/// A [`Side`] packed in 32 bits: the pair index below bit 31, bit 31 set for the left
+/// particle, and `u32::MAX` for an empty slot (pair indices stay below 2³¹ − 1, checked
+/// by [`GroupedSweep`]'s builder), so that a group is 16 bytes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Slot(u32);
+
+const LEFT_BIT: u32 = 1 << 31;
+
+impl Slot {
+    const EMPTY: Slot = Slot(u32::MAX);
+
+    fn new((k, left): Side) -> Slot {
+        debug_assert!(k < LEFT_BIT - 1, "pair index fits 31 bits");
+        Slot(if left { k | LEFT_BIT } else { k })
+    }
+
+    #[inline(always)]
+    fn get(self) -> Option<Side> {
+        (self != Slot::EMPTY).then_some((self.0 & !LEFT_BIT, self.0 & LEFT_BIT != 0))
+    }
+}
+
 /// The pairs of one particle whose offsets d = x_j − x_i are the same vector up to quarter
 /// turns: d = R^k d₀ with d₀ in the quadrant x > 0, y ≥ 0 and R the rotation by 90°. `even`
 /// holds the k = 0, 2 members (d₀ and −d₀), `odd` the k = 1, 3 ones.
@@ -26,20 +48,39 @@ pub(crate) type Side = (u32, bool);
 /// gives the rotated result bit for bit. On a disordered cloud each group has one member and
 /// the order is a fixed order of the offsets. Each half holds at most two pairs (offsets d₀
 /// and −d₀, or R d₀ and −R d₀: distinct particles have distinct offsets), so the group is a
-/// fixed-size value.
+/// fixed-size value, its first slots filled first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct GatherGroup {
-    even: [Option<Side>; 2],
-    odd: [Option<Side>; 2],
+    even: [Slot; 2],
+    odd: [Slot; 2],
+}
+
+impl GatherGroup {
+    const EMPTY: GatherGroup = GatherGroup {
+        even: [Slot::EMPTY; 2],
+        odd: [Slot::EMPTY; 2],
+    };
+
+    /// The k = 0, 2 members.
+    #[inline(always)]
+    pub(crate) fn even(&self) -> [Option<Side>; 2] {
+        self.even.map(Slot::get)
+    }
+
+    /// The k = 1, 3 members.
+    #[inline(always)]
+    pub(crate) fn odd(&self) -> [Option<Side>; 2] {
+        self.odd.map(Slot::get)
+    }
 }
 
 /// Puts `side` in the first free slot of `half`.
-fn push_side(half: &mut [Option<Side>; 2], side: Side) {
+fn push_side(half: &mut [Slot; 2], side: Side) {
     let slot = half
         .iter_mut()
-        .find(|s| s.is_none())
+        .find(|s| **s == Slot::EMPTY)
         .expect("at most two pairs of one particle share an offset up to a half turn");
-    *slot = Some(side);
+    *slot = Slot::new(side);
 }
 
 /// d₀ and k of an offset d = R^k d₀ (see [`GatherGroup`]); exact: only negations and swaps.
@@ -57,62 +98,111 @@ fn quarter_turn_class<T: Real>(d: &Vector2<T>) -> ([T; 2], usize) {
     }
 }
 
-/// The gather plan of every real particle.
-pub(crate) fn gather_plan<T: Real>(
-    cloud: &PlanarCloud<T>,
-    pairs: &[PlanarPair<T>],
-) -> Vec<Vec<GatherGroup>> {
+/// Every real particle's gather groups, stored one after the other (16 bytes a group, no
+/// allocation per particle).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct GatherPlan {
+    groups: Vec<GatherGroup>,
+    /// Real particle i's groups are `groups[starts[i]..starts[i + 1]]`.
+    starts: Vec<usize>,
+}
+
+impl GatherPlan {
+    /// Real particle `i`'s groups, in the gather's order.
+    #[inline(always)]
+    pub(crate) fn of(&self, i: usize) -> &[GatherGroup] {
+        &self.groups[self.starts[i]..self.starts[i + 1]]
+    }
+}
+
+/// The gather plan of every real particle: its sides (its pairs, in increasing pair
+/// index) sorted stably by (d₀, k), then grouped by d₀. The sides are first laid out per
+/// particle in one array (a transpose of the pairs, 4 bytes a side), so that the plan is
+/// built with no per-particle allocation.
+pub(crate) fn gather_plan<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T>]) -> GatherPlan {
     let n = cloud.real_len();
-    let mut classes: Vec<Vec<([T; 2], usize, Side)>> = vec![Vec::new(); n];
-    for (k, p) in pairs.iter().enumerate() {
-        let (d0, turn) = quarter_turn_class(&p.offset);
-        classes[p.left].push((d0, turn, (k as u32, true)));
+    assert!(
+        pairs.len() < (LEFT_BIT - 1) as usize,
+        "pair indices fit 31 bits (checked by the operator)"
+    );
+    // Counting sort of the sides by particle, each particle's in increasing pair index.
+    let mut starts = vec![0usize; n + 1];
+    for p in pairs {
+        starts[p.left + 1] += 1;
         if cloud.is_real(p.right) {
-            // Seen from R the offset is −d: the same d₀, two quarter turns further.
-            let (d0, turn) = quarter_turn_class(&(-p.offset.clone()));
-            classes[p.right].push((d0, turn, (k as u32, false)));
+            starts[p.right + 1] += 1;
         }
     }
-    classes
-        .into_iter()
-        .map(|mut list| {
-            list.sort_by(|a, b| {
-                (a.0[0].partial_cmp(&b.0[0]))
-                    .unwrap_or(core::cmp::Ordering::Equal)
-                    .then(
-                        a.0[1]
-                            .partial_cmp(&b.0[1])
-                            .unwrap_or(core::cmp::Ordering::Equal),
-                    )
-                    .then(a.1.cmp(&b.1))
-            });
-            let mut groups: Vec<GatherGroup> = Vec::new();
-            let mut last: Option<[T; 2]> = None;
-            for (d0, turn, side) in list {
-                if last.as_ref() != Some(&d0) {
-                    groups.push(GatherGroup {
-                        even: [None, None],
-                        odd: [None, None],
-                    });
-                    last = Some(d0);
-                }
-                let group = groups.last_mut().expect("pushed above");
-                if turn % 2 == 0 {
-                    push_side(&mut group.even, side);
-                } else {
-                    push_side(&mut group.odd, side);
-                }
+    for i in 0..n {
+        starts[i + 1] += starts[i];
+    }
+    let mut fill = starts.clone();
+    let mut sides = vec![Slot::EMPTY; starts[n]];
+    for (k, p) in pairs.iter().enumerate() {
+        let k = k as u32;
+        sides[fill[p.left]] = Slot::new((k, true));
+        fill[p.left] += 1;
+        if cloud.is_real(p.right) {
+            sides[fill[p.right]] = Slot::new((k, false));
+            fill[p.right] += 1;
+        }
+    }
+    drop(fill);
+    let mut groups = Vec::with_capacity(starts[n] / 2);
+    let mut group_starts = Vec::with_capacity(n + 1);
+    let mut list: Vec<([T; 2], usize, Side)> = Vec::new();
+    for i in 0..n {
+        group_starts.push(groups.len());
+        list.clear();
+        list.extend(sides[starts[i]..starts[i + 1]].iter().map(|slot| {
+            let (k, left) = slot.get().expect("filled above");
+            let offset = &pairs[k as usize].offset;
+            // Seen from R the offset is −d: the same d₀, two quarter turns further.
+            let (d0, turn) = if left {
+                quarter_turn_class(offset)
+            } else {
+                quarter_turn_class(&(-offset.clone()))
+            };
+            (d0, turn, (k, left))
+        }));
+        // Stable: equal keys keep the pair order.
+        list.sort_by(|a, b| {
+            (a.0[0].partial_cmp(&b.0[0]))
+                .unwrap_or(core::cmp::Ordering::Equal)
+                .then(
+                    a.0[1]
+                        .partial_cmp(&b.0[1])
+                        .unwrap_or(core::cmp::Ordering::Equal),
+                )
+                .then(a.1.cmp(&b.1))
+        });
+        let first = groups.len();
+        for (index, (d0, turn, side)) in list.iter().enumerate() {
+            if index == 0 || list[index - 1].0 != *d0 {
+                groups.push(GatherGroup::EMPTY);
             }
-            groups.shrink_to_fit();
-            groups
-        })
-        .collect()
+            let group = groups.last_mut().expect("pushed above");
+            if turn % 2 == 0 {
+                push_side(&mut group.even, *side);
+            } else {
+                push_side(&mut group.odd, *side);
+            }
+        }
+        debug_assert!(groups.len() >= first);
+    }
+    group_starts.push(groups.len());
+    groups.shrink_to_fit();
+    GatherPlan {
+        groups,
+        starts: group_starts,
+    }
 }
 
 /// A particle's sides in its plan's order.
 pub(crate) fn plan_sides(plan: &[GatherGroup]) -> impl Iterator<Item = (usize, bool)> + '_ {
     plan.iter().flat_map(|g| {
-        (g.even.iter().chain(&g.odd)).filter_map(|side| side.map(|(k, left)| (k as usize, left)))
+        (g.even().into_iter().chain(g.odd()))
+            .filter_map(|side| side.map(|(k, left)| (k as usize, left)))
     })
 }
 
@@ -127,7 +217,7 @@ pub(crate) fn gather_sum<T: Real>(plan: &[GatherGroup], value: impl Fn(Side) -> 
     };
     let mut total = T::zero();
     for g in plan {
-        let group = match (half(&g.even), half(&g.odd)) {
+        let group = match (half(&g.even()), half(&g.odd())) {
             (Some(a), Some(b)) => a + b,
             (Some(a), None) | (None, Some(a)) => a,
             (None, None) => continue,
@@ -166,8 +256,8 @@ pub(crate) fn gather_sums<T: Real, const K: usize>(
     };
     let mut total: [T; K] = core::array::from_fn(|_| T::zero());
     for g in plan {
-        let even = half(&g.even);
-        let group = match (even, half(&g.odd)) {
+        let even = half(&g.even());
+        let group = match (even, half(&g.odd())) {
             (Some(a), Some(b)) => add(a, &b),
             (Some(a), None) | (None, Some(a)) => a,
             (None, None) => continue,
@@ -182,7 +272,7 @@ pub(crate) fn gather_sums<T: Real, const K: usize>(
 #[derive(Debug, Clone)]
 pub struct GroupedSweep {
     /// For each real particle, its pairs grouped and ordered for the gather.
-    plan: Vec<Vec<GatherGroup>>,
+    plan: GatherPlan,
     /// For a scheme that reads neighbours: whether each real particle is strictly
     /// surrounded by its neighbours (empty otherwise).
     surrounded: Vec<bool>,
@@ -191,7 +281,7 @@ pub struct GroupedSweep {
 impl GroupedSweep {
     /// The gather plan of real particle `i`.
     pub(crate) fn plan(&self, i: usize) -> &[GatherGroup] {
-        &self.plan[i]
+        self.plan.of(i)
     }
 
     /// Whether real particle `i` is strictly surrounded (see [`PlaneAround::surrounded`]).
@@ -228,13 +318,13 @@ struct GatherWork<T: Real, S: PairScheme<T, Plane>> {
     zero: T,
 }
 
-/// The plane sweep's storage: every node and every pair's terms and speed, and the serial
-/// loops' temporaries (a parallel evaluation makes one per task).
+/// The plane sweep's storage: every node and every pair's terms, and the serial loops'
+/// temporaries (a parallel evaluation makes one per task). The pairs' wave speeds are not
+/// kept: each task keeps its running maximum (a maximum is exact in any order).
 #[derive(Debug, Clone)]
 pub struct GroupedWork<T: Real, S: PairScheme<T, Plane>> {
     nodes: Vec<S::Node>,
     terms: Vec<S::Terms>,
-    speeds: Vec<T>,
     scratch: S::Scratch,
     gather: GatherWork<T, S>,
     zero: T,
@@ -270,8 +360,8 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
     fn new(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T>], halo: usize) -> Self {
         let plan = gather_plan(cloud, pairs);
         let surrounded = if halo > 0 {
-            (plan.iter())
-                .map(|p| strictly_surrounded(&offsets_around(p, pairs)))
+            (0..cloud.real_len())
+                .map(|i| strictly_surrounded(&offsets_around(plan.of(i), pairs)))
                 .collect()
         } else {
             Vec::new()
@@ -287,7 +377,6 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
         let work = GroupedWork {
             nodes: vec![op.scheme.node(); n],
             terms: vec![op.scheme.terms(); op.links.len()],
-            speeds: vec![T::zero(); op.links.len()],
             scratch: op.scheme.scratch(),
             gather: gather_work(&op.scheme),
             zero: T::zero(),
@@ -328,7 +417,6 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
                 GroupedWork {
                     nodes,
                     terms,
-                    speeds,
                     scratch,
                     gather: work,
                     zero,
@@ -355,23 +443,23 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
                 scheme.complete(nodes, around);
             }
             let nodes = &*nodes;
-            (terms
-                .par_iter_mut()
-                .zip(speeds.par_iter_mut())
-                .zip(&op.links))
-            .for_each_init(
-                || scheme.scratch(),
-                |scratch, ((t, speed), link)| {
-                    let (l, r) = (link.left as usize, link.right as usize);
-                    speed.clone_from(scheme.pair(
-                        constants,
-                        link,
-                        (&nodes[l], &nodes[r]),
-                        scratch,
-                        t,
-                    ));
-                },
-            );
+            let fastest = (terms.par_iter_mut().zip(&op.links))
+                .fold(
+                    || (scheme.scratch(), T::zero()),
+                    |(mut scratch, mut fastest), (t, link)| {
+                        let (l, r) = (link.left as usize, link.right as usize);
+                        let pair = (&nodes[l], &nodes[r]);
+                        let speed = scheme.pair(constants, link, pair, &mut scratch, t);
+                        keep_faster(&mut fastest, speed);
+                        (scratch, fastest)
+                    },
+                )
+                .map(|(_, fastest)| fastest)
+                .reduce(T::zero, |mut a, b| {
+                    keep_faster(&mut a, &b);
+                    a
+                });
+            max_speed.clone_from(&fastest);
             let terms = &*terms;
             let outputs = (dh[..real].par_iter_mut())
                 .zip(dqx[..real].par_iter_mut())
@@ -400,9 +488,11 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
                 scheme.complete(nodes, around);
             }
             let nodes = &*nodes;
-            for ((t, speed), link) in terms.iter_mut().zip(speeds.iter_mut()).zip(&op.links) {
+            max_speed.clone_from(zero);
+            for (t, link) in terms.iter_mut().zip(&op.links) {
                 let (l, r) = (link.left as usize, link.right as usize);
-                speed.clone_from(scheme.pair(constants, link, (&nodes[l], &nodes[r]), scratch, t));
+                let speed = scheme.pair(constants, link, (&nodes[l], &nodes[r]), scratch, t);
+                keep_faster(max_speed, speed);
             }
             let terms = &*terms;
             let outputs = (dh[..real].iter_mut())
@@ -414,13 +504,15 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
                 store_rates(&mut work.rates, (dh, dqx, dqy), record);
             }
         }
-        // max is exact: any order gives the same value.
-        max_speed.clone_from(zero);
-        for speed in speeds.iter() {
-            if *speed > *max_speed {
-                max_speed.clone_from(speed);
-            }
-        }
+    }
+}
+
+/// `fastest` ← `speed` where `speed` > `fastest`: from 0, the maximum of the pairs' speeds,
+/// the same value in any order and grouping (speeds are ≥ 0, and a NaN is never kept).
+#[inline(always)]
+fn keep_faster<T: Real>(fastest: &mut T, speed: &T) {
+    if *speed > *fastest {
+        fastest.clone_from(speed);
     }
 }
 
@@ -473,7 +565,7 @@ fn gather_particle<T: Real, S: PairScheme<T, Plane>>(
         };
         let mut total = S::Sums::zeroed();
         for g in plan {
-            let group = match (half(&g.even), half(&g.odd)) {
+            let group = match (half(&g.even()), half(&g.odd())) {
                 (Some(mut a), Some(b)) => {
                     a.add(&b);
                     a
@@ -488,7 +580,7 @@ fn gather_particle<T: Real, S: PairScheme<T, Plane>>(
         sums.reset(zero);
         for g in plan {
             let shares = |half: &[Option<Side>; 2]| half.map(|side| side.map(share));
-            let (even_shares, odd_shares) = (shares(&g.even), shares(&g.odd));
+            let (even_shares, odd_shares) = (shares(&g.even()), shares(&g.odd()));
             sums.add_group_by_reference(
                 [&mut *even, &mut *odd],
                 [even_shares[0].as_ref(), even_shares[1].as_ref()],
