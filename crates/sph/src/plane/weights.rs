@@ -32,6 +32,9 @@ pub enum PlanarWeightError {
         /// Where it is largest.
         particle: usize,
     },
+    /// More particles than the solves' 32-bit indices reach.
+    #[error("corrected weights: the cloud has {0} particles; they take at most 2^32 - 1")]
+    TooManyParticles(usize),
 }
 
 /// What [`correct_planar_weights`] reports.
@@ -52,7 +55,8 @@ pub struct PlanarCorrection<T> {
 /// The real unknown a pair's right end carries, and the mirror flips of a ghost.
 #[derive(Debug, Clone, Copy)]
 struct RightEnd {
-    unknown: usize,
+    /// 32 bits, as the lefts of the linear solves: their passes stream less.
+    unknown: u32,
     /// (±1, ±1): λ of a mirror ghost is F λ_source, F = diag(±1, ±1).
     flip: [bool; 2],
     ghost: bool,
@@ -216,6 +220,9 @@ pub fn correct_planar_weights<T: Real>(
     cloud: &PlanarCloud<T>,
     pairs: &mut [PlanarPair<T>],
 ) -> Result<PlanarCorrection<T>, PlanarWeightError> {
+    if u32::try_from(cloud.len()).is_err() {
+        return Err(PlanarWeightError::TooManyParticles(cloud.len()));
+    }
     check_surrounded(cloud, pairs)?;
     let n = cloud.real_len();
     let ends: Vec<RightEnd> = pairs
@@ -223,14 +230,14 @@ pub fn correct_planar_weights<T: Real>(
         .map(|p| {
             if cloud.is_real(p.right) {
                 RightEnd {
-                    unknown: p.right,
+                    unknown: p.right as u32,
                     flip: [false, false],
                     ghost: false,
                 }
             } else {
                 let image = cloud.images()[p.right - n];
                 RightEnd {
-                    unknown: image.source,
+                    unknown: image.source as u32,
                     flip: image.flip,
                     ghost: true,
                 }
@@ -323,7 +330,7 @@ fn newton<T: Real>(
     let set_weights = |lambda: &[[T; 2]], pairs: &mut [PlanarPair<T>]| {
         for (k, p) in pairs.iter_mut().enumerate() {
             let e = ends[k];
-            let right = flipped(&lambda[e.unknown], e.flip);
+            let right = flipped(&lambda[e.unknown as usize], e.flip);
             let difference = [
                 right[0].clone() - &lambda[p.left][0],
                 right[1].clone() - &lambda[p.left][1],
@@ -350,7 +357,7 @@ fn newton<T: Real>(
     let mut linear_iterations = 0;
     let mut iterations = 0;
     let mut stalled = 0;
-    let lefts: Vec<usize> = pairs.iter().map(|p| p.left).collect();
+    let lefts: Vec<u32> = pairs.iter().map(|p| p.left as u32).collect();
     let normals64: Vec<[f64; 2]> = match linear {
         Linear::F64 => normals
             .iter()
@@ -494,7 +501,7 @@ fn scale_weights<T: Real>(
         let e = ends[k];
         // d = F δ_R − δ_L, a component at a time.
         for (a, d) in [&mut d0, &mut d1].into_iter().enumerate() {
-            let (right, left) = (&delta[e.unknown][a], &delta[p.left][a]);
+            let (right, left) = (&delta[e.unknown as usize][a], &delta[p.left][a]);
             if e.flip[a] {
                 d.assign_add(right, left);
                 d.negate();
@@ -539,7 +546,7 @@ fn scale_weights<T: Real>(
 struct System<'a, U> {
     n: usize,
     ends: &'a [RightEnd],
-    lefts: &'a [usize],
+    lefts: &'a [u32],
     weights: &'a [U],
     normals: &'a [[U; 2]],
 }
@@ -560,17 +567,18 @@ impl<U: Real> System<'_, U> {
             for o in out.iter_mut() {
                 *o = zero2();
             }
-            for (k, (left, weight)) in self.lefts.iter().zip(self.weights).enumerate() {
-                let e = ends[k];
+            for (k, (&left, weight)) in self.lefts.iter().zip(self.weights).enumerate() {
+                let (e, left) = (ends[k], left as usize);
+                let unknown = e.unknown as usize;
                 let nk = &normals[k];
-                let w = dot(nk, &v[*left]);
-                let u = dot(nk, &flipped(&v[e.unknown], e.flip));
+                let w = dot(nk, &v[left]);
+                let u = dot(nk, &flipped(&v[unknown], e.flip));
                 let scale = weight.clone() * (w - &u);
                 for a in 0..2 {
                     let t = scale.clone() * &nk[a];
-                    out[*left][a] += &t;
+                    out[left][a] += &t;
                     if !e.ghost {
-                        out[e.unknown][a] -= &t;
+                        out[unknown][a] -= &t;
                     }
                 }
             }
@@ -578,7 +586,7 @@ impl<U: Real> System<'_, U> {
         // Block-Jacobi preconditioner: the inverse of each particle's Σ c n nᵀ (its diagonal
         // block of A, less the own-ghost coupling −c n (F n)ᵀ; still SPD).
         let mut blocks = vec![[U::zero(), U::zero(), U::zero()]; n];
-        for (k, (left, weight)) in self.lefts.iter().zip(self.weights).enumerate() {
+        for (k, (&left, weight)) in self.lefts.iter().zip(self.weights).enumerate() {
             let e = ends[k];
             let nk = &normals[k];
             let mut add = |i: usize, scale: U| {
@@ -587,17 +595,20 @@ impl<U: Real> System<'_, U> {
                 blocks[i][1] += &(c.clone() * &nk[0] * &nk[1]);
                 blocks[i][2] += &(c * &nk[1] * &nk[1]);
             };
-            add(*left, U::one());
+            add(left as usize, U::one());
             if !e.ghost {
-                add(e.unknown, U::one());
+                add(e.unknown as usize, U::one());
             }
         }
+        // The blocks' determinants once, not at every iteration.
+        let dets: Vec<U> = (blocks.iter())
+            .map(|b| b[0].clone() * &b[2] - b[1].clone() * &b[1])
+            .collect();
         let precondition = |r: &[[U; 2]], out: &mut [[U; 2]]| {
-            for (i, b) in blocks.iter().enumerate() {
-                let det = b[0].clone() * &b[2] - b[1].clone() * &b[1];
+            for (i, (b, det)) in blocks.iter().zip(&dets).enumerate() {
                 out[i] = [
-                    (b[2].clone() * &r[i][0] - b[1].clone() * &r[i][1]) / &det,
-                    (b[0].clone() * &r[i][1] - b[1].clone() * &r[i][0]) / &det,
+                    (b[2].clone() * &r[i][0] - b[1].clone() * &r[i][1]) / det,
+                    (b[0].clone() * &r[i][1] - b[1].clone() * &r[i][0]) / det,
                 ];
             }
         };
