@@ -446,7 +446,8 @@ fn gather_plan_holds_every_side_once_by_quarter_turn_class() {
             assert_eq!(&sides, expected, "particle {i}");
             let mut last: Option<[f64; 2]> = None;
             for group in groups {
-                let members: Vec<(usize, bool)> = (group.even().into_iter().chain(group.odd()))
+                let members: Vec<(usize, bool)> = (group.even().sides().into_iter())
+                    .chain(group.odd().sides())
                     .flatten()
                     .map(|(k, left)| (k as usize, left))
                     .collect();

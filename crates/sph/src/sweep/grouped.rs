@@ -33,7 +33,59 @@ impl Slot {
 
     #[inline(always)]
     fn get(self) -> Option<Side> {
-        (self != Slot::EMPTY).then_some((self.0 & !LEFT_BIT, self.0 & LEFT_BIT != 0))
+        (self != Slot::EMPTY).then(|| self.side())
+    }
+
+    /// The side of a filled slot.
+    #[inline(always)]
+    fn side(self) -> Side {
+        (self.0 & !LEFT_BIT, self.0 & LEFT_BIT != 0)
+    }
+}
+
+/// The members of one half of a [`GatherGroup`]: none, one or two (slots fill first to
+/// last, so these are all the cases).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Half {
+    Empty,
+    One(Side),
+    Two(Side, Side),
+}
+
+impl Half {
+    #[inline(always)]
+    fn of([a, b]: [Slot; 2]) -> Half {
+        if a == Slot::EMPTY {
+            debug_assert!(b == Slot::EMPTY, "slots fill first to last");
+            Half::Empty
+        } else if b == Slot::EMPTY {
+            Half::One(a.side())
+        } else {
+            Half::Two(a.side(), b.side())
+        }
+    }
+
+    /// As two optional sides, the first filled first.
+    #[inline(always)]
+    pub(crate) fn sides(self) -> [Option<Side>; 2] {
+        match self {
+            Half::Empty => [None, None],
+            Half::One(a) => [Some(a), None],
+            Half::Two(a, b) => [Some(a), Some(b)],
+        }
+    }
+
+    /// Σ value over the members, (a) or (a + b); `None` if empty.
+    #[inline(always)]
+    fn sum<X>(self, mut value: impl FnMut(Side) -> X, add: impl Fn(X, X) -> X) -> Option<X> {
+        match self {
+            Half::Empty => None,
+            Half::One(a) => Some(value(a)),
+            Half::Two(a, b) => {
+                let a = value(a);
+                Some(add(a, value(b)))
+            }
+        }
     }
 }
 
@@ -63,14 +115,14 @@ impl GatherGroup {
 
     /// The k = 0, 2 members.
     #[inline(always)]
-    pub(crate) fn even(&self) -> [Option<Side>; 2] {
-        self.even.map(Slot::get)
+    pub(crate) fn even(&self) -> Half {
+        Half::of(self.even)
     }
 
     /// The k = 1, 3 members.
     #[inline(always)]
-    pub(crate) fn odd(&self) -> [Option<Side>; 2] {
-        self.odd.map(Slot::get)
+    pub(crate) fn odd(&self) -> Half {
+        Half::of(self.odd)
     }
 }
 
@@ -201,7 +253,7 @@ pub(crate) fn gather_plan<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T
 /// A particle's sides in its plan's order.
 pub(crate) fn plan_sides(plan: &[GatherGroup]) -> impl Iterator<Item = (usize, bool)> + '_ {
     plan.iter().flat_map(|g| {
-        (g.even().into_iter().chain(g.odd()))
+        (g.even().sides().into_iter().chain(g.odd().sides()))
             .filter_map(|side| side.map(|(k, left)| (k as usize, left)))
     })
 }
@@ -217,7 +269,7 @@ pub(crate) fn gather_sum<T: Real>(plan: &[GatherGroup], value: impl Fn(Side) -> 
     };
     let mut total = T::zero();
     for g in plan {
-        let group = match (half(&g.even()), half(&g.odd())) {
+        let group = match (half(&g.even().sides()), half(&g.odd().sides())) {
             (Some(a), Some(b)) => a + b,
             (Some(a), None) | (None, Some(a)) => a,
             (None, None) => continue,
@@ -256,8 +308,8 @@ pub(crate) fn gather_sums<T: Real, const K: usize>(
     };
     let mut total: [T; K] = core::array::from_fn(|_| T::zero());
     for g in plan {
-        let even = half(&g.even());
-        let group = match (even, half(&g.odd())) {
+        let even = half(&g.even().sides());
+        let group = match (even, half(&g.odd().sides())) {
             (Some(a), Some(b)) => add(a, &b),
             (Some(a), None) | (None, Some(a)) => a,
             (None, None) => continue,
@@ -552,20 +604,14 @@ fn gather_particle<T: Real, S: PairScheme<T, Plane>>(
         zero,
     } = work;
     if T::CLONE_IS_CHEAP {
-        let half = |sides: &[Option<Side>; 2]| -> Option<S::Sums> {
-            match sides {
-                [Some(a), Some(b)] => {
-                    let mut a = S::Sums::values(&share(*a));
-                    a.add(&S::Sums::values(&share(*b)));
-                    Some(a)
-                }
-                [Some(a), None] | [None, Some(a)] => Some(S::Sums::values(&share(*a))),
-                [None, None] => None,
-            }
+        let add = |mut a: S::Sums, b: S::Sums| {
+            a.add(&b);
+            a
         };
+        let half = |half: Half| half.sum(|side| S::Sums::values(&share(side)), add);
         let mut total = S::Sums::zeroed();
         for g in plan {
-            let group = match (half(&g.even()), half(&g.odd())) {
+            let group = match (half(g.even()), half(g.odd())) {
                 (Some(mut a), Some(b)) => {
                     a.add(&b);
                     a
@@ -580,7 +626,7 @@ fn gather_particle<T: Real, S: PairScheme<T, Plane>>(
         sums.reset(zero);
         for g in plan {
             let shares = |half: &[Option<Side>; 2]| half.map(|side| side.map(share));
-            let (even_shares, odd_shares) = (shares(&g.even()), shares(&g.odd()));
+            let (even_shares, odd_shares) = (shares(&g.even().sides()), shares(&g.odd().sides()));
             sums.add_group_by_reference(
                 [&mut *even, &mut *odd],
                 [even_shares[0].as_ref(), even_shares[1].as_ref()],
