@@ -402,6 +402,51 @@ fn max_speed_is_the_largest_pair_speed() {
     }
 }
 
+/// The pair terms live in a ring of a few rows of pairs, not in a buffer of every pair's;
+/// with the pairs in another order (reversed, so that each particle's pairs span the whole
+/// list) the ring grows to hold them all, and the rates are the same bits: on a jittered
+/// cloud every gather group has one member, ordered by its offset, not by the pair index.
+#[test]
+fn pair_order_sets_the_ring_not_the_rates() {
+    let s = setup::<f64>(
+        40,
+        0.3,
+        (13, 10),
+        [AxisBoundary::Walls; 2],
+        false,
+        FluxKind::Hll,
+    );
+    let n = s.cloud.len();
+    let h: Vec<f64> = (0..n)
+        .map(|i| 1.5 - s.z[i] + 0.2 * ((i * 37) % 11) as f64)
+        .collect();
+    let qx: Vec<f64> = (0..n).map(|i| 0.3 * ((i % 5) as f64 - 2.0)).collect();
+    let qy: Vec<f64> = (0..n).map(|i| 0.2 * ((i % 3) as f64 - 1.0)).collect();
+    let sorted = s.sph_hu();
+    let mut reversed_pairs = s.pairs.clone();
+    reversed_pairs.reverse();
+    let reversed: PlaneOperator<f64, SphHu<FluxKind>> =
+        PairOperator::with_pairs(s.cloud.clone(), reversed_pairs, SphHu::new(s.flux), 9.81)
+            .unwrap();
+    let (small, large) = (sorted.sweep.ring, reversed.sweep.ring);
+    assert!(
+        small * 8 <= s.pairs.len(),
+        "ring {small} of {} pairs",
+        s.pairs.len()
+    );
+    assert!(
+        large >= s.pairs.len(),
+        "ring {large} of {} pairs",
+        s.pairs.len()
+    );
+    for threads in [1, 2] {
+        let state = (&h[..], &qx[..], &qy[..], &s.z[..]);
+        let (a, b) = (run(&sorted, threads, state), run(&reversed, threads, state));
+        assert!(a[3][0] != 0, "a flow, not a lake");
+        assert_eq!(a, b, "{threads} thread(s)");
+    }
+}
+
 /// The gather plan holds each real particle's sides once each (its pairs as left, and as
 /// right where it is real), grouped by the offset's quarter-turn class d₀ in increasing
 /// (lexicographic) order, at most two members per half: on a square lattice (of spacing

@@ -328,6 +328,43 @@ pub struct GroupedSweep {
     /// For a scheme that reads neighbours: whether each real particle is strictly
     /// surrounded by its neighbours (empty otherwise).
     surrounded: Vec<bool>,
+    /// Real particle i's pairs lie in `first_pair[i]..end_pair[i]` (`usize::MAX..0` if it
+    /// has none): the pairs to have computed before its gather.
+    first_pair: Vec<usize>,
+    end_pair: Vec<usize>,
+    /// The terms ring's length, a power of two: enough for every particle's pairs to be in
+    /// it when the pairs are computed in order up to the particle's last
+    /// ([`ring_length`]).
+    pub(crate) ring: usize,
+}
+
+/// Each real particle's range of pair indices over its plan (`usize::MAX..0` if empty).
+fn pair_ranges(plan: &GatherPlan, real: usize) -> (Vec<usize>, Vec<usize>) {
+    (0..real)
+        .map(|i| {
+            plan_sides(plan.of(i)).fold((usize::MAX, 0), |(first, end), (k, _)| {
+                (first.min(k), end.max(k + 1))
+            })
+        })
+        .unzip()
+}
+
+/// The shortest power-of-two ring that holds every particle's pairs when the pairs are
+/// computed in increasing index up to each particle's last, particle after particle, from
+/// any particle on: max_i (E_i − first_i), E_i the largest end of the particles up to i
+/// (a task starting later has computed no further, so needs no more). The pairs of a
+/// lattice or cloud sorted by L lie within about 2κℓ/Δx rows of pairs, so the ring is a
+/// few rows' terms, not all of them.
+fn ring_length(first_pair: &[usize], end_pair: &[usize]) -> usize {
+    let mut computed = 0;
+    let mut needed = 1;
+    for (&first, &end) in first_pair.iter().zip(end_pair) {
+        computed = computed.max(end);
+        if first < end {
+            needed = needed.max(computed - first);
+        }
+    }
+    needed.next_power_of_two()
 }
 
 impl GroupedSweep {
@@ -370,15 +407,27 @@ struct GatherWork<T: Real, S: PairScheme<T, Plane>> {
     zero: T,
 }
 
-/// The plane sweep's storage: every node and every pair's terms, and the serial loops'
-/// temporaries (a parallel evaluation makes one per task). The pairs' wave speeds are not
-/// kept: each task keeps its running maximum (a maximum is exact in any order).
+/// One task's part of an evaluation: a ring of pair terms (a pair's terms live from its
+/// computation to the gather of its second particle, never in a buffer of every pair's:
+/// they stay in cache), the pair loop's and the gather's temporaries, and the largest
+/// pair speed it met.
+#[derive(Debug, Clone)]
+struct SweepTask<T: Real, S: PairScheme<T, Plane>> {
+    ring: Vec<S::Terms>,
+    scratch: S::Scratch,
+    gather: GatherWork<T, S>,
+    fastest: T,
+}
+
+/// The plane sweep's storage: every node, and one [`SweepTask`] per task (one per thread
+/// of the pool the workspace was made in; an evaluation on more threads uses as many).
+/// The pairs' wave speeds are not kept: each task keeps its running maximum (a maximum is
+/// exact in any order).
 #[derive(Debug, Clone)]
 pub struct GroupedWork<T: Real, S: PairScheme<T, Plane>> {
     nodes: Vec<S::Node>,
-    terms: Vec<S::Terms>,
+    tasks: Vec<SweepTask<T, S>>,
     scratch: S::Scratch,
-    gather: GatherWork<T, S>,
     zero: T,
 }
 
@@ -418,7 +467,15 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
         } else {
             Vec::new()
         };
-        Self { plan, surrounded }
+        let (first_pair, end_pair) = pair_ranges(&plan, cloud.real_len());
+        let ring = ring_length(&first_pair, &end_pair);
+        Self {
+            plan,
+            surrounded,
+            first_pair,
+            end_pair,
+            ring,
+        }
     }
 
     fn workspace<S: PairScheme<T, Plane>>(
@@ -426,11 +483,18 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
         record: bool,
     ) -> GroupedEvaluation<T, S> {
         let n = op.cloud.len();
-        let work = GroupedWork {
-            nodes: vec![op.scheme.node(); n],
-            terms: vec![op.scheme.terms(); op.links.len()],
+        let task = || SweepTask {
+            ring: vec![op.scheme.terms(); op.sweep.ring],
             scratch: op.scheme.scratch(),
             gather: gather_work(&op.scheme),
+            fastest: T::zero(),
+        };
+        let work = GroupedWork {
+            nodes: vec![op.scheme.node(); n],
+            tasks: (0..rayon::current_num_threads().max(1))
+                .map(|_| task())
+                .collect(),
+            scratch: op.scheme.scratch(),
             zero: T::zero(),
         };
         Evaluation::new(n, record, work)
@@ -447,11 +511,17 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
             "state length != cloud length"
         );
         assert!(
-            eval.work.terms.len() == op.links.len() && eval.work.nodes.len() == n,
+            eval.work.nodes.len() == n
+                && eval
+                    .work
+                    .tasks
+                    .iter()
+                    .all(|t| t.ring.len() == op.sweep.ring),
             "evaluation made for another operator"
         );
         let parallel = op.parallel_from.is_some_and(|min| op.links.len() >= min)
-            && rayon::current_num_threads() > 1;
+            && rayon::current_num_threads() > 1
+            && eval.work.tasks.len() > 1;
         let (scheme, constants) = (&op.scheme, &op.constants);
         let positions = op.cloud.positions();
         let input = |i: usize| NodeInput {
@@ -468,9 +538,8 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
             work:
                 GroupedWork {
                     nodes,
-                    terms,
+                    tasks,
                     scratch,
-                    gather: work,
                     zero,
                 },
         } = eval;
@@ -481,81 +550,95 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
             sweep: &op.sweep,
         };
         let keep = record.is_some();
-        let mut record_slot = record.as_mut().map(|r| &mut r[..real]);
-        let gather =
-            |i: usize, work: &mut GatherWork<T, S>, nodes: &[S::Node], terms: &[S::Terms]| {
-                gather_particle(op, i, (nodes, terms), work, keep);
-            };
         if parallel {
             (nodes.par_iter_mut().enumerate()).for_each_init(
                 || scheme.scratch(),
                 |scratch, (i, node)| scheme.prepare(constants, node, input(i), scratch),
             );
-            if S::HALO > 0 {
-                scheme.complete(nodes, around);
-            }
-            let nodes = &*nodes;
-            let fastest = (terms.par_iter_mut().zip(&op.links))
-                .fold(
-                    || (scheme.scratch(), T::zero()),
-                    |(mut scratch, mut fastest), (t, link)| {
-                        let (l, r) = (link.left as usize, link.right as usize);
-                        let pair = (&nodes[l], &nodes[r]);
-                        let speed = scheme.pair(constants, link, pair, &mut scratch, t);
-                        keep_faster(&mut fastest, speed);
-                        (scratch, fastest)
-                    },
-                )
-                .map(|(_, fastest)| fastest)
-                .reduce(T::zero, |mut a, b| {
-                    keep_faster(&mut a, &b);
-                    a
-                });
-            max_speed.clone_from(&fastest);
-            let terms = &*terms;
-            let outputs = (dh[..real].par_iter_mut())
-                .zip(dqx[..real].par_iter_mut())
-                .zip(dqy[..real].par_iter_mut());
-            match record_slot {
-                Some(record) => (outputs.zip(record.par_iter_mut()).enumerate()).for_each_init(
-                    || gather_work(scheme),
-                    |work, (i, (((dh, dqx), dqy), record))| {
-                        gather(i, work, nodes, terms);
-                        store_rates(&mut work.rates, (dh, dqx, dqy), Some(record));
-                    },
-                ),
-                None => outputs.enumerate().for_each_init(
-                    || gather_work(scheme),
-                    |work, (i, ((dh, dqx), dqy))| {
-                        gather(i, work, nodes, terms);
-                        store_rates(&mut work.rates, (dh, dqx, dqy), None);
-                    },
-                ),
-            }
         } else {
             for (i, node) in nodes.iter_mut().enumerate() {
                 scheme.prepare(constants, node, input(i), scratch);
             }
-            if S::HALO > 0 {
-                scheme.complete(nodes, around);
-            }
-            let nodes = &*nodes;
-            max_speed.clone_from(zero);
-            for (t, link) in terms.iter_mut().zip(&op.links) {
-                let (l, r) = (link.left as usize, link.right as usize);
-                let speed = scheme.pair(constants, link, (&nodes[l], &nodes[r]), scratch, t);
-                keep_faster(max_speed, speed);
-            }
-            let terms = &*terms;
-            let outputs = (dh[..real].iter_mut())
-                .zip(dqx[..real].iter_mut())
-                .zip(dqy[..real].iter_mut());
-            for (i, ((dh, dqx), dqy)) in outputs.enumerate() {
-                gather(i, work, nodes, terms);
-                let record = record_slot.as_mut().map(|r| &mut r[i]);
-                store_rates(&mut work.rates, (dh, dqx, dqy), record);
-            }
         }
+        if S::HALO > 0 {
+            scheme.complete(nodes, around);
+        }
+        let nodes = &*nodes;
+        // Runs of consecutive particles, one per task (one run when serial); a run
+        // recomputes the pairs it shares with the run before it, so every run gives its
+        // particles the same terms, and the same bits, whatever the runs are.
+        let runs = if parallel { tasks.len() } else { 1 };
+        let run = real.div_ceil(runs).max(1);
+        let mut records: Vec<Option<&mut [T]>> = match record.as_mut() {
+            Some(r) => r[..real].chunks_mut(run).map(Some).collect(),
+            None => (0..real.div_ceil(run)).map(|_| None).collect(),
+        };
+        let chunks = (dh[..real].chunks_mut(run))
+            .zip(dqx[..real].chunks_mut(run))
+            .zip(dqy[..real].chunks_mut(run))
+            .zip(records.iter_mut())
+            .zip(tasks.iter_mut())
+            .enumerate();
+        let stream_run = |(c, ((((dh, dqx), dqy), record), task)): (usize, _)| {
+            let outputs = (dh, dqx, dqy, record);
+            stream(op, nodes, c * run, outputs, task, keep);
+        };
+        if parallel {
+            chunks
+                .collect::<Vec<_>>()
+                .into_par_iter()
+                .for_each(stream_run);
+        } else {
+            chunks.for_each(stream_run);
+        }
+        // max is exact: any order gives the same value.
+        max_speed.clone_from(zero);
+        for task in &tasks[..real.div_ceil(run).min(tasks.len())] {
+            keep_faster(max_speed, &task.fastest);
+        }
+    }
+}
+
+/// The pairs and gathers of one run of particles from `first`: each particle's pairs
+/// computed in increasing index into the task's ring up to its last (from the run's
+/// first particle's first pair), then its gather, then its rates.
+#[allow(clippy::type_complexity)]
+fn stream<T: Real, S: PairScheme<T, Plane>>(
+    op: &PairOperator<T, Plane, S>,
+    nodes: &[S::Node],
+    first: usize,
+    (dh, dqx, dqy, record): (&mut [T], &mut [T], &mut [T], &mut Option<&mut [T]>),
+    task: &mut SweepTask<T, S>,
+    keep: bool,
+) {
+    let (scheme, constants, sweep) = (&op.scheme, &op.constants, &op.sweep);
+    let SweepTask {
+        ring,
+        scratch,
+        gather,
+        fastest,
+    } = task;
+    let mask = ring.len() - 1;
+    let particles = first..first + dh.len();
+    let mut next = (sweep.first_pair[particles.clone()].iter().copied())
+        .min()
+        .unwrap_or(usize::MAX);
+    fastest.clone_from(&gather.zero);
+    let outputs = (dh.iter_mut()).zip(dqx.iter_mut()).zip(dqy.iter_mut());
+    for (offset, ((dh, dqx), dqy)) in outputs.enumerate() {
+        let i = first + offset;
+        let end = sweep.end_pair[i];
+        while next < end {
+            let link = &op.links[next];
+            let (l, r) = (link.left as usize, link.right as usize);
+            let terms = &mut ring[next & mask];
+            let speed = scheme.pair(constants, link, (&nodes[l], &nodes[r]), scratch, terms);
+            keep_faster(fastest, speed);
+            next += 1;
+        }
+        gather_particle(op, i, (nodes, ring, mask), gather, keep);
+        let record = record.as_mut().map(|r| &mut r[offset]);
+        store_rates(&mut gather.rates, (dh, dqx, dqy), record);
     }
 }
 
@@ -589,13 +672,13 @@ fn store_rates<T: Real>(
 fn gather_particle<T: Real, S: PairScheme<T, Plane>>(
     op: &PairOperator<T, Plane, S>,
     i: usize,
-    (nodes, terms): (&[S::Node], &[S::Terms]),
+    (nodes, ring, mask): (&[S::Node], &[S::Terms], usize),
     work: &mut GatherWork<T, S>,
     record: bool,
 ) {
     let scheme = &op.scheme;
     let plan = op.sweep.plan(i);
-    let share = |(k, left): Side| scheme.share(&terms[k as usize], left);
+    let share = |(k, left): Side| scheme.share(&ring[k as usize & mask], left);
     let GatherWork {
         sums,
         halves: [even, odd],
