@@ -601,29 +601,69 @@ impl<T: Real> Sweep<T, Plane> for GroupedSweep {
 
 /// The pairs and gathers of one run of particles from `first`: each particle's pairs
 /// computed in increasing index into the task's ring up to its last (from the run's
-/// first particle's first pair), then its gather, then its rates.
+/// first particle's first pair), then its gather, then its rates. Where a clone is cheap
+/// (f64), the pair loop's temporaries and running maximum are copied into locals first,
+/// so that the compiler keeps them in registers instead of storing every flux temporary
+/// to the task's memory and reloading it.
 #[allow(clippy::type_complexity)]
 fn stream<T: Real, S: PairScheme<T, Plane>>(
     op: &PairOperator<T, Plane, S>,
     nodes: &[S::Node],
     first: usize,
-    (dh, dqx, dqy, record): (&mut [T], &mut [T], &mut [T], &mut Option<&mut [T]>),
+    outputs: (&mut [T], &mut [T], &mut [T], &mut Option<&mut [T]>),
     task: &mut SweepTask<T, S>,
     keep: bool,
 ) {
-    let (scheme, constants, sweep) = (&op.scheme, &op.constants, &op.sweep);
     let SweepTask {
         ring,
         scratch,
         gather,
         fastest,
     } = task;
+    fastest.clone_from(&gather.zero);
+    if T::CLONE_IS_CHEAP {
+        let (mut scratch, mut fast) = (scratch.clone(), fastest.clone());
+        stream_with(
+            op,
+            nodes,
+            first,
+            outputs,
+            (ring, &mut scratch, gather),
+            &mut fast,
+            keep,
+        );
+        fastest.clone_from(&fast);
+    } else {
+        stream_with(
+            op,
+            nodes,
+            first,
+            outputs,
+            (ring, scratch, gather),
+            fastest,
+            keep,
+        );
+    }
+}
+
+/// [`stream`]'s loop, with the temporaries where the caller put them.
+#[allow(clippy::type_complexity)]
+#[inline(always)]
+fn stream_with<T: Real, S: PairScheme<T, Plane>>(
+    op: &PairOperator<T, Plane, S>,
+    nodes: &[S::Node],
+    first: usize,
+    (dh, dqx, dqy, record): (&mut [T], &mut [T], &mut [T], &mut Option<&mut [T]>),
+    (ring, scratch, gather): (&mut [S::Terms], &mut S::Scratch, &mut GatherWork<T, S>),
+    fastest: &mut T,
+    keep: bool,
+) {
+    let (scheme, constants, sweep) = (&op.scheme, &op.constants, &op.sweep);
     let mask = ring.len() - 1;
     let particles = first..first + dh.len();
     let mut next = (sweep.first_pair[particles.clone()].iter().copied())
         .min()
         .unwrap_or(usize::MAX);
-    fastest.clone_from(&gather.zero);
     let outputs = (dh.iter_mut()).zip(dqx.iter_mut()).zip(dqy.iter_mut());
     for (offset, ((dh, dqx), dqy)) in outputs.enumerate() {
         let i = first + offset;
