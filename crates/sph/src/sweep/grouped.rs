@@ -419,8 +419,8 @@ struct SweepTask<T: Real, S: PairScheme<T, Plane>> {
     fastest: T,
 }
 
-/// The plane sweep's storage: every node, and one [`SweepTask`] per task (one per thread
-/// of the pool the workspace was made in; an evaluation on more threads uses as many).
+/// The plane sweep's storage: every node, and each task's ring and temporaries (one task
+/// per thread of the pool the workspace was made in; an evaluation uses no more tasks).
 /// The pairs' wave speeds are not kept: each task keeps its running maximum (a maximum is
 /// exact in any order).
 #[derive(Debug, Clone)]
