@@ -228,7 +228,6 @@ pub(crate) fn gather_plan<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T
                 )
                 .then(a.1.cmp(&b.1))
         });
-        let first = groups.len();
         for (index, (d0, turn, side)) in list.iter().enumerate() {
             if index == 0 || list[index - 1].0 != *d0 {
                 groups.push(GatherGroup::EMPTY);
@@ -240,7 +239,6 @@ pub(crate) fn gather_plan<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T
                 push_side(&mut group.odd, *side);
             }
         }
-        debug_assert!(groups.len() >= first);
     }
     group_starts.push(groups.len());
     groups.shrink_to_fit();
