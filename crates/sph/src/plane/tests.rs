@@ -364,12 +364,9 @@ fn threads_give_the_same_bits() {
     assert_eq!(run(&sph, 1, state), run(&sph, 2, state), "sph");
 }
 
-/// The CFL speed is the largest pair speed, on one thread and on two (each task keeps its
-/// own running maximum): checked against the maximum of every pair's flux speed, computed
-/// here pair by pair.
-#[test]
-fn max_speed_is_the_largest_pair_speed() {
-    use crate::space::Geometry;
+/// A 40 × 40 jittered cloud between walls, kernel weights, HLL, and a flowing state on it
+/// (depths 1.5 − Z + 0.2 k, k = 0 … 10, and velocities of a few tenths): h, q_x, q_y.
+fn jittered_flow() -> (Setup<f64>, [Vec<f64>; 3]) {
     let s = setup::<f64>(
         40,
         0.3,
@@ -384,6 +381,16 @@ fn max_speed_is_the_largest_pair_speed() {
         .collect();
     let qx: Vec<f64> = (0..n).map(|i| 0.3 * ((i % 5) as f64 - 2.0)).collect();
     let qy: Vec<f64> = (0..n).map(|i| 0.2 * ((i % 3) as f64 - 1.0)).collect();
+    (s, [h, qx, qy])
+}
+
+/// The CFL speed is the largest pair speed, on one thread and on two (each task keeps its
+/// own running maximum): checked against the maximum of every pair's flux speed, computed
+/// here pair by pair.
+#[test]
+fn max_speed_is_the_largest_pair_speed() {
+    use crate::space::Geometry;
+    let (s, [h, qx, qy]) = jittered_flow();
     let g = 9.81;
     let velocity = |i: usize| [qx[i] / h[i], qy[i] / h[i]];
     let expected = (s.pairs.iter())
@@ -408,20 +415,7 @@ fn max_speed_is_the_largest_pair_speed() {
 /// cloud every gather group has one member, ordered by its offset, not by the pair index.
 #[test]
 fn pair_order_sets_the_ring_not_the_rates() {
-    let s = setup::<f64>(
-        40,
-        0.3,
-        (13, 10),
-        [AxisBoundary::Walls; 2],
-        false,
-        FluxKind::Hll,
-    );
-    let n = s.cloud.len();
-    let h: Vec<f64> = (0..n)
-        .map(|i| 1.5 - s.z[i] + 0.2 * ((i * 37) % 11) as f64)
-        .collect();
-    let qx: Vec<f64> = (0..n).map(|i| 0.3 * ((i % 5) as f64 - 2.0)).collect();
-    let qy: Vec<f64> = (0..n).map(|i| 0.2 * ((i % 3) as f64 - 1.0)).collect();
+    let (s, [h, qx, qy]) = jittered_flow();
     let sorted = s.sph_hu();
     let mut reversed_pairs = s.pairs.clone();
     reversed_pairs.reverse();
