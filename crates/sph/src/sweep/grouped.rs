@@ -31,11 +31,6 @@ impl Slot {
         Slot(if left { k | LEFT_BIT } else { k })
     }
 
-    #[inline(always)]
-    fn get(self) -> Option<Side> {
-        (self != Slot::EMPTY).then(|| self.side())
-    }
-
     /// The side of a filled slot.
     #[inline(always)]
     fn side(self) -> Side {
@@ -77,7 +72,7 @@ impl Half {
 
     /// Σ value over the members, (a) or (a + b); `None` if empty.
     #[inline(always)]
-    fn sum<X>(self, mut value: impl FnMut(Side) -> X, add: impl Fn(X, X) -> X) -> Option<X> {
+    fn sum<X>(self, value: &mut impl FnMut(Side) -> X, add: &impl Fn(X, X) -> X) -> Option<X> {
         match self {
             Half::Empty => None,
             Half::One(a) => Some(value(a)),
@@ -207,7 +202,7 @@ pub(crate) fn gather_plan<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T
         group_starts.push(groups.len());
         list.clear();
         list.extend(sides[starts[i]..starts[i + 1]].iter().map(|slot| {
-            let (k, left) = slot.get().expect("filled above");
+            let (k, left) = slot.side(); // every slot filled above
             let offset = &pairs[k as usize].offset;
             // Seen from R the offset is −d: the same d₀, two quarter turns further.
             let (d0, turn) = if left {
@@ -256,25 +251,31 @@ pub(crate) fn plan_sides(plan: &[GatherGroup]) -> impl Iterator<Item = (usize, b
     })
 }
 
-/// The sum over a particle's plan of one value per side, in the plan's order and grouping.
-pub(crate) fn gather_sum<T: Real>(plan: &[GatherGroup], value: impl Fn(Side) -> T) -> T {
-    let half = |sides: &[Option<Side>; 2]| -> Option<T> {
-        match sides {
-            [Some(a), Some(b)] => Some(value(*a) + value(*b)),
-            [Some(a), None] | [None, Some(a)] => Some(value(*a)),
-            [None, None] => None,
-        }
-    };
-    let mut total = T::zero();
+/// The one grouping every gather uses: `total` plus, group after group, (Σ even) + (Σ odd)
+/// of `value` over the plan's sides (an empty half adds nothing), each sum made by `add`.
+/// The values are taken in [`plan_sides`]' order.
+#[inline(always)]
+fn fold_groups<X>(
+    plan: &[GatherGroup],
+    mut total: X,
+    mut value: impl FnMut(Side) -> X,
+    add: impl Fn(X, X) -> X,
+) -> X {
     for g in plan {
-        let group = match (half(&g.even().sides()), half(&g.odd().sides())) {
-            (Some(a), Some(b)) => a + b,
+        let even = g.even().sum(&mut value, &add);
+        let group = match (even, g.odd().sum(&mut value, &add)) {
+            (Some(a), Some(b)) => add(a, b),
             (Some(a), None) | (None, Some(a)) => a,
             (None, None) => continue,
         };
-        total += group;
+        total = add(total, group);
     }
     total
+}
+
+/// The sum over a particle's plan of one value per side, in the plan's order and grouping.
+pub(crate) fn gather_sum<T: Real>(plan: &[GatherGroup], value: impl Fn(Side) -> T) -> T {
+    fold_groups(plan, T::zero(), value, |a, b| a + b)
 }
 
 /// [`gather_sum`] of `K` values per side at once, lane by lane (the same sums, in one pass
@@ -283,38 +284,18 @@ pub(crate) fn gather_sums<T: Real, const K: usize>(
     plan: &[GatherGroup],
     value: impl Fn(usize, Side) -> [T; K],
 ) -> [T; K] {
-    let add = |mut a: [T; K], b: &[T; K]| {
-        for (a, b) in a.iter_mut().zip(b) {
+    let mut position = 0;
+    let next = |side: Side| {
+        position += 1;
+        value(position - 1, side)
+    };
+    let add = |mut a: [T; K], b: [T; K]| {
+        for (a, b) in a.iter_mut().zip(&b) {
             *a += b;
         }
         a
     };
-    let mut position = 0;
-    let mut half = |sides: &[Option<Side>; 2]| -> Option<[T; K]> {
-        let mut next = |side: Side| {
-            position += 1;
-            value(position - 1, side)
-        };
-        match sides {
-            [Some(a), Some(b)] => {
-                let a = next(*a);
-                Some(add(a, &next(*b)))
-            }
-            [Some(a), None] | [None, Some(a)] => Some(next(*a)),
-            [None, None] => None,
-        }
-    };
-    let mut total: [T; K] = core::array::from_fn(|_| T::zero());
-    for g in plan {
-        let even = half(&g.even().sides());
-        let group = match (even, half(&g.odd().sides())) {
-            (Some(a), Some(b)) => add(a, &b),
-            (Some(a), None) | (None, Some(a)) => a,
-            (None, None) => continue,
-        };
-        total = add(total, &group);
-    }
-    total
+    fold_groups(plan, core::array::from_fn(|_| T::zero()), next, add)
 }
 
 /// The plane's sweep: each real particle's pairs in quarter-turn groups (see the module
@@ -729,20 +710,8 @@ fn gather_particle<T: Real, S: PairScheme<T, Plane>>(
             a.add(&b);
             a
         };
-        let half = |half: Half| half.sum(|side| S::Sums::values(&share(side)), add);
-        let mut total = S::Sums::zeroed();
-        for g in plan {
-            let group = match (half(g.even()), half(g.odd())) {
-                (Some(mut a), Some(b)) => {
-                    a.add(&b);
-                    a
-                }
-                (Some(a), None) | (None, Some(a)) => a,
-                (None, None) => continue,
-            };
-            total.add(&group);
-        }
-        *sums = total;
+        let values = |side| S::Sums::values(&share(side));
+        *sums = fold_groups(plan, S::Sums::zeroed(), values, add);
     } else {
         sums.reset(zero);
         for g in plan {
