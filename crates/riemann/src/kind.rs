@@ -95,6 +95,15 @@ impl NumericalFlux for FluxKind {
         scratch: &mut FluxScratch<T>,
         out: &mut Flux<T>,
     ) {
+        // Roe and Godunov are called, not inlined: handed the caller's states, their address
+        // escapes, and the caller's whole scratch (the HLL path's temporaries too) is kept in
+        // memory, each temporary stored and reloaded. Where a copy is free they get copies.
+        if T::CLONE_IS_CHEAP && matches!(self, FluxKind::Roe | FluxKind::Godunov) {
+            let (left, right) = (left.clone(), right.clone());
+            return crate::with_flux!(self, f => {
+                f.flux_into_with_celerities(&left, &right, celerities, g, scratch, out)
+            });
+        }
         crate::with_flux!(self, f => {
             f.flux_into_with_celerities(left, right, celerities, g, scratch, out)
         })
