@@ -6,7 +6,7 @@ use crate::error::CliError;
 use std::time::{Duration, Instant};
 use wbsph::kernels::KernelKind;
 use wbsph::real::Real;
-use wbsph::riemann::HllDavis;
+use wbsph::riemann::{FluxKind, HllDavis};
 use wbsph::swe::{Integrator, PaperCase, Simulation};
 
 /// One configuration's result.
@@ -42,7 +42,9 @@ pub fn resident_bytes(field: &str) -> Option<f64> {
 }
 
 /// Times Euler steps of LeVeque's perturbed lake in the plane (planar sph-hu, square
-/// lattice, cubic spline, ℓ = 1.3 Δx, HLL) on a (2n) × n lattice.
+/// lattice, cubic spline, ℓ = 1.3 Δx, HLL) on a (2n) × n lattice, with the flux as
+/// `wbsph run` takes it in the plane ([`FluxKind`], matched per pair): the loop timed is
+/// the tool's own, not an instance of it only the bench builds.
 fn measure_planar<T: Real>(
     label: &str,
     n: usize,
@@ -57,7 +59,7 @@ fn measure_planar<T: Real>(
         T::from_ratio(13, 10),
         wbsph::sph::WeightKind::Kernel,
     );
-    let model = spec.build(case, KernelKind::Cubic, SphHu::new(HllDavis))?;
+    let model = spec.build(case, KernelKind::Cubic, SphHu::new(FluxKind::Hll))?;
     let pairs = model.operator().pairs().len();
     let particles = model.operator().cloud().real_len();
     let mut sim = model.into_simulation(case, T::from_ratio(1, 2), Integrator::Euler)?;

@@ -24,6 +24,9 @@ macro_rules! impl_real_for_primitive {
             fn double(&mut self) {
                 *self *= 2.0;
             }
+            // Not a leaf (its assertion can panic), so not inlined across crates unless
+            // asked: called in a pair loop, the call cost more than the division.
+            #[inline]
             fn from_ratio(num: i64, den: i64) -> Self {
                 assert!(den != 0, "from_ratio: zero denominator");
                 // For f64 with |num|, |den| < 2^53 this is one correctly rounded division.

@@ -16,7 +16,7 @@
 
 use crate::ModelError;
 use wbsph_real::Real;
-use wbsph_riemann::{NumericalFlux, State};
+use wbsph_riemann::{Flux, FluxScratch, NumericalFlux, State};
 
 /// A circular dam on a flat bottom: depth `inside` for r < `radius`, `outside` beyond, at
 /// rest, gravity `gravity`.
@@ -189,6 +189,12 @@ impl<T: Real> RadialDamBreak<T> {
         let mut dh = vec![T::zero(); n];
         let mut dq = vec![T::zero(); n];
         let mut speed = T::zero();
+        let mut scratch = FluxScratch::new();
+        let mut f = Flux {
+            mass: T::zero(),
+            momentum: T::zero(),
+            max_speed: T::zero(),
+        };
         // Face i + ½ between cells i and i + 1, for i = 0 .. n − 1 (the last one transmissive).
         let mut previous: Option<(T, T)> = None;
         for i in 0..n {
@@ -201,10 +207,12 @@ impl<T: Real> RadialDamBreak<T> {
             } else {
                 left.clone()
             };
-            let f = flux.flux(&left, &right, g);
+            // In place, the temporaries reused: the bits of `flux.flux` (NumericalFlux's
+            // contract), without its per-face allocations and constant conversions.
+            flux.flux_into(&left, &right, g, &mut scratch, &mut f);
             speed = speed.max(f.max_speed.clone());
             let r_face = T::from_int(i as i64 + 1) * dr;
-            let (mass, momentum) = (f.mass * &r_face, f.momentum * &r_face);
+            let (mass, momentum) = (f.mass.clone() * &r_face, f.momentum.clone() * &r_face);
             let (in_mass, in_momentum) = previous.take().unwrap_or((T::zero(), T::zero()));
             let volume = (T::from_int(i as i64) + &half) * dr * dr;
             let pressure = g.clone() * h[i].square() * &half * dr;
