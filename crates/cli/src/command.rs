@@ -891,9 +891,9 @@ fn finish_run(
             let s = &outcome.summary;
             let f = &s.figures;
             println!(
-                "{} {} {} ({} bits), {} particles ({}, {} weights), {} pairs: {} steps to t = {} in {:.2} s ({:.2} s set-up, {:.2} s in the steps, {} thread(s); then {:.2} s of output); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, relative mass change {:.2e}, steady residual {:.2e}; wrote {}",
+                "{} {} {} ({} bits), {} particles ({}, {} weights), {} pairs: {} steps to t = {} in {:.2} s ({:.2} s set-up, {:.2} s in the steps, {:.2} s of final diagnostics, {} thread(s); then {:.2} s of output); max|u| = {:.3e}, max|H - H(0)| = {:.3e}, relative mass change {:.2e}, steady residual {:.2e}; wrote {}",
                 s.case, s.scheme, s.precision, s.precision_bits, s.particles, s.cloud, s.weights, s.pairs,
-                f.steps, f.t_end, f.wall_seconds, f.setup_seconds, f.loop_seconds, f.threads, f.output_seconds.unwrap_or(0.0), f.max_abs_u, f.max_abs_free_surface_deviation,
+                f.steps, f.t_end, f.wall_seconds, f.setup_seconds, f.loop_seconds, f.diagnostics_seconds, f.threads, f.output_seconds.unwrap_or(0.0), f.max_abs_u, f.max_abs_free_surface_deviation,
                 f.relative_mass_change, s.steady_residual, out.display()
             );
         }

@@ -80,6 +80,10 @@ pub struct Figures {
     /// Wall-clock seconds of the set-up alone: particles, pairs, weights, model and initial
     /// state (part of `wall_seconds`).
     pub setup_seconds: f64,
+    /// Wall-clock seconds after the last step, part of `wall_seconds`: the final
+    /// diagnostics, the error norms (with the radial dam break's 1D reference, solved
+    /// then) and the solution's rows and fields.
+    pub diagnostics_seconds: f64,
     /// Wall-clock seconds of the output after the run: `solution.csv`, maps and plots (not
     /// part of `wall_seconds`; absent where the runner writes the files itself, as
     /// `reproduce` does).
@@ -321,6 +325,7 @@ pub(crate) fn line_outcome<T: Real>(
         started,
         setup_seconds,
     } = run;
+    let diagnostics = std::time::Instant::now();
     let last = sim.diagnostics();
     let (_, steady_residual) = sim.residual();
     let mut rows = solution_rows(&*sim);
@@ -352,7 +357,10 @@ pub(crate) fn line_outcome<T: Real>(
         profile.q_exact.push(q_ex.as_f64());
         profile.h_error.push(dh.as_f64());
     }
-    let wall_seconds = started.elapsed().as_secs_f64();
+    let (wall_seconds, diagnostics_seconds) = (
+        started.elapsed().as_secs_f64(),
+        diagnostics.elapsed().as_secs_f64(),
+    );
     let measured = |v: T| exact.map(|_| v.as_f64());
     let momentum0_t = momentum0_t.into_iter().next().unwrap_or_else(T::zero);
     let Diagnostics {
@@ -379,6 +387,7 @@ pub(crate) fn line_outcome<T: Real>(
             wall_seconds,
             loop_seconds: report.step_seconds,
             setup_seconds,
+            diagnostics_seconds,
             output_seconds: None,
             threads: rayon::current_num_threads(),
             max_abs_u: max_abs_velocity.as_f64(),
@@ -457,6 +466,7 @@ pub(crate) fn planar_outcome<T: Real>(
         started,
         setup_seconds,
     } = run;
+    let diagnostics = std::time::Instant::now();
     let case = setup.case;
     let d = sim.diagnostics();
     let (_, steady) = sim.residual();
@@ -476,6 +486,10 @@ pub(crate) fn planar_outcome<T: Real>(
         [domain.upper[0].as_f64(), domain.upper[1].as_f64()],
     ];
     let correction = setup.correction.as_ref();
+    let (wall_seconds, diagnostics_seconds) = (
+        started.elapsed().as_secs_f64(),
+        diagnostics.elapsed().as_secs_f64(),
+    );
     let summary = PlanarSummary {
         case: case.name().to_owned(),
         dimension: 2,
@@ -527,9 +541,10 @@ pub(crate) fn planar_outcome<T: Real>(
         figures: Figures {
             steps: sim.steps(),
             t_end: sim.time().as_f64(),
-            wall_seconds: started.elapsed().as_secs_f64(),
+            wall_seconds,
             loop_seconds: report.step_seconds,
             setup_seconds,
+            diagnostics_seconds,
             output_seconds: None,
             threads: rayon::current_num_threads(),
             max_abs_u: d.max_abs_velocity.as_f64(),

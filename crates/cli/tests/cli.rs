@@ -70,6 +70,12 @@ fn run_writes_solution_and_summary() {
     // Set-up and steps are parts of the run apart; the output is timed after it.
     let setup = s["setup_seconds"].as_f64().unwrap();
     assert!(0.0 < setup && setup + steps <= wall, "set-up {setup} s");
+    // The final diagnostics follow the steps, inside the run.
+    let diagnostics = s["diagnostics_seconds"].as_f64().unwrap();
+    assert!(
+        0.0 < diagnostics && setup + steps + diagnostics <= wall,
+        "diagnostics {diagnostics} s"
+    );
     assert!(s["output_seconds"].as_f64().unwrap() > 0.0);
     assert_eq!(s["threads"], 1);
     assert!(s["max_abs_u"].as_f64().unwrap() < 1e-13);
@@ -375,6 +381,7 @@ fn planar_run_writes_solution_summary_and_snapshots() {
         "wall_seconds",
         "loop_seconds",
         "setup_seconds",
+        "diagnostics_seconds",
         "output_seconds",
         "threads",
     ] {
