@@ -25,8 +25,8 @@ macro_rules! impl_real_for_primitive {
                 *self *= 2.0;
             }
             // Not a leaf (its assertion can panic), so not inlined across crates unless
-            // asked: called at every face of the radial reference's by-value flux, the call
-            // cost more than the division.
+            // asked: the by-value fluxes build their ½ with it at every face or pair, and
+            // the call cost more than the division.
             #[inline]
             fn from_ratio(num: i64, den: i64) -> Self {
                 assert!(den != 0, "from_ratio: zero denominator");
