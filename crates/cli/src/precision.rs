@@ -85,9 +85,9 @@ macro_rules! with_precision_type {
 /// and forwards every form to the flux it names, so it gives the same bits. In MPFR one pair
 /// costs hundreds of MPFR calls and the match does not show; in f32 it costs what it costs
 /// in f64, and buys a fifth of the f32 code to build. (Planar runs use `FluxKind` at every
-/// precision: a planar pair costs far more than the match, once the match hands the fluxes
-/// it calls rather than inlines copies of the states, so that the pair loop's temporaries
-/// stay in registers; `wbsph bench` times that loop.)
+/// precision: a planar pair costs far more than the match, once the fluxes that are calls
+/// get copies of the states (`NumericalFlux::flux_into`'s default), so that the pair loop's
+/// temporaries stay in registers; `wbsph bench` times that loop.)
 ///
 /// [`Real`]: wbsph::real::Real
 /// [`with_flux!`]: wbsph::riemann::with_flux

@@ -95,33 +95,6 @@ impl NumericalFlux for FluxKind {
         scratch: &mut FluxScratch<T>,
         out: &mut Flux<T>,
     ) {
-        // The fluxes without an in-place form (Roe, Godunov, HLL-Einfeldt) may be called
-        // rather than inlined; handed the caller's states, scratch or output, that address
-        // escapes, and the caller's whole scratch (the HLL path's temporaries too) is kept
-        // in memory, every temporary stored and reloaded (a quarter of a planar f64 run).
-        // Where a copy is free they get copies of the states and nothing else: the bits of
-        // their `flux`, which is what their (default) in-place forms return.
-        if T::CLONE_IS_CHEAP {
-            let copies = || (left.clone(), right.clone());
-            match self {
-                FluxKind::Roe => {
-                    let (left, right) = copies();
-                    *out = crate::Roe.flux(&left, &right, g);
-                    return;
-                }
-                FluxKind::Godunov => {
-                    let (left, right) = copies();
-                    *out = crate::Godunov.flux(&left, &right, g);
-                    return;
-                }
-                FluxKind::HllEinfeldt => {
-                    let (left, right) = copies();
-                    *out = crate::HllEinfeldt.flux(&left, &right, g);
-                    return;
-                }
-                FluxKind::Hll | FluxKind::Rusanov => {}
-            }
-        }
         crate::with_flux!(self, f => {
             f.flux_into_with_celerities(left, right, celerities, g, scratch, out)
         })

@@ -201,6 +201,13 @@ pub trait NumericalFlux: Copy + Debug + Send + Sync {
     /// The same flux written into `out`, using `scratch` for temporaries: the hot-loop
     /// form. Must give the same bits as [`flux`](Self::flux). The default calls `flux`
     /// (allocating for MPFR types); HLL (Davis) and Rusanov compute in place.
+    ///
+    /// The default is always inlined and, where a copy is free (f64, f32), hands `flux`
+    /// copies of the states: `flux` may be a call (Roe, Godunov), and a call given the
+    /// caller's states, scratch or output lets their address escape, so that a pair loop
+    /// keeps all its temporaries in memory, stored and reloaded at every pair (a quarter
+    /// of a planar f64 run's steps).
+    #[inline(always)]
     fn flux_into<T: Real>(
         &self,
         left: &State<T>,
@@ -210,13 +217,20 @@ pub trait NumericalFlux: Copy + Debug + Send + Sync {
         out: &mut Flux<T>,
     ) {
         let _ = scratch;
-        *out = self.flux(left, right, g);
+        *out = if T::CLONE_IS_CHEAP {
+            let (left, right) = (left.clone(), right.clone());
+            self.flux(&left, &right, g)
+        } else {
+            self.flux(left, right, g)
+        };
     }
 
     /// [`flux_into`](Self::flux_into) with the celerities c = √(g h) of both states given,
     /// for callers that compute them once per particle rather than twice per pair. Must give
     /// the same bits as [`flux`](Self::flux) when `celerities` are √(g h_L), √(g h_R)
-    /// computed as `(g · h).sqrt()`. The default ignores them.
+    /// computed as `(g · h).sqrt()`. The default ignores them (and inlines, as
+    /// [`flux_into`](Self::flux_into)'s).
+    #[inline(always)]
     fn flux_into_with_celerities<T: Real>(
         &self,
         left: &State<T>,
@@ -233,7 +247,8 @@ pub trait NumericalFlux: Copy + Debug + Send + Sync {
     /// [`flux_into`](Self::flux_into) with both states' [`StateTerms`] (celerity √(g h) and
     /// momentum flux q u + g h²/2, from [`StateTerms::compute`]) given, for callers that
     /// compute them once per particle rather than twice per pair. Must give the same bits as
-    /// [`flux`](Self::flux). The default uses the celerities only.
+    /// [`flux`](Self::flux). The default uses the celerities only (and inlines).
+    #[inline(always)]
     fn flux_into_with_terms<T: Real>(
         &self,
         left: &State<T>,
