@@ -174,6 +174,12 @@ pub trait Real:
         *self = self.sqrt();
     }
 
+    /// x ← eˣ in place (no allocation of its own for [`Mp`]); the same value as
+    /// [`exp`](Real::exp).
+    fn exp_assign(&mut self) {
+        *self = self.exp();
+    }
+
     /// x ← |x| in place (no allocation for [`Mp`]).
     fn abs_assign(&mut self) {
         *self = self.abs();

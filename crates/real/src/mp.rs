@@ -481,6 +481,9 @@ impl<const BITS: u32> Real for Mp<BITS> {
     fn abs_assign(&mut self) {
         self.0.abs_mut();
     }
+    fn exp_assign(&mut self) {
+        self.0.exp_mut();
+    }
     fn negate(&mut self) {
         rug::ops::NegAssign::neg_assign(&mut self.0);
     }

@@ -261,7 +261,6 @@ pub fn correct_planar_weights<T: Real>(
     let start: Vec<[T; 2]> = (lambda.iter())
         .map(|l| [T::from_f64_rounded(l[0]), T::from_f64_rounded(l[1])])
         .collect();
-    let initial_residual = relative_residual(n, pairs, &row_sums(n, pairs)).0;
     let kernel: Vec<T> = pairs.iter().map(|p| p.weight.clone()).collect();
     let polished = match newton(n, &ends, pairs, Some(start.clone()), Linear::F64) {
         Ok((polished, _)) => polished,
@@ -275,10 +274,10 @@ pub fn correct_planar_weights<T: Real>(
         }
         Err(other) => return Err(other),
     };
+    // The polish's initial residual is the kernel weights' in `T`: it starts from them.
     Ok(PlanarCorrection {
         iterations: first.iterations + polished.iterations,
         linear_iterations: first.linear_iterations + polished.linear_iterations,
-        initial_residual,
         ..polished
     })
 }
@@ -327,15 +326,26 @@ fn newton<T: Real>(
         .map(|p| [p.normal.x.clone(), p.normal.y.clone()])
         .collect();
     let zero2 = || [T::zero(), T::zero()];
+    // c = c⁰ exp((F λ_R − λ_L)·n) a pair at a time, into reused temporaries (above f64 an
+    // allocation a value was a third of the polish's start): the roundings of
+    // `c⁰ * dot(flipped(λ_R) − λ_L, n).exp()`, in its order.
     let set_weights = |lambda: &[[T; 2]], pairs: &mut [PlanarPair<T>]| {
+        let [mut d0, mut d1, mut y, mut term] = core::array::from_fn(|_| T::zero());
         for (k, p) in pairs.iter_mut().enumerate() {
             let e = ends[k];
-            let right = flipped(&lambda[e.unknown as usize], e.flip);
-            let difference = [
-                right[0].clone() - &lambda[p.left][0],
-                right[1].clone() - &lambda[p.left][1],
-            ];
-            p.weight = base[k].clone() * dot(&difference, &normals[k]).exp();
+            for (a, d) in [&mut d0, &mut d1].into_iter().enumerate() {
+                d.clone_from(&lambda[e.unknown as usize][a]);
+                if e.flip[a] {
+                    d.negate();
+                }
+                *d -= &lambda[p.left][a];
+            }
+            // dot(d, n) = d₀ n₀ + n₁ d₁.
+            y.assign_mul(&d0, &normals[k][0]);
+            term.assign_mul(&normals[k][1], &d1);
+            y += &term;
+            y.exp_assign();
+            p.weight.assign_mul(&base[k], &y);
         }
     };
     let norm = |v: &[[T; 2]]| {
@@ -369,12 +379,22 @@ fn newton<T: Real>(
         let (residual, particle) = relative_residual(n, pairs, &sums);
         if residual <= tolerance || (stalled >= 3 && residual <= tolerance.clone() * T::from_int(8))
         {
+            // The range of c/c⁰ (Real::min and max's choices, without a value a pair).
             let mut low: Option<T> = None;
             let mut high: Option<T> = None;
+            let mut r = T::zero();
             for (p, c0) in pairs.iter().zip(&base) {
-                let r = p.weight.clone() / c0;
-                low = Some(low.map_or(r.clone(), |l| l.min(r.clone())));
-                high = Some(high.map_or(r.clone(), |h| h.max(r)));
+                r.assign_div(&p.weight, c0);
+                match &mut low {
+                    Some(l) if !(r < *l) => {}
+                    Some(l) => l.clone_from(&r),
+                    None => low = Some(r.clone()),
+                }
+                match &mut high {
+                    Some(h) if !(r > *h) => {}
+                    Some(h) => h.clone_from(&r),
+                    None => high = Some(r.clone()),
+                }
             }
             let correction = PlanarCorrection {
                 iterations,
