@@ -1,6 +1,7 @@
 //! The columns of a run's state, line or plane: `solution.csv`, the snapshots, the VTU files.
 
 use crate::stepper::{Points, Stepper};
+use crate::table::Table;
 use wbsph::real::Real;
 
 /// The solution CSV's header on the line.
@@ -17,40 +18,47 @@ pub fn solution_header<T: Real>(sim: &dyn Stepper<T>) -> &'static [&'static str]
     }
 }
 
-/// Rows of the current state, every digit: x, z, h, u, q, H on the line; x, y, z, h, u, v,
-/// q_x, q_y, H in the plane.
-pub fn solution_rows<T: Real>(sim: &dyn Stepper<T>) -> Vec<Vec<String>> {
+/// Rows of the current state, every digit (each field its value's `to_string`): x, z, h,
+/// u, q, H on the line; x, y, z, h, u, v, q_x, q_y, H in the plane.
+pub fn solution_rows<T: Real>(sim: &dyn Stepper<T>) -> Table {
     let state = sim.state();
     let velocity = sim.velocity();
     let (h, z) = (state.depth, state.bottom);
-    let tail = |i: usize, row: &mut Vec<String>| {
-        row.push(z[i].to_string());
-        row.push(h[i].to_string());
-        row.extend(velocity.iter().map(|u| u[i].to_string()));
-        row.extend(state.discharge.iter().map(|q| q[i].to_string()));
-        row.push((h[i].clone() + &z[i]).to_string());
+    let axes = match state.points {
+        Points::Line(_) => 1,
+        Points::Plane(_) => 2,
     };
-    (0..h.len())
-        .map(|i| {
-            let mut row = match state.points {
-                Points::Line(x) => vec![x[i].to_string()],
-                Points::Plane(p) => vec![p[i].x.to_string(), p[i].y.to_string()],
-            };
-            tail(i, &mut row);
-            row
-        })
-        .collect()
+    let mut rows = Table::with_capacity(3 + 3 * axes, h.len());
+    for i in 0..h.len() {
+        match state.points {
+            Points::Line(x) => rows.push(&x[i]),
+            Points::Plane(p) => {
+                rows.push(&p[i].x);
+                rows.push(&p[i].y);
+            }
+        }
+        rows.push(&z[i]);
+        rows.push(&h[i]);
+        for u in velocity.iter() {
+            rows.push(&u[i]);
+        }
+        for q in state.discharge.iter() {
+            rows.push(&q[i]);
+        }
+        rows.push(&(h[i].clone() + &z[i]));
+    }
+    rows
 }
 
 /// One VTU file (ASCII, points as vertices) of the real particles' state; with `wet_dry`
 /// (a scheme that takes dry particles) also `wet`, 1 where h > 0 and 0 where h = 0.
-pub fn vtu_bytes(rows: &[Vec<String>], wet_dry: bool) -> Vec<u8> {
+pub fn vtu_bytes(rows: &Table, wet_dry: bool) -> Vec<u8> {
     let n = rows.len();
     let mut s = String::new();
     s.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n");
     s.push_str(&format!("<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">\n<PointData Scalars=\"h\" Vectors=\"velocity\">\n"));
     let column = |name: &str, k: usize| {
-        let values: Vec<&str> = rows.iter().map(|r| r[k].as_str()).collect();
+        let values: Vec<&str> = rows.iter().map(|r| r.get(k)).collect();
         format!(
             "<DataArray type=\"Float64\" Name=\"{name}\" format=\"ascii\">{}</DataArray>\n",
             values.join(" ")
@@ -63,7 +71,7 @@ pub fn vtu_bytes(rows: &[Vec<String>], wet_dry: bool) -> Vec<u8> {
         // solution_rows writes an exact zero depth as `0`.
         let wet: Vec<&str> = rows
             .iter()
-            .map(|r| if r[3] == "0" { "0" } else { "1" })
+            .map(|r| if r.get(3) == "0" { "0" } else { "1" })
             .collect();
         s.push_str(&format!(
             "<DataArray type=\"UInt8\" Name=\"wet\" format=\"ascii\">{}</DataArray>\n",
@@ -73,14 +81,14 @@ pub fn vtu_bytes(rows: &[Vec<String>], wet_dry: bool) -> Vec<u8> {
     for (name, a, b) in [("velocity", 4, 5), ("discharge", 6, 7)] {
         let values: Vec<String> = rows
             .iter()
-            .map(|r| format!("{} {} 0", r[a], r[b]))
+            .map(|r| format!("{} {} 0", r.get(a), r.get(b)))
             .collect();
         s.push_str(&format!("<DataArray type=\"Float64\" Name=\"{name}\" NumberOfComponents=\"3\" format=\"ascii\">{}</DataArray>\n", values.join(" ")));
     }
     s.push_str("</PointData>\n<Points>\n");
     let points: Vec<String> = rows
         .iter()
-        .map(|r| format!("{} {} 0", r[0], r[1]))
+        .map(|r| format!("{} {} 0", r.get(0), r.get(1)))
         .collect();
     s.push_str(&format!("<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">{}</DataArray>\n</Points>\n<Cells>\n", points.join(" ")));
     let ids: Vec<String> = (0..n).map(|i| i.to_string()).collect();

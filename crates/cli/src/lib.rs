@@ -40,5 +40,7 @@ pub mod sides;
 pub mod simulate;
 /// A running simulation behind one vtable.
 pub mod stepper;
+/// Rows of formatted fields in one buffer (a run's solution rows).
+pub mod table;
 /// Gauges and per-particle maxima over a run.
 pub mod watch;

@@ -7,9 +7,10 @@ use crate::columns::{solution_rows, PLANAR_SOLUTION_HEADER, SOLUTION_HEADER};
 use crate::driver::{planar_fields, DriveReport};
 use crate::error::CliError;
 use crate::options::RunOptions;
-use crate::output::{csv_bytes, write_atomically};
+use crate::output::{csv_bytes, write_atomically, write_csv_atomically};
 use crate::precision::Precision;
 use crate::stepper::{Diagnostics, Points, Stepper};
+use crate::table::Table;
 use crate::watch::{GaugeAt, SavedMaxima, MAXIMA_HEADER};
 use serde::Serialize;
 use std::path::Path;
@@ -128,7 +129,7 @@ pub type PlanarFullPrecision = FullPrecision<[String; 2]>;
 pub struct Outcome {
     /// Rows x, z, h, u, q, H as text, one per real particle (and the maxima's columns when
     /// asked for).
-    pub rows: Vec<Vec<String>>,
+    pub rows: Table,
     /// The header of `rows`.
     pub header: Vec<&'static str>,
     /// Per-particle f64 values for tables and plots.
@@ -269,7 +270,7 @@ pub struct PlanarSummary {
 #[derive(Debug, Clone)]
 pub struct PlanarOutcome {
     /// Rows of solution.csv.
-    pub rows: Vec<Vec<String>>,
+    pub rows: Table,
     /// Their header.
     pub header: Vec<&'static str>,
     /// The per-particle maxima, if tracked.
@@ -591,17 +592,11 @@ pub(crate) fn planar_outcome<T: Real>(
 
 /// The solution's header, and its rows with the maxima's columns appended if the run
 /// tracked them.
-fn with_maxima(
-    base: &[&'static str],
-    rows: &mut [Vec<String>],
-    report: &DriveReport,
-) -> Vec<&'static str> {
+fn with_maxima(base: &[&'static str], rows: &mut Table, report: &DriveReport) -> Vec<&'static str> {
     let mut header = base.to_vec();
     if let Some(m) = &report.maxima {
         header.extend(MAXIMA_HEADER);
-        for (i, row) in rows.iter_mut().enumerate() {
-            row.extend([m.depth[i].clone(), m.speed[i].clone(), m.arrival[i].clone()]);
-        }
+        *rows = rows.with_columns(&[&m.depth, &m.speed, &m.arrival]);
     }
     header
 }
@@ -726,8 +721,8 @@ pub fn write_outcome(outcome: &Outcome, out: &Path) -> Result<(), CliError> {
 }
 
 /// Writes `DIR/solution.csv`, whole or not at all.
-pub fn write_solution(header: &[&str], rows: &[Vec<String>], out: &Path) -> Result<(), CliError> {
-    write_atomically(&out.join("solution.csv"), &csv_bytes(header, rows))
+pub fn write_solution(header: &[&str], rows: &Table, out: &Path) -> Result<(), CliError> {
+    write_csv_atomically(&out.join("solution.csv"), header, rows)
 }
 
 /// Writes `DIR/summary.json`, whole or not at all.

@@ -8,6 +8,42 @@ use std::path::Path;
 
 /// Writes `bytes` to `path` atomically, creating the directory if needed.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    write_atomically_with(path, |file| file.write_all(bytes))
+}
+
+/// [`csv_bytes`] streamed to `path` atomically: the same bytes, without the whole text in
+/// memory first (a 10⁶-particle solution is about 230 MB of it).
+pub fn write_csv_atomically<Rows, Row>(
+    path: &Path,
+    header: &[&str],
+    rows: Rows,
+) -> Result<(), CliError>
+where
+    Rows: IntoIterator<Item = Row>,
+    Row: IntoIterator,
+    Row::Item: AsRef<[u8]>,
+{
+    write_atomically_with(path, |file| {
+        let mut writer = csv::Writer::from_writer(std::io::BufWriter::new(file));
+        writer.write_record(header)?;
+        for row in rows {
+            writer.write_record(row)?;
+        }
+        writer.flush()?;
+        let buffered = writer.into_inner().map_err(|e| e.into_error())?;
+        buffered
+            .into_inner()
+            .map(|_| ())
+            .map_err(|e| e.into_error())
+    })
+}
+
+/// Writes to `path` atomically what `write` writes to the file, creating the directory if
+/// needed: to a temporary file in the same directory, synced, then renamed over `path`.
+fn write_atomically_with(
+    path: &Path,
+    write: impl FnOnce(&mut fs::File) -> std::io::Result<()>,
+) -> Result<(), CliError> {
     let io = |source| CliError::Io {
         path: path.to_path_buf(),
         source,
@@ -24,7 +60,7 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     let temporary = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
     let result = (|| {
         let mut file = fs::File::create(&temporary)?;
-        file.write_all(bytes)?;
+        write(&mut file)?;
         file.sync_all()?;
         fs::rename(&temporary, path)
     })();
@@ -34,8 +70,14 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     result.map_err(io)
 }
 
-/// CSV text with a header and rows of already formatted fields.
-pub fn csv_bytes(header: &[&str], rows: &[Vec<String>]) -> Vec<u8> {
+/// CSV text with a header and rows of already formatted fields (rows of strings, or a
+/// [`Table`](crate::table::Table)).
+pub fn csv_bytes<Rows, Row>(header: &[&str], rows: Rows) -> Vec<u8>
+where
+    Rows: IntoIterator<Item = Row>,
+    Row: IntoIterator,
+    Row::Item: AsRef<[u8]>,
+{
     let mut writer = csv::Writer::from_writer(Vec::new());
     writer.write_record(header).expect("writing to memory");
     for row in rows {

@@ -35,7 +35,7 @@ pub fn figure1(dir: &Path) -> Result<String, CliError> {
             vec![
                 p.x[i].to_string(),
                 p.z[i].to_string(),
-                quad_run.rows[i][5].clone(),
+                quad_run.rows.row(i)[5].to_owned(),
                 p.u[i].to_string(),
                 p.h_error[i].to_string(),
                 quad_run.profile.u[i].to_string(),

@@ -13,6 +13,7 @@ use crate::precision::Precision;
 use crate::scheme::Scheme;
 use crate::simulate::{simulate, RunOptions};
 use crate::simulate::{simulate_planar, PlanarLayout, PlanarOutcome};
+use crate::table::Row;
 use std::path::Path;
 use std::path::PathBuf;
 use wbsph::kernels::KernelKind;
@@ -498,11 +499,11 @@ const RADIAL_COUNTS: [usize; 3] = [50, 100, 200];
 /// max|Δh|, max|Δq_x| between a channel run and the 1D run of its rows' spacing, particle
 /// by particle, and max|q_y|.
 fn channel_differences(planar: &PlanarOutcome, line: &crate::simulate::Outcome) -> [f64; 3] {
-    let field = |row: &[String], k: usize| row[k].parse::<f64>().unwrap_or(f64::NAN);
+    let field = |row: Row, k: usize| row[k].parse::<f64>().unwrap_or(f64::NAN);
     let nx = planar.summary.lattice_counts[0];
     let (mut dh, mut dq, mut across) = (0.0f64, 0.0f64, 0.0f64);
     for (k, row) in planar.rows.iter().enumerate() {
-        let one = &line.rows[k % nx];
+        let one = line.rows.row(k % nx);
         dh = dh.max((field(row, 3) - field(one, 2)).abs());
         dq = dq.max((field(row, 6) - field(one, 4)).abs());
         across = across.max(field(row, 7).abs());

@@ -118,7 +118,7 @@ fn dry_counts(out: &PlanarOutcome) -> (usize, usize, usize) {
     let (mut islands, mut still_dry, mut dry) = (0, 0, 0);
     for row in &out.rows {
         let on_island = row[2].parse::<f64>().is_ok_and(|z| z >= 1.0);
-        let is_dry = row[3] == "0";
+        let is_dry = &row[3] == "0";
         islands += usize::from(on_island);
         still_dry += usize::from(on_island && is_dry);
         dry += usize::from(is_dry);
