@@ -5,6 +5,7 @@ use super::cloud::PlanarCloud;
 use super::geometry::GeometryError;
 use nalgebra::Vector2;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 use wbsph_kernels::{Kernel, PlanarKernel};
 use wbsph_real::Real;
 
@@ -58,7 +59,8 @@ pub fn build_planar_pairs<T: Real, K: Kernel>(
             }
         })
     };
-    let mut grid: HashMap<[i64; 2], Vec<usize>> = HashMap::new();
+    let mut grid: HashMap<[i64; 2], Vec<usize>, BuildHasherDefault<CellHasher>> =
+        HashMap::default();
     for (i, p) in cloud.positions().iter().enumerate() {
         grid.entry(cell_of(p)).or_default().push(i);
     }
@@ -132,6 +134,34 @@ pub fn build_planar_pairs<T: Real, K: Kernel>(
         }
     }
     Ok(pairs)
+}
+
+/// A cell list's hasher: a cell key is two small integers, hashed by a multiply and a
+/// rotate each (the default SipHash was most of a lookup, nine lookups a particle). The
+/// map's contents and lookups are the same; only where it stores them changes.
+#[derive(Debug, Default, Clone, Copy)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+    fn write_u64(&mut self, value: u64) {
+        self.0 = (self.0.rotate_left(26) ^ value).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+    fn write_i64(&mut self, value: i64) {
+        self.write_u64(value as u64);
+    }
+    fn write_usize(&mut self, value: usize) {
+        self.write_u64(value as u64);
+    }
+    fn finish(&self) -> u64 {
+        self.0
+    }
 }
 
 /// The vector row sums S_i = Σ_j c_ij n_ij at the real particles (n_ij from i to j): the
