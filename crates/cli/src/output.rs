@@ -24,7 +24,8 @@ where
     Row::Item: AsRef<[u8]>,
 {
     write_atomically_with(path, |file| {
-        let mut writer = csv::Writer::from_writer(std::io::BufWriter::new(file));
+        // Written a mebibyte at a time: a 10⁶-particle solution is 230 of them.
+        let mut writer = csv::Writer::from_writer(std::io::BufWriter::with_capacity(1 << 20, file));
         writer.write_record(header)?;
         for row in rows {
             writer.write_record(row)?;
