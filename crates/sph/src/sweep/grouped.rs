@@ -212,17 +212,7 @@ pub(crate) fn gather_plan<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T
             };
             (d0, turn, (k, left))
         }));
-        // Stable: equal keys keep the pair order.
-        list.sort_by(|a, b| {
-            (a.0[0].partial_cmp(&b.0[0]))
-                .unwrap_or(core::cmp::Ordering::Equal)
-                .then(
-                    a.0[1]
-                        .partial_cmp(&b.0[1])
-                        .unwrap_or(core::cmp::Ordering::Equal),
-                )
-                .then(a.1.cmp(&b.1))
-        });
+        sort_sides(&mut list);
         for (index, (d0, turn, side)) in list.iter().enumerate() {
             if index == 0 || list[index - 1].0 != *d0 {
                 groups.push(GatherGroup::EMPTY);
@@ -240,6 +230,48 @@ pub(crate) fn gather_plan<T: Real>(cloud: &PlanarCloud<T>, pairs: &[PlanarPair<T
     GatherPlan {
         groups,
         starts: group_starts,
+    }
+}
+
+/// A particle's sides, listed in increasing pair index, sorted by (d₀, quarter turn),
+/// stably: equal keys keep the pair order.
+fn sort_sides<T: Real>(list: &mut [([T; 2], usize, Side)]) {
+    if T::CLONE_IS_CHEAP && T::precision() <= f64::MANTISSA_DIGITS {
+        // A primitive float of at most f64's precision: `as_f64` is exact for every value
+        // (an MPFR value of 53 bits may lie outside f64's exponents), so integer keys give the
+        // same order, the pair index breaking ties as the stable sort kept them: a fraction
+        // of the comparator's cost, and a 10⁶-particle plan sorts 2·10⁷ sides.
+        list.sort_unstable_by_key(|(d0, turn, (k, _))| {
+            (ordered(d0[0].as_f64()), ordered(d0[1].as_f64()), *turn, *k)
+        });
+    } else {
+        list.sort_by(side_order);
+    }
+}
+
+/// The plan's order of two sides: d₀ by components, then the quarter turn.
+fn side_order<T: Real>(
+    a: &([T; 2], usize, Side),
+    b: &([T; 2], usize, Side),
+) -> core::cmp::Ordering {
+    (a.0[0].partial_cmp(&b.0[0]))
+        .unwrap_or(core::cmp::Ordering::Equal)
+        .then(
+            a.0[1]
+                .partial_cmp(&b.0[1])
+                .unwrap_or(core::cmp::Ordering::Equal),
+        )
+        .then(a.1.cmp(&b.1))
+}
+
+/// A key whose unsigned order is the order of finite (and infinite) f64 values, −0 and +0
+/// the same key (they compare equal).
+fn ordered(x: f64) -> u64 {
+    let bits = (x + 0.0).to_bits();
+    if bits >> 63 == 1 {
+        !bits
+    } else {
+        bits | 1 << 63
     }
 }
 
@@ -735,4 +767,58 @@ fn gather_particle<T: Real, S: PairScheme<T, Plane>>(
         record,
     };
     scheme.finish(&op.constants, particle, scratch, rates);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+        /// The f64 path's integer keys sort a particle's sides as the stable comparator sort
+        /// does: ties (repeated values, −0 against +0) in pair order.
+        #[test]
+        fn keyed_sides_sort_as_the_stable_comparator(
+            raw in proptest::collection::vec((0usize..4, 0usize..4, 0usize..4, any::<bool>()), 0..40)
+        ) {
+            // Few distinct values, so that keys tie often; ±0 among them.
+            let values = [-0.0, 0.0, 0.25, 1.5];
+            let list: Vec<([f64; 2], usize, Side)> = (raw.iter().enumerate())
+                .map(|(k, &(a, b, turn, left))| ([values[a], values[b]], turn, (k as u32, left)))
+                .collect();
+            let mut stable = list.clone();
+            stable.sort_by(side_order);
+            let mut keyed = list;
+            sort_sides(&mut keyed);
+            let bits = |l: &[([f64; 2], usize, Side)]| -> Vec<(u64, u64, usize, Side)> {
+                l.iter().map(|(d, t, s)| (d[0].to_bits(), d[1].to_bits(), *t, *s)).collect()
+            };
+            prop_assert_eq!(bits(&keyed), bits(&stable));
+        }
+    }
+
+    #[test]
+    fn ordered_keys_follow_the_values() {
+        let increasing = [
+            f64::NEG_INFINITY,
+            -1e300,
+            -1.0,
+            -1e-300,
+            0.0,
+            1e-300,
+            1.0,
+            1e300,
+            f64::INFINITY,
+        ];
+        for pair in increasing.windows(2) {
+            assert!(
+                ordered(pair[0]) < ordered(pair[1]),
+                "{} {}",
+                pair[0],
+                pair[1]
+            );
+        }
+        assert_eq!(ordered(-0.0), ordered(0.0));
+    }
 }
