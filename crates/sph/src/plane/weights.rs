@@ -326,8 +326,8 @@ fn newton<T: Real>(
         .map(|p| [p.normal.x.clone(), p.normal.y.clone()])
         .collect();
     let zero2 = || [T::zero(), T::zero()];
-    // c = c⁰ exp((F λ_R − λ_L)·n) a pair at a time, into reused temporaries (above f64 an
-    // allocation a value was a third of the polish's start): the roundings of
+    // c = c⁰ exp((F λ_R − λ_L)·n) a pair at a time, into reused temporaries (above f64 the
+    // by-value form allocated and freed eight MPFR values a pair): the roundings of
     // `c⁰ * dot(flipped(λ_R) − λ_L, n).exp()`, in its order.
     let set_weights = |lambda: &[[T; 2]], pairs: &mut [PlanarPair<T>]| {
         let [mut d0, mut d1, mut y, mut term] = core::array::from_fn(|_| T::zero());
