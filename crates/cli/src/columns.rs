@@ -24,11 +24,7 @@ pub fn solution_rows<T: Real>(sim: &dyn Stepper<T>) -> Table {
     let state = sim.state();
     let velocity = sim.velocity();
     let (h, z) = (state.depth, state.bottom);
-    let axes = match state.points {
-        Points::Line(_) => 1,
-        Points::Plane(_) => 2,
-    };
-    let mut rows = Table::with_capacity(3 + 3 * axes, h.len());
+    let mut rows = Table::with_capacity(solution_header(sim).len(), h.len());
     for i in 0..h.len() {
         match state.points {
             Points::Line(x) => rows.push(&x[i]),
