@@ -111,10 +111,13 @@ impl<T: Real> RadialDamBreak<T> {
             })
             .collect();
         let mut q = vec![T::zero(); cells];
+        let mut work = RadialWork::new(cells, &dr);
+        // The first stage's state U¹ = Uⁿ + Δt L(Uⁿ).
+        let (mut h1, mut q1) = (vec![T::zero(); cells], vec![T::zero(); cells]);
         let mut time = T::zero();
         let mut steps = 0;
         while time < *t_end {
-            let (dh, dq, speed) = self.rates(&h, &q, &dr, flux);
+            let speed = self.rates(&h, &q, flux, &mut work);
             if !(speed.is_finite() && speed.gt_zero()) {
                 return Err(ModelError::InvalidValue {
                     field: "speed",
@@ -129,25 +132,34 @@ impl<T: Real> RadialDamBreak<T> {
             if remaining < dt {
                 dt = remaining;
             }
-            let h1: Vec<T> = (0..cells)
-                .map(|i| h[i].clone() + dh[i].clone() * &dt)
-                .collect();
-            let q1: Vec<T> = (0..cells)
-                .map(|i| q[i].clone() + dq[i].clone() * &dt)
-                .collect();
-            let (dh1, dq1, _) = self.rates(&h1, &q1, &dr, flux);
+            let (dh, dq) = (&work.depth_rate, &work.discharge_rate);
+            for i in 0..cells {
+                h1[i].assign_mul(&dh[i], &dt);
+                h1[i] += &h[i];
+                q1[i].assign_mul(&dq[i], &dt);
+                q1[i] += &q[i];
+            }
+            self.rates(&h1, &q1, flux, &mut work);
+            let (dh1, dq1) = (&work.depth_rate, &work.discharge_rate);
             for i in 0..cells {
                 h[i] = (h[i].clone() + &h1[i] + dh1[i].clone() * &dt) * &half;
                 q[i] = (q[i].clone() + &q1[i] + dq1[i].clone() * &dt) * &half;
-                if !(h[i].is_finite() && h[i].gt_zero() && q[i].is_finite()) {
-                    return Err(ModelError::InvalidValue {
-                        field: "h",
-                        index: i,
-                        x: format!("r = {} at t = {}", centre(i), time),
-                        value: h[i].to_string(),
-                        requirement: "must stay positive and finite",
-                    });
-                }
+            }
+            // Checked in a pass of its own, which leaves the update above branch-free, and
+            // without early exits (f64 compares whole vectors); the cell found afterwards.
+            let fine = |(h, q): (&T, &T)| h.is_finite() & h.gt_zero() & q.is_finite();
+            let all_fine = h.iter().zip(&q).fold(true, |all, cell| all & fine(cell));
+            if let Some(i) = (!all_fine)
+                .then(|| h.iter().zip(&q).position(|cell| !fine(cell)))
+                .flatten()
+            {
+                return Err(ModelError::InvalidValue {
+                    field: "h",
+                    index: i,
+                    x: format!("r = {} at t = {}", centre(i), time),
+                    value: h[i].to_string(),
+                    requirement: "must stay positive and finite",
+                });
             }
             time += &dt;
             steps += 1;
@@ -160,79 +172,156 @@ impl<T: Real> RadialDamBreak<T> {
         })
     }
 
-    /// (dh/dt, dq/dt, max |λ|) of the cell averages.
-    fn rates<F: NumericalFlux>(&self, h: &[T], q: &[T], dr: &T, flux: F) -> (Vec<T>, Vec<T>, T) {
+    /// (dh/dt, dq/dt) of the cell averages into `work`'s rates; returns max |λ|.
+    fn rates<F: NumericalFlux>(&self, h: &[T], q: &[T], flux: F, work: &mut RadialWork<T>) -> T {
         let n = h.len();
         let g = &self.gravity;
-        let u: Vec<T> = (0..n).map(|i| q[i].clone() / &h[i]).collect();
-        // Ghosts: the mirror at r = 0 (h, −u), a copy beyond R.
-        let value = |v: &[T], k: isize, odd: bool| -> T {
-            if k < 0 {
-                let m = v[(-k - 1) as usize].clone();
-                if odd {
-                    -m
-                } else {
-                    m
-                }
-            } else {
-                v[(k as usize).min(n - 1)].clone()
-            }
+        let RadialWork {
+            spacing: dr,
+            face_radius,
+            volume,
+            velocity: u,
+            depth_slope: sh,
+            velocity_slope: su,
+            depth_rate: dh,
+            discharge_rate: dq,
+        } = work;
+        // Every slice cut to n: the loops' indices then need no bounds checks.
+        let (h, q) = (&h[..n], &q[..n]);
+        let (u, sh, su) = (&mut u[..n], &mut sh[..n], &mut su[..n]);
+        let (dh, dq) = (&mut dh[..n], &mut dq[..n]);
+        let (face_radius, volume) = (&face_radius[..n], &volume[..n]);
+        // Temporaries local to the call: in f64 they live in registers (held in `work`,
+        // they were stored and reloaded every face); in MPFR, allocated once per stage.
+        let zero = T::zero();
+        let state = || State {
+            h: zero.clone(),
+            u: zero.clone(),
+            q: zero.clone(),
         };
-        let slope = |v: &[T], i: usize, odd: bool| {
-            let k = i as isize;
-            let (left, mid, right) = (value(v, k - 1, odd), &v[i], value(v, k + 1, odd));
-            minmod(mid.clone() - &left, right - mid)
-        };
-        let half = T::from_ratio(1, 2);
-        let sh: Vec<T> = (0..n).map(|i| slope(h, i, false) * &half).collect();
-        let su: Vec<T> = (0..n).map(|i| slope(&u, i, true) * &half).collect();
-        let mut dh = vec![T::zero(); n];
-        let mut dq = vec![T::zero(); n];
-        let mut speed = T::zero();
+        let (mut left, mut right) = (state(), state());
         let mut scratch = FluxScratch::new();
-        let mut f = Flux {
-            mass: T::zero(),
-            momentum: T::zero(),
-            max_speed: T::zero(),
-        };
+        let mut f = Flux::zero();
+        let [mut mass, mut momentum, mut pressure] = core::array::from_fn(|_| zero.clone());
+        // No flux through the centre: the face r = 0 has weight 0.
+        let (mut in_mass, mut in_momentum) = (zero.clone(), zero.clone());
+        for ((u, q), h) in u.iter_mut().zip(q).zip(h) {
+            u.assign_div(q, h);
+        }
+        half_slopes(h, false, sh);
+        half_slopes(u, true, su);
+        let mut speed = T::zero();
         // Face i + ½ between cells i and i + 1, for i = 0 .. n − 1 (the last one transmissive).
-        let mut previous: Option<(T, T)> = None;
         for i in 0..n {
-            let left = State::from_depth_velocity(h[i].clone() + &sh[i], u[i].clone() + &su[i]);
-            let right = if i + 1 < n {
-                State::from_depth_velocity(
-                    h[i + 1].clone() - &sh[i + 1],
-                    u[i + 1].clone() - &su[i + 1],
-                )
+            left.h.assign_add(&h[i], &sh[i]);
+            left.u.assign_add(&u[i], &su[i]);
+            left.q.assign_mul(&left.h, &left.u);
+            if i + 1 < n {
+                right.h.assign_sub(&h[i + 1], &sh[i + 1]);
+                right.u.assign_sub(&u[i + 1], &su[i + 1]);
+                right.q.assign_mul(&right.h, &right.u);
             } else {
-                left.clone()
-            };
+                right.clone_from(&left);
+            }
             // In place, the temporaries reused: the bits of `flux.flux` (NumericalFlux's
             // contract), without its per-face allocations and constant conversions.
             flux.flux_into(&left, &right, g, &mut scratch, &mut f);
-            speed = speed.max(f.max_speed.clone());
-            let r_face = T::from_int(i as i64 + 1) * dr;
-            let (mass, momentum) = (f.mass.clone() * &r_face, f.momentum.clone() * &r_face);
-            let (in_mass, in_momentum) = previous.take().unwrap_or((T::zero(), T::zero()));
-            let volume = (T::from_int(i as i64) + &half) * dr * dr;
-            let pressure = g.clone() * h[i].square() * &half * dr;
-            dh[i] = (in_mass - &mass) / &volume;
-            dq[i] = (in_momentum - &momentum + pressure) / &volume;
-            previous = Some((mass, momentum));
+            if f.max_speed > speed {
+                speed.clone_from(&f.max_speed);
+            }
+            mass.assign_mul(&f.mass, &face_radius[i]);
+            momentum.assign_mul(&f.momentum, &face_radius[i]);
+            // g h_i² ½ Δr
+            pressure.assign_mul(&h[i], &h[i]);
+            pressure *= g;
+            pressure.halve();
+            pressure *= &*dr;
+            // The numerators here, the divisions by V_i in a pass of their own (which f64
+            // vectorizes, two divisions an instruction).
+            dh[i].assign_sub(&in_mass, &mass);
+            dq[i].assign_sub(&in_momentum, &momentum);
+            dq[i] += &pressure;
+            core::mem::swap(&mut in_mass, &mut mass);
+            core::mem::swap(&mut in_momentum, &mut momentum);
         }
-        (dh, dq, speed)
+        for ((dh, dq), volume) in dh.iter_mut().zip(dq.iter_mut()).zip(volume.iter()) {
+            *dh /= volume;
+            *dq /= volume;
+        }
+        speed
     }
 }
 
-/// minmod(a, b): the one of smaller magnitude if they have the same sign, else 0.
-fn minmod<T: Real>(a: T, b: T) -> T {
-    if a.gt_zero() && b.gt_zero() {
-        a.min(b)
-    } else if a < T::zero() && b < T::zero() {
-        a.max(b)
-    } else {
-        T::zero()
+/// Storage of one [`RadialDamBreak::solve`], made once: the geometry (Δr, r_{i+½}, V_i) and
+/// the cells' velocities, slopes and rates.
+struct RadialWork<T> {
+    spacing: T,
+    /// r_{i+½} = (i + 1) Δr.
+    face_radius: Vec<T>,
+    /// V_i = (i + ½) Δr Δr.
+    volume: Vec<T>,
+    velocity: Vec<T>,
+    depth_slope: Vec<T>,
+    velocity_slope: Vec<T>,
+    depth_rate: Vec<T>,
+    discharge_rate: Vec<T>,
+}
+
+impl<T: Real> RadialWork<T> {
+    fn new(cells: usize, dr: &T) -> Self {
+        let half = T::from_ratio(1, 2);
+        let zeros = || vec![T::zero(); cells];
+        Self {
+            spacing: dr.clone(),
+            face_radius: (0..cells).map(|i| T::from_int(i as i64 + 1) * dr).collect(),
+            volume: (0..cells)
+                .map(|i| (T::from_int(i as i64) + &half) * dr * dr)
+                .collect(),
+            velocity: zeros(),
+            depth_slope: zeros(),
+            velocity_slope: zeros(),
+            depth_rate: zeros(),
+            discharge_rate: zeros(),
+        }
     }
+}
+
+/// slopes_i ← ½ minmod(v_i − v_{i−1}, v_{i+1} − v_i), with the ghosts of `rates`: the mirror
+/// at r = 0 (v_{−1} = ±v_0, − for the `odd` velocity) and a copy beyond R (v_n = v_{n−1}).
+/// Each difference v_{i+1} − v_i is formed once and serves both its cells.
+fn half_slopes<T: Real>(v: &[T], odd: bool, slopes: &mut [T]) {
+    let n = v.len();
+    if n == 0 {
+        return;
+    }
+    let half = T::from_ratio(1, 2);
+    let ghost = if odd { -v[0].clone() } else { v[0].clone() };
+    let mut below = v[0].clone() - &ghost;
+    for i in 0..n {
+        let above = if i + 1 < n {
+            v[i + 1].clone() - &v[i]
+        } else {
+            v[i].clone() - &v[i]
+        };
+        slopes[i] = minmod(below, above.clone()) * &half;
+        below = above;
+    }
+}
+
+/// minmod(a, b): the one of smaller magnitude if they have the same sign, else 0 (and 0 if
+/// either is NaN). The candidates min(a, b) and max(a, b) are picked as [`Real::min`] and
+/// [`Real::max`] pick them, before the tests; then each choice hangs on one comparison,
+/// which f64 makes a mask instead of a branch (these signs change with the data: the
+/// branches were mispredicted 8.7 million times in a 4000-cell reference, by callgrind's
+/// branch simulation, 0.35 million with the masks).
+fn minmod<T: Real>(a: T, b: T) -> T {
+    let zero = T::zero();
+    let lower = if b < a { &b } else { &a };
+    let upper = if b > a { &b } else { &a };
+    let both_positive = if b.gt_zero() { lower } else { &zero };
+    let both_negative = if b < zero { upper } else { &zero };
+    let negative = if a < zero { both_negative } else { &zero };
+    if a.gt_zero() { both_positive } else { negative }.clone()
 }
 
 #[cfg(test)]
@@ -255,6 +344,60 @@ mod tests {
             let r = (T::from_int(i as i64) + T::from_ratio(1, 2)) * &s.spacing;
             m + r * &s.spacing * h
         })
+    }
+
+    /// minmod picks what its definition picks, bit for bit: signed zeros, ties, infinities
+    /// and NaN (0 when either is NaN) among the values.
+    #[test]
+    fn minmod_is_its_definition() {
+        let definition = |a: f64, b: f64| {
+            if a > 0.0 && b > 0.0 {
+                a.min(b)
+            } else if a < 0.0 && b < 0.0 {
+                a.max(b)
+            } else {
+                0.0
+            }
+        };
+        let values = [
+            -f64::INFINITY,
+            -2.0,
+            -1.0,
+            -1e-300,
+            -0.0,
+            0.0,
+            5e-324,
+            1.0,
+            2.0,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        for a in values {
+            for b in values {
+                let (got, want) = (minmod(a, b), definition(a, b));
+                assert_eq!(got.to_bits(), want.to_bits(), "minmod({a}, {b}) = {got}");
+            }
+        }
+    }
+
+    /// A solve whose values overflow (a dam of 1e300 m: g h²/2 is infinite) stops with an
+    /// error naming the field, the cell and the time.
+    #[test]
+    fn radial_reference_reports_an_overflow() {
+        let dam = RadialDamBreak {
+            inside: 1e300,
+            ..dam::<f64>(1)
+        };
+        let err = dam.solve(&3.0, 300, &0.2, &0.5, HllDavis).unwrap_err();
+        let ModelError::InvalidValue {
+            field, index, x, ..
+        } = &err
+        else {
+            panic!("{err}")
+        };
+        // The first cell, in the first step: the dam's centre, where q/h is ∞/∞.
+        assert_eq!((*field, *index), ("h", 0), "{err}");
+        assert!(x.contains("r = 0.005 at t = 0"), "{err}");
     }
 
     /// Mass is conserved to round-off while no wave has reached r = R (a few ε per step on
