@@ -288,40 +288,48 @@ impl<T: Real> RadialWork<T> {
 
 /// slopes_i ← ½ minmod(v_i − v_{i−1}, v_{i+1} − v_i), with the ghosts of `rates`: the mirror
 /// at r = 0 (v_{−1} = ±v_0, − for the `odd` velocity) and a copy beyond R (v_n = v_{n−1}).
-/// Each difference v_{i+1} − v_i is formed once and serves both its cells.
+/// The interior cells in a loop of their own, which f64 vectorizes; kept out of line, where
+/// the slices are known not to overlap (inlined into `rates`, the loop stayed scalar).
+#[inline(never)]
 fn half_slopes<T: Real>(v: &[T], odd: bool, slopes: &mut [T]) {
     let n = v.len();
     if n == 0 {
         return;
     }
     let half = T::from_ratio(1, 2);
+    let slope =
+        |below: &T, mid: &T, above: &T| minmod(mid.clone() - below, above.clone() - mid) * &half;
     let ghost = if odd { -v[0].clone() } else { v[0].clone() };
-    let mut below = v[0].clone() - &ghost;
-    for i in 0..n {
-        let above = if i + 1 < n {
-            v[i + 1].clone() - &v[i]
-        } else {
-            v[i].clone() - &v[i]
-        };
-        slopes[i] = minmod(below, above.clone()) * &half;
-        below = above;
+    slopes[0] = slope(&ghost, &v[0], &v[1.min(n - 1)]);
+    if n > 1 {
+        for (s, w) in slopes[1..n - 1].iter_mut().zip(v.windows(3)) {
+            *s = slope(&w[0], &w[1], &w[2]);
+        }
+        slopes[n - 1] = slope(&v[n - 2], &v[n - 1], &v[n - 1]);
     }
 }
 
 /// minmod(a, b): the one of smaller magnitude if they have the same sign, else 0 (and 0 if
-/// either is NaN). The candidates min(a, b) and max(a, b) are picked as [`Real::min`] and
-/// [`Real::max`] pick them, before the tests; then each choice hangs on one comparison,
-/// which f64 makes a mask instead of a branch (these signs change with the data: the
-/// branches were mispredicted 8.7 million times in a 4000-cell reference, by callgrind's
-/// branch simulation, 0.35 million with the masks).
+/// either is NaN). Every choice hangs on one comparison made beforehand, and f64 makes each
+/// a mask instead of a branch (these signs change with the data: the branches were
+/// mispredicted 8.7 million times in a 4000-cell reference, by callgrind's branch
+/// simulation, 0.35 million with the masks), and vectorizes the slopes' loop.
 fn minmod<T: Real>(a: T, b: T) -> T {
     let zero = T::zero();
-    let lower = if b < a { &b } else { &a };
-    let upper = if b > a { &b } else { &a };
-    let both_positive = if b.gt_zero() { lower } else { &zero };
-    let both_negative = if b < zero { upper } else { &zero };
-    let negative = if a < zero { both_negative } else { &zero };
-    if a.gt_zero() { both_positive } else { negative }.clone()
+    let (a_positive, a_negative) = (a.gt_zero(), a < zero);
+    let (b_positive, b_negative) = (b.gt_zero(), b < zero);
+    // (lower, upper) = (min, max) as Real::min and Real::max pick them, where they are
+    // used: on a tie the max would be `a`, not `b`, the same value but for ±0, and zeros
+    // never reach the max (it is taken only if both are negative).
+    let (lower, upper) = if b < a { (b, a) } else { (a, b) };
+    let both_positive = if b_positive { lower } else { zero.clone() };
+    let both_negative = if b_negative { upper } else { zero.clone() };
+    let negative = if a_negative { both_negative } else { zero };
+    if a_positive {
+        both_positive
+    } else {
+        negative
+    }
 }
 
 #[cfg(test)]
