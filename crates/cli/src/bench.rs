@@ -64,12 +64,24 @@ fn measure_planar<T: Real>(
     let particles = model.operator().cloud().real_len();
     let mut sim = model.into_simulation(case, T::from_ratio(1, 2), Integrator::Euler)?;
     let setup_seconds = built.elapsed().as_secs_f64();
-    let end = T::from_int(1_000_000_000);
-    sim.advance(&end)?;
+    let end = T::from_int(1_000_000_000); // never reached: the budget stops the loop
+    let step = || sim.advance(&end).map(drop);
+    timed_steps((label, particles, pairs), setup_seconds, budget, step)
+}
+
+/// Times `step` (one time step a call) after one warm-up call, until `budget` has passed
+/// and at least 3 steps ran: the rates of `particles` particles and `pairs` pairs a step.
+fn timed_steps<E: Into<CliError>>(
+    (label, particles, pairs): (&str, usize, usize),
+    setup_seconds: f64,
+    budget: Duration,
+    mut step: impl FnMut() -> Result<(), E>,
+) -> Result<Measurement, CliError> {
+    step().map_err(Into::into)?; // warm-up
     let clock = Instant::now();
     let mut steps = 0u64;
     while steps < 3 || clock.elapsed() < budget {
-        sim.advance(&end)?;
+        step().map_err(Into::into)?;
         steps += 1;
     }
     let seconds = clock.elapsed().as_secs_f64();
@@ -115,22 +127,8 @@ fn measure<T: Real>(
     let mut sim = Simulation::new(model, h, Some([q]), T::from_ratio(1, 2), Integrator::Euler)?;
     let setup_seconds = built.elapsed().as_secs_f64();
     let end = T::from_int(1_000_000_000); // never reached: the budget stops the loop
-    sim.advance(&end)?; // warm-up
-    let clock = Instant::now();
-    let mut steps = 0u64;
-    while steps < 3 || clock.elapsed() < budget {
-        sim.advance(&end)?;
-        steps += 1;
-    }
-    let seconds = clock.elapsed().as_secs_f64();
-    Ok(Measurement {
-        label: label.to_owned(),
-        particles,
-        steps,
-        updates_per_second: steps as f64 * particles as f64 / seconds,
-        pairs_per_second: steps as f64 * pairs as f64 / seconds,
-        setup_seconds,
-    })
+    let step = || sim.advance(&end).map(drop);
+    timed_steps((label, particles, pairs), setup_seconds, budget, step)
 }
 
 fn in_pool<R: Send>(threads: usize, body: impl FnOnce() -> R + Send) -> R {
