@@ -25,18 +25,30 @@ where
 {
     write_atomically_with(path, |file| {
         // Written a mebibyte at a time: a 10⁶-particle solution is 230 of them.
-        let mut writer = csv::Writer::from_writer(std::io::BufWriter::with_capacity(1 << 20, file));
-        writer.write_record(header)?;
-        for row in rows {
-            writer.write_record(row)?;
-        }
-        writer.flush()?;
-        let buffered = writer.into_inner().map_err(|e| e.into_error())?;
-        buffered
-            .into_inner()
-            .map(|_| ())
-            .map_err(|e| e.into_error())
+        let buffered = write_csv(
+            std::io::BufWriter::with_capacity(1 << 20, file),
+            header,
+            rows,
+        )?;
+        buffered.into_inner().map(drop).map_err(|e| e.into_error())
     })
+}
+
+/// The CSV records `header`, then `rows`, written to `sink` (flushed and returned): the one
+/// writer of [`csv_bytes`] and [`write_csv_atomically`].
+fn write_csv<W, Rows, Row>(sink: W, header: &[&str], rows: Rows) -> std::io::Result<W>
+where
+    W: Write,
+    Rows: IntoIterator<Item = Row>,
+    Row: IntoIterator,
+    Row::Item: AsRef<[u8]>,
+{
+    let mut writer = csv::Writer::from_writer(sink);
+    writer.write_record(header)?;
+    for row in rows {
+        writer.write_record(row)?;
+    }
+    writer.into_inner().map_err(|e| e.into_error())
 }
 
 /// Writes to `path` atomically what `write` writes to the file, creating the directory if
@@ -79,10 +91,5 @@ where
     Row: IntoIterator,
     Row::Item: AsRef<[u8]>,
 {
-    let mut writer = csv::Writer::from_writer(Vec::new());
-    writer.write_record(header).expect("writing to memory");
-    for row in rows {
-        writer.write_record(row).expect("writing to memory");
-    }
-    writer.into_inner().expect("writing to memory")
+    write_csv(Vec::new(), header, rows).expect("writing to memory")
 }

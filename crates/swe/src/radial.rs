@@ -186,7 +186,7 @@ impl<T: Real> RadialDamBreak<T> {
             depth_rate: dh,
             discharge_rate: dq,
         } = work;
-        // Every slice cut to n: the loops' indices then need no bounds checks.
+        // Every slice cut to n: indices checked below n need no bounds checks.
         let (h, q) = (&h[..n], &q[..n]);
         let (u, sh, su) = (&mut u[..n], &mut sh[..n], &mut su[..n]);
         let (dh, dq) = (&mut dh[..n], &mut dq[..n]);
