@@ -28,6 +28,8 @@ pub struct PlanarCloud<T: Real> {
     volumes: Vec<T>,
     real: usize,
     images: Vec<PlanarImage>,
+    /// ℓ_i of a graded cloud, real particles then ghosts (a ghost has its source's).
+    lengths: Option<Vec<T>>,
 }
 
 impl<T: Real> PlanarCloud<T> {
@@ -39,6 +41,42 @@ impl<T: Real> PlanarCloud<T> {
         particles: &PlanarParticles<T>,
         domain: &Rectangle<T>,
         reach: &T,
+    ) -> Result<Self, GeometryError> {
+        Self::with_reaches(particles, domain, reach, |_| reach.clone())
+    }
+
+    /// A graded cloud: the real particles, each with its own ℓ_k
+    /// ([`PlanarParticles::with_smoothing_lengths`]), and the mirror ghosts that the pairs of
+    /// [`build_graded_planar_pairs`](super::build_graded_planar_pairs) can reach. A pair
+    /// (i, j) interacts within κ ℓ_ij with ℓ_ij = (ℓ_i + ℓ_j)/2, so particle k is mirrored
+    /// where it is closer to a side than κ (ℓ_k + ℓ_max)/2 (ℓ_max the largest length);
+    /// `support` is the kernel's κ. A ghost carries its source's ℓ. Without lengths this is
+    /// an error.
+    pub fn graded(
+        particles: &PlanarParticles<T>,
+        domain: &Rectangle<T>,
+        support: &T,
+    ) -> Result<Self, GeometryError> {
+        let lengths = particles
+            .smoothing_lengths()
+            .ok_or(GeometryError::NotGraded)?;
+        let longest = (lengths.iter()).fold(lengths[0].clone(), |m, l| m.max(l.clone()));
+        let half = T::from_ratio(1, 2);
+        let reach = |k: usize| (lengths[k].clone() + &longest) * &half * support;
+        let mut cloud = Self::with_reaches(particles, domain, &(longest.clone() * support), reach)?;
+        let mut all = lengths.to_vec();
+        all.extend(cloud.images.iter().map(|g| lengths[g.source].clone()));
+        cloud.lengths = Some(all);
+        Ok(cloud)
+    }
+
+    /// The cloud with the ghosts of every particle k closer than `reach_of(k)` to a side;
+    /// periodic axes must be at least 3 `longest` long.
+    fn with_reaches(
+        particles: &PlanarParticles<T>,
+        domain: &Rectangle<T>,
+        reach: &T,
+        reach_of: impl Fn(usize) -> T,
     ) -> Result<Self, GeometryError> {
         for (axis, name) in AXES.iter().enumerate() {
             if domain.boundaries[axis] == AxisBoundary::Periodic
@@ -55,6 +93,7 @@ impl<T: Real> PlanarCloud<T> {
         let mut volumes = particles.volumes().to_vec();
         let mut images = Vec::new();
         for (k, p) in particles.positions().iter().enumerate() {
+            let reach = &reach_of(k);
             // Per axis: the mirror coordinates this particle needs (none, one, or two when
             // the rectangle is narrower than two supports).
             let mirrors: [Vec<T>; 2] = core::array::from_fn(|axis| {
@@ -97,7 +136,14 @@ impl<T: Real> PlanarCloud<T> {
             volumes,
             real: particles.len(),
             images,
+            lengths: None,
         })
+    }
+
+    /// ℓ_i at every cloud index of a graded cloud (ghosts have their source's); `None` when
+    /// one ℓ serves all.
+    pub fn smoothing_lengths(&self) -> Option<&[T]> {
+        self.lengths.as_deref()
     }
 
     /// The rectangle.

@@ -163,6 +163,25 @@ pub enum GeometryError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// A graded cloud was asked of particles without smoothing lengths.
+    #[error("a graded cloud needs one smoothing length per particle; these particles have none")]
+    NotGraded,
+    /// Positions and smoothing lengths do not have the same length.
+    #[error("{positions} positions but {lengths} smoothing lengths")]
+    LengthsCount {
+        /// Positions given.
+        positions: usize,
+        /// Smoothing lengths given.
+        lengths: usize,
+    },
+    /// A smoothing length is not finite and positive.
+    #[error("particle {index}: smoothing length ℓ = {value} must be positive and finite")]
+    SmoothingLength {
+        /// Index of the particle.
+        index: usize,
+        /// The length.
+        value: String,
+    },
     /// A volume is not finite and positive.
     #[error("particle {index}: volume ω = {value} must be positive and finite")]
     Volume {
@@ -202,11 +221,14 @@ pub enum GeometryError {
     },
 }
 
-/// Real particles in a [`Rectangle`]: positions x_i and volumes ω_i.
+/// Real particles in a [`Rectangle`]: positions x_i, volumes ω_i and, on a graded cloud,
+/// one smoothing length ℓ_i per particle (`None`: one ℓ for all, given when the pairs are
+/// built).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanarParticles<T: Real> {
     positions: Vec<Vector2<T>>,
     volumes: Vec<T>,
+    lengths: Option<Vec<T>>,
 }
 
 impl<T: Real> PlanarParticles<T> {
@@ -258,7 +280,11 @@ impl<T: Real> PlanarParticles<T> {
                 });
             }
         }
-        Ok(Self { positions, volumes })
+        Ok(Self {
+            positions,
+            volumes,
+            lengths: None,
+        })
     }
 
     /// An nx × ny lattice filling `domain`, volumes Δx Δy (Δx = (x₁ − x₀)/nx, Δy likewise),
@@ -360,5 +386,31 @@ impl<T: Real> PlanarParticles<T> {
         }
         self.volumes = volumes;
         Ok(self)
+    }
+
+    /// Gives every particle its own smoothing length ℓ_i (a graded cloud: see
+    /// [`PlanarCloud::graded`](super::PlanarCloud::graded)), checked positive and finite.
+    pub fn with_smoothing_lengths(mut self, lengths: Vec<T>) -> Result<Self, GeometryError> {
+        if lengths.len() != self.positions.len() {
+            return Err(GeometryError::LengthsCount {
+                positions: self.positions.len(),
+                lengths: lengths.len(),
+            });
+        }
+        for (index, l) in lengths.iter().enumerate() {
+            if !(l.is_finite() && l.gt_zero()) {
+                return Err(GeometryError::SmoothingLength {
+                    index,
+                    value: l.to_string(),
+                });
+            }
+        }
+        self.lengths = Some(lengths);
+        Ok(self)
+    }
+
+    /// The smoothing lengths ℓ_i of a graded cloud (`None` for one ℓ for all).
+    pub fn smoothing_lengths(&self) -> Option<&[T]> {
+        self.lengths.as_deref()
     }
 }

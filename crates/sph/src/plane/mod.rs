@@ -8,6 +8,7 @@
 
 mod cloud;
 mod geometry;
+mod grading;
 pub(crate) mod hull;
 mod pairs;
 mod slopes;
@@ -17,7 +18,10 @@ mod weights;
 
 pub use cloud::{PlanarCloud, PlanarImage};
 pub use geometry::{AxisBoundary, GeometryError, Lattice, PlanarParticles, Rectangle};
-pub use pairs::{build_planar_pairs, planar_row_sums, PlanarPair};
+pub use grading::{
+    GradedCloud, GradingError, GradingRule, Refinement, RefinementRegion, SpacingField,
+};
+pub use pairs::{build_graded_planar_pairs, build_planar_pairs, planar_row_sums, PlanarPair};
 pub use space::{PlanarLink, PlanarNodeState, Plane, PlaneAround};
 pub use voronoi::{voronoi_volumes, PlanarVolumes};
 pub use weights::{
@@ -63,5 +67,7 @@ impl<T: Real, S: PairScheme<T, Plane>> PairOperator<T, Plane, S> {
 
 #[cfg(test)]
 mod dry_tests;
+#[cfg(test)]
+mod graded_tests;
 #[cfg(test)]
 mod tests;

@@ -136,6 +136,140 @@ pub fn build_planar_pairs<T: Real, K: Kernel>(
     Ok(pairs)
 }
 
+/// Every pair of a graded `cloud` ([`PlanarCloud::graded`]: one ℓ_i per particle, ghosts
+/// included) that interacts under the symmetric pair length ℓ_LR = (ℓ_L + ℓ_R)/2: r_LR < κ
+/// ℓ_LR, with the kernel weight c_LR = ω_L ω_R |∂W₂/∂r (r_LR, ℓ_LR)|.
+///
+/// Why a mean length and not a mean of the two kernels: one kernel a pair keeps c_LR = c_RL
+/// (so every pair term stays antisymmetric and mass is conserved pair by pair) with one
+/// evaluation, the support stays κ ℓ_LR on both sides, and where ℓ_L = ℓ_R the pair is the
+/// uniform cloud's bit for bit ((ℓ + ℓ)/2 = ℓ exactly): a cloud whose lengths are all equal
+/// gives the pairs of [`build_planar_pairs`] at that ℓ, in the same order.
+///
+/// Since r < κ ℓ_LR ≤ κ max(ℓ_L, ℓ_R), each pair is found from its member of the larger ℓ
+/// (ties: the lower index) searching within its own support, on a cell list of the
+/// smallest support; ghosts search too (a coarse ghost next to a fine particle). Pairs are
+/// sorted by (L, R); coincident particles are an error.
+pub fn build_graded_planar_pairs<T: Real, K: Kernel>(
+    cloud: &PlanarCloud<T>,
+    kernel: &PlanarKernel<T, K>,
+) -> Result<Vec<PlanarPair<T>>, GeometryError> {
+    let lengths = cloud.smoothing_lengths().ok_or(GeometryError::NotGraded)?;
+    let positions = cloud.positions();
+    let volumes = cloud.volumes();
+    let domain = cloud.domain();
+    let periods = cloud.periods();
+    let period64: [Option<f64>; 2] = core::array::from_fn(|a| periods[a].as_ref().map(T::as_f64));
+    let lower64 = [domain.lower[0].as_f64(), domain.lower[1].as_f64()];
+    let reach64: Vec<f64> = (lengths.iter())
+        .map(|l| kernel.reach(l).as_f64() * (1.0 + 1e-9))
+        .collect();
+    let shortest = reach64.iter().copied().fold(f64::INFINITY, f64::min);
+    let cells: [Option<i64>; 2] =
+        core::array::from_fn(|a| period64[a].map(|l| ((l / shortest).floor() as i64).max(1)));
+    let size: [f64; 2] = core::array::from_fn(|a| match (period64[a], cells[a]) {
+        (Some(l), Some(n)) => l / n as f64,
+        _ => shortest,
+    });
+    let cell_of = |p: &Vector2<T>| -> [i64; 2] {
+        core::array::from_fn(|a| {
+            let c = ((p[a].as_f64() - lower64[a]) / size[a]).floor() as i64;
+            match cells[a] {
+                Some(n) => c.rem_euclid(n),
+                None => c,
+            }
+        })
+    };
+    let mut grid: HashMap<[i64; 2], Vec<usize>, BuildHasherDefault<CellHasher>> =
+        HashMap::default();
+    for (i, p) in positions.iter().enumerate() {
+        grid.entry(cell_of(p)).or_default().push(i);
+    }
+    let real = cloud.real_len();
+    let half = T::from_ratio(1, 2);
+    let mut pairs = Vec::new();
+    let mut candidates = Vec::new();
+    for i in 0..cloud.len() {
+        let home = cell_of(&positions[i]);
+        // Cells within the support along each axis (all of a periodic axis at most).
+        let span: [i64; 2] = core::array::from_fn(|a| {
+            let m = (reach64[i] / size[a]).ceil() as i64;
+            cells[a].map_or(m, |n| m.min(n / 2))
+        });
+        candidates.clear();
+        for da in -span[0]..=span[0] {
+            for db in -span[1]..=span[1] {
+                let mut c = [home[0] + da, home[1] + db];
+                for a in 0..2 {
+                    if let Some(n) = cells[a] {
+                        c[a] = c[a].rem_euclid(n);
+                    }
+                }
+                if let Some(list) = grid.get(&c) {
+                    // The pair's owner: the larger ℓ, ties to the lower index; never two
+                    // ghosts.
+                    candidates.extend(list.iter().copied().filter(|&j| {
+                        (i < real || j < real)
+                            && (lengths[i] > lengths[j] || (lengths[i] == lengths[j] && i < j))
+                    }));
+                }
+            }
+        }
+        candidates.sort_unstable();
+        candidates.dedup();
+        for &j in &candidates {
+            let (left, right) = (i.min(j), i.max(j));
+            let mut d = [
+                positions[right].x.clone() - &positions[left].x,
+                positions[right].y.clone() - &positions[left].y,
+            ];
+            for a in 0..2 {
+                if let (Some(l), Some(l64)) = (&periods[a], period64[a]) {
+                    let d64 = d[a].as_f64();
+                    if d64 > l64 / 2.0 {
+                        d[a] -= l;
+                    } else if d64 < -l64 / 2.0 {
+                        d[a] += l;
+                    }
+                }
+            }
+            let [dx, dy] = d;
+            if dx.as_f64().abs() > reach64[i] || dy.as_f64().abs() > reach64[i] {
+                continue;
+            }
+            let distance = (dx.square() + dy.square()).sqrt();
+            if distance.le_zero() {
+                return Err(GeometryError::Coincident {
+                    first: left,
+                    second: right,
+                    x: positions[left].x.to_string(),
+                    y: positions[left].y.to_string(),
+                });
+            }
+            let ell = (lengths[left].clone() + &lengths[right]) * &half;
+            if !(distance < kernel.reach(&ell)) {
+                continue;
+            }
+            let slope = kernel.radial_derivative(&distance, &ell).abs();
+            let weight = volumes[left].clone() * &volumes[right] * slope;
+            if !weight.gt_zero() {
+                continue;
+            }
+            let normal = Vector2::new(dx.clone() / &distance, dy.clone() / &distance);
+            pairs.push(PlanarPair {
+                left,
+                right,
+                normal,
+                offset: Vector2::new(dx, dy),
+                distance,
+                weight,
+            });
+        }
+    }
+    pairs.sort_unstable_by_key(|p| (p.left, p.right));
+    Ok(pairs)
+}
+
 /// A cell list's hasher: a cell key is two small integers, hashed by a multiply and a
 /// rotate each (the default SipHash was most of a lookup, nine lookups a particle). The
 /// map's contents and lookups are the same; only where it stores them changes.
