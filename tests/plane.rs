@@ -467,3 +467,79 @@ fn ritter_channel_rates_are_the_1d_rates_times_one_factor() {
     let line = line_model(PaperCase::Ritter, n, SphHr::new(HllDavis));
     ritter_rates_match(&line, SphHr::new(HllDavis));
 }
+
+/// `lake-islands-2d` on a graded cloud (#37): 0.8 m in the open lake, 0.1 m (1 : 8) along
+/// the shores (still depth under 0.3 m or ground up to 0.3 m above the level), Voronoi
+/// volumes, ℓ_i = 1.3 s_i, corrected weights, `sph-hr`, HLL, CFL ½, explicit Euler, on 1 and
+/// on 2 threads. Returns (max|u|, relative mass change, whether every dry particle is
+/// exactly dry, steps, the final depths).
+fn graded_islands<T: Real>(t_end: T, threads: usize) -> (T, T, bool, u64, Vec<T>) {
+    use wbsph::sph::plane::{GradingRule, Refinement, RefinementRegion};
+    let case = PlanarCase::LakeIslands;
+    let rule = GradingRule::new(
+        0.8,
+        vec![RefinementRegion {
+            region: Refinement::Shore {
+                level: 1.0,
+                depth: 0.3,
+                height: 0.3,
+            },
+            spacing: 0.1,
+        }],
+    );
+    let spec = PlanarSpec {
+        grading: Some(rule),
+        ..PlanarSpec::lattice((2, 2), T::from_ratio(13, 10), WeightKind::Corrected)
+    };
+    let model = spec.build(case, CubicSpline, SphHr::new(HllDavis)).unwrap();
+    let h = model.initial_depth(case).unwrap();
+    let dry: Vec<usize> = (0..h.len()).filter(|&i| h[i].is_zero()).collect();
+    assert!(
+        !dry.is_empty() && dry.len() < h.len() / 2,
+        "{} dry",
+        dry.len()
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut sim =
+            Simulation::new(model.model, h, None, T::from_ratio(1, 2), Integrator::Euler).unwrap();
+        let mass0 = sim.diagnostics().mass;
+        sim.run_until(&t_end, |_| Ok(())).unwrap();
+        let d = sim.diagnostics();
+        let drift = (d.mass - &mass0).abs() / mass0;
+        let still_dry = dry.iter().all(|&i| sim.depth()[i].is_zero());
+        let depths = sim.depth().to_vec();
+        (d.max_abs_velocity, drift, still_dry, sim.steps(), depths)
+    })
+}
+
+/// The graded lake with islands in f64 for 5 s: max|u| ≤ 1e-13 and the mass to 1e-13 (the
+/// issue's bounds, as on the lattices), the dry ground exactly dry, and 2 threads the same
+/// bits as 1.
+#[test]
+fn graded_lake_islands_at_rest_f64() {
+    let (u, mass, dry, steps, h1) = graded_islands::<f64>(5.0, 1);
+    assert!(
+        u <= 1e-13 && mass <= 1e-13 && dry,
+        "max|u| {u}, mass {mass}, dry kept {dry}, {steps} steps"
+    );
+    let (_, _, _, _, h2) = graded_islands::<f64>(5.0, 2);
+    assert!(h1 == h2, "2 threads changed the bits");
+}
+
+/// The same at 113 bits for 0.25 s: max|u| and the mass to 1e-30.
+#[cfg(feature = "mpfr")]
+#[test]
+fn graded_lake_islands_at_rest_quad() {
+    use wbsph::real::Quad;
+    let (u, mass, dry, steps, _) = graded_islands::<Quad>(Quad::from_ratio(1, 4), 1);
+    let bound =
+        Quad::from_ratio(1, 1_000_000_000_000_000) * Quad::from_ratio(1, 1_000_000_000_000_000);
+    assert!(
+        u <= bound && mass <= bound && dry,
+        "max|u| {u}, mass {mass}, dry kept {dry}, {steps} steps"
+    );
+}

@@ -25,6 +25,9 @@ pub enum ModelError {
     /// The planar corrected weights do not exist or did not converge.
     #[error("planar weights: {0}")]
     PlanarWeights(#[from] wbsph_sph::plane::PlanarWeightError),
+    /// A graded cloud's rule or its laying.
+    #[error(transparent)]
+    Grading(#[from] wbsph_sph::plane::GradingError),
     /// The planar operator rejected its pairs.
     #[error("planar operator: {0}")]
     PlanarOperator(#[from] wbsph_sph::plane::PlanarOperatorError),

@@ -10,9 +10,9 @@ use nalgebra::Vector2;
 use wbsph_kernels::{Kernel, PlanarKernel};
 use wbsph_real::Real;
 use wbsph_sph::plane::{
-    build_planar_pairs, correct_planar_weights, normalize_planar_moments, voronoi_volumes,
-    AxisBoundary, Lattice, PlanarCloud, PlanarCorrection, PlanarParticles, PlanarVolumes, Plane,
-    Rectangle,
+    build_graded_planar_pairs, build_planar_pairs, correct_planar_weights,
+    normalize_planar_moments, voronoi_volumes, AxisBoundary, GradingRule, Lattice, PlanarCloud,
+    PlanarCorrection, PlanarParticles, PlanarVolumes, Plane, Rectangle,
 };
 use wbsph_sph::{PairOperator, PairScheme, SpatialOperator as _, WeightKind};
 
@@ -388,8 +388,13 @@ pub struct PlanarSpec<T: Real> {
     /// g.
     pub gravity: T,
     /// A given cloud (e.g. read from a file) instead of the lattice: `counts`, `lattice`,
-    /// `jitter` and `seed` are then unused, and ℓ = ratio · √(area / N).
+    /// `jitter` and `seed` are then unused, and ℓ = ratio · √(area / N), or the cloud's own
+    /// ℓ_i if it has them (a graded cloud: [`PlanarParticles::with_smoothing_lengths`]).
     pub given: Option<PlanarParticles<T>>,
+    /// A graded cloud laid by this rule over the run's bottom instead of the lattice
+    /// ([`GradingRule::generate`]): Voronoi volumes, ℓ_i = ratio · s_i, the pairs of
+    /// [`build_graded_planar_pairs`]. At most [`PlanarSpec::GRADED_LIMIT`] particles.
+    pub grading: Option<GradingRule>,
     /// Uniform volumes (the lattice's Δx Δy, or the given cloud's own) or the Voronoi cells
     /// of the positions clipped to the rectangle ([`voronoi_volumes`]).
     pub volumes: PlanarVolumes,
@@ -511,6 +516,9 @@ fn depth_taken<T: Real>(
 }
 
 impl<T: Real> PlanarSpec<T> {
+    /// The most particles a [`grading`](Self::grading) rule may lay.
+    pub const GRADED_LIMIT: usize = 20_000_000;
+
     /// An nx × ny square lattice without jitter (seed 1), smoothing ratio `smoothing_ratio`,
     /// `weights`, g = 9.81: change the public fields for the rest
     /// (`PlanarSpec { jitter, ..PlanarSpec::lattice(...) }`).
@@ -524,6 +532,7 @@ impl<T: Real> PlanarSpec<T> {
             weights,
             gravity: T::from_ratio(981, 100),
             given: None,
+            grading: None,
             volumes: PlanarVolumes::Uniform,
             domain: None,
             sides: Vec::new(),
@@ -559,18 +568,46 @@ impl<T: Real> PlanarSpec<T> {
         }
         let domain = self.domain.clone().unwrap_or_else(|| case.domain::<T>());
         let (nx, ny) = self.counts;
-        let (particles, spacing) = match &self.given {
-            Some(given) => {
+        if self.given.is_some() && self.grading.is_some() {
+            return Err(crate::ModelError::Grading(
+                wbsph_sph::plane::GradingError::Rule(
+                    "a given cloud and a grading rule: give one of them".to_owned(),
+                ),
+            ));
+        }
+        let (particles, spacing) = match (&self.given, &self.grading) {
+            (None, Some(rule)) => {
+                let to_t = |p: [f64; 2]| {
+                    Vector2::new(T::from_f64_rounded(p[0]), T::from_f64_rounded(p[1]))
+                };
+                // The rule sees the bottom in f64 (a cloud is geometry); a point where the
+                // bottom fails is taken as deep water, and the particle there fails below.
+                let bottom64 =
+                    |p: [f64; 2]| bottom(&to_t(p)).map_or(f64::NEG_INFINITY, |z| z.as_f64());
+                let domain64 = Rectangle::new(
+                    [domain.lower[0].as_f64(), domain.lower[1].as_f64()],
+                    [domain.upper[0].as_f64(), domain.upper[1].as_f64()],
+                    domain.boundaries,
+                )?;
+                let laid = rule.generate(&domain64, &bottom64, Self::GRADED_LIMIT)?;
+                let graded = laid.particles(&domain, &self.smoothing_ratio)?;
+                (graded, T::zero())
+            }
+            (Some(given), _) => {
                 // Checked against this case's rectangle (a file's cloud may not fit it).
                 let checked = PlanarParticles::new(
                     given.positions().to_vec(),
                     given.volumes().to_vec(),
                     &domain,
                 )?;
+                let checked = match given.smoothing_lengths() {
+                    Some(lengths) => checked.with_smoothing_lengths(lengths.to_vec())?,
+                    None => checked,
+                };
                 let mean = (domain.area() / T::from_int(checked.len() as i64)).sqrt();
                 (checked, mean)
             }
-            None => {
+            (None, None) => {
                 let lattice = PlanarParticles::lattice(
                     &domain,
                     nx,
@@ -599,10 +636,21 @@ impl<T: Real> PlanarSpec<T> {
             })
             .collect::<Result<Vec<T>, ModelError>>()?;
         let planar = PlanarKernel::<T, K>::new(kernel);
-        let ell = self.smoothing_ratio.clone() * spacing;
-        let ell_copy = ell.clone();
-        let cloud = PlanarCloud::new(&particles, &domain, &planar.reach(&ell))?;
-        let mut pairs = build_planar_pairs(&cloud, &planar, &ell)?;
+        let (cloud, mut pairs, ell) = match particles.smoothing_lengths() {
+            Some(lengths) => {
+                let support = planar.kernel().support::<T>();
+                let cloud = PlanarCloud::graded(&particles, &domain, &support)?;
+                let pairs = build_graded_planar_pairs(&cloud, &planar)?;
+                let longest = (lengths.iter()).fold(lengths[0].clone(), |m, l| m.max(l.clone()));
+                (cloud, pairs, longest)
+            }
+            None => {
+                let ell = self.smoothing_ratio.clone() * spacing;
+                let cloud = PlanarCloud::new(&particles, &domain, &planar.reach(&ell))?;
+                let pairs = build_planar_pairs(&cloud, &planar, &ell)?;
+                (cloud, pairs, ell)
+            }
+        };
         let correction = match self.weights {
             WeightKind::Kernel => None,
             WeightKind::Corrected => Some(correct_planar_weights(&cloud, &mut pairs)?),
@@ -612,7 +660,7 @@ impl<T: Real> PlanarSpec<T> {
             }
         };
         let operator = PairOperator::with_pairs(cloud, pairs, scheme, self.gravity.clone())?;
-        let model = ShallowWater::planar(operator, bottom, ell_copy)?;
+        let model = ShallowWater::planar(operator, bottom, ell)?;
         let mut model = match case.side_conditions::<T>() {
             Some((axis, lower, upper)) => model.with_side_conditions(axis, lower, upper)?,
             None => model,

@@ -171,7 +171,7 @@ pub struct GradingRule {
 }
 
 /// Why a graded cloud could not be laid.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
 pub enum GradingError {
     /// A spacing, the ratio or a region is out of range.
     #[error("graded cloud: {0}")]
