@@ -33,8 +33,8 @@ pub use line::{
     TopographyDoc,
 };
 pub use plane::{
-    GaugeDoc, GridDoc, PlanarDoc, PlanarDomainDoc, PlanarInitialDoc, PlanarOutputDoc,
-    PlanarParticlesDoc, RegionDoc, SidesDoc,
+    GaugeDoc, GradedDoc, GridDoc, PlanarDoc, PlanarDomainDoc, PlanarInitialDoc, PlanarOutputDoc,
+    PlanarParticlesDoc, RefineDoc, RegionDoc, SidesDoc,
 };
 pub use toml::de::Error;
 pub use toml::{Spanned, Table, Value};

@@ -113,6 +113,36 @@ pub struct PlanarParticlesDoc {
     pub seed: Option<Spanned<i64>>,
     pub volumes: Option<Spanned<String>>,
     pub file: Option<Spanned<String>>,
+    pub graded: Option<GradedDoc>,
+}
+
+/// A planar file's `[particles.graded]`: a graded cloud's rule.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GradedDoc {
+    pub coarsest: Raw,
+    pub ratio: Option<Raw>,
+    pub seed: Option<Spanned<i64>>,
+    pub iterations: Option<Spanned<i64>>,
+    #[serde(default)]
+    pub regions: Vec<RefineDoc>,
+}
+
+/// One `[[particles.graded.regions]]`: a shape (disc: centre, radius; rectangle: lower,
+/// upper; polygon: vertices; shore: depth, height, level) and its spacing.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RefineDoc {
+    pub shape: Spanned<String>,
+    pub spacing: Raw,
+    pub centre: Option<[Raw; 2]>,
+    pub radius: Option<Raw>,
+    pub lower: Option<[Raw; 2]>,
+    pub upper: Option<[Raw; 2]>,
+    pub vertices: Option<Vec<[Raw; 2]>>,
+    pub depth: Option<Raw>,
+    pub height: Option<Raw>,
+    pub level: Option<Raw>,
 }
 
 /// A planar file's `[output]`: snapshots, checkpoints, gauges and maxima.

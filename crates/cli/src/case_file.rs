@@ -320,6 +320,96 @@ impl Reader<'_> {
 
     /// Region `k` of `[[initial.regions]]`: its shape's keys and no others, a level or a
     /// depth, the velocity (0 unless given).
+    /// `[particles.graded]` as the text of [`crate::grading`] (`--graded`).
+    fn graded(&self, doc: &schema::GradedDoc) -> Result<String, CaseError> {
+        let mut head = vec![format!(
+            "coarsest={}",
+            self.decimal(&doc.coarsest, "particles.graded.coarsest")?
+                .text
+        )];
+        if let Some(ratio) = &doc.ratio {
+            head.push(format!(
+                "ratio={}",
+                self.decimal(ratio, "particles.graded.ratio")?.text
+            ));
+        }
+        for (name, value) in [("seed", &doc.seed), ("iterations", &doc.iterations)] {
+            if let Some(v) = value {
+                if *v.get_ref() < 0 {
+                    return Err(self.error(
+                        Some(v.span()),
+                        &format!("particles.graded.{name}"),
+                        format!("{name} = {}: must not be negative", v.get_ref()),
+                    ));
+                }
+                head.push(format!("{name}={}", v.get_ref()));
+            }
+        }
+        let mut parts = vec![head.join(",")];
+        for (k, region) in doc.regions.iter().enumerate() {
+            let key = |name: &str| format!("particles.graded.regions[{k}].{name}");
+            let shape = region.shape.get_ref().as_str();
+            let missing = |name: &str| {
+                self.error(
+                    Some(region.shape.span()),
+                    &key(name),
+                    format!("a {shape} region needs `{name}`"),
+                )
+            };
+            let one = |raw: &Option<Raw>, name: &str| -> Result<String, CaseError> {
+                let raw = raw.as_ref().ok_or_else(|| missing(name))?;
+                Ok(self.decimal(raw, &key(name))?.text)
+            };
+            let pair = |raw: &Option<[Raw; 2]>, name: &str| -> Result<String, CaseError> {
+                let raw = raw.as_ref().ok_or_else(|| missing(name))?;
+                Ok(format!(
+                    "{},{}",
+                    self.decimal(&raw[0], &key(name))?.text,
+                    self.decimal(&raw[1], &key(name))?.text
+                ))
+            };
+            let numbers = match shape {
+                "disc" => format!(
+                    "{},{}",
+                    pair(&region.centre, "centre")?,
+                    one(&region.radius, "radius")?
+                ),
+                "rectangle" => format!(
+                    "{},{}",
+                    pair(&region.lower, "lower")?,
+                    pair(&region.upper, "upper")?
+                ),
+                "polygon" => {
+                    let vertices = region
+                        .vertices
+                        .as_ref()
+                        .ok_or_else(|| missing("vertices"))?;
+                    (vertices.iter())
+                        .map(|v| pair(&Some(v.clone()), "vertices"))
+                        .collect::<Result<Vec<_>, _>>()?
+                        .join(",")
+                }
+                "shore" => {
+                    let mut n = vec![one(&region.depth, "depth")?, one(&region.height, "height")?];
+                    if region.level.is_some() {
+                        n.push(one(&region.level, "level")?);
+                    }
+                    n.join(",")
+                }
+                other => {
+                    return Err(self.error(
+                        Some(region.shape.span()),
+                        &key("shape"),
+                        format!("shape = \"{other}\": expected disc, rectangle, polygon or shore"),
+                    ))
+                }
+            };
+            let spacing = self.decimal(&region.spacing, &key("spacing"))?.text;
+            parts.push(format!("{shape}:{numbers}={spacing}"));
+        }
+        Ok(parts.join(";"))
+    }
+
     fn region(&self, k: usize, doc: &RegionDoc) -> Result<RegionSpec, CaseError> {
         let key = |name: &str| format!("initial.regions[{k}].{name}");
         let pair = |raw: &[Raw; 2], name: &str| -> Result<[String; 2], CaseError> {
@@ -1053,6 +1143,9 @@ pub fn read_planar_file(path: &Path) -> Result<Option<PlanarFile>, CaseError> {
         ],
         &doc.particles.seed,
     )?;
+    if let Some(graded) = &doc.particles.graded {
+        options.push(("graded", r.graded(graded)?));
+    }
     if let Some(counts) = &doc.particles.counts {
         let [nx, ny] = *counts.get_ref();
         if nx < 2 || ny < 2 {

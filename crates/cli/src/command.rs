@@ -97,6 +97,14 @@ struct RunArgs {
     /// case's rectangle) instead of the lattice; ℓ = ratio · √(area/N).
     #[arg(long, value_name = "FILE")]
     cloud: Option<PathBuf>,
+    /// Planar cases: a graded cloud instead of the lattice, laid by the rule
+    /// `coarsest=S[,ratio=R][,seed=N][,iterations=K];REGION=S;…` with REGION one of
+    /// disc:CX,CY,R, rectangle:X0,Y0,X1,Y1, polygon:X1,Y1,X2,Y2,X3,Y3…, shore:DEPTH,HEIGHT[,LEVEL]
+    /// (still water shallower than DEPTH or ground up to HEIGHT above the level) and S its
+    /// spacing; the neighbours' spacing ratio at most R [default: 1.25]; Voronoi volumes and
+    /// ℓ_i = ratio · s_i. The cloud is written to DIR/cloud.csv.
+    #[arg(long, value_name = "RULE")]
+    graded: Option<String>,
     /// Planar cases: the bottom from an Esri ASCII grid (`.asc`: ncols, nrows, xllcorner or
     /// xllcenter, yllcorner or yllcenter, cellsize or dx and dy, NODATA_value; rows from the
     /// north) or a GeoTIFF (`.tif`: one band, placed by ModelPixelScale and ModelTiepoint,
@@ -609,17 +617,33 @@ fn planar_options(
             "planar cases start from their own initial state",
         );
     }
-    if let Some(cloud) = &args.cloud {
+    let given = (args
+        .cloud
+        .as_ref()
+        .map(|c| format!("--cloud {}", c.display())))
+    .or(args.graded.as_ref().map(|g| format!("--graded {g}")));
+    if let (Some(_), Some(graded)) = (&args.cloud, &args.graded) {
+        return not_planar(
+            "graded",
+            graded.clone(),
+            "lays a graded cloud, but --cloud gives the particles: give one of them",
+        );
+    }
+    if args.graded.is_some() && args.volumes.is_some() {
+        return not_planar(
+            "volumes",
+            args.volumes.clone().unwrap_or_default(),
+            "a graded cloud has its Voronoi volumes",
+        );
+    }
+    if let Some(given) = &given {
         let laid_out = [
             ("particles", args.particles.clone()),
             ("jitter", args.jitter.clone()),
             ("lattice", args.lattice.map(|l| l.name().to_owned())),
         ];
         if let Some((option, Some(value))) = laid_out.into_iter().find(|(_, v)| v.is_some()) {
-            let reason = format!(
-                "lays out a lattice, but --cloud {} gives the particles",
-                cloud.display()
-            );
+            let reason = format!("lays out a lattice, but {given} gives the particles");
             return not_planar(option, value, &reason);
         }
     }
@@ -633,6 +657,7 @@ fn planar_options(
         jitter: args.jitter.clone().unwrap_or_else(|| "0".to_owned()),
         seed: args.seed.unwrap_or(1),
         cloud: args.cloud.clone(),
+        graded: args.graded.clone(),
         volumes,
         terrain: args
             .topography
@@ -782,6 +807,9 @@ fn planar_case(
             "level" => {
                 merged.level.get_or_insert(value);
             }
+            "graded" if merged.cloud.is_none() => {
+                merged.graded.get_or_insert(value);
+            }
             "gauge-every" if merged.gauge_every.is_none() => {
                 merged.gauge_every = Some(parse(key, &value, in_file)?)
             }
@@ -792,7 +820,7 @@ fn planar_case(
             _ => {}
         }
     }
-    if merged.cloud.is_none() {
+    if merged.cloud.is_none() && merged.graded.is_none() {
         merged.cloud = file.cloud.clone();
     }
     if merged.topography.is_none() {
@@ -885,6 +913,7 @@ fn finish_run(
         simulate::RunOutcome::Plane(mut outcome) => {
             let clock = std::time::Instant::now();
             outcome::write_solution(&outcome.header, &outcome.rows, out)?;
+            outcome::write_cloud(&outcome, out)?;
             outcome::draw_end_maps(&outcome, out)?;
             outcome.summary.figures.output_seconds = Some(clock.elapsed().as_secs_f64());
             outcome::write_summary(&outcome.summary, out)?;

@@ -20,6 +20,8 @@ pub mod command;
 pub mod driver;
 /// The tool's errors.
 pub mod error;
+/// A graded cloud's rule as text (`--graded`, `[particles.graded]`).
+pub mod grading;
 /// The options of one run, line or plane, and what a checkpoint stores of them.
 pub mod options;
 /// What a finished run leaves: rows, summaries, profiles, fields, their files.

@@ -31,6 +31,8 @@ pub struct PlanarLayout {
     pub seed: u64,
     /// A cloud file (`x,y,volume` rows with a header) instead of the lattice.
     pub cloud: Option<PathBuf>,
+    /// A graded cloud's rule (the text of [`crate::grading`]) instead of the lattice.
+    pub graded: Option<String>,
     /// Uniform (the lattice's Δx Δy, or the cloud file's) or Voronoi volumes.
     pub volumes: PlanarVolumes,
     /// A bottom from a grid file instead of the case's.
@@ -153,6 +155,7 @@ impl Default for PlanarLayout {
             jitter: "0".to_owned(),
             seed: 1,
             cloud: None,
+            graded: None,
             volumes: PlanarVolumes::Uniform,
             terrain: None,
             level: None,
@@ -330,6 +333,9 @@ pub struct PlanarRecord {
     pub threads: usize,
     /// The cloud file (read again on resume).
     pub cloud: Option<PathBuf>,
+    /// The graded cloud's rule (the cloud is laid again on resume: the same cloud).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub graded: Option<String>,
     /// Volumes name.
     pub volumes: String,
     /// The terrain file and its scale and offset (read again on resume; none before #23).
@@ -416,14 +422,15 @@ impl StoredRun {
                 push("cfl", &r.cfl);
                 push("integrator", &r.integrator);
                 push("threads", &r.threads.to_string());
-                match &r.cloud {
-                    Some(cloud) => {
+                match (&r.cloud, &r.graded) {
+                    (_, Some(graded)) => push("graded", graded),
+                    (Some(cloud), None) => {
                         push("cloud", &cloud.display().to_string());
                         if r.volumes != PlanarVolumes::Uniform.name() {
                             push("volumes", &r.volumes);
                         }
                     }
-                    None => {
+                    (None, None) => {
                         push("particles", &format!("{}x{}", r.counts[0], r.counts[1]));
                         push("lattice", &r.lattice);
                         push("jitter", &r.jitter);
@@ -509,6 +516,7 @@ impl RunOptions {
                 steady_tolerance: self.steady_tolerance,
                 threads: self.threads,
                 cloud: l.cloud.clone(),
+                graded: l.graded.clone(),
                 volumes: l.volumes.name().to_owned(),
                 topography: (l.terrain.as_ref())
                     .map(|t| (t.path.clone(), t.scale.clone(), t.offset.clone())),

@@ -287,6 +287,10 @@ pub struct PlanarOutcome {
     pub snapshot_fields: Vec<(f64, Vec<[f64; 4]>)>,
     /// Rows of the diagnostics series (`--series-every`), as in `series.csv`.
     pub series: Vec<Vec<String>>,
+    /// A graded cloud's rows, for `cloud.csv`.
+    pub cloud_rows: Option<CloudRows>,
+    /// A graded cloud's particle spacings √ω_i, for maps (`None`: one spacing serves).
+    pub spacings: Option<Vec<f64>>,
 }
 
 /// What every finished run reports, line or plane, at its precision.
@@ -451,7 +455,16 @@ pub(crate) struct PlanarSetup<T: Real> {
     pub correction: Option<PlanarCorrection<T>>,
     /// The particles each initial region took.
     pub regions_taken: Vec<usize>,
+    /// A graded cloud's rows (x, y, volume, smoothing_length).
+    pub graded: Option<CloudRows>,
 }
+
+/// A graded cloud as `cloud.csv` holds it: x, y, volume, smoothing_length per real
+/// particle, every digit.
+pub type CloudRows = Vec<[String; 4]>;
+
+/// The header of `cloud.csv` (which `--cloud` reads back).
+pub const CLOUD_HEADER: [&str; 4] = ["x", "y", "volume", "smoothing_length"];
 
 /// The planar run's outcome: rows, fields for maps, summary with its error norms.
 pub(crate) fn planar_outcome<T: Real>(
@@ -498,9 +511,10 @@ pub(crate) fn planar_outcome<T: Real>(
         precision: options.precision.to_string(),
         precision_bits: T::precision(),
         particles: rows.len(),
-        cloud: match &layout.cloud {
-            Some(path) => format!("from {}", path.display()),
-            None => format!(
+        cloud: match (&layout.cloud, &layout.graded) {
+            (Some(path), _) => format!("from {}", path.display()),
+            (None, Some(rule)) => format!("graded: {rule}"),
+            (None, None) => format!(
                 "{}x{} {}, jitter {}",
                 counts.0,
                 counts.1,
@@ -587,6 +601,12 @@ pub(crate) fn planar_outcome<T: Real>(
         maxima: report.maxima,
         gauge_rows: report.gauge_rows,
         extent,
+        spacings: (setup.graded.as_ref()).map(|rows| {
+            rows.iter()
+                .map(|r| r[2].parse::<f64>().unwrap_or(0.0).sqrt())
+                .collect()
+        }),
+        cloud_rows: setup.graded.clone(),
     })
 }
 
@@ -860,15 +880,37 @@ pub fn map_cell(outcome: &PlanarOutcome) -> [f64; 2] {
     }
 }
 
+/// Maps of `outcome`'s particles: a cell of [`map_cell`] each, or on a graded cloud of √ω_i.
+fn draw_outcome_maps(
+    outcome: &PlanarOutcome,
+    stem: &Path,
+    panels: &[crate::reproduce::map::MapPanel],
+    diverging: bool,
+) -> Result<(), CliError> {
+    let [lower, upper] = outcome.extent;
+    let extent = (lower, upper);
+    match &outcome.spacings {
+        Some(s) => crate::reproduce::map::draw_maps_by_cell(
+            stem,
+            panels,
+            extent,
+            &|k| [s[k]; 2],
+            diverging,
+        )?,
+        None => {
+            crate::reproduce::map::draw_maps(stem, panels, extent, map_cell(outcome), diverging)?
+        }
+    }
+    Ok(())
+}
+
 /// With maxima, the maps `PREFIXmax_depth.png` (the largest depth over the run) and
 /// `PREFIXarrival_time.png` (blank where never reached) in `out`; nothing without.
 pub fn draw_maxima_maps(outcome: &PlanarOutcome, out: &Path, prefix: &str) -> Result<(), CliError> {
-    use crate::reproduce::map::{draw_maps, MapPanel};
+    use crate::reproduce::map::MapPanel;
     let Some(m) = &outcome.maxima else {
         return Ok(());
     };
-    let [lower, upper] = outcome.extent;
-    let cell = map_cell(outcome);
     let t = outcome.summary.figures.t_end;
     let value = |text: &String| text.parse::<f64>().unwrap_or(f64::NAN);
     for (name, title, column) in [
@@ -882,7 +924,7 @@ pub fn draw_maxima_maps(outcome: &PlanarOutcome, out: &Path, prefix: &str) -> Re
                 .collect(),
         };
         let stem = out.join(format!("{prefix}{name}"));
-        draw_maps(&stem, &[panel], (lower, upper), cell, false)?;
+        draw_outcome_maps(outcome, &stem, &[panel], false)?;
     }
     Ok(())
 }
@@ -892,10 +934,7 @@ pub fn draw_maxima_maps(outcome: &PlanarOutcome, out: &Path, prefix: &str) -> Re
 /// planar `wbsph run` draws beside its solution; with maxima also `map_max_depth.png` and
 /// `map_arrival_time.png`.
 pub fn draw_end_maps(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError> {
-    use crate::reproduce::map::{draw_maps, MapPanel};
-    let [lower, upper] = outcome.extent;
-    let extent = (lower, upper);
-    let cell = map_cell(outcome);
+    use crate::reproduce::map::MapPanel;
     let t = outcome.summary.figures.t_end;
     for (stem, title, k, diverging) in [
         ("map_free_surface", "H − H(0)", 2, true),
@@ -905,14 +944,25 @@ pub fn draw_end_maps(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError
             title: format!("{title} at t = {t} s"),
             points: outcome.fields.iter().map(|f| [f[0], f[1], f[k]]).collect(),
         };
-        draw_maps(&out.join(stem), &[panel], extent, cell, diverging)?;
+        draw_outcome_maps(outcome, &out.join(stem), &[panel], diverging)?;
     }
     draw_maxima_maps(outcome, out, "map_")?;
     Ok(())
 }
 
-/// Writes solution.csv and summary.json into `out`, each whole or not at all.
+/// Writes solution.csv, cloud.csv (a graded cloud's) and summary.json into `out`, each whole
+/// or not at all.
 pub fn write_planar_outcome(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError> {
     write_solution(&outcome.header, &outcome.rows, out)?;
+    write_cloud(outcome, out)?;
     write_summary(&outcome.summary, out)
+}
+
+/// A graded run's `DIR/cloud.csv` (x, y, volume, smoothing_length, every digit: `--cloud`
+/// reads it back as the same cloud), whole or not at all; nothing for other clouds.
+pub fn write_cloud(outcome: &PlanarOutcome, out: &Path) -> Result<(), CliError> {
+    match &outcome.cloud_rows {
+        Some(rows) => write_csv_atomically(&out.join("cloud.csv"), &CLOUD_HEADER, rows),
+        None => Ok(()),
+    }
 }

@@ -140,17 +140,34 @@ pub(crate) fn planar_spec<T: Real>(
     let given = match &layout.cloud {
         None => None,
         Some(path) => {
-            let (positions, volumes) = read_cloud::<T>(path)?;
-            let particles = PlanarParticles::new(positions, volumes, &domain)
-                .map_err(|e| CliError::Case(format!("{}: {e}", path.display())))?;
-            Some(particles)
+            let (positions, volumes, lengths) = read_cloud::<T>(path)?;
+            let fail = |e: wbsph::sph::plane::GeometryError| {
+                CliError::Case(format!("{}: {e}", path.display()))
+            };
+            let particles = PlanarParticles::new(positions, volumes, &domain).map_err(fail)?;
+            Some(match lengths {
+                Some(lengths) => particles.with_smoothing_lengths(lengths).map_err(fail)?,
+                None => particles,
+            })
         }
     };
     let counts = layout
         .counts
         .unwrap_or_else(|| default_counts(case, &domain));
     let ratio = parse_at("smoothing-ratio", &options.smoothing_ratio)?;
+    let grading = match &layout.graded {
+        None => None,
+        Some(text) => {
+            // The shore's still level: the run's --level, else the case's own.
+            let level = match &layout.level {
+                Some(level) => parse_at::<f64>("level", level)?,
+                None => case.initial_level::<f64>(),
+            };
+            Some(crate::grading::parse_grading(text, level)?)
+        }
+    };
     Ok(PlanarSpec {
+        grading,
         lattice: layout.lattice,
         jitter: parse_at("jitter", &layout.jitter)?,
         seed: layout.seed,
@@ -254,19 +271,39 @@ pub(crate) fn check_covers<T: Real>(
     Ok(())
 }
 
-/// Reads a cloud file: a CSV with the header `x,y,volume` and one row per particle, the
-/// values parsed at the run's precision. Errors name the file, the line and the value.
-pub fn read_cloud<T: Real>(path: &Path) -> Result<(Vec<nalgebra::Vector2<T>>, Vec<T>), CliError> {
-    let rows = read_particle_rows::<T>(path, &["x", "y", "volume"], "the cloud file")?;
-    Ok(rows
-        .into_iter()
-        .map(|r| {
-            let mut r = r.into_iter();
-            let mut next = || r.next().expect("three columns");
-            let (x, y, volume) = (next(), next(), next());
-            (nalgebra::Vector2::new(x, y), volume)
-        })
-        .unzip())
+/// A cloud file's particles: positions, volumes and, for a graded cloud, the smoothing
+/// lengths.
+pub type CloudRows<T> = (Vec<nalgebra::Vector2<T>>, Vec<T>, Option<Vec<T>>);
+
+/// Reads a cloud file: a CSV with the header `x,y,volume`, or `x,y,volume,smoothing_length`
+/// for a graded cloud (as a graded run writes `DIR/cloud.csv`), and one row per particle,
+/// the values parsed at the run's precision. Errors name the file, the line and the value.
+pub fn read_cloud<T: Real>(path: &Path) -> Result<CloudRows<T>, CliError> {
+    let graded = ["x", "y", "volume", "smoothing_length"];
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let header: Vec<&str> = (text.lines().next().unwrap_or("").split(','))
+        .map(str::trim)
+        .collect();
+    let columns: &[&str] = if header == graded {
+        &graded
+    } else {
+        &graded[..3]
+    };
+    let rows = read_particle_rows::<T>(path, columns, "the cloud file")?;
+    let mut positions = Vec::with_capacity(rows.len());
+    let mut volumes = Vec::with_capacity(rows.len());
+    let mut lengths = Vec::new();
+    for row in rows {
+        let mut r = row.into_iter();
+        let mut next = || r.next().expect("the header's columns");
+        let (x, y, volume) = (next(), next(), next());
+        positions.push(nalgebra::Vector2::new(x, y));
+        volumes.push(volume);
+        if columns.len() == 4 {
+            lengths.push(next());
+        }
+    }
+    Ok((positions, volumes, (columns.len() == 4).then_some(lengths)))
 }
 
 /// Reads a CSV file with exactly the header `columns` and at least one row, every value

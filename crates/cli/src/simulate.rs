@@ -191,13 +191,14 @@ fn build_line<T: Real, F: NumericalFlux + 'static>(
     }
 }
 
-/// A planar simulation at its start, its pair count, its weight correction's report and the
-/// particles each initial region took.
+/// A planar simulation at its start, its pair count, its weight correction's report, the
+/// particles each initial region took and, on a graded cloud, its rows.
 type PlanarStart<T> = (
     Box<dyn Stepper<T>>,
     usize,
     Option<PlanarCorrection<T>>,
     Vec<usize>,
+    Option<crate::outcome::CloudRows>,
 );
 
 /// A planar case's model on `scheme` over `spec` (and the terrain grid, if any), started.
@@ -221,6 +222,15 @@ fn build_planar<T: Real, S: PairScheme<T, Plane> + 'static>(
     };
     let pairs = model.operator().pairs().len();
     let correction = model.correction.clone();
+    let cloud = model.operator().cloud();
+    let graded = cloud.smoothing_lengths().map(|lengths| {
+        (0..cloud.real_len())
+            .map(|i| {
+                let p = &cloud.positions()[i];
+                [&p.x, &p.y, &cloud.volumes()[i], &lengths[i]].map(|v| v.to_string())
+            })
+            .collect()
+    });
     let at_rest = |h: Vec<T>| {
         let n = h.len();
         (h, [vec![T::zero(); n], vec![T::zero(); n]])
@@ -256,7 +266,7 @@ fn build_planar<T: Real, S: PairScheme<T, Plane> + 'static>(
         .collect::<Result<Vec<_>, _>>()?;
     let taken = model.lay_regions(&regions, &mut h, &mut q)?;
     let sim = start(options, model.model, (h, q.to_vec()), cfl)?;
-    Ok((sim, pairs, correction, taken))
+    Ok((sim, pairs, correction, taken, graded))
 }
 
 /// The depths at rest read off `grid` at the real particles: h = max(0, L − Z) from a grid
@@ -398,7 +408,7 @@ fn build<T: RunFloat>(options: &RunOptions) -> Result<Built<T>, CliError> {
         // costs far more than the match (no difference in `wbsph bench`'s 2D figures), and
         // one planar loop per scheme and precision is compiled instead of five.
         let flux = options.flux;
-        let (sim, pairs, correction, regions_taken) = match options.scheme {
+        let (sim, pairs, correction, regions_taken, graded) = match options.scheme {
             Scheme::Sph => build_planar(options, on, Sph::new(flux), cfl)?,
             Scheme::SphHr => build_planar(options, on, SphHr::new(flux), cfl)?,
             Scheme::SphHr2 => build_planar(options, on, SphHr2::new(flux), cfl)?,
@@ -415,6 +425,7 @@ fn build<T: RunFloat>(options: &RunOptions) -> Result<Built<T>, CliError> {
             gravity: spec.gravity,
             correction,
             regions_taken,
+            graded,
         };
         return Ok(Built {
             sim,

@@ -1559,3 +1559,81 @@ fn line_level_and_hydrograph_sides() {
         "{err}"
     );
 }
+
+/// A graded cloud (#37) three ways, the same bits: a case file's `[particles.graded]`, the
+/// same rule as `--graded`, and the `cloud.csv` the run wrote read back with `--cloud`
+/// (every digit of positions, volumes and ℓ_i); bad rules and clashing layouts are errors
+/// naming the option.
+#[test]
+fn graded_clouds_round_trip() {
+    let dir = scratch("graded");
+    let file = dir.join("graded.toml");
+    std::fs::write(
+        &file,
+        "dimension = 2\ncase = \"lake-islands-2d\"\nscheme = \"sph-hr\"\nweights = \"corrected\"\n\
+         [particles.graded]\ncoarsest = 1.6\nratio = 1.25\n\
+         [[particles.graded.regions]]\nshape = \"shore\"\ndepth = 0.3\nheight = 0.3\nspacing = 0.2\n\
+         [[particles.graded.regions]]\nshape = \"disc\"\ncentre = [7, 3]\nradius = 1\nspacing = 0.2\n",
+    )
+    .unwrap();
+    let run = |name: &str, args: &[&str]| {
+        let out = dir.join(name);
+        let (ok, err) = wbsph(
+            &[
+                &["run"][..],
+                args,
+                &["--t-end", "0.5", "--quiet", "--out", out.to_str().unwrap()],
+            ]
+            .concat(),
+        );
+        assert!(ok, "{name}: {err}");
+        out
+    };
+    let from_file = run("file", &[file.to_str().unwrap()]);
+    let rule = "coarsest=1.6,ratio=1.25;shore:0.3,0.3=0.2;disc:7,3,1=0.2";
+    let flags = ["--scheme", "sph-hr", "--weights", "corrected"];
+    let from_flag = run(
+        "flag",
+        &[&["lake-islands-2d", "--graded", rule][..], &flags].concat(),
+    );
+    let cloud = from_file.join("cloud.csv");
+    let from_cloud = run(
+        "cloud",
+        &[
+            &["lake-islands-2d", "--cloud", cloud.to_str().unwrap()][..],
+            &flags,
+        ]
+        .concat(),
+    );
+    let solution = |d: &Path| std::fs::read(d.join("solution.csv")).unwrap();
+    assert!(
+        solution(&from_file) == solution(&from_flag),
+        "file and --graded differ"
+    );
+    assert!(
+        solution(&from_file) == solution(&from_cloud),
+        "--cloud cloud.csv differs"
+    );
+    let header = std::fs::read_to_string(&cloud).unwrap();
+    assert!(
+        header.starts_with("x,y,volume,smoothing_length\n"),
+        "{header:.40}"
+    );
+    for (args, said) in [
+        (vec!["--graded", rule, "--particles", "20x20"], "particles"),
+        (
+            vec!["--graded", "coarsest=1;cone:1,2,3=0.1"],
+            "unknown shape `cone`",
+        ),
+        (
+            vec!["--graded", "coarsest=1;disc:5,5,1=2"],
+            "at most coarsest",
+        ),
+        (vec!["--graded", rule, "--volumes", "voronoi"], "volumes"),
+        (vec!["--graded", "coarsest=1,ratio=3"], "ratio = 3"),
+    ] {
+        let (ok, err) =
+            wbsph(&[&["run", "lake-islands-2d", "--scheme", "sph-hr"][..], &args].concat());
+        assert!(!ok && err.contains(said), "{args:?}: {err}");
+    }
+}

@@ -52,6 +52,18 @@ pub fn draw_maps(
     cell: [f64; 2],
     diverging: bool,
 ) -> Result<(), PlotError> {
+    draw_maps_by_cell(stem, panels, extent, &|_| cell, diverging)
+}
+
+/// [`draw_maps`] with particle k a cell of sides `cell(k)`: a graded cloud, cell by cell
+/// (√ω_k on both axes).
+pub fn draw_maps_by_cell(
+    stem: &Path,
+    panels: &[MapPanel],
+    extent: ([f64; 2], [f64; 2]),
+    cell: &dyn Fn(usize) -> [f64; 2],
+    diverging: bool,
+) -> Result<(), PlotError> {
     let largest = panels
         .iter()
         .flat_map(|p| p.points.iter().map(|v| v[2].abs()))
@@ -86,23 +98,28 @@ pub fn draw_maps(
                 .y_labels(5)
                 .draw()
                 .map_err(|e| e.to_string())?;
-            let half = [cell[0] / 2.0, cell[1] / 2.0];
             chart
                 // A point without a value (a particle never reached) is left blank.
-                .draw_series(panel.points.iter().filter(|v| v[2].is_finite()).map(|v| {
-                    let t = if diverging {
-                        0.5 + v[2] / (2.0 * scale)
-                    } else {
-                        v[2] / scale
-                    };
-                    Rectangle::new(
-                        [
-                            (v[0] - half[0], v[1] - half[1]),
-                            (v[0] + half[0], v[1] + half[1]),
-                        ],
-                        colour(t, diverging).filled(),
-                    )
-                }))
+                .draw_series(
+                    (panel.points.iter().enumerate())
+                        .filter(|(_, v)| v[2].is_finite())
+                        .map(|(k, v)| {
+                            let side = cell(k);
+                            let half = [side[0] / 2.0, side[1] / 2.0];
+                            let t = if diverging {
+                                0.5 + v[2] / (2.0 * scale)
+                            } else {
+                                v[2] / scale
+                            };
+                            Rectangle::new(
+                                [
+                                    (v[0] - half[0], v[1] - half[1]),
+                                    (v[0] + half[0], v[1] + half[1]),
+                                ],
+                                colour(t, diverging).filled(),
+                            )
+                        }),
+                )
                 .map_err(|e| e.to_string())?;
         }
         root.present().map_err(|e| e.to_string())
