@@ -1312,6 +1312,24 @@ fn planar_terrain_of_ones_own() {
 /// let in the volume of the simple wave it imposes, to the discretization's 3 % (measured
 /// +2.6 %, +1.7 %, +1.4 % at 40 × 42, 80 × 84, 130 × 138: the ghosts spread the side over a
 /// kernel support).
+/// `data/cases/conical-island/wave-measured.csv`, the measured incident wave of case B
+/// (H/d = 0.096) that `conical-island-graded.toml` reads, is that series in decimals
+/// (checked byte for byte).
+#[test]
+fn conical_island_measured_wave_is_its_series() {
+    let shipped = cases_dir().join("conical-island/wave-measured.csv");
+    let generated = wbsph_cli::reproduce::conical_measured_wave_csv();
+    if std::fs::read_to_string(&shipped).ok().as_deref() != Some(generated.as_str()) {
+        let fresh = scratch("conical-measured-wave").join("wave-measured.csv");
+        std::fs::write(&fresh, &generated).unwrap();
+        panic!(
+            "{} is not the measured wave's series: the generated one is in {}",
+            shipped.display(),
+            fresh.display()
+        );
+    }
+}
+
 #[test]
 fn conical_island_case_file_is_the_built_in_case() {
     let shipped = cases_dir().join("conical-island/wave.csv");

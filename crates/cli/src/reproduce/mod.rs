@@ -6,6 +6,7 @@
 mod convergence;
 mod disorder;
 mod figures;
+mod laboratory;
 mod markdown;
 mod moving;
 mod paper;
@@ -21,7 +22,7 @@ pub use wbsph_plot::lines as plot;
 /// The plots' maps, from `wbsph-plot`.
 pub use wbsph_plot::maps as map;
 
-pub use runup::{conical_island_run, conical_wave_csv, runup_by_sector};
+pub use runup::{conical_island_run, conical_measured_wave_csv, conical_wave_csv, runup_by_sector};
 pub use wetdry2d::{track_planar_shoreline, valley_flood, valley_grid, PlanarShoreTrack};
 
 use crate::error::CliError;

@@ -13,7 +13,7 @@ use crate::watch::{GaugeSpec, MaximaPlan};
 use std::path::Path;
 use wbsph::sph::plane::Lattice;
 use wbsph::sph::WeightKind;
-use wbsph::swe::{Integrator, PlanarCase};
+use wbsph::swe::{ConicalIsland, Integrator, PlanarCase};
 
 /// A particle counts as reached by the water when its largest depth is at least this (m).
 pub const WET_DEPTH: f64 = 1e-3;
@@ -48,12 +48,39 @@ pub fn conical_island_run(dir: &Path, counts: (usize, usize)) -> RunOptions {
     o
 }
 
+/// The graded conical island of `data/cases/conical-island-graded.toml`: the lattice run's
+/// options on the cloud of [`GRADED_RULE`](super::laboratory::GRADED_RULE), corrected
+/// weights, and the measured incident wave (written into `dir` as `wave-measured.csv`).
+pub fn conical_island_graded_run(dir: &Path) -> Result<RunOptions, CliError> {
+    let mut o = conical_island_run(dir, PlanarCase::ConicalIsland.default_counts());
+    let wave = dir.join("wave-measured.csv");
+    crate::output::write_atomically(&wave, conical_measured_wave_csv().as_bytes())?;
+    o.layout.counts = None;
+    o.layout.graded = Some(super::laboratory::GRADED_RULE.to_owned());
+    o.layout.sides = vec![format!("x-lower=level:{}", wave.display())];
+    o.weights = WeightKind::Corrected;
+    o.plan.dir = Some(dir.join("runs").join("conical-island-graded"));
+    Ok(o)
+}
+
 /// The wave maker's level of `conical-island` as the CSV `t,level` that
 /// `data/cases/conical-island/wave.csv` holds (a test checks it byte for byte): the case's
 /// series in f64, every number in its shortest decimal that reads back to the same f64, so
 /// that the case file's f64 run has the built-in case's bits.
 pub fn conical_wave_csv() -> String {
-    let series = PlanarCase::conical_island::<f64>().wave_series(50);
+    wave_csv(&PlanarCase::conical_island::<f64>())
+}
+
+/// The measured incident wave of case B, H/d = 0.096 (the benchmark's description; the
+/// built-in case keeps its 0.09), as `data/cases/conical-island/wave-measured.csv` holds it
+/// (a test checks it byte for byte), in the form of [`conical_wave_csv`].
+pub fn conical_measured_wave_csv() -> String {
+    wave_csv(&ConicalIsland::briggs((96, 1000), &9.81))
+}
+
+/// `island`'s wave maker level every 0.02 s as `t,level` rows, shortest decimals.
+fn wave_csv(island: &ConicalIsland<f64>) -> String {
+    let series = island.wave_series(50);
     let mut csv = String::from("t,level\n");
     for (t, level) in series.times().iter().zip(series.values()) {
         csv.push_str(&format!("{t},{level}\n"));
@@ -137,7 +164,10 @@ pub fn runup_by_sector(out: &PlanarOutcome) -> Vec<[f64; 4]> {
 pub fn section(dir: &Path) -> Result<String, CliError> {
     use super::plot::{draw, Mark, Panel, Series};
     let job = conical_island_run(dir, PlanarCase::ConicalIsland.default_counts());
-    let out = run_all(std::slice::from_ref(&job))?.remove(0);
+    let graded = conical_island_graded_run(dir)?;
+    let mut outs = run_all(&[job, graded])?;
+    let graded_out = outs.remove(1);
+    let out = outs.remove(0);
     let s = &out.summary;
     let island = PlanarCase::conical_island::<f64>();
     let still = island.depth;
@@ -212,6 +242,28 @@ pub fn section(dir: &Path) -> Result<String, CliError> {
     crate::outcome::draw_maxima_maps(&out, dir, "conical_island_")?;
     draw_runup_map(&out, dir)?;
     md.push_str("\nMaps: `conical_island_runup.png` (the largest water level above the still water, max(h + Z) − d, at the particles the water reached around the cone; blank where it never came), `conical_island_max_depth.png`, `conical_island_arrival_time.png`; gauges: `conical_island_gauges.png`/`.svg`. The same run: `wbsph run data/cases/conical-island.toml`.\n\n");
+
+    let g = &graded_out.summary;
+    md.push_str(&format!(
+        "The graded run (`data/cases/conical-island-graded.toml`, `runs/conical-island-graded/`): the rule `{}` (0.2 m in the basin, 0.05 m where the still water is shallower than 0.12 m or the ground rises up to 0.12 m above it), {} particles, Voronoi volumes, ℓ_i = 1.3 s_i, corrected weights, `sph-hr2`, SSP-RK2, the measured incident wave H/d = 0.096 at the wave maker: {} steps, {:.1} s on {} threads ({:.1} s in the steps).\n\n",
+        super::laboratory::GRADED_RULE,
+        g.particles,
+        g.figures.steps,
+        g.figures.wall_seconds,
+        g.figures.threads,
+        g.figures.loop_seconds,
+    ));
+    let lattice_label = format!(
+        "{} × {} lattice, H/d = 0.09",
+        s.lattice_counts[0], s.lattice_counts[1]
+    );
+    md.push_str(&super::laboratory::section(
+        dir,
+        &[
+            (lattice_label, &out),
+            ("graded, H/d = 0.096".to_owned(), &graded_out),
+        ],
+    )?);
     Ok(md)
 }
 
