@@ -92,7 +92,7 @@ fn dry_lake_at_rest_second_order_quad() {
 /// terms of that size), every rate is finite, and with Δt = ½ δ/λ (CFL ½, the condition of
 /// the positivity proof in [`SphHr`]) every depth stays ≥ 0 and a particle that was dry
 /// and whose neighbours are all dry stays exactly dry.
-fn dry_step<T: Real, S: PairScheme<T, Plane>>(
+pub(super) fn dry_step<T: Real, S: PairScheme<T, Plane>>(
     s: &Setup<T>,
     scheme: fn(FluxKind) -> S,
     (level, seed): (f64, u64),

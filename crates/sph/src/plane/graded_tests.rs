@@ -309,3 +309,61 @@ fn graded_rough_lake_at_rest_sph_hu() {
         assert!(r <= 64.0 * f64::EPSILON, "particle {i}: {r}");
     }
 }
+
+/// A graded unit square with walls: 0.08 in the open, 0.01 (1 : 8) in a disc, the rough
+/// bottom of the lattice tests, for `dry_step`.
+fn graded_setup(corrected: bool) -> super::tests::Setup<f64> {
+    let domain = square::<f64>(1, [AxisBoundary::Walls; 2]);
+    let rule = GradingRule::new(
+        0.08,
+        vec![RefinementRegion {
+            region: Refinement::Disc {
+                centre: [0.35, 0.6],
+                radius: 0.12,
+            },
+            spacing: 0.01,
+        }],
+    );
+    let laid = rule.generate(&domain, &|_| 0.0, 100_000).unwrap();
+    let particles = laid.particles(&domain, &1.3).unwrap();
+    let cloud = PlanarCloud::graded(&particles, &domain, &2.0).unwrap();
+    let kernel = PlanarKernel::<f64, _>::new(CubicSpline);
+    let mut pairs = build_graded_planar_pairs(&cloud, &kernel).unwrap();
+    if corrected {
+        correct_planar_weights(&cloud, &mut pairs).unwrap();
+    }
+    let z_real = rough_bottom(particles.positions());
+    let mut z = z_real.clone();
+    z.extend(cloud.images().iter().map(|g| z_real[g.source]));
+    super::tests::Setup {
+        cloud,
+        pairs,
+        flux: FluxKind::Hll,
+        z,
+    }
+}
+
+/// Positivity on a graded cloud: the proof's δ = min_i ω_i / Σ_j c_ij takes each pair's
+/// weight at its own length ℓ_ij, so CFL ½ keeps every depth ≥ 0 after an Euler step of a
+/// random moving state with dry patches, and conserves mass (the lattices' `dry_step`), for
+/// `sph-hr` and `sph-hr2`, kernel and corrected weights, over random seeds and levels; at
+/// CFL 3 some case goes negative (the bound is what holds it).
+#[test]
+fn graded_dry_steps_stay_nonnegative() {
+    let mut broke = false;
+    for corrected in [false, true] {
+        let s = graded_setup(corrected);
+        for seed in 0..6u64 {
+            for level in [0.05, 0.12, 0.2] {
+                let hr = super::dry_tests::dry_step(&s, SphHr::new, (level, seed), &0.5);
+                let hr2 = super::dry_tests::dry_step(&s, SphHr2::new, (level, seed), &0.5);
+                assert!(
+                    hr.is_ok() && hr2.is_ok(),
+                    "seed {seed}, level {level}: {hr:?} {hr2:?}"
+                );
+                broke |= super::dry_tests::dry_step(&s, SphHr::new, (level, seed), &3.0).is_err();
+            }
+        }
+    }
+    assert!(broke, "CFL 3 kept every depth ≥ 0 in every case");
+}
