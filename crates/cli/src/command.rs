@@ -151,7 +151,8 @@ struct RunArgs {
     kernel: Option<KernelKind>,
     /// Pair weights of the particle schemes: kernel (the paper's 2 ω_i ω_j W'_ij),
     /// corrected (zero row sums, same signs; computed once by a Newton solve) or, in planar
-    /// cases, normalized (the kernel's, scaled to a unit first moment) [default: kernel].
+    /// cases, normalized (the kernel's, scaled to a unit first moment) [default: kernel;
+    /// corrected on a graded cloud, --graded or a cloud file with smoothing lengths].
     #[arg(long)]
     weights: Option<wbsph::sph::WeightKind>,
     /// Perturb the particle positions by up to F·Δx, F in [0, 0.5) (uniform random).
@@ -552,6 +553,24 @@ fn options_of(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> {
     run_options(args)
 }
 
+/// Whether `--cloud` names a graded cloud file (its header ends with `smoothing_length`).
+fn cloud_is_graded(args: &RunArgs) -> Result<bool, error::CliError> {
+    let Some(path) = &args.cloud else {
+        return Ok(false);
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        error::CliError::Case(format!(
+            "{}: cannot read the cloud file: {e}",
+            path.display()
+        ))
+    })?;
+    let header = text.lines().next().unwrap_or("");
+    Ok(header
+        .split(',')
+        .map(str::trim)
+        .eq(["x", "y", "volume", "smoothing_length"]))
+}
+
 /// `X0,Y0,X1,Y1` as [[X0, Y0], [X1, Y1]] (decimal text, checked to be four finite numbers;
 /// the rectangle itself is checked at the run's precision).
 fn parse_domain(text: &str) -> Result<[[String; 2]; 2], error::CliError> {
@@ -687,7 +706,15 @@ fn planar_options(
         precision: args.precision.unwrap_or(defaults.precision),
         scheme: planar_scheme,
         layout,
-        weights: args.weights.unwrap_or(defaults.weights),
+        // A graded cloud (a rule, or a cloud file with its ℓ_i): corrected weights unless
+        // named, since the kernel weights of a lattice do not keep the lake at rest there.
+        weights: args
+            .weights
+            .unwrap_or(if args.graded.is_some() || cloud_is_graded(args)? {
+                wbsph::sph::WeightKind::Corrected
+            } else {
+                defaults.weights
+            }),
         kernel: args.kernel.unwrap_or(defaults.kernel),
         smoothing_ratio: args
             .smoothing_ratio

@@ -1632,6 +1632,15 @@ fn graded_clouds_round_trip() {
         solution(&from_file) == solution(&from_cloud),
         "--cloud cloud.csv differs"
     );
+    // Unnamed weights on a graded cloud are the corrected ones (the same run).
+    let unnamed = run(
+        "unnamed",
+        &["lake-islands-2d", "--graded", rule, "--scheme", "sph-hr"],
+    );
+    assert!(
+        solution(&from_file) == solution(&unnamed),
+        "default weights on a graded cloud"
+    );
     let header = std::fs::read_to_string(&cloud).unwrap();
     assert!(
         header.starts_with("x,y,volume,smoothing_length\n"),
