@@ -811,3 +811,139 @@ fn dry_capable_particle_schemes_refuse_negative_weights() {
         );
     }
 }
+
+/// A graded line (#37) of `case`'s interval and walls: `rule`'s particles, ℓ_i = ω_i
+/// (ratio 1, the paper's ℓ = Δx particle by particle), corrected weights (the kernel's
+/// row sums Σ_j ω_j W'_ij do not vanish where the spacing changes).
+fn graded_spec<T: Real>(case: PaperCase, rule: &wbsph::sph::LineGrading) -> ModelSpec<T> {
+    let (a, b) = match case {
+        PaperCase::Ritter => (T::zero(), T::from_int(10)),
+        _ => (T::zero(), T::from_int(25)),
+    };
+    let particles = rule.particles(&a, &b).unwrap();
+    ModelSpec::with_particles(a, b, particles)
+        .with_boundaries(Boundary::Wall, Boundary::Wall)
+        .with_graded_smoothing()
+        .with_weights(WeightKind::Corrected)
+}
+
+/// The emerged-bump lake on a line refined 1 : 4 around its two shorelines (x ≈ 8.59 and
+/// 11.41: 0.125 m coarse, 0.03125 m fine, neighbours' ratio ≤ 1.1), for 100 s: the
+/// uniform lines' bounds (max|u| ≤ `bound`, dry particles exactly dry, mass to 64 ε).
+fn graded_emerged_lake<T: Real>(bound: f64) {
+    let case = PaperCase::LakeEmerged;
+    let rule = wbsph::sph::LineGrading {
+        coarsest: 0.125,
+        regions: vec![(8.2, 9.0, 0.03125), (11.0, 11.8, 0.03125)],
+        ratio: 1.1,
+    };
+    let spec = graded_spec::<T>(case, &rule);
+    let bottom = spec.bottom_at_particles(&case.topography()).unwrap();
+    let x = spec.particles().unwrap();
+    let (h, _) = case.initial_state(x.positions(), &bottom);
+    assert!(h.iter().any(|h| *h == T::zero()), "some particles are dry");
+    for scheme in [DryScheme::SphHr, DryScheme::SphHr2] {
+        let job = RunTo {
+            h: h.clone(),
+            t_end: case.end_time(),
+        };
+        let run = with_dry_model(scheme, &spec, bottom.clone(), HllDavis, job).unwrap();
+        let tag = format!(
+            "graded {scheme:?}, {} particles, {} bits",
+            x.len(),
+            T::precision()
+        );
+        println!("{tag}: {} steps, max|u| = {}", run.steps, run.max_u);
+        assert!(run.max_u.as_f64() <= bound, "{tag}: max|u| = {}", run.max_u);
+        for (h0, h) in run.h0.iter().zip(&run.h) {
+            if *h0 == T::zero() {
+                assert!(*h == T::zero(), "{tag}: a dry particle got h = {h}");
+            }
+        }
+        let drift = ((run.mass.clone() - &run.mass0) / &run.mass0).abs();
+        assert!(
+            drift <= T::epsilon() * T::from_int(64),
+            "{tag}: mass {drift}"
+        );
+    }
+}
+
+#[test]
+fn graded_emerged_lake_at_rest_f64() {
+    graded_emerged_lake::<f64>(1e-13);
+}
+
+#[test]
+fn graded_emerged_lake_at_rest_quad() {
+    graded_emerged_lake::<Quad>(1e-30);
+}
+
+/// Ritter's dam break on a line refined 1 : 4 where the wave runs (0.05 m coarse as the
+/// uniform 200 particles, 0.0125 m over [3, 8.6]: the rarefaction's head is at 3.43 m and
+/// the wet–dry front at 8.13 m at t = 0.5 s): the uniform line's bounds, h L1 ≤ 1.1 ×
+/// Clawpack's 6.6e-2 and the mass to 64 ε, and (the point of refining) at most half the
+/// error of the 200 uniform particles (measured with sph-hr: 2.25e-2 against 6.20e-2).
+/// Refining the front alone ([7.4, 8.6]) does not help, measured 6.54e-2: the first-order
+/// error of this case sits in the rarefaction, not at the front.
+#[test]
+fn graded_ritter_within_clawpack_and_conservative() {
+    let case = PaperCase::Ritter;
+    let rule = wbsph::sph::LineGrading {
+        coarsest: 0.05,
+        regions: vec![(3.0, 8.6, 0.0125)],
+        ratio: 1.1,
+    };
+    for scheme in [DryScheme::SphHr, DryScheme::SphHr2] {
+        let integrator = match scheme {
+            DryScheme::SphHr2 => Integrator::SspRk2,
+            _ => Integrator::Euler,
+        };
+        let graded = dry_case_errors_on(graded_spec(case, &rule), case, scheme, integrator);
+        let uniform = dry_case_errors(case, scheme, integrator);
+        println!(
+            "graded ritter {scheme:?}: L1 {:e} (uniform {:e}), drift {} ε",
+            graded.l1, uniform.l1, graded.drift
+        );
+        assert!(graded.l1 <= 1.1 * 6.6e-2, "{scheme:?}: L1 {:e}", graded.l1);
+        assert!(
+            graded.l1 < uniform.l1,
+            "{scheme:?}: {:e} ≥ uniform {:e}",
+            graded.l1,
+            uniform.l1
+        );
+        assert!(
+            graded.drift <= 64.0,
+            "{scheme:?}: mass drift {} ε",
+            graded.drift
+        );
+    }
+}
+
+/// On uniform particles the graded smoothing (ℓ_i = ratio ω_i = ratio Δx) is the uniform
+/// spec bit for bit: the same ghosts, pairs and steps (Ritter, both dry schemes, kernel and
+/// corrected weights, ratio 1.3).
+#[test]
+fn graded_smoothing_on_uniform_particles_is_the_uniform_line() {
+    let case = PaperCase::Ritter;
+    for weights in [WeightKind::Kernel, WeightKind::Corrected] {
+        for scheme in [DryScheme::SphHr, DryScheme::SphHr2] {
+            let spec = case
+                .spec::<f64>(120)
+                .with_smoothing_ratio(1.3)
+                .with_weights(weights);
+            let run = |spec: &ModelSpec<f64>| {
+                let bottom = spec.bottom_at_particles(&case.topography()).unwrap();
+                let x = spec.particles().unwrap();
+                let (h, _) = case.initial_state(x.positions(), &bottom);
+                let job = RunTo { h, t_end: 0.2 };
+                with_dry_model(scheme, spec, bottom, HllDavis, job).unwrap()
+            };
+            let (uniform, graded) = (run(&spec), run(&spec.clone().with_graded_smoothing()));
+            assert!(
+                uniform.h == graded.h,
+                "{scheme:?} {weights:?}: the depths differ"
+            );
+            assert_eq!(uniform.steps, graded.steps);
+        }
+    }
+}

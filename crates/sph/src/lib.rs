@@ -111,6 +111,7 @@
 mod cloud;
 mod jitter;
 mod lanes;
+mod line_grading;
 mod operator;
 mod pairs;
 mod particles;
@@ -126,10 +127,11 @@ mod weights;
 pub use cloud::{Cloud, CloudError, GhostImage};
 pub use jitter::VolumeKind;
 pub use lanes::{Lanes, Share, Term};
+pub use line_grading::LineGrading;
 pub use operator::{
     HybridSph, LineOperator, OperatorError, PairOperator, DEFAULT_PARALLEL_FROM_PAIRS,
 };
-pub use pairs::{build_pairs, Pair};
+pub use pairs::{build_graded_pairs, build_pairs, Pair};
 pub use particles::{ParticleError, Particles};
 pub use scale::RoundoffScale;
 pub use scheme::{

@@ -44,3 +44,52 @@ pub fn build_pairs<T: Real, K: Kernel>(cloud: &Cloud<T>, kernel: &K, ell: &T) ->
     }
     pairs
 }
+
+/// [`build_pairs`] with one smoothing length per cloud index (`lengths[i]` = ℓ_i, ghosts
+/// included: a graded line), each pair under the symmetric pair length
+/// ℓ_LR = (ℓ_L + ℓ_R)/2: a_LR = 2 ω_L ω_R W'(x_L − x_R, ℓ_LR), nonzero within κ ℓ_LR. One
+/// kernel a pair keeps a_RL = −a_LR (mass conserved pair by pair), and equal lengths give
+/// [`build_pairs`]' pairs at that ℓ bit for bit ((ℓ + ℓ)/2 = ℓ exactly).
+///
+/// # Panics
+/// If `lengths` is not one per cloud index.
+pub fn build_graded_pairs<T: Real, K: Kernel>(
+    cloud: &Cloud<T>,
+    kernel: &K,
+    lengths: &[T],
+) -> Vec<Pair<T>> {
+    let x = cloud.positions();
+    let w = cloud.volumes();
+    assert_eq!(
+        lengths.len(),
+        x.len(),
+        "one smoothing length per cloud index"
+    );
+    let longest = (lengths.iter()).fold(lengths[0].clone(), |m, l| m.max(l.clone()));
+    let support = kernel.support::<T>();
+    let half = T::from_ratio(1, 2);
+    let mut pairs = Vec::new();
+    for left in 0..x.len() {
+        // No partner of `left` lies beyond κ (ℓ_left + ℓ_max)/2.
+        let reach = (lengths[left].clone() + &longest) * &half * &support;
+        for right in left + 1..x.len() {
+            let gap = x[right].clone() - &x[left];
+            if gap >= reach {
+                break;
+            }
+            if !cloud.is_real(left) && !cloud.is_real(right) {
+                continue;
+            }
+            let ell = (lengths[left].clone() + &lengths[right]) * &half;
+            let weight = kernel.gradient(&-gap, &ell) * &w[left] * &w[right] * T::from_int(2);
+            if weight != T::zero() {
+                pairs.push(Pair {
+                    left,
+                    right,
+                    weight,
+                });
+            }
+        }
+    }
+    pairs
+}

@@ -36,6 +36,16 @@ pub enum ParticleError {
         /// The value, as text.
         value: String,
     },
+    /// A graded line's rule out of range.
+    #[error("graded line: {field} = {value} {requirement}")]
+    Grading {
+        /// `coarsest`, `ratio`, `region` or `spacing`.
+        field: &'static str,
+        /// The value, as text.
+        value: String,
+        /// What it must be.
+        requirement: &'static str,
+    },
     /// A jitter amplitude outside [0, ½).
     #[error("jitter = {value} must lie in [0, 0.5) (a fraction of the mean spacing)")]
     Jitter {

@@ -8,8 +8,8 @@ use wbsph_kernels::Kernel;
 use wbsph_real::Real;
 use wbsph_riemann::NumericalFlux;
 use wbsph_sph::{
-    build_pairs, correct_weights, Cloud, GhostImage, HybridSph, Line, Pair, Particles,
-    SpatialOperator, Sph, VolumeKind, WeightKind,
+    build_graded_pairs, build_pairs, correct_weights, Cloud, GhostImage, HybridSph, Line, Pair,
+    Particles, SpatialOperator, Sph, VolumeKind, WeightKind,
 };
 
 /// How the real particles are laid out.
@@ -40,6 +40,8 @@ pub struct ModelSpec<T> {
     smoothing_ratio: T,
     gravity: T,
     weights: WeightKind,
+    /// ℓ_i = ratio · ω_i per particle (a graded line) instead of one ℓ = ratio · Δx.
+    graded: bool,
 }
 
 impl<T: Real> ModelSpec<T> {
@@ -55,7 +57,18 @@ impl<T: Real> ModelSpec<T> {
             smoothing_ratio: T::one(),
             gravity: T::from_ratio(981, 100),
             weights: WeightKind::Kernel,
+            graded: false,
         }
+    }
+
+    /// Gives every particle its own smoothing length ℓ_i = ratio · ω_i (in 1D a particle's
+    /// volume is its spacing: a graded line, e.g. [`LineGrading`](wbsph_sph::LineGrading)'s
+    /// particles), each pair interacting under ℓ_LR = (ℓ_L + ℓ_R)/2
+    /// ([`build_graded_pairs`]); ghosts carry their source's ℓ. On uniform particles it is the
+    /// uniform spec bit for bit.
+    pub fn with_graded_smoothing(mut self) -> Self {
+        self.graded = true;
+        self
     }
 
     /// Given particles on [a, b] (strictly inside it), otherwise as [`uniform`](Self::uniform).
@@ -114,10 +127,25 @@ impl<T: Real> ModelSpec<T> {
         kernel: &K,
         ell: &T,
     ) -> Result<Vec<Pair<T>>, ModelError> {
+        self.pairs_of(cloud, kernel, ell, None)
+    }
+
+    /// [`pairs`](Self::pairs), graded when `lengths` (ℓ_i at every cloud index) are given
+    /// (`ell` is then the longest, for messages).
+    fn pairs_of<K: Kernel>(
+        &self,
+        cloud: &Cloud<T>,
+        kernel: &K,
+        ell: &T,
+        lengths: Option<&[T]>,
+    ) -> Result<Vec<Pair<T>>, ModelError> {
         if self.weights == WeightKind::Normalized {
             return Err(ModelError::WeightsPlanarOnly(self.weights.name()));
         }
-        let mut pairs = build_pairs(cloud, kernel, ell);
+        let mut pairs = match lengths {
+            Some(lengths) => build_graded_pairs(cloud, kernel, lengths),
+            None => build_pairs(cloud, kernel, ell),
+        };
         self.check_neighbours(cloud, &pairs, kernel, ell)?;
         if self.weights == WeightKind::Corrected {
             correct_weights(cloud, &mut pairs)?;
@@ -212,10 +240,22 @@ impl<T: Real> ModelSpec<T> {
         ghost_support: &T,
         make: impl FnOnce(Cloud<T>, Vec<Pair<T>>, T) -> Result<O, ModelError>,
     ) -> Result<ShallowWater<T, O>, ModelError> {
-        self.build_operator(bottom, ghost_support, |cloud, ell, g| {
-            let pairs = self.pairs(&cloud, kernel, ell)?;
-            make(cloud, pairs, g)
-        })
+        let particles = self.particles()?;
+        let LineLayout {
+            cloud,
+            bottom,
+            ghosts,
+            smoothing_length,
+            lengths,
+        } = self.lay_out(particles, bottom, ghost_support)?;
+        let pairs = self.pairs_of(&cloud, kernel, &smoothing_length, lengths.as_deref())?;
+        let operator = make(cloud, pairs, self.gravity.clone())?;
+        Ok(ShallowWater::from_parts(
+            operator,
+            bottom,
+            ghosts,
+            smoothing_length,
+        ))
     }
 
     /// Sets g.
@@ -325,6 +365,7 @@ impl<T: Real> ModelSpec<T> {
             bottom,
             ghosts,
             smoothing_length,
+            lengths: _,
         } = self.lay_out(particles, bottom, support)?;
         let operator = make(cloud, &smoothing_length, self.gravity.clone())?;
         Ok(ShallowWater::from_parts(
@@ -390,8 +431,24 @@ impl<T: Real> ModelSpec<T> {
             return Err(ModelError::SmoothingRatio(self.smoothing_ratio.to_string()));
         }
         let length = self.b.clone() - &self.a;
-        let ell = length.clone() / T::from_int(n as i64) * &self.smoothing_ratio;
+        let w = particles.volumes();
+        // A graded line: ℓ_k = ratio ω_k, and particle k's ghost is within reach of a pair
+        // while it is closer to the end than support (ℓ_k + ℓ_max)/2.
+        let graded: Option<Vec<T>> = self.graded.then(|| {
+            w.iter()
+                .map(|w| w.clone() * &self.smoothing_ratio)
+                .collect()
+        });
+        let ell = match &graded {
+            Some(lengths) => (lengths.iter()).fold(lengths[0].clone(), |m, l| m.max(l.clone())),
+            None => length.clone() / T::from_int(n as i64) * &self.smoothing_ratio,
+        };
         let reach = support.clone() * &ell;
+        let half = T::from_ratio(1, 2);
+        let reach_of = |k: usize| match &graded {
+            Some(lengths) => (lengths[k].clone() + &ell) * &half * support,
+            None => reach.clone(),
+        };
         if reach >= length {
             return Err(ModelError::DomainTooShort {
                 length: length.to_string(),
@@ -401,9 +458,12 @@ impl<T: Real> ModelSpec<T> {
 
         // Ghosts: for each side, the sources k whose image lies within κℓ of the boundary,
         // in increasing order of the ghost position.
-        let w = particles.volumes();
-        let near_left: Vec<usize> = (0..n).filter(|&k| x[k].clone() - &self.a < reach).collect();
-        let near_right: Vec<usize> = (0..n).filter(|&k| self.b.clone() - &x[k] < reach).collect();
+        let near_left: Vec<usize> = (0..n)
+            .filter(|&k| x[k].clone() - &self.a < reach_of(k))
+            .collect();
+        let near_right: Vec<usize> = (0..n)
+            .filter(|&k| self.b.clone() - &x[k] < reach_of(k))
+            .collect();
         let two = T::from_int(2);
         let (left_sources, left_ghosts): (Vec<usize>, Vec<(T, T)>) = if periodic(&self.left) {
             near_right
@@ -472,11 +532,19 @@ impl<T: Real> ModelSpec<T> {
         z_cloud.extend(left_sources.iter().map(|&k| bottom[k].clone()));
         z_cloud.extend(bottom.iter().cloned());
         z_cloud.extend(right_sources.iter().map(|&k| bottom[k].clone()));
+        let lengths = graded.map(|real| {
+            let mut all = Vec::with_capacity(cloud.len());
+            all.extend(left_sources.iter().map(|&k| real[k].clone()));
+            all.extend(real.iter().cloned());
+            all.extend(right_sources.iter().map(|&k| real[k].clone()));
+            all
+        });
         Ok(LineLayout {
             cloud,
             bottom: z_cloud,
             ghosts,
             smoothing_length: ell,
+            lengths,
         })
     }
 }
@@ -487,4 +555,6 @@ struct LineLayout<T> {
     bottom: Vec<T>,
     ghosts: Vec<GhostRule<T>>,
     smoothing_length: T,
+    /// ℓ_i at every cloud index of a graded line.
+    lengths: Option<Vec<T>>,
 }
