@@ -47,8 +47,9 @@ pub fn solution_rows<T: Real>(sim: &dyn Stepper<T>) -> Table {
 }
 
 /// One VTU file (ASCII, points as vertices) of the real particles' state; with `wet_dry`
-/// (a scheme that takes dry particles) also `wet`, 1 where h > 0 and 0 where h = 0.
-pub fn vtu_bytes(rows: &Table, wet_dry: bool) -> Vec<u8> {
+/// (a scheme that takes dry particles) also `wet`, 1 where h > 0 and 0 where h = 0; with
+/// `lengths` (a graded cloud's ℓ_i, as text) also `smoothing_length`.
+pub fn vtu_bytes(rows: &Table, wet_dry: bool, lengths: Option<&[String]>) -> Vec<u8> {
     let n = rows.len();
     let mut s = String::new();
     s.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n");
@@ -72,6 +73,12 @@ pub fn vtu_bytes(rows: &Table, wet_dry: bool) -> Vec<u8> {
         s.push_str(&format!(
             "<DataArray type=\"UInt8\" Name=\"wet\" format=\"ascii\">{}</DataArray>\n",
             wet.join(" ")
+        ));
+    }
+    if let Some(lengths) = lengths {
+        s.push_str(&format!(
+            "<DataArray type=\"Float64\" Name=\"smoothing_length\" format=\"ascii\">{}</DataArray>\n",
+            lengths.join(" ")
         ));
     }
     for (name, a, b) in [("velocity", 4, 5), ("discharge", 6, 7)] {

@@ -361,7 +361,11 @@ impl Snapshots<'_> {
         let rows = solution_rows(sim);
         let file = if self.planar {
             let file = format!("snapshot-{index:05}.vtu");
-            write_atomically(&self.dir.join(&file), &vtu_bytes(&rows, sim.dry_states()))?;
+            let state = sim.state();
+            let lengths: Option<Vec<String>> =
+                (state.smoothing_lengths).map(|l| l.iter().map(|v| v.to_string()).collect());
+            let bytes = vtu_bytes(&rows, sim.dry_states(), lengths.as_deref());
+            write_atomically(&self.dir.join(&file), &bytes)?;
             report
                 .snapshot_fields
                 .push((sim.time().as_f64(), planar_fields(sim)));

@@ -31,6 +31,8 @@ pub struct StateView<'a, T: Real> {
     pub discharge: Vec<&'a [T]>,
     /// H_i(0).
     pub initial_free_surface: &'a [T],
+    /// ℓ_i of a graded cloud's real particles.
+    pub smoothing_lengths: Option<&'a [T]>,
 }
 
 /// Mass, momentum (per axis), max |u| and max |H − H(0)|.
@@ -119,6 +121,8 @@ where
             depth: self.depth(),
             discharge: self.discharge().as_slice().to_vec(),
             initial_free_surface: self.initial_free_surface(),
+            smoothing_lengths: (self.operator().cloud().smoothing_lengths())
+                .map(|l| &l[self.operator().cloud().real()]),
         }
     }
     fn velocity(&self) -> Vec<Vec<T>> {

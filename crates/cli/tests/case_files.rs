@@ -1632,6 +1632,23 @@ fn graded_clouds_round_trip() {
         solution(&from_file) == solution(&from_cloud),
         "--cloud cloud.csv differs"
     );
+    // Snapshots carry each particle's ℓ_i.
+    let snapped = run(
+        "snapped",
+        &[
+            &[
+                "lake-islands-2d",
+                "--graded",
+                rule,
+                "--snapshot-every",
+                "0.25",
+            ][..],
+            &flags,
+        ]
+        .concat(),
+    );
+    let vtu = std::fs::read_to_string(snapped.join("snapshot-00000.vtu")).unwrap();
+    assert!(vtu.contains("Name=\"smoothing_length\""), "no ℓ in the VTU");
     // Unnamed weights on a graded cloud are the corrected ones (the same run).
     let unnamed = run(
         "unnamed",

@@ -80,6 +80,10 @@ pub trait ParticleSet<T: Real>: Clone + Debug + Send + Sync {
     }
     /// Position `i` as text, for error messages: `x` or `(x, y)`.
     fn position_text(&self, i: usize) -> String;
+    /// One smoothing length ℓ_i per index of a graded cloud (`None`: one ℓ for all).
+    fn smoothing_lengths(&self) -> Option<&[T]> {
+        None
+    }
 }
 
 /// What every pair list offers: its two particles and its weight.

@@ -122,6 +122,9 @@ impl<T: Real> ParticleSet<T> for PlanarCloud<T> {
         let p = &PlanarCloud::positions(self)[i];
         format!("({}, {})", p.x, p.y)
     }
+    fn smoothing_lengths(&self) -> Option<&[T]> {
+        PlanarCloud::smoothing_lengths(self)
+    }
 }
 
 impl<T: Real> PairOf<T> for PlanarPair<T> {
