@@ -151,8 +151,9 @@ struct RunArgs {
     kernel: Option<KernelKind>,
     /// Pair weights of the particle schemes: kernel (the paper's 2 ω_i ω_j W'_ij),
     /// corrected (zero row sums, same signs; computed once by a Newton solve) or, in planar
-    /// cases, normalized (the kernel's, scaled to a unit first moment) [default: kernel;
-    /// corrected on a graded cloud, --graded or a cloud file with smoothing lengths].
+    /// cases, normalized (the kernel's, scaled to a unit first moment) [default: kernel on
+    /// the line; in the plane normalized on a lattice, corrected on a disordered cloud
+    /// (jittered, graded, or a cloud file)].
     #[arg(long)]
     weights: Option<wbsph::sph::WeightKind>,
     /// Perturb the particle positions by up to F·Δx, F in [0, 0.5) (uniform random).
@@ -167,7 +168,8 @@ struct RunArgs {
     /// file's own volumes with --cloud].
     #[arg(long)]
     volumes: Option<String>,
-    /// Smoothing length over mean spacing, ℓ/Δx [default: 1].
+    /// Smoothing length over mean spacing, ℓ/Δx [default: 1; in the plane 1.3 on a
+    /// disordered cloud and 0.7 in channel-g3-2d].
     #[arg(long, allow_negative_numbers = true)]
     smoothing_ratio: Option<String>,
     /// Flux: hll, hll-einfeldt, rusanov, roe, godunov [default: hll].
@@ -553,22 +555,18 @@ fn options_of(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> {
     run_options(args)
 }
 
-/// Whether `--cloud` names a graded cloud file (its header ends with `smoothing_length`).
-fn cloud_is_graded(args: &RunArgs) -> Result<bool, error::CliError> {
-    let Some(path) = &args.cloud else {
-        return Ok(false);
+/// Whether a planar run's cloud is disordered: jittered (a jitter other than 0), graded, or
+/// read from a file.
+fn disordered_cloud(args: &RunArgs) -> Result<bool, error::CliError> {
+    let jittered = match &args.jitter {
+        Some(text) => {
+            <f64 as wbsph::real::Real>::parse_decimal(text)
+                .map_err(|e| error::CliError::option("jitter", text, &e.to_string()))?
+                != 0.0
+        }
+        None => false,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        error::CliError::Case(format!(
-            "{}: cannot read the cloud file: {e}",
-            path.display()
-        ))
-    })?;
-    let header = text.lines().next().unwrap_or("");
-    Ok(header
-        .split(',')
-        .map(str::trim)
-        .eq(["x", "y", "volume", "smoothing_length"]))
+    Ok(jittered || args.graded.is_some() || args.cloud.is_some())
 }
 
 /// `X0,Y0,X1,Y1` as [[X0, Y0], [X1, Y1]] (decimal text, checked to be four finite numbers;
@@ -667,6 +665,7 @@ fn planar_options(
         }
     }
     let defaults = simulate::RunOptions::planar(case);
+    let disordered = disordered_cloud(args)?;
     let layout = simulate::PlanarLayout {
         counts: match &args.particles {
             Some(text) => Some(crate::options::parse_counts(text)?),
@@ -706,20 +705,15 @@ fn planar_options(
         precision: args.precision.unwrap_or(defaults.precision),
         scheme: planar_scheme,
         layout,
-        // A graded cloud (a rule, or a cloud file with its ℓ_i): corrected weights unless
-        // named, since the kernel weights of a lattice do not keep the lake at rest there.
-        weights: args
-            .weights
-            .unwrap_or(if args.graded.is_some() || cloud_is_graded(args)? {
-                wbsph::sph::WeightKind::Corrected
-            } else {
-                defaults.weights
-            }),
+        // Unless named: normalized weights at ℓ = Δx on a lattice, corrected at 1.3 Δx on a
+        // disordered cloud (jittered, graded, or a file's), where only zero row sums keep
+        // the lake at rest (measured: PlanarCase::default_smoothing_ratio).
+        weights: args.weights.unwrap_or(case.default_weights(disordered)),
         kernel: args.kernel.unwrap_or(defaults.kernel),
         smoothing_ratio: args
             .smoothing_ratio
             .clone()
-            .unwrap_or(defaults.smoothing_ratio.clone()),
+            .unwrap_or_else(|| case.default_smoothing_ratio(disordered).to_owned()),
         flux: args.flux.unwrap_or(defaults.flux),
         cfl: args.cfl.clone().unwrap_or(defaults.cfl.clone()),
         integrator: args.integrator.unwrap_or(defaults.integrator),

@@ -559,7 +559,7 @@ impl RunOptions {
         Self {
             case: CaseSource::Planar(case),
             scheme: Scheme::SphHu,
-            smoothing_ratio: case.default_smoothing_ratio().to_owned(),
+            smoothing_ratio: case.default_smoothing_ratio(false).to_owned(),
             ..Self::paper(PaperCase::LakeAtRest)
         }
     }

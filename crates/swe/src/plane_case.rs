@@ -176,12 +176,38 @@ impl PlanarCase {
         }
     }
 
-    /// The default smoothing ratio ℓ/Δx, as a decimal: 1.3, or 0.7 for the channel (see
-    /// [`PlanarCase::ChannelG3`]).
-    pub fn default_smoothing_ratio(&self) -> &'static str {
-        match self {
-            PlanarCase::ChannelG3 => "0.7",
-            _ => "1.3",
+    /// The default smoothing ratio ℓ/Δx, as a decimal: on a lattice 1 (0.7 for the
+    /// channel, see [`PlanarCase::ChannelG3`]), on a `disordered` cloud (jittered, graded,
+    /// a file's) 1.3. Chosen by measurement (#37) with the weights of
+    /// [`PlanarCase::default_weights`]. On lattices, normalized at ℓ = Δx is the more
+    /// accurate and the cheaper (about 12 neighbours instead of 20) on every case measured
+    /// at 100 × 100: `thacker-2d` with `sph-hr2` 1.48 % instead of 4.13 % (kernel weights at
+    /// 1.3 Δx, the default before #37), with `sph-hr` 27.0 % instead of 29.1 %; the radial
+    /// dam break's depth L1 0.316 instead of 0.382 (`sph-hu`), 0.132 instead of 0.172
+    /// (`sph-hr2`). On the graded conical island (corrected weights) ℓ = Δx overshoots the
+    /// measured run-up by 15–50 % where 1.3 Δx is within −16…+20 %: disordered clouds
+    /// keep 1.3.
+    pub fn default_smoothing_ratio(&self, disordered: bool) -> &'static str {
+        match (self, disordered) {
+            (_, true) => "1.3",
+            (PlanarCase::ChannelG3, false) => "0.7",
+            (_, false) => "1",
+        }
+    }
+
+    /// The default pair weights of a planar run: normalized (the kernel's scaled to a unit
+    /// first moment, [`normalize_planar_moments`]) on a lattice, which keep its lake at
+    /// rest by symmetry and correct the kernel's lattice-sum error in the wave speed; and
+    /// corrected ([`correct_planar_weights`]) on a `disordered` cloud (jittered, graded or
+    /// read from a file), where only zero row sums keep the lake at rest. The channel keeps
+    /// the kernel weights on its lattice: its steady state is the 1D one whatever common
+    /// factor the weights carry, and the normalized ones (moment 0.85 at 0.7 Δx) take 1.58 ×
+    /// the steps to it. Before #37 the kernel weights everywhere.
+    pub fn default_weights(&self, disordered: bool) -> WeightKind {
+        match (self, disordered) {
+            (_, true) => WeightKind::Corrected,
+            (PlanarCase::ChannelG3, false) => WeightKind::Kernel,
+            (_, false) => WeightKind::Normalized,
         }
     }
 

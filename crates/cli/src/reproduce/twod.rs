@@ -63,6 +63,13 @@ pub(super) fn options(
         flux: FluxKind::Hll,
         cfl: "0.5".to_owned(),
         integrator,
+        // The studies' ℓ = 1.3 Δx (0.7 Δx in the channel), named: the tool's default
+        // became 1 in #37.
+        smoothing_ratio: match case {
+            PlanarCase::ChannelG3 => "0.7",
+            _ => "1.3",
+        }
+        .to_owned(),
         ..RunOptions::planar(case)
     };
     o.plan.snapshot_every = snapshot_every.map(str::to_owned);
