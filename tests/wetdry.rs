@@ -164,19 +164,25 @@ fn emerged_lake_body<T: Real>(bound: f64) {
         )
         .unwrap();
         let tag = format!("{scheme:?} jitter {jitter:?} {} bits", T::precision());
-        println!("{tag}: {} steps, max|u| = {}", run.steps, run.max_u);
-        assert!(run.max_u.as_f64() <= bound, "{tag}: max|u| = {}", run.max_u);
-        for (h0, h) in run.h0.iter().zip(&run.h) {
-            if *h0 == T::zero() {
-                assert!(*h == T::zero(), "{tag}: a dry particle got h = {h}");
-            }
-        }
-        let drift = ((run.mass.clone() - &run.mass0) / &run.mass0).abs();
-        assert!(
-            drift <= T::epsilon() * T::from_int(64),
-            "{tag}: mass {drift}"
-        );
+        assert_kept_at_rest(&run, &tag, bound);
     }
+}
+
+/// A lake run kept at rest: max|u| ≤ `bound`, every particle dry at the start exactly dry
+/// at the end, the mass to 64 ε.
+fn assert_kept_at_rest<T: Real>(run: &Outcome<T>, tag: &str, bound: f64) {
+    println!("{tag}: {} steps, max|u| = {}", run.steps, run.max_u);
+    assert!(run.max_u.as_f64() <= bound, "{tag}: max|u| = {}", run.max_u);
+    for (h0, h) in run.h0.iter().zip(&run.h) {
+        if *h0 == T::zero() {
+            assert!(*h == T::zero(), "{tag}: a dry particle got h = {h}");
+        }
+    }
+    let drift = ((run.mass.clone() - &run.mass0) / &run.mass0).abs();
+    assert!(
+        drift <= T::epsilon() * T::from_int(64),
+        "{tag}: mass {drift}"
+    );
 }
 
 #[test]
@@ -853,18 +859,7 @@ fn graded_emerged_lake<T: Real>(bound: f64) {
             x.len(),
             T::precision()
         );
-        println!("{tag}: {} steps, max|u| = {}", run.steps, run.max_u);
-        assert!(run.max_u.as_f64() <= bound, "{tag}: max|u| = {}", run.max_u);
-        for (h0, h) in run.h0.iter().zip(&run.h) {
-            if *h0 == T::zero() {
-                assert!(*h == T::zero(), "{tag}: a dry particle got h = {h}");
-            }
-        }
-        let drift = ((run.mass.clone() - &run.mass0) / &run.mass0).abs();
-        assert!(
-            drift <= T::epsilon() * T::from_int(64),
-            "{tag}: mass {drift}"
-        );
+        assert_kept_at_rest(&run, &tag, bound);
     }
 }
 

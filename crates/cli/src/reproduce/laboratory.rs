@@ -2,7 +2,7 @@
 //! (`data/reference/nthmp-bp06/`), and the figures a run is compared on: each gauge's peak
 //! above its pre-wave baseline and its time (aligned on gauge 6), and the run-up by angle.
 
-use super::runup::{gauge_readings, largest, WET_DEPTH};
+use super::runup::{cone_points, gauge_readings, largest, WET_DEPTH};
 use crate::error::CliError;
 use crate::outcome::PlanarOutcome;
 use std::path::Path;
@@ -133,29 +133,14 @@ pub fn compare_gauges(out: &PlanarOutcome, measured: &Measured) -> Vec<GaugeComp
 /// depth reached [`WET_DEPTH`] of (Z + largest depth) − d; `None` where no such particle.
 /// Rows: (angle, measured, computed).
 pub fn compare_runup(out: &PlanarOutcome, measured: &Measured) -> Vec<(f64, f64, Option<f64>)> {
-    let island = PlanarCase::conical_island::<f64>();
-    let Some(maxima) = &out.maxima else {
-        return Vec::new();
-    };
-    let column = |name: &str| out.header.iter().position(|h| *h == name);
-    let (Some(x), Some(y), Some(z)) = (column("x"), column("y"), column("z")) else {
-        return Vec::new();
-    };
-    let value = |text: &str| text.parse::<f64>().unwrap_or(f64::NAN);
+    let still = PlanarCase::conical_island::<f64>().depth;
     // (angle, level) of every wetted particle on the cone.
-    let wetted: Vec<(f64, f64)> = (out.rows.iter().zip(&maxima.depth))
-        .filter_map(|(row, depth)| {
-            let (dx, dy) = (
-                value(&row[x]) - island.centre[0],
-                value(&row[y]) - island.centre[1],
-            );
-            let depth = value(depth);
-            if dx.hypot(dy) >= island.toe_radius || !(depth >= WET_DEPTH) {
-                return None;
-            }
+    let wetted: Vec<(f64, f64)> = (cone_points(out).into_iter())
+        .filter(|p| p.max_depth >= WET_DEPTH)
+        .map(|p| {
             // 0° towards −y, 90° towards +x (the lee), 270° towards −x (the wave maker).
-            let angle = (dy.atan2(dx).to_degrees() + 90.0).rem_euclid(360.0);
-            Some((angle, value(&row[z]) + depth - island.depth))
+            let angle = (p.dy.atan2(p.dx).to_degrees() + 90.0).rem_euclid(360.0);
+            (angle, p.z + p.max_depth - still)
         })
         .collect();
     (measured.runup.iter())

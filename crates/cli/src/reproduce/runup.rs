@@ -116,12 +116,17 @@ pub fn largest(readings: &[(f64, f64)]) -> (f64, f64) {
     })
 }
 
-/// The run-up around the cone, per angular sector θ (0 facing the wave maker, counted
-/// towards +y): the highest bottom Z among the particles the water reached (largest depth
-/// ≥ 1 mm) and the lowest among those it never reached, both above the still level
-/// d, within the cone's foot. The true run-up lies between (the lattice resolves it to the
-/// rise of one spacing on the slope, ¼ Δx). Rows: (θ from, θ to, reached, not reached).
-pub fn runup_by_sector(out: &PlanarOutcome) -> Vec<[f64; 4]> {
+/// A particle within the cone's foot: its offset from the centre, its bottom and its
+/// largest depth over the run.
+pub(super) struct ConePoint {
+    pub dx: f64,
+    pub dy: f64,
+    pub z: f64,
+    pub max_depth: f64,
+}
+
+/// The particles of `out` within the cone's foot (none without maxima).
+pub(super) fn cone_points(out: &PlanarOutcome) -> Vec<ConePoint> {
     let island = PlanarCase::conical_island::<f64>();
     let Some(maxima) = &out.maxima else {
         return Vec::new();
@@ -131,21 +136,32 @@ pub fn runup_by_sector(out: &PlanarOutcome) -> Vec<[f64; 4]> {
         return Vec::new();
     };
     let value = |text: &str| text.parse::<f64>().unwrap_or(f64::NAN);
+    (out.rows.iter().zip(&maxima.depth))
+        .map(|(row, depth)| ConePoint {
+            dx: value(&row[x]) - island.centre[0],
+            dy: value(&row[y]) - island.centre[1],
+            z: value(&row[z]),
+            max_depth: value(depth),
+        })
+        .filter(|p| p.dx.hypot(p.dy) < island.toe_radius)
+        .collect()
+}
+
+/// The run-up around the cone, per angular sector θ (0 facing the wave maker, counted
+/// towards +y): the highest bottom Z among the particles the water reached (largest depth
+/// ≥ 1 mm) and the lowest among those it never reached, both above the still level
+/// d, within the cone's foot. The true run-up lies between (the lattice resolves it to the
+/// rise of one spacing on the slope, ¼ Δx). Rows: (θ from, θ to, reached, not reached).
+pub fn runup_by_sector(out: &PlanarOutcome) -> Vec<[f64; 4]> {
+    let island = PlanarCase::conical_island::<f64>();
     let width = 360.0 / SECTORS as f64;
     let mut sectors = vec![[f64::NEG_INFINITY, f64::INFINITY]; SECTORS];
-    for (row, depth) in out.rows.iter().zip(&maxima.depth) {
-        let (dx, dy) = (
-            value(&row[x]) - island.centre[0],
-            value(&row[y]) - island.centre[1],
-        );
-        if dx.hypot(dy) >= island.toe_radius {
-            continue;
-        }
+    for p in cone_points(out) {
         // θ from the direction −x (the wave maker), counter-clockwise.
-        let theta = (dy.atan2(-dx).to_degrees() + 360.0) % 360.0;
+        let theta = (p.dy.atan2(-p.dx).to_degrees() + 360.0) % 360.0;
         let sector = &mut sectors[((theta / width) as usize).min(SECTORS - 1)];
-        let rise = value(&row[z]) - island.depth;
-        if value(depth) >= WET_DEPTH {
+        let rise = p.z - island.depth;
+        if p.max_depth >= WET_DEPTH {
             sector[0] = sector[0].max(rise);
         } else {
             sector[1] = sector[1].min(rise);

@@ -36,101 +36,18 @@ pub fn build_planar_pairs<T: Real, K: Kernel>(
     kernel: &PlanarKernel<T, K>,
     ell: &T,
 ) -> Result<Vec<PlanarPair<T>>, GeometryError> {
-    let reach = kernel.reach(ell);
-    let reach64 = reach.as_f64() * (1.0 + 1e-9);
-    let domain = cloud.domain();
-    let periods = cloud.periods();
-    let period64: [Option<f64>; 2] = core::array::from_fn(|a| periods[a].as_ref().map(T::as_f64));
-    let lower64 = [domain.lower[0].as_f64(), domain.lower[1].as_f64()];
+    let reach64 = kernel.reach(ell).as_f64() * (1.0 + 1e-9);
     // Cells per periodic axis: ⌊L/κℓ⌋ ≥ 3 (PlanarCloud checked L ≥ 3κℓ), so the 3 × 3 cells
     // around a particle are distinct.
-    let cells: [Option<i64>; 2] =
-        core::array::from_fn(|a| period64[a].map(|l| ((l / reach64).floor() as i64).max(3)));
-    let size: [f64; 2] = core::array::from_fn(|a| match (period64[a], cells[a]) {
-        (Some(l), Some(n)) => l / n as f64,
-        _ => reach64,
-    });
-    let cell_of = |p: &Vector2<T>| -> [i64; 2] {
-        core::array::from_fn(|a| {
-            let c = ((p[a].as_f64() - lower64[a]) / size[a]).floor() as i64;
-            match cells[a] {
-                Some(n) => c.rem_euclid(n),
-                None => c,
-            }
-        })
-    };
-    let mut grid: HashMap<[i64; 2], Vec<usize>, BuildHasherDefault<CellHasher>> =
-        HashMap::default();
-    for (i, p) in cloud.positions().iter().enumerate() {
-        grid.entry(cell_of(p)).or_default().push(i);
-    }
-    let positions = cloud.positions();
-    let volumes = cloud.volumes();
+    let list = CellList::new(cloud, reach64, 3);
     let mut pairs = Vec::new();
     let mut candidates = Vec::new();
     for i in 0..cloud.real_len() {
-        let home = cell_of(&positions[i]);
         candidates.clear();
-        for da in -1..=1 {
-            for db in -1..=1 {
-                let mut c = [home[0] + da, home[1] + db];
-                for a in 0..2 {
-                    if let Some(n) = cells[a] {
-                        c[a] = c[a].rem_euclid(n);
-                    }
-                }
-                if let Some(list) = grid.get(&c) {
-                    candidates.extend(list.iter().copied().filter(|&j| j > i));
-                }
-            }
-        }
+        list.gather(&cloud.positions()[i], [1, 1], &mut candidates, |j| j > i);
         candidates.sort_unstable();
         for &j in &candidates {
-            // Minimum image, decided in f64 and applied in T.
-            let mut d = [
-                positions[j].x.clone() - &positions[i].x,
-                positions[j].y.clone() - &positions[i].y,
-            ];
-            for a in 0..2 {
-                if let (Some(l), Some(l64)) = (&periods[a], period64[a]) {
-                    let d64 = d[a].as_f64();
-                    if d64 > l64 / 2.0 {
-                        d[a] -= l;
-                    } else if d64 < -l64 / 2.0 {
-                        d[a] += l;
-                    }
-                }
-            }
-            let [dx, dy] = d;
-            if dx.as_f64().abs() > reach64 || dy.as_f64().abs() > reach64 {
-                continue;
-            }
-            let distance = (dx.square() + dy.square()).sqrt();
-            if distance.le_zero() {
-                return Err(GeometryError::Coincident {
-                    first: i,
-                    second: j,
-                    x: positions[i].x.to_string(),
-                    y: positions[i].y.to_string(),
-                });
-            }
-            if !(distance < reach) {
-                continue;
-            }
-            let slope = kernel.radial_derivative(&distance, ell).abs();
-            let weight = volumes[i].clone() * &volumes[j] * slope;
-            if !weight.gt_zero() {
-                continue;
-            }
-            let normal = Vector2::new(dx.clone() / &distance, dy.clone() / &distance);
-            pairs.push(PlanarPair {
-                left: i,
-                right: j,
-                normal,
-                offset: Vector2::new(dx, dy),
-                distance,
-                weight,
-            });
+            pairs.extend(planar_pair(cloud, kernel, (i, j), reach64, ell)?);
         }
     }
     Ok(pairs)
@@ -155,119 +72,172 @@ pub fn build_graded_planar_pairs<T: Real, K: Kernel>(
     kernel: &PlanarKernel<T, K>,
 ) -> Result<Vec<PlanarPair<T>>, GeometryError> {
     let lengths = cloud.smoothing_lengths().ok_or(GeometryError::NotGraded)?;
-    let positions = cloud.positions();
-    let volumes = cloud.volumes();
-    let domain = cloud.domain();
-    let periods = cloud.periods();
-    let period64: [Option<f64>; 2] = core::array::from_fn(|a| periods[a].as_ref().map(T::as_f64));
-    let lower64 = [domain.lower[0].as_f64(), domain.lower[1].as_f64()];
     let reach64: Vec<f64> = (lengths.iter())
         .map(|l| kernel.reach(l).as_f64() * (1.0 + 1e-9))
         .collect();
     let shortest = reach64.iter().copied().fold(f64::INFINITY, f64::min);
-    let cells: [Option<i64>; 2] =
-        core::array::from_fn(|a| period64[a].map(|l| ((l / shortest).floor() as i64).max(1)));
-    let size: [f64; 2] = core::array::from_fn(|a| match (period64[a], cells[a]) {
-        (Some(l), Some(n)) => l / n as f64,
-        _ => shortest,
-    });
-    let cell_of = |p: &Vector2<T>| -> [i64; 2] {
-        core::array::from_fn(|a| {
-            let c = ((p[a].as_f64() - lower64[a]) / size[a]).floor() as i64;
-            match cells[a] {
-                Some(n) => c.rem_euclid(n),
-                None => c,
-            }
-        })
-    };
-    let mut grid: HashMap<[i64; 2], Vec<usize>, BuildHasherDefault<CellHasher>> =
-        HashMap::default();
-    for (i, p) in positions.iter().enumerate() {
-        grid.entry(cell_of(p)).or_default().push(i);
-    }
+    let list = CellList::new(cloud, shortest, 1);
     let real = cloud.real_len();
     let half = T::from_ratio(1, 2);
     let mut pairs = Vec::new();
     let mut candidates = Vec::new();
     for i in 0..cloud.len() {
-        let home = cell_of(&positions[i]);
-        // Cells within the support along each axis (all of a periodic axis at most).
-        let span: [i64; 2] = core::array::from_fn(|a| {
-            let m = (reach64[i] / size[a]).ceil() as i64;
-            cells[a].map_or(m, |n| m.min(n / 2))
-        });
+        // Cells within the support along each axis (a periodic axis at most once round).
+        let span = list.span(reach64[i]);
         candidates.clear();
-        for da in -span[0]..=span[0] {
-            for db in -span[1]..=span[1] {
-                let mut c = [home[0] + da, home[1] + db];
-                for a in 0..2 {
-                    if let Some(n) = cells[a] {
-                        c[a] = c[a].rem_euclid(n);
-                    }
-                }
-                if let Some(list) = grid.get(&c) {
-                    // The pair's owner: the larger ℓ, ties to the lower index; never two
-                    // ghosts.
-                    candidates.extend(list.iter().copied().filter(|&j| {
-                        (i < real || j < real)
-                            && (lengths[i] > lengths[j] || (lengths[i] == lengths[j] && i < j))
-                    }));
-                }
-            }
-        }
+        // The pair's owner: the larger ℓ, ties to the lower index; never two ghosts.
+        list.gather(&cloud.positions()[i], span, &mut candidates, |j| {
+            (i < real || j < real)
+                && (lengths[i] > lengths[j] || (lengths[i] == lengths[j] && i < j))
+        });
         candidates.sort_unstable();
         candidates.dedup();
         for &j in &candidates {
             let (left, right) = (i.min(j), i.max(j));
-            let mut d = [
-                positions[right].x.clone() - &positions[left].x,
-                positions[right].y.clone() - &positions[left].y,
-            ];
-            for a in 0..2 {
-                if let (Some(l), Some(l64)) = (&periods[a], period64[a]) {
-                    let d64 = d[a].as_f64();
-                    if d64 > l64 / 2.0 {
-                        d[a] -= l;
-                    } else if d64 < -l64 / 2.0 {
-                        d[a] += l;
-                    }
-                }
-            }
-            let [dx, dy] = d;
-            if dx.as_f64().abs() > reach64[i] || dy.as_f64().abs() > reach64[i] {
-                continue;
-            }
-            let distance = (dx.square() + dy.square()).sqrt();
-            if distance.le_zero() {
-                return Err(GeometryError::Coincident {
-                    first: left,
-                    second: right,
-                    x: positions[left].x.to_string(),
-                    y: positions[left].y.to_string(),
-                });
-            }
             let ell = (lengths[left].clone() + &lengths[right]) * &half;
-            if !(distance < kernel.reach(&ell)) {
-                continue;
-            }
-            let slope = kernel.radial_derivative(&distance, &ell).abs();
-            let weight = volumes[left].clone() * &volumes[right] * slope;
-            if !weight.gt_zero() {
-                continue;
-            }
-            let normal = Vector2::new(dx.clone() / &distance, dy.clone() / &distance);
-            pairs.push(PlanarPair {
-                left,
-                right,
-                normal,
-                offset: Vector2::new(dx, dy),
-                distance,
-                weight,
-            });
+            pairs.extend(planar_pair(cloud, kernel, (left, right), reach64[i], &ell)?);
         }
     }
     pairs.sort_unstable_by_key(|p| (p.left, p.right));
     Ok(pairs)
+}
+
+/// The pair (L, R) of `cloud` under the length ℓ if it interacts: the offset x_R − x_L
+/// (minimum image across periodic sides, decided in f64 and applied in `T`), r, n and the
+/// kernel weight c_LR = ω_L ω_R |∂W₂/∂r (r, ℓ)|; `None` beyond κℓ (or with a zero weight).
+/// Candidates farther than `reach64` along an axis are skipped before any `T` arithmetic.
+fn planar_pair<T: Real, K: Kernel>(
+    cloud: &PlanarCloud<T>,
+    kernel: &PlanarKernel<T, K>,
+    (left, right): (usize, usize),
+    reach64: f64,
+    ell: &T,
+) -> Result<Option<PlanarPair<T>>, GeometryError> {
+    let positions = cloud.positions();
+    let mut d = [
+        positions[right].x.clone() - &positions[left].x,
+        positions[right].y.clone() - &positions[left].y,
+    ];
+    for (a, period) in cloud.periods().iter().enumerate() {
+        if let Some(l) = period {
+            let (d64, l64) = (d[a].as_f64(), l.as_f64());
+            if d64 > l64 / 2.0 {
+                d[a] -= l;
+            } else if d64 < -l64 / 2.0 {
+                d[a] += l;
+            }
+        }
+    }
+    let [dx, dy] = d;
+    if dx.as_f64().abs() > reach64 || dy.as_f64().abs() > reach64 {
+        return Ok(None);
+    }
+    let distance = (dx.square() + dy.square()).sqrt();
+    if distance.le_zero() {
+        return Err(GeometryError::Coincident {
+            first: left,
+            second: right,
+            x: positions[left].x.to_string(),
+            y: positions[left].y.to_string(),
+        });
+    }
+    if !(distance < kernel.reach(ell)) {
+        return Ok(None);
+    }
+    let slope = kernel.radial_derivative(&distance, ell).abs();
+    let volumes = cloud.volumes();
+    let weight = volumes[left].clone() * &volumes[right] * slope;
+    if !weight.gt_zero() {
+        return Ok(None);
+    }
+    let normal = Vector2::new(dx.clone() / &distance, dy.clone() / &distance);
+    Ok(Some(PlanarPair {
+        left,
+        right,
+        normal,
+        offset: Vector2::new(dx, dy),
+        distance,
+        weight,
+    }))
+}
+
+/// A cell list of a cloud's f64 positions (real particles and ghosts): cells of at least
+/// `side` (a periodic axis is cut into whole cells, at least `least` of them), the
+/// particles of each cell in increasing index.
+struct CellList {
+    lower: [f64; 2],
+    size: [f64; 2],
+    /// Cells along each periodic axis (`None` along walls and open sides).
+    cells: [Option<i64>; 2],
+    grid: HashMap<[i64; 2], Vec<usize>, BuildHasherDefault<CellHasher>>,
+}
+
+impl CellList {
+    fn new<T: Real>(cloud: &PlanarCloud<T>, side: f64, least: i64) -> Self {
+        let domain = cloud.domain();
+        let period64: [Option<f64>; 2] =
+            core::array::from_fn(|a| cloud.periods()[a].as_ref().map(T::as_f64));
+        let cells: [Option<i64>; 2] =
+            core::array::from_fn(|a| period64[a].map(|l| ((l / side).floor() as i64).max(least)));
+        let size: [f64; 2] = core::array::from_fn(|a| match (period64[a], cells[a]) {
+            (Some(l), Some(n)) => l / n as f64,
+            _ => side,
+        });
+        let mut list = Self {
+            lower: [domain.lower[0].as_f64(), domain.lower[1].as_f64()],
+            size,
+            cells,
+            grid: HashMap::default(),
+        };
+        for (i, p) in cloud.positions().iter().enumerate() {
+            let cell = list.cell_of(p);
+            list.grid.entry(cell).or_default().push(i);
+        }
+        list
+    }
+
+    fn cell_of<T: Real>(&self, p: &Vector2<T>) -> [i64; 2] {
+        core::array::from_fn(|a| {
+            let c = ((p[a].as_f64() - self.lower[a]) / self.size[a]).floor() as i64;
+            match self.cells[a] {
+                Some(n) => c.rem_euclid(n),
+                None => c,
+            }
+        })
+    }
+
+    /// The cells each way that cover `reach` (along a periodic axis at most half round).
+    fn span(&self, reach: f64) -> [i64; 2] {
+        core::array::from_fn(|a| {
+            let m = (reach / self.size[a]).ceil() as i64;
+            self.cells[a].map_or(m, |n| m.min(n / 2))
+        })
+    }
+
+    /// Appends to `out` the particles `keep` accepts in the cells within `span` of p's, by
+    /// rows of the first axis' offset (a wrapped cell seen twice gives its particles twice).
+    fn gather<T: Real>(
+        &self,
+        p: &Vector2<T>,
+        span: [i64; 2],
+        out: &mut Vec<usize>,
+        keep: impl Fn(usize) -> bool,
+    ) {
+        let home = self.cell_of(p);
+        for da in -span[0]..=span[0] {
+            for db in -span[1]..=span[1] {
+                let mut c = [home[0] + da, home[1] + db];
+                for a in 0..2 {
+                    if let Some(n) = self.cells[a] {
+                        c[a] = c[a].rem_euclid(n);
+                    }
+                }
+                if let Some(list) = self.grid.get(&c) {
+                    out.extend(list.iter().copied().filter(|&j| keep(j)));
+                }
+            }
+        }
+    }
 }
 
 /// A cell list's hasher: a cell key is two small integers, hashed by a multiply and a
