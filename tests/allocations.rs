@@ -3,10 +3,14 @@
 //!
 //! Counted: Rust's global allocator (a counting wrapper) and GMP/MPFR's own allocations
 //! (their memory functions, wrapped to count and forward to the previous ones). One test in
-//! this binary, so nothing else allocates MPFR values while it counts.
+//! this binary, so nothing else allocates MPFR values while it counts. Rust allocations are
+//! counted on the threads that opt in (the test's own and its pool's workers): the test
+//! harness's main thread allocates lazily on its first wait for the test (a channel's
+//! waiting context), which on a loaded machine can fall inside a counted window.
 #![cfg(feature = "mpfr")]
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::ffi::c_void;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::OnceLock;
@@ -16,18 +20,35 @@ use wbsph::sph::SpatialOperator;
 static RUST_ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 static GMP_ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Whether this thread's Rust allocations are counted (const-initialized without a
+    /// destructor: reading it allocates nothing).
+    static COUNTED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Counts this thread's Rust allocations from now on.
+fn count_this_thread() {
+    COUNTED.with(|c| c.set(true));
+}
+
+fn count_rust_allocation() {
+    if COUNTED.try_with(Cell::get).unwrap_or(false) {
+        RUST_ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
 struct Counting;
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        RUST_ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count_rust_allocation();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        RUST_ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count_rust_allocation();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -106,10 +127,14 @@ fn figure1<F: NumericalFlux>(
 #[test]
 fn the_113_bit_time_loop_allocates_nothing() {
     install_gmp_counter();
+    count_this_thread();
     // The counters see allocations at all (else a zero below would prove nothing).
     let before = GMP_ALLOCATIONS.load(Ordering::SeqCst);
     let probe = Quad::from_ratio(1, 3) * Quad::from_int(3);
     assert!(GMP_ALLOCATIONS.load(Ordering::SeqCst) > before, "{probe}");
+    let before = RUST_ALLOCATIONS.load(Ordering::SeqCst);
+    let boxed = std::hint::black_box(Box::new(7u64));
+    assert!(RUST_ALLOCATIONS.load(Ordering::SeqCst) > before, "{boxed}");
     for (name, counts) in [
         (
             "hll, euler",
@@ -130,6 +155,7 @@ fn the_113_bit_time_loop_allocates_nothing() {
     // of blocks, update chunks): still nothing allocated, on any thread.
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
+        .start_handler(|_| count_this_thread())
         .build()
         .unwrap();
     let counts = pool.install(|| count(figure1_parallel(40_000), 3));
