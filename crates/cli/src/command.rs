@@ -151,7 +151,9 @@ struct RunArgs {
     kernel: Option<KernelKind>,
     /// Pair weights of the particle schemes: kernel (the paper's 2 ω_i ω_j W'_ij),
     /// corrected (zero row sums, same signs; computed once by a Newton solve) or, in planar
-    /// cases, normalized (the kernel's, scaled to a unit first moment) [default: kernel on
+    /// cases, normalized (the kernel's, scaled to a unit first moment) or consistent (the
+    /// corrected weights of the normalized ones: zero row sums and about a unit moment on
+    /// disordered clouds) [default: kernel on
     /// the line; in the plane normalized on a lattice, corrected on a disordered cloud
     /// (jittered, graded, or a cloud file)].
     #[arg(long)]

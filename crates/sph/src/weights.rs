@@ -17,6 +17,11 @@ pub enum WeightKind {
     /// In the plane: the kernel weights scaled so that the discrete first moment is the
     /// identity on average ([`normalize_planar_moments`](crate::plane::normalize_planar_moments)).
     Normalized,
+    /// In the plane: the corrected weights of the normalized ones (zero row sums, and the
+    /// closest in the Kullback–Leibler sense to weights of unit mean first moment), so that
+    /// a disordered cloud keeps its lake at rest with about the moment a lattice's
+    /// normalized weights have.
+    Consistent,
 }
 
 impl WeightKind {
@@ -29,6 +34,7 @@ impl WeightKind {
             WeightKind::Kernel => "kernel",
             WeightKind::Corrected => "corrected",
             WeightKind::Normalized => "normalized",
+            WeightKind::Consistent => "consistent",
         }
     }
 }
@@ -42,11 +48,15 @@ impl fmt::Display for WeightKind {
 impl FromStr for WeightKind {
     type Err = String;
     fn from_str(text: &str) -> Result<Self, String> {
-        (WeightKind::ALL.into_iter().chain([WeightKind::Normalized]))
-            .find(|w| w.name() == text)
-            .ok_or_else(|| {
-                format!("unknown weights `{text}` (expected kernel, corrected or normalized)")
-            })
+        (WeightKind::ALL
+            .into_iter()
+            .chain([WeightKind::Normalized, WeightKind::Consistent]))
+        .find(|w| w.name() == text)
+        .ok_or_else(|| {
+            format!(
+                "unknown weights `{text}` (expected kernel, corrected, normalized or consistent)"
+            )
+        })
     }
 }
 

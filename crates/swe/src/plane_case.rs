@@ -680,6 +680,10 @@ impl<T: Real> PlanarSpec<T> {
         let correction = match self.weights {
             WeightKind::Kernel => None,
             WeightKind::Corrected => Some(correct_planar_weights(&cloud, &mut pairs)?),
+            WeightKind::Consistent => {
+                normalize_planar_moments(&cloud, &mut pairs);
+                Some(correct_planar_weights(&cloud, &mut pairs)?)
+            }
             WeightKind::Normalized => {
                 normalize_planar_moments(&cloud, &mut pairs);
                 None

@@ -139,7 +139,10 @@ impl<T: Real> ModelSpec<T> {
         ell: &T,
         lengths: Option<&[T]>,
     ) -> Result<Vec<Pair<T>>, ModelError> {
-        if self.weights == WeightKind::Normalized {
+        if matches!(
+            self.weights,
+            WeightKind::Normalized | WeightKind::Consistent
+        ) {
             return Err(ModelError::WeightsPlanarOnly(self.weights.name()));
         }
         let mut pairs = match lengths {

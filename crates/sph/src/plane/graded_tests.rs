@@ -181,12 +181,13 @@ fn graded_clouds_keep_their_ratio() {
 }
 
 /// The lake at rest with islands (`lake-islands-2d`'s bottom, the level 1 m) on a cloud
-/// refined 1 : 8 along its shores, with corrected weights: one evaluation at rest keeps dry
+/// refined 1 : 8 along its shores, with corrected weights (of the kernel's, or of the
+/// normalized ones: `consistent`): one evaluation at rest keeps dry
 /// particles exactly (dh/dt = dq/dt = 0 bit for bit) and wet ones to round-off:
 /// |dq/dt| δ_i / g ≤ 64 ε and |dh/dt| δ_i / √g ≤ 64 ε with δ_i = ω_i / Σ_j c_ij the
 /// particle's own CFL length (its terms' scale, known from the weights before the
 /// evaluation), as on the lattices ([`super::dry_tests`]).
-fn graded_lake_at_rest<T: Real, S: PairScheme<T, Plane>>(scheme: S) {
+fn graded_lake_at_rest<T: Real, S: PairScheme<T, Plane>>(scheme: S, consistent: bool) {
     let domain64 = square::<f64>(10, [AxisBoundary::Walls; 2]);
     let bottom64 = |p: [f64; 2]| islands::<f64>(&Vector2::new(p[0], p[1]));
     let rule = GradingRule::new(
@@ -206,6 +207,9 @@ fn graded_lake_at_rest<T: Real, S: PairScheme<T, Plane>>(scheme: S) {
     let cloud = PlanarCloud::graded(&particles, &domain, &T::from_int(2)).unwrap();
     let kernel = PlanarKernel::<T, _>::new(CubicSpline);
     let mut pairs = build_graded_planar_pairs(&cloud, &kernel).unwrap();
+    if consistent {
+        normalize_planar_moments(&cloud, &mut pairs);
+    }
     correct_planar_weights(&cloud, &mut pairs).unwrap();
     let g = T::from_ratio(981, 100);
     let op = PairOperator::with_pairs(cloud, pairs, scheme, g.clone()).unwrap();
@@ -264,13 +268,16 @@ fn islands<T: Real>(p: &Vector2<T>) -> T {
 
 #[test]
 fn graded_lake_at_rest_f64() {
-    graded_lake_at_rest::<f64, _>(SphHr::new(FluxKind::Hll));
-    graded_lake_at_rest::<f64, _>(SphHr2::new(FluxKind::Hll));
+    for consistent in [false, true] {
+        graded_lake_at_rest::<f64, _>(SphHr::new(FluxKind::Hll), consistent);
+        graded_lake_at_rest::<f64, _>(SphHr2::new(FluxKind::Hll), consistent);
+    }
 }
 
 #[test]
 fn graded_lake_at_rest_quad() {
-    graded_lake_at_rest::<Quad, _>(SphHr::new(FluxKind::Hll));
+    graded_lake_at_rest::<Quad, _>(SphHr::new(FluxKind::Hll), false);
+    graded_lake_at_rest::<Quad, _>(SphHr::new(FluxKind::Hll), true);
 }
 
 /// The rough bottom of the other tests on a graded cloud (fine in a disc), wet everywhere,
@@ -366,4 +373,51 @@ fn graded_dry_steps_stay_nonnegative() {
         }
     }
     assert!(broke, "CFL 3 kept every depth ≥ 0 in every case");
+}
+
+/// m_i = (1/(2ω_i)) Σ_j c_ij r_ij at every real particle: the mean eigenvalue of the first
+/// moment (1 for a consistent gradient).
+fn mean_moments(cloud: &PlanarCloud<f64>, pairs: &[PlanarPair<f64>]) -> Vec<f64> {
+    let real = cloud.real_len();
+    let mut m = vec![0.0; real];
+    for p in pairs {
+        m[p.left] += p.weight * p.distance;
+        if p.right < real {
+            m[p.right] += p.weight * p.distance;
+        }
+    }
+    (0..real)
+        .map(|i| m[i] / (2.0 * cloud.volumes()[i]))
+        .collect()
+}
+
+/// Consistent weights (the corrected weights of the normalized ones) on a graded cloud:
+/// zero vector row sums as the corrected ones (relative residual at round-off), and mean
+/// first moments closer to 1: measured on this 1 : 8 cloud max |m_i − 1| 0.061 (corrected)
+/// against 0.035 (consistent), the mean 0.032 against 0.0060; asserted: the largest
+/// within 0.7 and the mean within 0.3 of the corrected weights'.
+#[test]
+fn consistent_weights_keep_the_moment_near_one() {
+    let s = graded_setup(false);
+    let mut corrected = s.pairs.clone();
+    let report = correct_planar_weights(&s.cloud, &mut corrected).unwrap();
+    let mut consistent = s.pairs.clone();
+    normalize_planar_moments(&s.cloud, &mut consistent);
+    let report_c = correct_planar_weights(&s.cloud, &mut consistent).unwrap();
+    assert!(report.row_residual <= 1e-13 && report_c.row_residual <= 1e-13);
+    let worst = |pairs: &[PlanarPair<f64>]| {
+        mean_moments(&s.cloud, pairs)
+            .iter()
+            .map(|m| (m - 1.0).abs())
+            .fold(0.0, f64::max)
+    };
+    let mean = |pairs: &[PlanarPair<f64>]| {
+        let m = mean_moments(&s.cloud, pairs);
+        m.iter().map(|m| (m - 1.0).abs()).sum::<f64>() / m.len() as f64
+    };
+    let (a, b) = (worst(&corrected), worst(&consistent));
+    let (ma, mb) = (mean(&corrected), mean(&consistent));
+    eprintln!("|m - 1|: corrected max {a} mean {ma}, consistent max {b} mean {mb}");
+    assert!(b <= 0.7 * a, "largest: corrected {a}, consistent {b}");
+    assert!(mb <= 0.3 * ma, "mean: corrected {ma}, consistent {mb}");
 }
