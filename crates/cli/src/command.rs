@@ -544,6 +544,7 @@ fn options_of(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> {
             args.topography.as_ref().map(|c| c.display().to_string()),
         ),
         ("level", args.level.clone()),
+        ("graded", args.graded.clone()),
         ("domain", args.domain.clone()),
         ("side", args.sides.first().cloned()),
     ];

@@ -1675,9 +1675,19 @@ fn graded_clouds_round_trip() {
         ),
         (vec!["--graded", rule, "--volumes", "voronoi"], "volumes"),
         (vec!["--graded", "coarsest=1,ratio=3"], "ratio = 3"),
+        (
+            vec!["--graded", "coarsest=1", "--cloud", "c.csv"],
+            "give one of them",
+        ),
     ] {
         let (ok, err) =
             wbsph(&[&["run", "lake-islands-2d", "--scheme", "sph-hr"][..], &args].concat());
         assert!(!ok && err.contains(said), "{args:?}: {err}");
     }
+    // The line has no graded rule on the command line: refused, not ignored.
+    let (ok, err) = wbsph(&["run", "g3", "--graded", rule]);
+    assert!(
+        !ok && err.contains("graded") && err.contains("planar"),
+        "{err}"
+    );
 }
