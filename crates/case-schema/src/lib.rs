@@ -29,8 +29,8 @@ pub mod line;
 pub mod plane;
 
 pub use line::{
-    BoundaryDoc, BoundaryPairDoc, DomainDoc, FileDoc, InitialDoc, OutputDoc, ParticlesDoc,
-    TopographyDoc,
+    BoundaryDoc, BoundaryPairDoc, DomainDoc, FileDoc, InitialDoc, LineGradedDoc, LineRefineDoc,
+    OutputDoc, ParticlesDoc, TopographyDoc,
 };
 pub use plane::{
     GaugeDoc, GradedDoc, GridDoc, PlanarDoc, PlanarDomainDoc, PlanarInitialDoc, PlanarOutputDoc,

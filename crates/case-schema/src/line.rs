@@ -46,6 +46,7 @@ pub struct DomainDoc {
 pub struct ParticlesDoc {
     pub count: Option<Spanned<i64>>,
     pub file: Option<Spanned<String>>,
+    pub graded: Option<LineGradedDoc>,
     pub jitter: Option<Raw>,
     pub seed: Option<Spanned<i64>>,
     pub volumes: Option<Spanned<String>>,
@@ -110,4 +111,24 @@ pub struct OutputDoc {
     pub snapshot_every: Option<Raw>,
     pub series_every: Option<Spanned<i64>>,
     pub plots: Option<Vec<Spanned<String>>>,
+}
+
+/// `[particles.graded]`: a graded line's rule (the coarsest spacing, the ratio, and each
+/// refined interval `[[particles.graded.regions]]` with `lower`, `upper`, `spacing`).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LineGradedDoc {
+    pub coarsest: Raw,
+    pub ratio: Option<Raw>,
+    #[serde(default)]
+    pub regions: Vec<LineRefineDoc>,
+}
+
+/// One `[[particles.graded.regions]]` of a line.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LineRefineDoc {
+    pub lower: Raw,
+    pub upper: Raw,
+    pub spacing: Raw,
 }

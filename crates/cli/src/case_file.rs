@@ -97,6 +97,17 @@ pub enum ParticleSource {
     Uniform(usize),
     /// A table `x,volume`.
     Table(Table),
+    /// A graded line (`[particles.graded]`): the coarsest spacing, the ratio, and the
+    /// refined intervals (lower, upper, spacing), as written; each particle's ℓ_i is
+    /// ratio · ω_i.
+    Graded {
+        /// The spacing away from the intervals.
+        coarsest: Decimal,
+        /// The largest ratio of neighbouring spacings (1.25 unless given).
+        ratio: Option<Decimal>,
+        /// (lower, upper, spacing) of each interval.
+        regions: Vec<[Decimal; 3]>,
+    },
 }
 
 /// A bottom profile.
@@ -755,8 +766,29 @@ pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
         r.decimal(&doc.domain.b, "b")?,
     );
 
-    let particles = match (&doc.particles.count, &doc.particles.file) {
-        (Some(count), None) => {
+    let particles = match (
+        &doc.particles.count,
+        &doc.particles.file,
+        &doc.particles.graded,
+    ) {
+        (None, None, Some(g)) => ParticleSource::Graded {
+            coarsest: r.decimal(&g.coarsest, "particles.graded.coarsest")?,
+            ratio: match &g.ratio {
+                Some(v) => Some(r.decimal(v, "particles.graded.ratio")?),
+                None => None,
+            },
+            regions: (g.regions.iter().enumerate())
+                .map(|(k, region)| {
+                    let key = |name: &str| format!("particles.graded.regions[{k}].{name}");
+                    Ok([
+                        r.decimal(&region.lower, &key("lower"))?,
+                        r.decimal(&region.upper, &key("upper"))?,
+                        r.decimal(&region.spacing, &key("spacing"))?,
+                    ])
+                })
+                .collect::<Result<_, CaseError>>()?,
+        },
+        (Some(count), None, None) => {
             let n = *count.get_ref();
             if n < 2 {
                 return Err(r.error(
@@ -767,12 +799,14 @@ pub fn read_case_file(path: &Path) -> Result<CaseFile, CaseError> {
             }
             ParticleSource::Uniform(n as usize)
         }
-        (None, Some(file)) => ParticleSource::Table(r.table(file, "file", &["x", "volume"])?),
+        (None, Some(file), None) => {
+            ParticleSource::Table(r.table(file, "file", &["x", "volume"])?)
+        }
         _ => {
             return Err(r.error(
                 None,
                 "particles",
-                "give exactly one of `count` and `file`".into(),
+                "give exactly one of `count`, `file` and `[particles.graded]`".into(),
             ))
         }
     };

@@ -465,10 +465,16 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
             .integrator
             .or(parse("integrator", from_file("integrator"))?)
             .unwrap_or(defaults.integrator),
+        // A graded line's default: corrected (its kernel row sums do not vanish).
         weights: args
             .weights
             .or(parse("weights", from_file("weights"))?)
-            .unwrap_or(defaults.weights),
+            .unwrap_or(match &file {
+                Some(f) if matches!(f.particles, case_file::ParticleSource::Graded { .. }) => {
+                    wbsph::sph::WeightKind::Corrected
+                }
+                _ => defaults.weights,
+            }),
         disorder: match args.jitter.clone().or(from_file("jitter")) {
             Some(jitter) => Some(simulate::Disorder {
                 jitter,

@@ -358,12 +358,38 @@ fn prepare_file<T: Real>(
     let b: T = at(&file.domain.1).map_err(fail)?;
     let spec = match (&file.particles, particles) {
         (ParticleSource::Uniform(n), count) => ModelSpec::uniform(a, b, count.unwrap_or(*n)),
-        (ParticleSource::Table(_), Some(_)) => {
+        (ParticleSource::Table(_) | ParticleSource::Graded { .. }, Some(_)) => {
             return Err(CliError::option(
                 "particles",
                 &particles.unwrap_or(0).to_string(),
-                "the case file gives the particles as a table",
+                "the case file gives the particles (a table, or a graded rule)",
             ))
+        }
+        (
+            ParticleSource::Graded {
+                coarsest,
+                ratio,
+                regions,
+            },
+            None,
+        ) => {
+            // A line is geometry: the rule is read in f64, the cells held in T.
+            let number = |d: &crate::case_file::Decimal| at::<f64>(d);
+            let rule = wbsph::sph::LineGrading {
+                coarsest: number(coarsest).map_err(fail)?,
+                ratio: match ratio {
+                    Some(r) => number(r).map_err(fail)?,
+                    None => 1.25,
+                },
+                regions: (regions.iter())
+                    .map(|[lo, hi, s]| Ok((number(lo)?, number(hi)?, number(s)?)))
+                    .collect::<Result<_, String>>()
+                    .map_err(fail)?,
+            };
+            let set = rule
+                .particles(&a, &b)
+                .map_err(|e| case_error(file, e.to_string()))?;
+            ModelSpec::with_particles(a, b, set).with_graded_smoothing()
         }
         (ParticleSource::Table(table), None) => {
             let rows = table

@@ -1691,3 +1691,44 @@ fn graded_clouds_round_trip() {
         "{err}"
     );
 }
+
+/// A graded line's case file (`data/cases/ritter-graded.toml`, `[particles.graded]`): its
+/// particles are `LineGrading`'s, bit for bit (positions in solution.csv), the mass is kept
+/// to round-off, and `--particles` clashes with the rule by name.
+#[test]
+fn graded_line_case_file_runs_on_its_rule() {
+    let file = cases_dir().join("ritter-graded.toml");
+    let out = scratch("ritter-graded");
+    let (ok, err) = wbsph(&[
+        "run",
+        file.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let rule = wbsph::sph::LineGrading {
+        coarsest: 0.05,
+        regions: vec![(3.0, 8.6, 0.0125)],
+        ratio: 1.1,
+    };
+    let expected = rule.particles(&0.0f64, &10.0).unwrap();
+    let text = std::fs::read_to_string(out.join("solution.csv")).unwrap();
+    let x: Vec<f64> = (text.lines().skip(1))
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(
+        x,
+        expected.positions(),
+        "the case file's particles are the rule's"
+    );
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&summary).unwrap();
+    let drift = json["relative_mass_change"].as_f64().unwrap();
+    assert!(drift <= 64.0 * f64::EPSILON, "mass {drift}");
+    let (ok, err) = wbsph(&["run", file.to_str().unwrap(), "--particles", "100"]);
+    assert!(
+        !ok && err.contains("particles") && err.contains("graded"),
+        "{err}"
+    );
+}
