@@ -279,11 +279,14 @@ pub type CloudRows<T> = (Vec<nalgebra::Vector2<T>>, Vec<T>, Option<Vec<T>>);
 /// for a graded cloud (as a graded run writes `DIR/cloud.csv`), and one row per particle,
 /// the values parsed at the run's precision. Errors name the file, the line and the value.
 pub fn read_cloud<T: Real>(path: &Path) -> Result<CloudRows<T>, CliError> {
+    use std::io::BufRead;
     let graded = ["x", "y", "volume", "smoothing_length"];
-    let text = std::fs::read_to_string(path).unwrap_or_default();
-    let header: Vec<&str> = (text.lines().next().unwrap_or("").split(','))
-        .map(str::trim)
-        .collect();
+    // The header alone decides the columns (an unreadable file fails below, by name).
+    let mut first = String::new();
+    if let Ok(f) = std::fs::File::open(path) {
+        let _ = std::io::BufReader::new(f).read_line(&mut first);
+    }
+    let header: Vec<&str> = first.split(',').map(str::trim).collect();
     let columns: &[&str] = if header == graded {
         &graded
     } else {
