@@ -1,4 +1,5 @@
 use crate::Cloud;
+use std::borrow::Cow;
 use wbsph_kernels::Kernel;
 use wbsph_real::Real;
 
@@ -20,10 +21,23 @@ pub struct Pair<T> {
 /// Particles are fixed, so this runs once per particle set.
 pub fn build_pairs<T: Real, K: Kernel>(cloud: &Cloud<T>, kernel: &K, ell: &T) -> Vec<Pair<T>> {
     let reach = kernel.support::<T>() * ell;
+    pairs_within(cloud, kernel, |_| reach.clone(), |_, _| Cow::Borrowed(ell))
+}
+
+/// The pairs (left, right > left) closer than `reach_of(left)`, at least one of them real,
+/// with the weight a_LR = 2 ω_L ω_R W'(x_L − x_R, ℓ_LR) for ℓ_LR = `ell_of(left, right)`,
+/// where it is not zero.
+fn pairs_within<'a, T: Real, K: Kernel>(
+    cloud: &Cloud<T>,
+    kernel: &K,
+    reach_of: impl Fn(usize) -> T,
+    ell_of: impl Fn(usize, usize) -> Cow<'a, T>,
+) -> Vec<Pair<T>> {
     let x = cloud.positions();
     let w = cloud.volumes();
     let mut pairs = Vec::new();
     for left in 0..x.len() {
+        let reach = reach_of(left);
         for right in left + 1..x.len() {
             let gap = x[right].clone() - &x[left];
             if gap >= reach {
@@ -32,7 +46,8 @@ pub fn build_pairs<T: Real, K: Kernel>(cloud: &Cloud<T>, kernel: &K, ell: &T) ->
             if !cloud.is_real(left) && !cloud.is_real(right) {
                 continue;
             }
-            let weight = kernel.gradient(&-gap, ell) * &w[left] * &w[right] * T::from_int(2);
+            let ell = ell_of(left, right);
+            let weight = kernel.gradient(&-gap, &ell) * &w[left] * &w[right] * T::from_int(2);
             if weight != T::zero() {
                 pairs.push(Pair {
                     left,
@@ -58,38 +73,17 @@ pub fn build_graded_pairs<T: Real, K: Kernel>(
     kernel: &K,
     lengths: &[T],
 ) -> Vec<Pair<T>> {
-    let x = cloud.positions();
-    let w = cloud.volumes();
     assert_eq!(
         lengths.len(),
-        x.len(),
+        cloud.len(),
         "one smoothing length per cloud index"
     );
     let longest = (lengths.iter()).fold(lengths[0].clone(), |m, l| m.max(l.clone()));
     let support = kernel.support::<T>();
     let half = T::from_ratio(1, 2);
-    let mut pairs = Vec::new();
-    for left in 0..x.len() {
-        // No partner of `left` lies beyond κ (ℓ_left + ℓ_max)/2.
-        let reach = (lengths[left].clone() + &longest) * &half * &support;
-        for right in left + 1..x.len() {
-            let gap = x[right].clone() - &x[left];
-            if gap >= reach {
-                break;
-            }
-            if !cloud.is_real(left) && !cloud.is_real(right) {
-                continue;
-            }
-            let ell = (lengths[left].clone() + &lengths[right]) * &half;
-            let weight = kernel.gradient(&-gap, &ell) * &w[left] * &w[right] * T::from_int(2);
-            if weight != T::zero() {
-                pairs.push(Pair {
-                    left,
-                    right,
-                    weight,
-                });
-            }
-        }
-    }
-    pairs
+    // No partner of `left` lies beyond κ (ℓ_left + ℓ_max)/2.
+    let reach_of = |left: usize| (lengths[left].clone() + &longest) * &half * &support;
+    let ell_of =
+        |left: usize, right: usize| Cow::Owned((lengths[left].clone() + &lengths[right]) * &half);
+    pairs_within(cloud, kernel, reach_of, ell_of)
 }
