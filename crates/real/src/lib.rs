@@ -12,7 +12,9 @@
 //!   precision of the owned left operand" can never silently downgrade a computation;
 //!   [`Quad`] = `Mp<113>` has the significand of IEEE binary128;
 //! - [`MpDyn`] = `Mp<0>` (feature `mpfr`): precision chosen at run time for a scope, see
-//!   [`with_precision`]; it computes exactly what `Mp<N>` computes.
+//!   [`with_precision`]; it computes exactly what `Mp<N>` computes;
+//! - [`Dd`]: a double-word (two f64, 106 bits), the cheap quadruple precision: not correctly
+//!   rounded, each operation within a proven small multiple of 2⁻¹⁰⁶ (see its module).
 //!
 //! Decimal constants must be built at the target precision, never through `f64`:
 //! `Mp::<113>::from_f64_rounded(9.81)` is the double nearest to 9.81 (5e-16 off), while
@@ -34,11 +36,13 @@
 // `!(x > y)` is deliberate throughout: unlike `x <= y` it is true when x is NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod dd;
 mod error;
 #[cfg(feature = "mpfr")]
 mod mp;
 mod primitive;
 
+pub use dd::Dd;
 pub use error::{ParseRealError, PrecisionError};
 #[cfg(feature = "mpfr")]
 pub use mp::{
@@ -54,7 +58,9 @@ pub use num_traits::{One, Zero};
 ///
 /// Contract, checked by this crate's tests for every implementation:
 /// - `+ − × ÷` and [`sqrt`](Real::sqrt) are correctly rounded to nearest at
-///   [`precision`](Real::precision) bits (IEEE 754 for `f32`/`f64`, MPFR for [`Mp`]);
+///   [`precision`](Real::precision) bits (IEEE 754 for `f32`/`f64`, MPFR for [`Mp`]), but
+///   for [`Dd`], whose operations are within the proven bounds its module lists (at most
+///   15 · 2⁻¹⁰⁶ relative);
 /// - every constructor ([`from_int`](Real::from_int), [`from_ratio`](Real::from_ratio),
 ///   [`parse_decimal`](Real::parse_decimal), [`Zero::zero`], [`One::one`]) returns a value at
 ///   the type's precision, correctly rounded;

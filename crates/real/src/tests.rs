@@ -396,3 +396,36 @@ mod mpfr {
         assert!(Quad::from_str_radix("zz", 10).is_err());
     }
 }
+
+/// The double-word: every generic property but the two that say "correctly rounded" (ε as
+/// the gap above 1, from_ratio within ε/2), which `dd::tests` replace by its bounds
+/// against MPFR.
+mod for_dd {
+    use super::*;
+    type T = crate::Dd;
+    #[test]
+    fn parse() {
+        rejects_bad_text::<T>();
+    }
+    #[test]
+    fn functions() {
+        elementary_functions_agree_with_f64::<T>();
+    }
+    #[test]
+    fn in_place_forms() {
+        in_place_forms_equal_value_forms::<T>();
+    }
+    #[test]
+    fn zero_shortcuts() {
+        zero_shortcuts_equal_comparisons::<T>();
+    }
+    #[test]
+    fn round_trip() {
+        runner(256)
+            .run(&(-1_000_000i64..1_000_000, 1i64..100_000), |(n, d)| {
+                display_round_trips::<T>(n, d);
+                Ok(())
+            })
+            .unwrap();
+    }
+}
