@@ -41,9 +41,9 @@ pub mod prelude {
     pub use wbsph_kernels::{
         CubicSpline, Kernel, KernelKind, QuinticSpline, WendlandC2, WendlandC4,
     };
+    pub use wbsph_real::{Dd, One, Real, Zero};
     #[cfg(feature = "mpfr")]
     pub use wbsph_real::{Mp, MpDyn, Quad};
-    pub use wbsph_real::{One, Real, Zero};
     pub use wbsph_riemann::{
         FluxKind, Godunov, HllDavis, HllEinfeldt, NumericalFlux, Roe, Rusanov, State,
     };

@@ -195,6 +195,28 @@ fn lake_at_rest_600_s_on_jittered_particles_at_113_bits() {
     }
 }
 
+/// The same in the double-word: max|u| < 1e-29 (≈ 800 u², u² = 2⁻¹⁰⁶).
+#[test]
+fn lake_at_rest_600_s_on_jittered_particles_in_double_word() {
+    for scheme in [Scheme::Hu, Scheme::Paper] {
+        let run = run_case::<Dd>(
+            PaperCase::LakeAtRest,
+            scheme,
+            200,
+            Some((7, VolumeKind::Voronoi)),
+            Dd::one(),
+            WeightKind::Corrected,
+        );
+        eprintln!("{scheme:?} dd: max|u| {} steps {}", run.max_u, run.steps);
+        assert!(run.failure.is_none());
+        assert!(
+            run.max_u < Dd::parse_decimal("1e-29").unwrap(),
+            "{}",
+            run.max_u
+        );
+    }
+}
+
 /// A constant moving state over a flat bottom Z = 0.3 on periodic jittered particles is kept
 /// to round-off by every scheme with corrected weights (the flux differences cancel because
 /// Σ_j C_ij = 0), and mass and momentum are conserved.

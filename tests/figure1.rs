@@ -4,7 +4,8 @@
 //! Bounds: the paper reports max|u| ≈ 1e-15 in f64 and ≈ 1e-33 in quadruple precision; we
 //! require 1e-13 and 1e-30 (the bounds: ~100× and ~1000× the paper's figure, i.e.
 //! a few hundred ε of the type times the problem's scale √(gH) ≈ 2.2 m/s, which is the size
-//! round-off reaches over 21 262 steps). Measured: 1.95e-15 and 2.50e-33.
+//! round-off reaches over 21 262 steps). Measured: 1.95e-15 and 2.50e-33; the double-word
+//! below.
 
 use wbsph::prelude::*;
 
@@ -76,6 +77,26 @@ fn lake_at_rest_600_s_at_113_bits() {
     );
     assert!(
         o.mass_drift <= 1e-30,
+        "relative mass drift {:e}",
+        o.mass_drift
+    );
+}
+
+/// The double-word (106 bits, each operation within 3–15 · 2⁻¹⁰⁶): the bound 1e-29,
+/// about 800 u² (u² = 2⁻¹⁰⁶ ≈ 1.2e-32) for the round-off of 21 262 steps, as the f64 and
+/// 113-bit bounds are for theirs. Measured: 1.05e-31.
+#[test]
+fn lake_at_rest_600_s_in_double_word() {
+    let o = figure1::<Dd>();
+    assert_eq!(o.steps, 21262);
+    assert!(o.max_u <= 1e-29, "max|u| = {:e}", o.max_u);
+    assert!(
+        o.max_deviation <= 1e-29,
+        "max|H - 0.5| = {:e}",
+        o.max_deviation
+    );
+    assert!(
+        o.mass_drift <= 1e-29,
         "relative mass drift {:e}",
         o.mass_drift
     );

@@ -77,6 +77,18 @@ fn lake_at_rest_2d_corrected_weights_quad() {
     );
 }
 
+/// The double-word on the jittered cloud with corrected weights: max|u| ≤ 1e-29 (≈ 800 u²,
+/// u² = 2⁻¹⁰⁶), as the 113-bit bound 1e-30 is for its ε.
+#[test]
+fn lake_at_rest_2d_corrected_weights_dd() {
+    let (u, mass, steps) = lake::<Dd>(24, (3, 10), WeightKind::Corrected);
+    let bound = Dd::parse_decimal("1e-29").unwrap();
+    assert!(
+        u <= bound && mass <= bound,
+        "max|u| {u}, mass {mass}, {steps} steps"
+    );
+}
+
 /// The cloud of a 32 × 32 square lattice on [−8, 8]² (spacing ½, every position exact) and
 /// its copy rotated by 90° about the origin, (x, y) ↦ (−y, x), listed in the same order;
 /// a moving state over an asymmetric bottom, and its rotation. Both run 40 SSP-RK2 steps:
@@ -538,6 +550,18 @@ fn graded_lake_islands_at_rest_quad() {
     let (u, mass, dry, steps, _) = graded_islands::<Quad>(Quad::from_ratio(1, 4), 1);
     let bound =
         Quad::from_ratio(1, 1_000_000_000_000_000) * Quad::from_ratio(1, 1_000_000_000_000_000);
+    assert!(
+        u <= bound && mass <= bound && dry,
+        "max|u| {u}, mass {mass}, dry kept {dry}, {steps} steps"
+    );
+}
+
+/// The graded lake with islands in the double-word for 1 s: max|u| and the mass to 1e-29
+/// (≈ 800 u², u² = 2⁻¹⁰⁶), the dry ground exactly dry.
+#[test]
+fn graded_lake_islands_at_rest_dd() {
+    let (u, mass, dry, steps, _) = graded_islands::<Dd>(Dd::one(), 1);
+    let bound = Dd::parse_decimal("1e-29").unwrap();
     assert!(
         u <= bound && mass <= bound && dry,
         "max|u| {u}, mass {mass}, dry kept {dry}, {steps} steps"

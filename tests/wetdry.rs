@@ -195,6 +195,12 @@ fn emerged_lake_at_rest_quad() {
     emerged_lake_body::<Quad>(1e-30);
 }
 
+/// The double-word: the bound 1e-29 (≈ 800 u², u² = 2⁻¹⁰⁶).
+#[test]
+fn emerged_lake_at_rest_dd() {
+    emerged_lake_body::<Dd>(1e-29);
+}
+
 /// Σ_i ω_i |h_i − h_exact(x_i, t)|.
 fn depth_l1<T: Real>(case: PaperCase, x: &Particles<T>, z: &[T], h: &[T], t: &T) -> f64 {
     let exact = case.exact::<T>(&T::from_ratio(981, 100));
@@ -871,6 +877,11 @@ fn graded_emerged_lake_at_rest_f64() {
 #[test]
 fn graded_emerged_lake_at_rest_quad() {
     graded_emerged_lake::<Quad>(1e-30);
+}
+
+#[test]
+fn graded_emerged_lake_at_rest_dd() {
+    graded_emerged_lake::<Dd>(1e-29);
 }
 
 /// Ritter's dam break on a line refined 1 : 4 where the wave runs (0.05 m coarse as the

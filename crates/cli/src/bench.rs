@@ -185,6 +185,11 @@ pub fn bench(
             let label = "113 bits (Quad), cubic, l = dx, HLL";
             measure::<wbsph::real::Quad>(label, 200, KernelKind::Cubic, one, budget)
         }),
+        Box::new(|budget| {
+            let one = wbsph::real::Dd::from_int(1);
+            let label = "double-word (dd), cubic, l = dx, HLL";
+            measure::<wbsph::real::Dd>(label, 200, KernelKind::Cubic, one, budget)
+        }),
     ];
     for (ratio, name) in [(1.3, "1.3"), (2.0, "2")] {
         let label = format!("f64, cubic, l = {name} dx, HLL");
@@ -215,6 +220,10 @@ pub fn bench(
         let label = "2D 113 bits (Quad), cubic, l = 1.3 dx, HLL";
         measure_planar::<wbsph::real::Quad>(label, 71, budget)
     }));
+    configs.push(Box::new(|budget| {
+        let label = "2D double-word (dd), cubic, l = 1.3 dx, HLL";
+        measure_planar::<wbsph::real::Dd>(label, 71, budget)
+    }));
     for threads in [1, 2] {
         let label = format!("2D f64, cubic, l = 1.3 dx, HLL, {threads} thread(s)");
         configs.push(planar_config(label, 224, threads));
@@ -239,20 +248,36 @@ pub fn bench(
             m.label, m.particles, m.steps, m.updates_per_second, m.pairs_per_second
         );
     }
-    let f64_200 = all[0].updates_per_second;
-    let quad_200 = all[2].updates_per_second;
+    // The configurations' rates by label and size (each is in the list once).
+    let rate = |label: &str, particles: usize| {
+        (all.iter())
+            .find(|m| m.label == label && m.particles == particles)
+            .map_or(f64::NAN, |m| m.updates_per_second)
+    };
+    let f64_200 = rate("f64, cubic, l = dx, HLL", 200);
     println!(
-        "113-bit / f64 cost per particle update at N = 200: {:.1}",
-        f64_200 / quad_200
+        "cost per particle update at N = 200 against f64: 113 bits {:.1}, dd {:.1}",
+        f64_200 / rate("113 bits (Quad), cubic, l = dx, HLL", 200),
+        f64_200 / rate("double-word (dd), cubic, l = dx, HLL", 200)
     );
-    let t1 = all[planar_first - 2].updates_per_second;
-    let t2 = all[planar_first - 1].updates_per_second;
-    println!("2 threads / 1 thread at N = 100000: {:.2}", t2 / t1);
-    let n = all.len();
+    let threads = |k: usize| rate(&format!("f64, cubic, l = dx, HLL, {k} thread(s)"), 100_000);
     println!(
-        "2D: 113-bit / f64 cost per particle update at N = 10082: {:.1}; 2 threads / 1 thread at N = 100352: {:.2}",
-        all[planar_first].updates_per_second / all[n - 3].updates_per_second,
-        all[n - 1].updates_per_second / all[n - 2].updates_per_second
+        "2 threads / 1 thread at N = 100000: {:.2}",
+        threads(2) / threads(1)
+    );
+    let planar = all[planar_first].particles;
+    let f64_2d = all[planar_first].updates_per_second;
+    let threads_2d = |k: usize| {
+        (all.iter().rev())
+            .find(|m| m.label == format!("2D f64, cubic, l = 1.3 dx, HLL, {k} thread(s)"))
+            .map_or(f64::NAN, |m| m.updates_per_second)
+    };
+    println!(
+        "2D: cost per particle update at N = {planar} against f64: 113 bits {:.1}, dd {:.1}; 2 threads / 1 thread at N = {}: {:.2}",
+        f64_2d / rate("2D 113 bits (Quad), cubic, l = 1.3 dx, HLL", planar),
+        f64_2d / rate("2D double-word (dd), cubic, l = 1.3 dx, HLL", planar),
+        all[all.len() - 1].particles,
+        threads_2d(2) / threads_2d(1)
     );
     Ok(all)
 }

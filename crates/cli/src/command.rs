@@ -16,7 +16,7 @@ use wbsph::swe::{Integrator, PaperCase};
 #[command(
     name = "wbsph",
     version,
-    about = "Well-balanced hybrid SPH for the shallow-water equations (Berthon, de Leffe & Michel-Dansac 2014), in f32, f64 and MPFR precision."
+    about = "Well-balanced hybrid SPH for the shallow-water equations (Berthon, de Leffe & Michel-Dansac 2014), in f32, f64, double-word and MPFR precision."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -81,7 +81,7 @@ struct RunArgs {
     /// positivity preserving for CFL ≤ ½ [default: sph].
     #[arg(long)]
     scheme: Option<scheme::Scheme>,
-    /// Float type: f32, f64 or mpN (MPFR, N bits, 24 ≤ N ≤ 4096) [default: f64].
+    /// Float type: f32, f64, dd (double-word, 106 bits) or mpN (MPFR, N bits, 24 ≤ N ≤ 4096) [default: f64].
     #[arg(long)]
     precision: Option<precision::Precision>,
     /// Number of uniform particles (cells for hr and hu) [default: 200, or the case file's];

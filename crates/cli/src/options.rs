@@ -731,6 +731,7 @@ impl RunOptions {
         let value_bytes = match self.precision {
             Precision::F32 => 4.0,
             Precision::F64 => 8.0,
+            Precision::Dd => 16.0,
             // An MPFR value: its 32-byte header and its limbs.
             Precision::Mp(bits) => 32.0 + 8.0 * f64::from(bits.div_ceil(64)),
         };

@@ -1,4 +1,4 @@
-//! `--precision f32|f64|mpN`, and the dispatch of generic code onto the matching type.
+//! `--precision f32|f64|dd|mpN`, and the dispatch of generic code onto the matching type.
 
 use core::fmt;
 use core::str::FromStr;
@@ -14,6 +14,9 @@ pub enum Precision {
     F32,
     /// IEEE binary64.
     F64,
+    /// A double-word: two f64, 106 bits, each operation within a proven small multiple of
+    /// 2⁻¹⁰⁶ ([`wbsph::real::Dd`]): quadruple precision at a fraction of MPFR's cost.
+    Dd,
     /// MPFR with this many significand bits (`MpDyn` inside a precision scope: it computes
     /// exactly what `Mp<N>` computes).
     Mp(u32),
@@ -24,6 +27,7 @@ impl fmt::Display for Precision {
         match self {
             Precision::F32 => f.write_str("f32"),
             Precision::F64 => f.write_str("f64"),
+            Precision::Dd => f.write_str("dd"),
             Precision::Mp(bits) => write!(f, "mp{bits}"),
         }
     }
@@ -35,11 +39,14 @@ impl FromStr for Precision {
         match text {
             "f32" => Ok(Precision::F32),
             "f64" => Ok(Precision::F64),
+            "dd" => Ok(Precision::Dd),
             _ => {
                 let bits = text
                     .strip_prefix("mp")
                     .and_then(|n| n.parse::<u32>().ok())
-                    .ok_or_else(|| format!("precision `{text}` is not f32, f64 or mpN (N bits)"))?;
+                    .ok_or_else(|| {
+                        format!("precision `{text}` is not f32, f64, dd or mpN (N bits)")
+                    })?;
                 if MP_BITS.contains(&bits) {
                     Ok(Precision::Mp(bits))
                 } else {
@@ -65,6 +72,10 @@ macro_rules! with_precision_type {
             }
             $crate::precision::Precision::F64 => {
                 type $t = f64;
+                $body
+            }
+            $crate::precision::Precision::Dd => {
+                type $t = wbsph::real::Dd;
                 $body
             }
             $crate::precision::Precision::Mp(bits) => {
@@ -113,6 +124,12 @@ impl RunFloat for f64 {
 impl RunFloat for f32 {
     fn with_line_flux<B: FluxBody<Self>>(kind: FluxKind, body: B) -> B::Output {
         body.run(kind)
+    }
+}
+
+impl RunFloat for wbsph::real::Dd {
+    fn with_line_flux<B: FluxBody<Self>>(kind: FluxKind, body: B) -> B::Output {
+        wbsph::riemann::with_flux!(kind, f => body.run(f))
     }
 }
 

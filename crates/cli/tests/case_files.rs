@@ -660,6 +660,42 @@ fn planar_islands_stay_dry_and_at_rest() {
     assert!(!ok && err.contains("no planar form"), "{err}");
 }
 
+/// The lake with islands in the double-word (`--precision dd`): on the case file's jittered
+/// cloud with corrected weights and on the built-in lattice, max|u| and the mass to 1e-29
+/// (≈ 800 u², u² = 2⁻¹⁰⁶, as 1e-13 is for f64), the islands exactly dry.
+#[test]
+fn planar_islands_at_rest_in_double_word() {
+    let file = cases_dir().join("lake-islands-2d.toml");
+    let dd = ["--precision", "dd", "--t-end", "0.5"];
+    let (out, summary) = run_planar_file(&file, &dd, "planar-islands-dd");
+    assert_eq!(summary["precision"], "dd", "{summary}");
+    assert!(summary["max_abs_u"].as_f64().unwrap() <= 1e-29, "{summary}");
+    assert!(
+        summary["relative_mass_change"].as_f64().unwrap() <= 1e-29,
+        "{summary}"
+    );
+    let (islands, _) = dry_and_wet(&out, 1.0);
+    assert!(islands > 40, "{islands} island particles");
+    let lattice = scratch("planar-islands-dd-lattice");
+    let (ok, err) = wbsph(&[
+        "run",
+        "lake-islands-2d",
+        "--scheme",
+        "sph-hr",
+        "--precision",
+        "dd",
+        "--t-end",
+        "0.5",
+        "--out",
+        lattice.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(lattice.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["max_abs_u"].as_f64().unwrap() <= 1e-29, "{summary}");
+    assert!(dry_and_wet(&lattice, 1.0).0 > 40);
+}
+
 /// data/cases/valley-lake-2d.toml: a bottom from an Esri ASCII grid and an initial level of
 /// one's own (and valley-lake-tif-2d.toml: the same grid as a GeoTIFF, the same bits). `sph-hr` keeps the valley lake at rest (max|u| ≤ 1e-13: round-off; 9.9e-15 is
 /// measured after the file's 10 s) with exactly the particles above the level dry; the

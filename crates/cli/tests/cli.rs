@@ -316,12 +316,15 @@ fn bench_prints_rates_and_the_precision_ratio() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(
-        stdout.contains("particle-updates/s") && stdout.contains("113-bit / f64 cost"),
+        stdout.contains("particle-updates/s")
+            && stdout.contains("cost per particle update at N = 200 against f64: 113 bits")
+            && stdout.contains(", dd "),
         "{stdout}"
     );
     assert!(stdout.contains("best of 2 rounds"), "{stdout}");
     assert!(
-        stdout.contains("2D: 113-bit / f64 cost") && stdout.contains("pairs/s"),
+        stdout.contains("2D: cost per particle update at N = 10082 against f64: 113 bits")
+            && stdout.contains("pairs/s"),
         "{stdout}"
     );
     let (ok, _, stderr) = wbsph(&["bench", "--seconds", "-1"]);

@@ -107,6 +107,15 @@ pub trait Real:
     /// Machine epsilon ε = 2^(1−p): the gap between 1 and the next larger value.
     fn epsilon() -> Self;
 
+    /// A bound on the relative error of one `+ − × ÷` or [`sqrt`](Real::sqrt): ε/2 (the
+    /// unit roundoff) for the correctly rounded types, 2⁻¹⁰² = 16u² for [`Dd`] (its
+    /// division's proven 15u² + 56u³, u = 2⁻⁵³). Round-off tolerances are multiples of it.
+    fn operation_error() -> Self {
+        let mut e = Self::epsilon();
+        e.halve();
+        e
+    }
+
     /// The integer `v`, rounded to the type's precision if it does not fit.
     fn from_int(v: i64) -> Self;
 

@@ -100,7 +100,7 @@ fn lake_at_rest<T: Real, K: Kernel, F: NumericalFlux>(
         );
     }
     for (i, scale) in magnitude.iter().enumerate().skip(1) {
-        let tol = scale.clone() * T::epsilon() * T::from_int(8);
+        let tol = scale.clone() * T::operation_error() * T::from_int(16);
         assert!(
             eval.dq()[i].abs() <= tol,
             "{kernel:?} {flux:?} i={i}: dq = {}, tol {tol}",
@@ -116,7 +116,7 @@ fn lake_at_rest<T: Real, K: Kernel, F: NumericalFlux>(
     });
     let x0 = h[0].clone() / &level;
     let predicted = -(g * &level * &level * &x0 * &x0 * s0);
-    let tol = (magnitude[0].clone() + predicted.abs()) * T::epsilon() * T::from_int(64);
+    let tol = (magnitude[0].clone() + predicted.abs()) * T::operation_error() * T::from_int(128);
     assert!(
         (eval.dq()[0].clone() - &predicted).abs() <= tol,
         "{kernel:?} {flux:?}: dq0 = {}, predicted {predicted}",
@@ -159,7 +159,7 @@ fn conservation<T: Real, K: Kernel, F: NumericalFlux>(
             .iter()
             .fold(T::zero(), |s, p| s + p.weight.clone());
     assert!(
-        mass.abs() <= mass_scale * T::epsilon() * T::from_int(32),
+        mass.abs() <= mass_scale * T::operation_error() * T::from_int(64),
         "{kernel:?} {flux:?}: Σ ω dh = {mass}"
     );
     if flat {
@@ -167,7 +167,7 @@ fn conservation<T: Real, K: Kernel, F: NumericalFlux>(
         let magnitude = op.roundoff_scale(&h, &q, &z, &eval).momentum;
         let scale = (0..n).fold(T::zero(), |s, i| s + magnitude[i].clone() * &vol[i]);
         assert!(
-            momentum.abs() <= scale * T::epsilon() * T::from_int(64),
+            momentum.abs() <= scale * T::operation_error() * T::from_int(128),
             "{kernel:?} {flux:?}: Σ ω dq = {momentum}"
         );
     }
@@ -214,6 +214,7 @@ macro_rules! generic_operator_tests {
 
 generic_operator_tests! {
     for_f64: f64, 24;
+    for_dd: wbsph_real::Dd, 12;
 }
 
 #[cfg(feature = "mpfr")]

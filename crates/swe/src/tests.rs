@@ -92,8 +92,9 @@ fn cloud_state<T: Real, F: NumericalFlux>(
 }
 
 /// Uniform particles, walls (mirror ghosts) or periodic: a lake at rest keeps dh and dq at
-/// round-off, |dh_i| ≤ 8 ε M^h_i and |dq_i| ≤ 8 ε M^q_i (`roundoff_scale`), and one Euler step
-/// keeps h within 8 ε Δt M^h and u within 8 ε Δt M^q / h.
+/// round-off, |dh_i| ≤ 16 e M^h_i and |dq_i| ≤ 16 e M^q_i (`roundoff_scale`; e the error of
+/// one operation, `Real::operation_error`: ε/2 where rounding is correct, so 8ε), and one
+/// Euler step keeps h within 16 e Δt M^h and u within 16 e Δt M^q / h.
 fn lake_at_rest_with_ghosts<T: Real, K: Kernel, F: NumericalFlux>(
     kernel: K,
     flux: F,
@@ -126,7 +127,7 @@ fn lake_at_rest_with_ghosts<T: Real, K: Kernel, F: NumericalFlux>(
     let mut eval = op.evaluation_recording();
     op.evaluate(&hc, [&qc], model.cloud_bottom(), &mut eval);
     let scale = op.roundoff_scale(&hc, &qc, model.cloud_bottom(), &eval);
-    let eight_eps = T::epsilon() * T::from_int(8);
+    let eight_eps = T::operation_error() * T::from_int(16); // 8ε where rounding is correct
     for i in op.cloud().real() {
         assert!(
             eval.dh()[i].abs() <= scale.mass[i].clone() * &eight_eps,
@@ -153,7 +154,8 @@ fn lake_at_rest_with_ghosts<T: Real, K: Kernel, F: NumericalFlux>(
     for (k, i) in real.enumerate() {
         let dh = (sim.depth()[k].clone() - &h[k]).abs();
         assert!(
-            dh <= dt.clone() * &scale.mass[i] * &eight_eps + T::epsilon() * &h[k],
+            dh <= dt.clone() * &scale.mass[i] * &eight_eps
+                + T::operation_error() * T::from_int(2) * &h[k],
             "h[{k}] moved by {dh}"
         );
         let u = sim.velocity()[0][k].abs();
@@ -204,7 +206,7 @@ fn conservation_with_ghosts<T: Real, K: Kernel, F: NumericalFlux>(
         momentum += eval.dq()[i].clone() * &w[i];
         momentum_scale += scale.momentum[i].clone() * &w[i];
     }
-    let tol = T::epsilon() * T::from_int(16);
+    let tol = T::operation_error() * T::from_int(32);
     assert!(
         mass.abs() <= mass_scale * &tol,
         "{kernel:?} {flux:?} periodic={periodic}: Σ ω dh = {mass}"
@@ -259,6 +261,7 @@ macro_rules! generic_model_tests {
 
 generic_model_tests! {
     for_f64: f64, 32;
+    for_dd: wbsph_real::Dd, 12;
 }
 
 #[cfg(feature = "mpfr")]

@@ -19,16 +19,17 @@ fn free_surface(o: &Outcome) -> Vec<f64> {
         .collect()
 }
 
-/// Figure 1: the lake at rest at t = 600 s in f64 and at 113 bits.
+/// Figure 1: the lake at rest at t = 600 s in f64 and at 113 bits, and beside them the
+/// double-word (106 bits, not in the paper).
 pub fn figure1(dir: &Path) -> Result<String, CliError> {
-    let jobs = [Precision::F64, Precision::Mp(113)].map(|precision| RunOptions {
+    let jobs = [Precision::F64, Precision::Mp(113), Precision::Dd].map(|precision| RunOptions {
         precision,
         ..RunOptions::paper(PaperCase::LakeAtRest)
     });
     let runs: Vec<Outcome> = super::par_map(&jobs, simulate)
         .into_iter()
         .collect::<Result<_, _>>()?;
-    let (f64_run, quad_run) = (&runs[0], &runs[1]);
+    let (f64_run, quad_run, dd_run) = (&runs[0], &runs[1], &runs[2]);
     let p = &f64_run.profile;
     let csv: Vec<Vec<String>> = (0..p.x.len())
         .map(|i| {
@@ -40,6 +41,8 @@ pub fn figure1(dir: &Path) -> Result<String, CliError> {
                 p.h_error[i].to_string(),
                 quad_run.profile.u[i].to_string(),
                 quad_run.profile.h_error[i].to_string(),
+                dd_run.profile.u[i].to_string(),
+                dd_run.profile.h_error[i].to_string(),
             ]
         })
         .collect();
@@ -54,6 +57,8 @@ pub fn figure1(dir: &Path) -> Result<String, CliError> {
                 "abs_H_minus_H0_f64",
                 "u_mp113",
                 "abs_H_minus_H0_mp113",
+                "u_dd",
+                "abs_H_minus_H0_dd",
             ],
             &csv,
         ),
@@ -94,21 +99,27 @@ pub fn figure1(dir: &Path) -> Result<String, CliError> {
                         &quad_run.profile.h_error,
                         Mark::Points,
                     ),
+                    Series::new("|u|, dd", &p.x, &abs(&dd_run.profile.u), Mark::Points),
                 ],
             },
         ],
     )?;
+    // The paper's rows, then the double-word's, which it has no figure for.
+    let papers = FIG1_MAX_U.map(|(bits, paper)| (bits.to_string(), sci(paper)));
+    let labels = papers
+        .into_iter()
+        .chain([("dd (106)".to_owned(), "—".to_owned())]);
     let rows: Vec<Vec<String>> = runs
         .iter()
-        .zip(FIG1_MAX_U)
+        .zip(labels)
         .map(|(o, (bits, paper))| {
             let s = &o.summary;
             let dev = o.profile.h_error.iter().cloned().fold(0.0, f64::max);
             vec![
-                bits.to_string(),
+                bits,
                 s.figures.steps.to_string(),
                 sci(s.figures.max_abs_u),
-                sci(paper),
+                paper,
                 sci(dev),
                 sci(s.figures.relative_mass_change),
                 format!("{:.2}", s.figures.wall_seconds),

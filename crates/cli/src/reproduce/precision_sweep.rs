@@ -1,4 +1,5 @@
-//! max|u| of the lake at rest against the precision, from 24 to 1024 bits.
+//! max|u| of the lake at rest against the precision, from 24 to 1024 bits, and the
+//! double-word (106 bits) against the MPFR runs' fit.
 
 use super::markdown::{sci, table};
 use super::plot::{draw, Mark, Panel, Series};
@@ -15,7 +16,7 @@ const T_END: &str = "60";
 
 /// The precisions of the sweep.
 fn precisions() -> Vec<Precision> {
-    let mut list = vec![Precision::F32, Precision::F64];
+    let mut list = vec![Precision::F32, Precision::F64, Precision::Dd];
     list.extend(
         [
             24, 32, 53, 64, 80, 96, 113, 128, 160, 192, 256, 320, 384, 512, 768, 1024,
@@ -41,6 +42,7 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
     let mut rows = Vec::new();
     let (mut bits_mp, mut log2_u) = (Vec::new(), Vec::new());
     let mut series_u = (Vec::new(), Vec::new());
+    let mut dd_point = None;
     let mut series_h = (Vec::new(), Vec::new());
     let jobs: Vec<RunOptions> = precisions()
         .into_iter()
@@ -72,6 +74,9 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             format!("{:.1}", s.figures.max_abs_u / eps),
             format!("{:.2}", s.figures.wall_seconds),
         ]);
+        if precision == Precision::Dd {
+            dd_point = Some((bits, s.figures.max_abs_u));
+        }
         if matches!(precision, Precision::Mp(_)) && s.figures.max_abs_u > 0.0 {
             bits_mp.push(bits);
             log2_u.push(s.figures.max_abs_u.log2());
@@ -118,6 +123,19 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
     )?;
     let mut md = format!("## Precision sweep: the lake at rest (Figure 1's case) to t = {T_END} s at 24 to 1024 bits\n\n");
     md.push_str(&format!("Least-squares fit over the MPFR runs: log2(max|u|) = {intercept:.2} {slope:+.4} · bits, i.e. round-off scales like 2^({slope:.3}·bits) (pure round-off: −1).\n\n"));
+    if let Some((bits, u)) = dd_point {
+        let predicted = 2f64.powf(intercept + slope * bits);
+        let (mut with_bits, mut with_u) = (bits_mp.clone(), log2_u.clone());
+        with_bits.push(bits);
+        with_u.push(u.log2());
+        let (slope_dd, _) = fit(&with_bits, &with_u);
+        // max|u| / ε of the MPFR runs: the scatter about the fit.
+        let ratios = (bits_mp.iter().zip(&log2_u)).map(|(b, l)| 2f64.powf(l + b - 1.0));
+        let (low, high) = ratios.fold((f64::INFINITY, 0.0f64), |(lo, hi), r| {
+            (lo.min(r), hi.max(r))
+        });
+        md.push_str(&format!("The double-word `dd` ({bits} bits, not correctly rounded: each operation within 3–15 · 2⁻¹⁰⁶): max|u| = {} against the fit's {} at {bits} bits ({:.2} ×), max|u| / ε = {:.1} where the MPFR runs give {low:.1} to {high:.1}; the fit through the MPFR runs and the dd point has slope {slope_dd:.4} per bit.\n\n", sci(u), sci(predicted), u / predicted, u / 2f64.powf(1.0 - bits)));
+    }
     md.push_str(&table(
         &[
             "precision",
@@ -129,6 +147,6 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         ],
         &rows,
     ));
-    md.push_str("\n`mp24` and `mp53` are MPFR at the precisions of f32 and f64. Files: `precision.csv`, `precision.svg`/`.png`.\n");
+    md.push_str("\n`dd` is the double-word (`wbsph::real::Dd`). `mp24` and `mp53` are MPFR at the precisions of f32 and f64. Files: `precision.csv`, `precision.svg`/`.png`.\n");
     Ok(md)
 }

@@ -44,6 +44,17 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             })
         })
         .collect();
+    // The same runs in the double-word: discretization errors must not move beyond its
+    // round-off.
+    let dd_jobs: Vec<RunOptions> = (jobs.iter())
+        .map(|job| RunOptions {
+            precision: crate::precision::Precision::Dd,
+            ..job.clone()
+        })
+        .collect();
+    let mut dd_outcomes = super::par_map(&dd_jobs, simulate).into_iter();
+    let mut dd_rows = Vec::new();
+    let mut largest_difference = 0.0f64;
     let mut outcomes = super::par_map(&jobs, simulate).into_iter();
     let mut beyond = super::par_map(&beyond_jobs, simulate).into_iter();
     let mut beyond_rows = Vec::new();
@@ -83,6 +94,20 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
         for (scheme, (paper_l2, paper_linf)) in SCHEMES.into_iter().zip(paper) {
             let outcome = outcomes.next().expect("one outcome per job")?;
             let s = &outcome.summary;
+            let dd = dd_outcomes.next().expect("one outcome per job")?.summary;
+            let mut dd_row = vec![case.to_string(), scheme.to_string()];
+            for (ours, theirs) in [
+                (s.discharge_l2, dd.discharge_l2),
+                (s.discharge_linf, dd.discharge_linf),
+            ] {
+                let (ours, theirs) = (super::measured(ours), super::measured(theirs));
+                dd_row.push(sci(ours));
+                dd_row.push(sci(theirs));
+                let difference = (theirs - ours).abs() / ours;
+                largest_difference = largest_difference.max(difference);
+                dd_row.push(sci(difference));
+            }
+            dd_rows.push(dd_row);
             let (r2, ri) = (
                 super::measured(s.discharge_l2) / paper_l2,
                 super::measured(s.discharge_linf) / paper_linf,
@@ -246,6 +271,21 @@ pub fn reproduce(dir: &Path) -> Result<String, CliError> {
             "Clawpack f-wave (quoted, BEYOND.md)",
         ],
         &beyond_rows,
+    ));
+    md.push_str("\n### In the double-word\n\n");
+    md.push_str(&format!("The table's runs again at `--precision dd` (106 bits). The discretization errors agree with f64's to {}, relatively: f64's own round-off, accumulated over the runs' tens of thousands of steps to t = 600 s (ε = 2.2e-16; the double-word's is about 10¹⁶ times smaller).\n\n", sci(largest_difference)));
+    md.push_str(&table(
+        &[
+            "case",
+            "scheme",
+            "L2 f64",
+            "L2 dd",
+            "relative difference",
+            "L∞ f64",
+            "L∞ dd",
+            "relative difference",
+        ],
+        &dd_rows,
     ));
     md.push_str("\n### Gaps above 10 %\n\n");
     if gaps.is_empty() {

@@ -215,6 +215,14 @@ impl Real for Dd {
         }
     }
 
+    /// 2⁻¹⁰² = 16u²: above the division's 15u² + 56u³, the largest of the five bounds.
+    fn operation_error() -> Self {
+        Dd {
+            hi: f64::from_bits((1023 - 102) << 52),
+            lo: 0.0,
+        }
+    }
+
     /// Exact for every i64 (two words hold 64 bits).
     fn from_int(v: i64) -> Self {
         let hi = v as f64;

@@ -288,3 +288,17 @@ fn display_reads_back_and_order_is_the_values() {
     let third = Dd::from_ratio(1, 3).to_string();
     assert!(third.len() <= 40, "{third}");
 }
+
+/// Dekker's product and the FMA's give the same exact pair (so a build with FMA gives the
+/// same bits), over the exponents the bounds cover.
+#[test]
+fn dekker_product_is_the_fma_product() {
+    runner(20_000)
+        .run(&(dd(-240..=240), dd(-240..=240)), |(x, y)| {
+            let (a, b) = (x.hi(), y.hi());
+            let p = a * b;
+            prop_assert_eq!(super::eft::two_prod_dekker(a, b), (p, a.mul_add(b, -p)));
+            Ok(())
+        })
+        .unwrap();
+}
