@@ -32,12 +32,56 @@ impl Decimal {
         }
     }
 
-    /// The exact value of a finite f64.
+    /// The exact value of a finite f64: x = m 2^e is m 2^e (e ≥ 0) or m 5^−e · 10^e
+    /// (e < 0), an integer times a power of ten, formed in base-10⁹ limbs.
     pub fn from_f64(x: f64) -> Self {
         debug_assert!(x.is_finite());
-        // 766 digits after the point in scientific notation: 767 significant digits, every
-        // digit of any f64's exact expansion.
-        Self::parse(&format!("{x:.766e}")).expect("std prints a decimal number")
+        let bits = x.to_bits();
+        let biased = ((bits >> 52) & 0x7ff) as i64;
+        let fraction = bits & ((1u64 << 52) - 1);
+        let m = if biased == 0 {
+            fraction
+        } else {
+            fraction | (1 << 52)
+        };
+        let e = biased.max(1) - 1075;
+        const BASE: u64 = 1_000_000_000;
+        // Little-endian limbs of the integer.
+        let mut limbs = vec![m % BASE, (m / BASE) % BASE, m / (BASE * BASE)];
+        let mut times = |factor: u64, count: i64| {
+            for _ in 0..count {
+                let mut carry = 0u64;
+                for limb in limbs.iter_mut() {
+                    let v = *limb * factor + carry;
+                    *limb = v % BASE;
+                    carry = v / BASE;
+                }
+                while carry > 0 {
+                    limbs.push(carry % BASE);
+                    carry /= BASE;
+                }
+            }
+        };
+        // Powers below 10⁹, so that limb · factor + carry < 2⁶⁴.
+        let (factor, chunk, step) = if e >= 0 {
+            (2u64, 29, 1u64 << 29)
+        } else {
+            (5u64, 12, 244_140_625)
+        };
+        let k = e.abs();
+        times(step, k / chunk);
+        times(factor.pow((k % chunk) as u32), 1);
+        let mut digits = Vec::with_capacity(limbs.len() * 9);
+        for limb in limbs.iter().rev() {
+            let mut d = [0u8; 9];
+            let mut v = *limb;
+            for slot in d.iter_mut().rev() {
+                *slot = (v % 10) as u8;
+                v /= 10;
+            }
+            digits.extend_from_slice(&d);
+        }
+        Self::new(x < 0.0, digits, if e >= 0 { 0 } else { e })
     }
 
     /// Decimal text `[+-]digits[.digits][(e|E)[+-]digits]` (either digit run may be empty,
@@ -213,9 +257,33 @@ fn sub_magnitudes(a: &[u8], b: &[u8]) -> Vec<u8> {
 mod tests {
     use super::Decimal;
 
+    /// The limb expansion against std's exact printing (767 significant digits: every digit
+    /// of any f64), over 20 000 bit patterns spread over every exponent, subnormals included.
+    #[test]
+    fn expansions_agree_with_std() {
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        for _ in 0..20_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let x = f64::from_bits(state);
+            if !x.is_finite() {
+                continue;
+            }
+            let reference = Decimal::parse(&format!("{x:.766e}")).unwrap();
+            assert_eq!(Decimal::from_f64(x), reference, "{x:e}");
+        }
+        assert_eq!(Decimal::from_f64(-0.0), Decimal::parse("0").unwrap());
+    }
+
     #[test]
     fn exact_expansions_and_sums() {
         assert_eq!(Decimal::from_f64(0.5).to_scientific(), "5e-1");
+        // The longest expansions: the smallest subnormal, and the largest finite f64.
+        let tiny = Decimal::from_f64(f64::from_bits(1)).to_scientific();
+        assert!(tiny.starts_with("4.940656458412465441765687928682213723650598026143247644255856825006755072702087518652998363616359923797965646954457177") && tiny.ends_with("e-324") && tiny.len() == 751 + 6, "{tiny}");
+        assert_eq!(Decimal::from_f64(f64::MAX).len(), 309);
+        assert_eq!(Decimal::from_f64(f64::MAX).to_f64(), f64::MAX);
         assert_eq!(
             Decimal::from_f64(0.1).to_scientific(),
             "1.000000000000000055511151231257827021181583404541015625e-1"

@@ -89,11 +89,6 @@ impl Dd {
         Self::from_pair(eft::add_f64(self.hi, self.lo, y))
     }
 
-    /// The exact value, as a decimal.
-    fn decimal(self) -> Decimal {
-        Decimal::from_f64(self.hi).add(&Decimal::from_f64(self.lo))
-    }
-
     /// The double-word nearest to the decimal `x` whose nearest f64 is `hi`.
     fn nearest_to(x: &Decimal, hi: f64) -> Self {
         if hi == 0.0 {
@@ -113,10 +108,14 @@ impl fmt::Display for Dd {
         if !self.hi.is_finite() || self.hi == 0.0 {
             return fmt::Display::fmt(&self.hi, f);
         }
-        let exact = self.decimal();
+        // The exact high word once: a candidate reads back only if its nearest f64 is `hi`,
+        // and then its low word is RN(candidate − hi).
+        let hi = Decimal::from_f64(self.hi);
+        let exact = hi.add(&Decimal::from_f64(self.lo));
         for n in 31..exact.len() {
             let rounded = exact.rounded(n);
-            if Self::nearest_to(&rounded, rounded.to_f64()) == *self {
+            if rounded.to_f64() == self.hi && rounded.add(&hi.clone().negated()).to_f64() == self.lo
+            {
                 return f.write_str(&rounded.to_scientific());
             }
         }
