@@ -309,7 +309,16 @@ pub(crate) struct Ended<'a, T: Real> {
     pub started: std::time::Instant,
     /// Seconds of the set-up.
     pub setup_seconds: f64,
+    /// The radial dam break's reference, solved beside the time loop at the run's end time
+    /// (`None` for the other cases): (that time, the solution).
+    pub radial_reference: Option<RadialReference>,
 }
+
+/// A radial reference solved ahead: (its time, the solution or the error of solving it).
+pub type RadialReference = (
+    f64,
+    Result<wbsph::swe::radial::RadialSolution<f64>, CliError>,
+);
 
 /// A decimal option as f64, for the summary (NaN if not a number).
 fn decimal(text: &str) -> f64 {
@@ -329,6 +338,7 @@ pub(crate) fn line_outcome<T: Real>(
         start_values: (mass0_t, momentum0_t),
         started,
         setup_seconds,
+        radial_reference: _,
     } = run;
     let diagnostics = std::time::Instant::now();
     let last = sim.diagnostics();
@@ -479,6 +489,7 @@ pub(crate) fn planar_outcome<T: Real>(
         start_values: (mass0, momentum0),
         started,
         setup_seconds,
+        radial_reference,
     } = run;
     let diagnostics = std::time::Instant::now();
     let case = setup.case;
@@ -486,7 +497,7 @@ pub(crate) fn planar_outcome<T: Real>(
     let (_, steady) = sim.residual();
     let thacker = (case.thacker(&setup.gravity)).map(|th| thacker_errors(&*sim, &th));
     let line_errors = match (case.radial_dam(&9.81), &thacker) {
-        (Some(dam), _) => Some(radial_errors(&*sim, &dam)?),
+        (Some(dam), _) => Some(radial_errors(&*sim, &dam, radial_reference)?),
         (None, Some(e)) => Some([e[0], e[1], e[2], e[3]]),
         (None, None) => line_case_errors(&*sim, case, &setup.gravity),
     };
@@ -705,12 +716,19 @@ fn thacker_errors<T: Real>(sim: &dyn Stepper<T>, exact: &wbsph::swe::Thacker2d<T
 
 /// [discharge L2, discharge L∞, depth L1, depth L∞] of the radial dam break against its
 /// radial reference: √(Σ_i ω_i |q_i − q(r_i) r̂_i|²), max_i |q_i − q(r_i) r̂_i|,
-/// Σ_i ω_i |h_i − h(r_i)|, max_i |h_i − h(r_i)|, in f64.
+/// Σ_i ω_i |h_i − h(r_i)|, max_i |h_i − h(r_i)|, in f64. The reference solved ahead serves
+/// if the run ended at its time (the same solution: the same function of the same f64
+/// time); otherwise (a steady stop) it is solved now.
 fn radial_errors<T: Real>(
     sim: &dyn Stepper<T>,
     dam: &wbsph::swe::radial::RadialDamBreak<f64>,
+    ahead: Option<RadialReference>,
 ) -> Result<[f64; 4], CliError> {
-    let reference = radial_reference(dam, sim.time().as_f64())?;
+    let time = sim.time().as_f64();
+    let reference = match ahead {
+        Some((t, solved)) if t == time => solved?,
+        _ => radial_reference(dam, time)?,
+    };
     let state = sim.state();
     let Points::Plane(points) = state.points else {
         unreachable!("a planar run has planar points")

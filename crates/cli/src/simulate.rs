@@ -505,15 +505,29 @@ fn execute<T: RunFloat>(options: &RunOptions) -> Result<RunOutcome, CliError> {
         .map(|(text, value)| T::parse_decimal(text).unwrap_or(value))
         .collect();
     let record = serde_json::to_value(options.record()).expect("serializable");
-    let report = drive(
-        &mut *sim,
-        &t_end,
-        options.steady_tolerance,
-        &options.plan,
-        &record,
-        &start,
-        options.resume.as_ref(),
-    )?;
+    // The radial dam break's reference at the end time is solved on a thread of its own
+    // beside the time loop (0.3 to 0.55 s of a 2.7 s run at 200² when solved after it).
+    let radial = match &info {
+        CaseInfo::Plane(setup) => setup.case.radial_dam(&9.81),
+        CaseInfo::Line { .. } => None,
+    };
+    let end = t_end.as_f64();
+    let (report, radial_reference) = std::thread::scope(|scope| {
+        let ahead = (radial.as_ref())
+            .map(|dam| scope.spawn(move || (end, crate::outcome::radial_reference(dam, end))));
+        let report = drive(
+            &mut *sim,
+            &t_end,
+            options.steady_tolerance,
+            &options.plan,
+            &record,
+            &start,
+            options.resume.as_ref(),
+        );
+        let reference = ahead.map(|thread| thread.join().expect("the reference's thread"));
+        (report, reference)
+    });
+    let report = report?;
     let ended = Ended {
         options,
         sim: &mut *sim,
@@ -522,6 +536,7 @@ fn execute<T: RunFloat>(options: &RunOptions) -> Result<RunOutcome, CliError> {
         start_values: (mass0, momentum0),
         started,
         setup_seconds,
+        radial_reference,
     };
     Ok(match &info {
         CaseInfo::Line { exact, .. } => RunOutcome::Line(line_outcome(ended, exact.as_ref())?),
