@@ -127,9 +127,12 @@ impl RunFloat for f32 {
     }
 }
 
+// The double-word as MPFR: matching the flux per call costs little beside a double-word
+// pair (measured: the statically dispatched flux ran the lake at rest no faster), and a
+// copy of the line loop per flux would lengthen the build.
 impl RunFloat for wbsph::real::Dd {
     fn with_line_flux<B: FluxBody<Self>>(kind: FluxKind, body: B) -> B::Output {
-        wbsph::riemann::with_flux!(kind, f => body.run(f))
+        body.run(kind)
     }
 }
 
