@@ -97,7 +97,9 @@ struct RunArgs {
     /// case's rectangle) instead of the lattice; ℓ = ratio · √(area/N).
     #[arg(long, value_name = "FILE")]
     cloud: Option<PathBuf>,
-    /// Planar cases: a graded cloud instead of the lattice, laid by the rule
+    /// A graded cloud instead of the lattice (on a line case: the rule
+    /// `coarsest=S[,ratio=R];interval:LO,HI=S;…`, ℓ_i = ratio · ω_i, corrected weights by
+    /// default). Planar cases: laid by the rule
     /// `coarsest=S[,ratio=R][,seed=N][,iterations=K];REGION=S;…` with REGION one of
     /// disc:CX,CY,R, rectangle:X0,Y0,X1,Y1, polygon:X1,Y1,X2,Y2,X3,Y3…, shore:DEPTH,HEIGHT[,LEVEL]
     /// (still water shallower than DEPTH or ground up to HEIGHT above the level) and S its
@@ -420,6 +422,31 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
             "applies to jittered particles (1D): add --jitter F",
         ));
     }
+    if let Some(graded) = &args.graded {
+        // A graded line: the rule's particles in place of the case's uniform ones.
+        let refuse = |option: &'static str, value: String, reason: &str| {
+            Err(error::CliError::option(option, &value, reason))
+        };
+        if file.is_some() {
+            return refuse(
+                "graded",
+                graded.clone(),
+                "a case file gives its own particles: write the rule as its [particles.graded]",
+            );
+        }
+        let laid_out = [
+            ("particles", args.particles.clone()),
+            ("jitter", args.jitter.clone()),
+        ];
+        if let Some((option, Some(value))) = laid_out.into_iter().find(|(_, v)| v.is_some()) {
+            return refuse(
+                option,
+                value,
+                &format!("lays out uniform particles, but --graded {graded} gives them"),
+            );
+        }
+        crate::grading::parse_line_grading(graded)?;
+    }
     let options = simulate::RunOptions {
         scheme: args
             .scheme
@@ -473,6 +500,7 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
                 Some(f) if matches!(f.particles, case_file::ParticleSource::Graded { .. }) => {
                     wbsph::sph::WeightKind::Corrected
                 }
+                None if args.graded.is_some() => wbsph::sph::WeightKind::Corrected,
                 _ => defaults.weights,
             }),
         disorder: match args.jitter.clone().or(from_file("jitter")) {
@@ -504,12 +532,16 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
             watch: watched.clone(),
         },
         resume: None,
-        layout: Default::default(),
+        layout: simulate::PlanarLayout {
+            graded: args.graded.clone(),
+            ..Default::default()
+        },
         case,
     };
     // A kernel option given to a finite-volume scheme would be ignored: say so instead.
     if !options.scheme.is_particle() {
         let ignored = [
+            ("graded", args.graded.clone()),
             ("kernel", args.kernel.map(|k| k.to_string())),
             ("smoothing-ratio", args.smoothing_ratio.clone()),
         ];
@@ -550,7 +582,6 @@ fn options_of(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> {
             args.topography.as_ref().map(|c| c.display().to_string()),
         ),
         ("level", args.level.clone()),
-        ("graded", args.graded.clone()),
         ("domain", args.domain.clone()),
         ("side", args.sides.first().cloned()),
     ];

@@ -9,6 +9,12 @@
 //! `polygon:X1,Y1,X2,Y2,X3,Y3[,…]` and `shore:DEPTH,HEIGHT[,LEVEL]` (still water shallower
 //! than DEPTH or ground up to HEIGHT above LEVEL, the run's initial level unless given), and
 //! S its spacing in metres. Numbers are decimals; a cloud is geometry, laid in f64.
+//!
+//! On the line (`--graded` on a line case) the regions are intervals:
+//!
+//! ```text
+//! coarsest=S[,ratio=R];interval:LO,HI=S;…
+//! ```
 
 use crate::error::CliError;
 use wbsph::sph::plane::{GradingRule, Refinement, RefinementRegion};
@@ -52,6 +58,51 @@ pub fn parse_grading(text: &str, level: f64) -> Result<GradingRule, CliError> {
     for part in parts.filter(|p| !p.is_empty()) {
         rule.regions
             .push(region(part, level).map_err(|m| fail(format!("`{part}`: {m}")))?);
+    }
+    Ok(rule)
+}
+
+/// Parses the line's `text` (`coarsest=S[,ratio=R];interval:LO,HI=S;…`) into a rule.
+pub fn parse_line_grading(text: &str) -> Result<wbsph::sph::LineGrading, CliError> {
+    let fail = |m: String| CliError::option("graded", text, &m);
+    let mut parts = text.split(';').map(str::trim);
+    let head = parts.next().unwrap_or("");
+    let mut rule = wbsph::sph::LineGrading {
+        coarsest: f64::NAN,
+        regions: Vec::new(),
+        ratio: 1.25,
+    };
+    for item in head.split(',').map(str::trim) {
+        let (key, value) = item
+            .split_once('=')
+            .ok_or_else(|| fail(format!("`{item}`: expected KEY=VALUE (coarsest=S first)")))?;
+        let value = number(value).map_err(|m| fail(format!("{key} = `{value}`: {m}")))?;
+        match key.trim() {
+            "coarsest" => rule.coarsest = value,
+            "ratio" => rule.ratio = value,
+            other => {
+                return Err(fail(format!(
+                    "unknown key `{other}` (expected coarsest, ratio; on the line)"
+                )))
+            }
+        }
+    }
+    if rule.coarsest.is_nan() {
+        return Err(fail("give the coarsest spacing: coarsest=S".to_owned()));
+    }
+    for part in parts.filter(|p| !p.is_empty()) {
+        let interval = || -> Result<(f64, f64, f64), String> {
+            let rest = (part.strip_prefix("interval:"))
+                .ok_or("expected interval:LO,HI=SPACING (the line's only region)")?;
+            let (bounds, spacing) = rest
+                .rsplit_once('=')
+                .ok_or("expected interval:LO,HI=SPACING: the spacing after `=`")?;
+            let (lo, hi) = bounds.split_once(',').ok_or("expected two bounds LO,HI")?;
+            let spacing = number(spacing).map_err(|m| format!("spacing: {m}"))?;
+            Ok((number(lo)?, number(hi)?, spacing))
+        };
+        rule.regions
+            .push(interval().map_err(|m| fail(format!("`{part}`: {m}")))?);
     }
     Ok(rule)
 }

@@ -31,7 +31,8 @@ pub struct PlanarLayout {
     pub seed: u64,
     /// A cloud file (`x,y,volume` rows with a header) instead of the lattice.
     pub cloud: Option<PathBuf>,
-    /// A graded cloud's rule (the text of [`crate::grading`]) instead of the lattice.
+    /// A graded cloud's rule (the text of [`crate::grading`]) instead of the lattice; on a
+    /// line case, the graded line's rule (the only field of the layout a line run reads).
     pub graded: Option<String>,
     /// Uniform (the lattice's Δx Δy, or the cloud file's) or Voronoi volumes.
     pub volumes: PlanarVolumes,
@@ -268,6 +269,9 @@ pub struct RunRecord {
     /// Jitter, if any.
     #[serde(default)]
     pub disorder: Option<Disorder>,
+    /// A graded line's rule, if any (laid again on resume: the same particles).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub graded: Option<String>,
     /// ℓ/Δx.
     pub smoothing_ratio: String,
     /// Flux name.
@@ -410,6 +414,9 @@ impl StoredRun {
                     push("seed", &d.seed.to_string());
                     push("volumes", &d.volumes.to_string());
                 }
+                if let Some(graded) = &r.graded {
+                    push("graded", graded);
+                }
                 words.insert(1, r.case.clone());
             }
             StoredRun::Plane(r) => {
@@ -541,6 +548,7 @@ impl RunOptions {
             kernel: self.kernel.to_string(),
             weights: Some(self.weights.to_string()),
             disorder: self.disorder.clone(),
+            graded: self.layout.graded.clone(),
             smoothing_ratio: self.smoothing_ratio.clone(),
             flux: self.flux.to_string(),
             cfl: self.cfl.clone(),

@@ -57,12 +57,14 @@ fn case_error(file: &CaseFile, message: String) -> CliError {
 
 /// Prepares `source` with `particles` uniform particles (built-in cases, or a case file
 /// with `count`), `initial_exact` selecting the exact steady state as initial state.
-/// `disorder` = (F, seed, volumes) jitters the uniform particles.
+/// `disorder` = (F, seed, volumes) jitters the uniform particles; `grading` lays a built-in
+/// case's particles by a rule instead (a graded line).
 pub fn prepare<T: Real>(
     source: &CaseSource,
     particles: Option<usize>,
     initial_exact: bool,
     disorder: Option<(T, u64, VolumeKind)>,
+    grading: Option<&wbsph::sph::LineGrading>,
 ) -> Result<Prepared<T>, CliError> {
     let jitter = |spec: ModelSpec<T>| match &disorder {
         Some((amplitude, seed, volumes)) => spec.with_jitter(amplitude.clone(), *seed, *volumes),
@@ -71,6 +73,10 @@ pub fn prepare<T: Real>(
     match source {
         CaseSource::Paper(case) => {
             let spec = jitter(case.spec::<T>(particles.unwrap_or(200)));
+            let spec = match grading {
+                Some(rule) => spec.with_line_grading(rule)?,
+                None => spec,
+            };
             let bottom = spec.bottom_at_particles(&case.topography())?;
             let x = spec.particles()?;
             let exact = case.exact::<T>(spec.gravity());

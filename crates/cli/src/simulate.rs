@@ -436,11 +436,16 @@ fn build<T: RunFloat>(options: &RunOptions) -> Result<Built<T>, CliError> {
         Some(d) => Some((parse_at::<T>("jitter", &d.jitter)?, d.seed, d.volumes)),
         None => None,
     };
+    let grading = match &options.layout.graded {
+        Some(text) => Some(crate::grading::parse_line_grading(text)?),
+        None => None,
+    };
     let mut prepared = prepare::<T>(
         &options.case,
         options.particles,
         options.initial_exact,
         disorder,
+        grading.as_ref(),
     )?;
     let info = CaseInfo::Line {
         exact: prepared.exact.take(),

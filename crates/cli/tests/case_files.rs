@@ -1720,12 +1720,81 @@ fn graded_clouds_round_trip() {
             wbsph(&[&["run", "lake-islands-2d", "--scheme", "sph-hr"][..], &args].concat());
         assert!(!ok && err.contains(said), "{args:?}: {err}");
     }
-    // The line has no graded rule on the command line: refused, not ignored.
+    // A planar rule on a line case: refused by the line's grammar, not ignored.
     let (ok, err) = wbsph(&["run", "g3", "--graded", rule]);
     assert!(
-        !ok && err.contains("graded") && err.contains("planar"),
+        !ok && err.contains("graded") && err.contains("interval:LO,HI=SPACING"),
         "{err}"
     );
+}
+
+/// `--graded` on a built-in line case: `ritter --graded …` is the case file
+/// `ritter-graded.toml` (the same case and rule written as `[particles.graded]`) bit for bit,
+/// through the other path (the options, not the file); a checkpointed run resumed lays the
+/// same particles again and ends on the whole run's bits; clashes are refused by name.
+#[test]
+fn graded_line_on_the_command_line() {
+    let rule = "coarsest=0.05,ratio=1.1;interval:3,8.6=0.0125";
+    let run = |name: &str, extra: &[&str]| {
+        let out = scratch(name);
+        let mut args = vec![
+            "run", "ritter", "--scheme", "sph-hr", "--graded", rule, "--quiet",
+        ];
+        args.extend(extra);
+        args.extend(["--out", out.to_str().unwrap()]);
+        let (ok, err) = wbsph(&args);
+        (ok, err, out)
+    };
+    let (ok, err, whole) = run("graded-line-cli", &[]);
+    assert!(ok, "{err}");
+    let file = scratch("graded-line-file");
+    let case = cases_dir().join("ritter-graded.toml");
+    let (ok, err) = wbsph(&[
+        "run",
+        case.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let solution = |dir: &Path| std::fs::read(dir.join("solution.csv")).unwrap();
+    assert!(
+        solution(&whole) == solution(&file),
+        "--graded and [particles.graded]"
+    );
+    let (interrupted, said, part) = run(
+        "graded-line-resumed",
+        &[
+            "--checkpoint-every",
+            "0.1",
+            "--interrupt-after-steps",
+            "150",
+        ],
+    );
+    assert!(
+        !interrupted && said.contains("checkpoint"),
+        "interrupted: {said}"
+    );
+    let (ok, err) = wbsph(&["resume", part.to_str().unwrap(), "--quiet"]);
+    assert!(ok, "{err}");
+    assert!(
+        solution(&part) == solution(&whole),
+        "resumed on the same particles"
+    );
+    for (extra, said) in [
+        (vec!["--particles", "100"], "particles"),
+        (vec!["--jitter", "0.1"], "jitter"),
+    ] {
+        let (ok, err, _) = run("graded-line-clash", &extra);
+        assert!(
+            !ok && err.contains(said) && err.contains("--graded"),
+            "{extra:?}: {err}"
+        );
+    }
+    let (ok, err) = wbsph(&["run", "ritter", "--graded", "coarsest=0.05;interval:3=0.01"]);
+    assert!(!ok && err.contains("two bounds LO,HI"), "{err}");
+    let (ok, err) = wbsph(&["run", "ritter", "--graded", "ratio=1.1"]);
+    assert!(!ok && err.contains("coarsest=S"), "{err}");
 }
 
 /// A graded line's case file (`data/cases/ritter-graded.toml`, `[particles.graded]`): its

@@ -71,6 +71,15 @@ impl<T: Real> ModelSpec<T> {
         self
     }
 
+    /// The particles of `rule` on this spec's [a, b] with ℓ_i = ratio · ω_i
+    /// ([`with_graded_smoothing`](Self::with_graded_smoothing)), the rest of the spec
+    /// (boundaries, ratio, gravity, weights) kept: a built-in case on a graded line.
+    pub fn with_line_grading(mut self, rule: &wbsph_sph::LineGrading) -> Result<Self, ModelError> {
+        let particles = rule.particles(&self.a, &self.b)?;
+        self.layout = Layout::Given(particles);
+        Ok(self.with_graded_smoothing())
+    }
+
     /// Given particles on [a, b] (strictly inside it), otherwise as [`uniform`](Self::uniform).
     pub fn with_particles(a: T, b: T, particles: Particles<T>) -> Self {
         Self {
