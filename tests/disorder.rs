@@ -170,51 +170,38 @@ fn kernel_weights_lose_the_lake_at_rest_on_jittered_particles() {
     }
 }
 
-#[cfg(feature = "mpfr")]
-#[test]
-fn lake_at_rest_600_s_on_jittered_particles_at_113_bits() {
+/// The lake at rest for 600 s on jittered particles with corrected weights, `hu` and the
+/// paper's scheme, at `T`: max|u| below `bound`.
+fn jittered_lake_at_rest<T: Real>(bound: &str) {
     for scheme in [Scheme::Hu, Scheme::Paper] {
-        let run = run_case::<Quad>(
+        let run = run_case::<T>(
             PaperCase::LakeAtRest,
             scheme,
             200,
             Some((7, VolumeKind::Voronoi)),
-            Quad::one(),
+            T::one(),
             WeightKind::Corrected,
         );
-        eprintln!(
-            "{scheme:?} 113 bits: max|u| {} steps {}",
-            run.max_u, run.steps
-        );
+        eprintln!("{scheme:?}: max|u| {} steps {}", run.max_u, run.steps);
         assert!(run.failure.is_none());
         assert!(
-            run.max_u < Quad::parse_decimal("1e-30").unwrap(),
+            run.max_u < T::parse_decimal(bound).unwrap(),
             "{}",
             run.max_u
         );
     }
 }
 
+#[cfg(feature = "mpfr")]
+#[test]
+fn lake_at_rest_600_s_on_jittered_particles_at_113_bits() {
+    jittered_lake_at_rest::<Quad>("1e-30");
+}
+
 /// The same in the double-word: max|u| < 1e-29 (≈ 800 u², u² = 2⁻¹⁰⁶).
 #[test]
 fn lake_at_rest_600_s_on_jittered_particles_in_double_word() {
-    for scheme in [Scheme::Hu, Scheme::Paper] {
-        let run = run_case::<Dd>(
-            PaperCase::LakeAtRest,
-            scheme,
-            200,
-            Some((7, VolumeKind::Voronoi)),
-            Dd::one(),
-            WeightKind::Corrected,
-        );
-        eprintln!("{scheme:?} dd: max|u| {} steps {}", run.max_u, run.steps);
-        assert!(run.failure.is_none());
-        assert!(
-            run.max_u < Dd::parse_decimal("1e-29").unwrap(),
-            "{}",
-            run.max_u
-        );
-    }
+    jittered_lake_at_rest::<Dd>("1e-29");
 }
 
 /// A constant moving state over a flat bottom Z = 0.3 on periodic jittered particles is kept

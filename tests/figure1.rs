@@ -65,21 +65,25 @@ fn lake_at_rest_600_s_in_f64() {
     );
 }
 
-#[test]
-fn lake_at_rest_600_s_at_113_bits() {
-    let o = figure1::<Quad>();
+/// max|u|, max|H − 0.5| and the relative mass drift of `o` each at most `bound`.
+fn assert_within(o: &Outcome, bound: f64) {
     assert_eq!(o.steps, 21262);
-    assert!(o.max_u <= 1e-30, "max|u| = {:e}", o.max_u);
+    assert!(o.max_u <= bound, "max|u| = {:e}", o.max_u);
     assert!(
-        o.max_deviation <= 1e-30,
+        o.max_deviation <= bound,
         "max|H - 0.5| = {:e}",
         o.max_deviation
     );
     assert!(
-        o.mass_drift <= 1e-30,
+        o.mass_drift <= bound,
         "relative mass drift {:e}",
         o.mass_drift
     );
+}
+
+#[test]
+fn lake_at_rest_600_s_at_113_bits() {
+    assert_within(&figure1::<Quad>(), 1e-30);
 }
 
 /// The double-word (106 bits, each operation within 3–15 · 2⁻¹⁰⁶): the bound 1e-29,
@@ -87,17 +91,5 @@ fn lake_at_rest_600_s_at_113_bits() {
 /// 113-bit bounds are for theirs. Measured: 1.05e-31.
 #[test]
 fn lake_at_rest_600_s_in_double_word() {
-    let o = figure1::<Dd>();
-    assert_eq!(o.steps, 21262);
-    assert!(o.max_u <= 1e-29, "max|u| = {:e}", o.max_u);
-    assert!(
-        o.max_deviation <= 1e-29,
-        "max|H - 0.5| = {:e}",
-        o.max_deviation
-    );
-    assert!(
-        o.mass_drift <= 1e-29,
-        "relative mass drift {:e}",
-        o.mass_drift
-    );
+    assert_within(&figure1::<Dd>(), 1e-29);
 }
