@@ -694,6 +694,23 @@ fn planar_islands_at_rest_in_double_word() {
         serde_json::from_slice(&std::fs::read(lattice.join("summary.json")).unwrap()).unwrap();
     assert!(summary["max_abs_u"].as_f64().unwrap() <= 1e-29, "{summary}");
     assert!(dry_and_wet(&lattice, 1.0).0 > 40);
+    // A checkpoint holds every digit of the double-word state: resumed, the same bits.
+    let args = [
+        "run",
+        "lake-islands-2d",
+        "--scheme",
+        "sph-hr",
+        "--precision",
+        "dd",
+    ];
+    let args = [&args[..], &["--t-end", "0.3", "--quiet"]].concat();
+    assert_resumed_run_is_whole(
+        &args,
+        "0.1",
+        "8",
+        &["solution.csv"],
+        "planar-islands-dd-resume",
+    );
 }
 
 /// data/cases/valley-lake-2d.toml: a bottom from an Esri ASCII grid and an initial level of
@@ -1762,23 +1779,17 @@ fn graded_line_on_the_command_line() {
         solution(&whole) == solution(&file),
         "--graded and [particles.graded]"
     );
-    let (interrupted, said, part) = run(
-        "graded-line-resumed",
+    let resumed = assert_resumed_run_is_whole(
         &[
-            "--checkpoint-every",
-            "0.1",
-            "--interrupt-after-steps",
-            "150",
+            "run", "ritter", "--scheme", "sph-hr", "--graded", rule, "--quiet",
         ],
+        "0.1",
+        "150",
+        &["solution.csv"],
+        "graded-line-resumed",
     );
     assert!(
-        !interrupted && said.contains("checkpoint"),
-        "interrupted: {said}"
-    );
-    let (ok, err) = wbsph(&["resume", part.to_str().unwrap(), "--quiet"]);
-    assert!(ok, "{err}");
-    assert!(
-        solution(&part) == solution(&whole),
+        solution(&resumed) == solution(&whole),
         "resumed on the same particles"
     );
     for (extra, said) in [
