@@ -1,5 +1,5 @@
 //! The paper's Figure 1 (lake at rest over Z = 0.4 e^{sin x − 1}) written once, generic over
-//! the float type, and run in f32, f64, 113-bit and 200-bit MPFR.
+//! the float type, and run in f32, f64, the double-word (106 bits), 113-bit and 200-bit MPFR.
 //!
 //! `cargo run --release --example lake_at_rest_generic`
 
@@ -30,6 +30,7 @@ fn lake_at_rest<T: Real>(seconds: i64) -> T {
 fn main() {
     println!("f32:     max|u| = {:e}", lake_at_rest::<f32>(10));
     println!("f64:     max|u| = {:e}", lake_at_rest::<f64>(10));
+    println!("dd:      max|u| = {:e}", lake_at_rest::<Dd>(10).hi());
     println!("Quad:    max|u| = {}", lake_at_rest::<Quad>(10));
     let wide = with_precision(200, || lake_at_rest::<MpDyn>(10).to_string()).expect("200 bits");
     println!("200 bit: max|u| = {wide}");
