@@ -267,16 +267,17 @@ pub fn bench(
     );
     let planar = all[planar_first].particles;
     let f64_2d = all[planar_first].updates_per_second;
+    let threaded = all[all.len() - 1].particles;
     let threads_2d = |k: usize| {
-        (all.iter().rev())
-            .find(|m| m.label == format!("2D f64, cubic, l = 1.3 dx, HLL, {k} thread(s)"))
-            .map_or(f64::NAN, |m| m.updates_per_second)
+        rate(
+            &format!("2D f64, cubic, l = 1.3 dx, HLL, {k} thread(s)"),
+            threaded,
+        )
     };
     println!(
-        "2D: cost per particle update at N = {planar} against f64: 113 bits {:.1}, dd {:.1}; 2 threads / 1 thread at N = {}: {:.2}",
+        "2D: cost per particle update at N = {planar} against f64: 113 bits {:.1}, dd {:.1}; 2 threads / 1 thread at N = {threaded}: {:.2}",
         f64_2d / rate("2D 113 bits (Quad), cubic, l = 1.3 dx, HLL", planar),
         f64_2d / rate("2D double-word (dd), cubic, l = 1.3 dx, HLL", planar),
-        all[all.len() - 1].particles,
         threads_2d(2) / threads_2d(1)
     );
     Ok(all)

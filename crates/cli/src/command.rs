@@ -445,7 +445,6 @@ fn run_options(args: &RunArgs) -> Result<simulate::RunOptions, error::CliError> 
                 &format!("lays out uniform particles, but --graded {graded} gives them"),
             );
         }
-        crate::grading::parse_line_grading(graded)?;
     }
     let options = simulate::RunOptions {
         scheme: args

@@ -536,9 +536,9 @@ fn planar_case_files_reproduce_the_built_in_case() {
     assert_eq!(summary["scheme"], "sph");
 }
 
-/// Runs the planar case file `file` with the options `extra` into a scratch directory
+/// Runs the case file `file` (line or plane) with the options `extra` into a scratch directory
 /// `name`; returns the directory and its summary.
-fn run_planar_file(file: &Path, extra: &[&str], name: &str) -> (PathBuf, serde_json::Value) {
+fn run_case_file(file: &Path, extra: &[&str], name: &str) -> (PathBuf, serde_json::Value) {
     let out = scratch(name);
     let mut args = vec![
         "run",
@@ -627,7 +627,7 @@ fn dry_and_wet(out: &Path, level: f64) -> (usize, usize) {
 fn planar_islands_stay_dry_and_at_rest() {
     let file = cases_dir().join("lake-islands-2d.toml");
     let extra = ["--t-end", "2", "--snapshot-every", "1"];
-    let (out, summary) = run_planar_file(&file, &extra, "planar-islands");
+    let (out, summary) = run_case_file(&file, &extra, "planar-islands");
     assert!(summary["max_abs_u"].as_f64().unwrap() <= 1e-13, "{summary}");
     assert!(
         summary["relative_mass_change"].as_f64().unwrap() <= 1e-13,
@@ -667,7 +667,7 @@ fn planar_islands_stay_dry_and_at_rest() {
 fn planar_islands_at_rest_in_double_word() {
     let file = cases_dir().join("lake-islands-2d.toml");
     let dd = ["--precision", "dd", "--t-end", "0.5"];
-    let (out, summary) = run_planar_file(&file, &dd, "planar-islands-dd");
+    let (out, summary) = run_case_file(&file, &dd, "planar-islands-dd");
     assert_eq!(summary["precision"], "dd", "{summary}");
     assert!(summary["max_abs_u"].as_f64().unwrap() <= 1e-29, "{summary}");
     assert!(
@@ -723,7 +723,7 @@ fn planar_islands_at_rest_in_double_word() {
 #[test]
 fn planar_terrain_files_and_levels() {
     let file = cases_dir().join("valley-lake-2d.toml");
-    let (out, summary) = run_planar_file(&file, &["--t-end", "1"], "planar-valley");
+    let (out, summary) = run_case_file(&file, &["--t-end", "1"], "planar-valley");
     assert!(summary["max_abs_u"].as_f64().unwrap() <= 1e-13, "{summary}");
     assert!(summary["topography"]
         .as_str()
@@ -748,7 +748,7 @@ fn planar_terrain_files_and_levels() {
         .replace("terrain/valley.asc", "centred.asc");
     std::fs::write(dir.join("valley.toml"), case).unwrap();
     let centred = dir.join("valley.toml");
-    let (centred_out, _) = run_planar_file(&centred, &["--t-end", "1"], "planar-valley-run");
+    let (centred_out, _) = run_case_file(&centred, &["--t-end", "1"], "planar-valley-run");
     assert!(
         std::fs::read(centred_out.join("solution.csv")).unwrap() == text.as_bytes(),
         "the grid by its centres differs from the grid by its corners"
@@ -771,7 +771,7 @@ fn planar_terrain_files_and_levels() {
             .collect::<Vec<_>>(),
         "the .tif case file is the .asc one but for the grid"
     );
-    let (tif_out, tif_summary) = run_planar_file(&tif_case, &["--t-end", "1"], "planar-valley-tif");
+    let (tif_out, tif_summary) = run_case_file(&tif_case, &["--t-end", "1"], "planar-valley-tif");
     assert!(tif_summary["topography"]
         .as_str()
         .unwrap()
@@ -936,7 +936,7 @@ fn csv_rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
 fn planar_flood_regions_gauges_and_maxima() {
     let file = cases_dir().join("valley-dam-break-2d.toml");
     let extra = ["--particles", "24x24", "--t-end", "1"];
-    let (out, summary) = run_planar_file(&file, &extra, "flood");
+    let (out, summary) = run_case_file(&file, &extra, "flood");
     assert!(
         summary["relative_mass_change"].as_f64().unwrap() <= 1e-13,
         "{summary}"
@@ -1022,7 +1022,7 @@ fn planar_flood_regions_gauges_and_maxima() {
     );
     let plain = dir.join("plain.toml");
     std::fs::write(&plain, unwatched).unwrap();
-    let (plain_out, _) = run_planar_file(&plain, &extra, "flood-plain");
+    let (plain_out, _) = run_case_file(&plain, &extra, "flood-plain");
     let (plain_header, plain_rows) = csv_rows(&plain_out.join("solution.csv"));
     assert_eq!(plain_header[..], header[..9]);
     assert!(rows.iter().zip(&plain_rows).all(|(a, b)| a[..9] == b[..]));
@@ -1154,7 +1154,7 @@ fn planar_initial_states_from_grids() {
         path
     };
     let levels = write_case("levels.toml", "level_file = \"levels.asc\"");
-    let (out, summary) = run_planar_file(&levels, &["--t-end", "1"], "initial-levels");
+    let (out, summary) = run_case_file(&levels, &["--t-end", "1"], "initial-levels");
     assert!(summary["max_abs_u"].as_f64().unwrap() <= 1e-13, "{summary}");
     assert!(summary["initial_file"]
         .as_str()
@@ -1164,14 +1164,14 @@ fn planar_initial_states_from_grids() {
     assert!(dry > 0 && wet > 0, "{dry} dry, {wet} wet");
     // The command line's --level wins over the file's initial state.
     let extra = ["--t-end", "0.1", "--level", "0.5"];
-    let (_, summary) = run_planar_file(&levels, &extra, "initial-levels-cli");
+    let (_, summary) = run_case_file(&levels, &extra, "initial-levels-cli");
     assert!(
         summary.get("initial_file").is_none() && summary["level"] == "0.5",
         "{summary}"
     );
 
     let depths = write_case("depths.toml", "depth_file = \"depths.asc\"");
-    let (_, summary) = run_planar_file(&depths, &["--t-end", "0.1"], "initial-depths");
+    let (_, summary) = run_case_file(&depths, &["--t-end", "0.1"], "initial-depths");
     let mass = summary["mass_initial"].as_f64().unwrap();
     assert!((mass - 25.0).abs() <= 400.0 * f64::EPSILON * 25.0, "{mass}");
 
@@ -1206,7 +1206,7 @@ fn planar_initial_states_from_grids() {
 fn planar_initial_state_from_a_particle_file() {
     let file = cases_dir().join("valley-dam-break-2d.toml");
     let extra = ["--particles", "24x24", "--t-end", "1"];
-    let (out, first) = run_planar_file(&file, &extra, "flood-state");
+    let (out, first) = run_case_file(&file, &extra, "flood-state");
     let (header, rows) = csv_rows(&out.join("solution.csv"));
     let column = |name: &str| header.iter().position(|c| c == name).unwrap();
     let picked = ["x", "y", "h", "u", "v"].map(column);
@@ -1235,7 +1235,7 @@ fn planar_initial_state_from_a_particle_file() {
         format!("{body}[initial]\nparticles = \"state.csv\"\n"),
     )
     .unwrap();
-    let (_, second) = run_planar_file(
+    let (_, second) = run_case_file(
         &case,
         &["--particles", "24x24", "--t-end", "0.1"],
         "from-state",
@@ -1293,7 +1293,7 @@ fn planar_initial_state_from_a_particle_file() {
 #[test]
 fn planar_terrain_of_ones_own() {
     let file = cases_dir().join("valley-own-2d.toml");
-    let (out, summary) = run_planar_file(&file, &["--particles", "21x21", "--t-end", "1"], "own");
+    let (out, summary) = run_case_file(&file, &["--particles", "21x21", "--t-end", "1"], "own");
     assert_eq!(summary["case"], "terrain-2d");
     assert_eq!(summary["scheme"], "sph-hr");
     assert_eq!(
@@ -1314,7 +1314,7 @@ fn planar_terrain_of_ones_own() {
     };
     let cut = dir.join("cut.toml");
     std::fs::write(&cut, body("[domain]\nlower = [1, 1]\nupper = [9, 5]")).unwrap();
-    let (_, summary) = run_planar_file(&cut, &["--particles", "16x8"], "own-cut");
+    let (_, summary) = run_case_file(&cut, &["--particles", "16x8"], "own-cut");
     assert_eq!(
         summary["domain"],
         serde_json::json!([[1.0, 1.0], [9.0, 5.0]])
@@ -1398,7 +1398,7 @@ fn conical_island_case_file_is_the_built_in_case() {
     }
     let file = cases_dir().join("conical-island.toml");
     let extra = ["--particles", "40x42", "--t-end", "8"];
-    let (out, summary) = run_planar_file(&file, &extra, "conical-file");
+    let (out, summary) = run_case_file(&file, &extra, "conical-file");
     let (_, rows) = csv_rows(&out.join("solution.csv"));
     let (_, gauge_rows) = csv_rows(&out.join("gauges.csv"));
     assert_eq!(summary["gauges"].as_array().unwrap().len(), 4);
@@ -1752,51 +1752,26 @@ fn graded_clouds_round_trip() {
 #[test]
 fn graded_line_on_the_command_line() {
     let rule = "coarsest=0.05,ratio=1.1;interval:3,8.6=0.0125";
-    let run = |name: &str, extra: &[&str]| {
-        let out = scratch(name);
-        let mut args = vec![
-            "run", "ritter", "--scheme", "sph-hr", "--graded", rule, "--quiet",
-        ];
-        args.extend(extra);
-        args.extend(["--out", out.to_str().unwrap()]);
-        let (ok, err) = wbsph(&args);
-        (ok, err, out)
-    };
-    let (ok, err, whole) = run("graded-line-cli", &[]);
-    assert!(ok, "{err}");
-    let file = scratch("graded-line-file");
-    let case = cases_dir().join("ritter-graded.toml");
-    let (ok, err) = wbsph(&[
-        "run",
-        case.to_str().unwrap(),
-        "--quiet",
-        "--out",
-        file.to_str().unwrap(),
-    ]);
-    assert!(ok, "{err}");
+    let args = [
+        "run", "ritter", "--scheme", "sph-hr", "--graded", rule, "--quiet",
+    ];
+    // The whole run, and the same interrupted and resumed on the particles laid again.
+    let whole = assert_resumed_run_is_whole(&args, "0.1", "150", &["solution.csv"], "graded-line");
+    let (file, _) = run_case_file(
+        &cases_dir().join("ritter-graded.toml"),
+        &["--quiet"],
+        "graded-line-file",
+    );
     let solution = |dir: &Path| std::fs::read(dir.join("solution.csv")).unwrap();
     assert!(
         solution(&whole) == solution(&file),
         "--graded and [particles.graded]"
     );
-    let resumed = assert_resumed_run_is_whole(
-        &[
-            "run", "ritter", "--scheme", "sph-hr", "--graded", rule, "--quiet",
-        ],
-        "0.1",
-        "150",
-        &["solution.csv"],
-        "graded-line-resumed",
-    );
-    assert!(
-        solution(&resumed) == solution(&whole),
-        "resumed on the same particles"
-    );
     for (extra, said) in [
         (vec!["--particles", "100"], "particles"),
         (vec!["--jitter", "0.1"], "jitter"),
     ] {
-        let (ok, err, _) = run("graded-line-clash", &extra);
+        let (ok, err) = wbsph(&[&args[..], &extra].concat());
         assert!(
             !ok && err.contains(said) && err.contains("--graded"),
             "{extra:?}: {err}"
@@ -1814,15 +1789,7 @@ fn graded_line_on_the_command_line() {
 #[test]
 fn graded_line_case_file_runs_on_its_rule() {
     let file = cases_dir().join("ritter-graded.toml");
-    let out = scratch("ritter-graded");
-    let (ok, err) = wbsph(&[
-        "run",
-        file.to_str().unwrap(),
-        "--quiet",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(ok, "{err}");
+    let (out, json) = run_case_file(&file, &["--quiet"], "ritter-graded");
     let rule = wbsph::sph::LineGrading {
         coarsest: 0.05,
         regions: vec![(3.0, 8.6, 0.0125)],
@@ -1838,8 +1805,6 @@ fn graded_line_case_file_runs_on_its_rule() {
         expected.positions(),
         "the case file's particles are the rule's"
     );
-    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
-    let json: serde_json::Value = serde_json::from_str(&summary).unwrap();
     let drift = json["relative_mass_change"].as_f64().unwrap();
     assert!(drift <= 64.0 * f64::EPSILON, "mass {drift}");
     let (ok, err) = wbsph(&["run", file.to_str().unwrap(), "--particles", "100"]);

@@ -1,7 +1,7 @@
 //! Exact decimal arithmetic, just enough to read decimal text to the nearest double-word
 //! and to print a double-word so that it reads back: a value is ±(digits) · 10^exp, the
 //! digits an integer of any length. f64 values have finite decimal expansions (at most 767
-//! significant digits), which `std` prints exactly when asked for that many.
+//! significant digits), formed here from the bits in base-10⁹ limbs.
 
 use core::cmp::Ordering;
 

@@ -8,8 +8,9 @@
 //! that value with a zero low word (the transformations alone would turn ∞ into NaN), so a
 //! double-word overflows, divides by zero and propagates NaN as f64 does.
 //!
-//! No FMA: the transformations are exact either way, so a build with FMA could use it and
-//! give the same bits, but the default x86-64 target has none, and `mul_add` there is a call.
+//! FMA only where the target has it ([`two_prod`]): the transformations are exact either
+//! way, so both give the same bits, and on the default x86-64 target, which has none,
+//! `mul_add` would be a call into libm.
 
 /// Fast2Sum (Dekker): s + t = a + b exactly, s = RN(a + b), provided |a| ≥ |b| (or a = 0).
 #[inline(always)]

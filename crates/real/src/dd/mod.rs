@@ -112,10 +112,10 @@ impl fmt::Display for Dd {
         // and then its low word is RN(candidate − hi).
         let hi = Decimal::from_f64(self.hi);
         let exact = hi.add(&Decimal::from_f64(self.lo));
+        let minus_hi = hi.negated();
         for n in 31..exact.len() {
             let rounded = exact.rounded(n);
-            if rounded.to_f64() == self.hi && rounded.add(&hi.clone().negated()).to_f64() == self.lo
-            {
+            if rounded.to_f64() == self.hi && rounded.add(&minus_hi).to_f64() == self.lo {
                 return f.write_str(&rounded.to_scientific());
             }
         }
@@ -234,8 +234,8 @@ impl Real for Dd {
     /// exactly (2Prod, Sterbenz). Otherwise the double-word quotient (≤ 15u² + 56u³).
     fn from_ratio(num: i64, den: i64) -> Self {
         assert!(den != 0, "from_ratio: zero denominator");
-        const EXACT: i64 = 1 << 53;
-        if num.abs() < EXACT && den.abs() < EXACT {
+        const EXACT: u64 = 1 << 53;
+        if num.unsigned_abs() < EXACT && den.unsigned_abs() < EXACT {
             let (n, d) = (num as f64, den as f64);
             let hi = n / d;
             let (p, e) = eft::two_prod(hi, d);
@@ -275,7 +275,7 @@ impl Real for Dd {
     }
 
     fn abs(&self) -> Self {
-        if self.hi < 0.0 {
+        if self.hi.is_sign_negative() {
             -*self
         } else {
             *self

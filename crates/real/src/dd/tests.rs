@@ -225,6 +225,12 @@ fn constants_are_the_nearest_double_words() {
     );
     assert_eq!(g, Dd::from_ratio(981, 100));
     assert_ne!(g, Dd::from_f64_rounded(9.81));
+    // Past 2⁵³ (i64::MIN too) a ratio is the double-word quotient, within its 15u².
+    for (num, den) in [(i64::MIN, 3), (i64::MAX, -7), (3, i64::MIN)] {
+        let e = Float::with_val(BITS, num) / den;
+        let error = relative_error(Dd::from_ratio(num, den), &e);
+        assert!(error <= 15.0 + 1e-14, "{num}/{den}: {error} u²");
+    }
     // Integers exactly, past 2⁵³ too.
     for v in [i64::MAX, i64::MIN, (1 << 53) + 1, -12345678901234567] {
         assert_eq!(exact(Dd::from_int(v)), Float::with_val(BITS, v), "{v}");
