@@ -117,7 +117,11 @@ pub struct PairOperator<T: Real, G: Geometry, S: PairScheme<T, G>> {
     pub(crate) parallel_from: Option<usize>,
     pub(crate) scheme: S,
     pub(crate) constants: S::Constants,
-    gravity: T,
+    pub(crate) gravity: T,
+    /// The pairs whose wave speed counts in the evaluation's max λ (`None`: all): a part of
+    /// a cloud counts the pairs of the particles it owns, whose speeds are the whole
+    /// operator's (its halo's rim has incomplete slopes).
+    pub(crate) counted: Option<Vec<bool>>,
 }
 
 /// The paper's operator on the line: the hybrid SPH scheme (7)–(9) with the corrected (9)
@@ -164,6 +168,7 @@ impl<T: Real, G: Geometry, S: PairScheme<T, G>> PairOperator<T, G, S> {
             parallel_from: Some(DEFAULT_PARALLEL_FROM_PAIRS),
             scheme,
             gravity,
+            counted: None,
         })
     }
 

@@ -37,6 +37,7 @@
 mod boundary;
 mod cases;
 mod conical;
+pub mod distributed;
 mod error;
 pub mod exact;
 mod ghosts;

@@ -293,6 +293,74 @@ impl<T: Real, O: SpatialOperator<T, Geometry = Plane>> ShallowWater<T, O> {
     }
 }
 
+impl<T: Real, S: wbsph_sph::PairScheme<T, Plane>>
+    ShallowWater<T, wbsph_sph::PairOperator<T, Plane, S>>
+{
+    /// The ghosts' dependencies: (ghost, source, anchor of an imposed side) per ghost, in
+    /// whole-cloud indices.
+    pub(crate) fn ghost_dependencies(
+        &self,
+    ) -> impl Iterator<Item = (usize, usize, Option<usize>)> + '_ {
+        (self.ghosts.iter()).map(|rule| {
+            (
+                rule.ghost,
+                rule.source,
+                rule.imposed.as_ref().map(|i| i.anchor),
+            )
+        })
+    }
+
+    /// This model on the real particles `keep` (increasing indices) and the ghosts whose
+    /// source and anchor are kept ([`PairOperator::part`](wbsph_sph::PairOperator::part)):
+    /// the bottom and the ghosts' rules renumbered. Returns the part's indices.
+    /// `owned` marks the part's own real particles (see the operator's `part`).
+    pub fn part(
+        &self,
+        keep: &[usize],
+        owned: &[bool],
+    ) -> Result<(Self, wbsph_sph::plane::PartIndices), ModelError> {
+        let whole = self.operator.cloud();
+        let mut kept = vec![false; whole.len()];
+        for &i in keep {
+            kept[i] = true;
+        }
+        let rule_of: std::collections::HashMap<usize, &GhostRule<T>> =
+            self.ghosts.iter().map(|r| (r.ghost, r)).collect();
+        let ghost_kept = |g: usize| {
+            rule_of.get(&g).is_some_and(|rule| {
+                kept[rule.source] && rule.imposed.as_ref().is_none_or(|i| kept[i.anchor])
+            })
+        };
+        let (operator, indices) = self.operator.part(keep, owned, ghost_kept)?;
+        let local = indices.inverse(whole.len());
+        let bottom = indices
+            .cloud
+            .iter()
+            .map(|&g| self.bottom[g].clone())
+            .collect();
+        let ghosts = (self.ghosts.iter())
+            .filter_map(|rule| {
+                let ghost = local[rule.ghost]?;
+                let imposed = match &rule.imposed {
+                    Some(imposed) => Some(Imposed {
+                        anchor: local[imposed.anchor].expect("a kept ghost's anchor is kept"),
+                        ..imposed.clone()
+                    }),
+                    None => None,
+                };
+                Some(GhostRule {
+                    ghost,
+                    source: local[rule.source].expect("a kept ghost's source is kept"),
+                    reflect: rule.reflect,
+                    imposed,
+                })
+            })
+            .collect();
+        let model = Self::from_parts(operator, bottom, ghosts, self.smoothing_length.clone());
+        Ok((model, indices))
+    }
+}
+
 /// What an operator requires of a state (see [`ShallowWater::validate_state`]).
 #[derive(Clone, Copy)]
 struct StateRules {

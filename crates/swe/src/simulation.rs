@@ -40,7 +40,7 @@ pub struct Simulation<T: Real, O: SpatialOperator<T>> {
     model: ShallowWater<T, O>,
     eval: O::Workspace,
     /// State, time, step count and what a step needs besides the operator.
-    core: Stepping<T>,
+    pub(crate) core: Stepping<T>,
     /// A side is forced by a time series: each stage forms its time.
     forced: bool,
 }
@@ -254,6 +254,16 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
     /// [`step`](Self::step) without returning Δt (which would be a copy, an allocation for
     /// MPFR types): [`last_dt`](Self::last_dt) has it.
     pub fn advance(&mut self, t_end: &T) -> Result<(), SimulationError> {
+        self.advance_with(t_end, &mut Alone)
+    }
+
+    /// [`advance`](Self::advance) with the hooks of a run shared with other processes.
+    #[inline(always)]
+    pub(crate) fn advance_with(
+        &mut self,
+        t_end: &T,
+        hooks: &mut impl StepHooks<T>,
+    ) -> Result<(), SimulationError> {
         let stages = self.core.begin(t_end)?;
         let mut valid = true;
         for stage in 0..stages {
@@ -263,15 +273,20 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             let operator = self.model.operator();
             operator.evaluate(h, q, self.model.cloud_bottom(), &mut self.eval);
             if stage == 0 {
-                let speed = self.eval.max_speed();
-                (self.core).choose_dt(speed, operator.cfl_length(), self.model.gravity())?;
+                let speed = hooks.fastest(self.eval.max_speed());
+                let g = self.model.gravity();
+                (self.core).choose_dt(&speed, operator.cfl_length(), g, |deepest| {
+                    hooks.deepest(deepest)
+                })?;
             }
             let eval = &self.eval;
             let dq = VectorOf::<T, O, &[T]>::from_fn(|a| eval.dq(a));
             valid &= self.core.update(stage, eval.dh(), dq.as_slice());
+            hooks.stage_done(&mut self.core.h_next, &mut self.core.q_next);
         }
         let model = &self.model;
-        self.core.end(t_end, valid, &|i| model.position_text(i))
+        let end = self.core.end(t_end, valid, &|i| model.position_text(i));
+        hooks.settle(end)
     }
 
     /// Steps until `t_end`, calling `observer` after every step; an observer's `Err(reason)`
@@ -295,6 +310,40 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             })?;
         }
         Ok(())
+    }
+}
+
+/// What a step asks of the processes a run is shared with (nothing, when it is not:
+/// [`Alone`]): the fastest wave and the deepest particle over all of them, the halo's
+/// states after each stage, and one outcome for all.
+pub(crate) trait StepHooks<T: Real> {
+    /// The largest wave speed over every process, from this one's.
+    fn fastest(&mut self, speed: &T) -> T;
+    /// The largest depth over every process, from this one's.
+    fn deepest(&mut self, deepest: T) -> T;
+    /// After a stage's update of the real particles' `h` and `q`.
+    fn stage_done(&mut self, h: &mut [T], q: &mut [Vec<T>]);
+    /// The step's outcome over every process, from this one's.
+    fn settle(&mut self, outcome: Result<(), SimulationError>) -> Result<(), SimulationError>;
+}
+
+/// A run on one process: every hook is the identity.
+pub(crate) struct Alone;
+
+impl<T: Real> StepHooks<T> for Alone {
+    #[inline(always)]
+    fn fastest(&mut self, speed: &T) -> T {
+        speed.clone()
+    }
+    #[inline(always)]
+    fn deepest(&mut self, deepest: T) -> T {
+        deepest
+    }
+    #[inline(always)]
+    fn stage_done(&mut self, _h: &mut [T], _q: &mut [Vec<T>]) {}
+    #[inline(always)]
+    fn settle(&mut self, outcome: Result<(), SimulationError>) -> Result<(), SimulationError> {
+        outcome
     }
 }
 

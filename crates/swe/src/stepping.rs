@@ -145,6 +145,10 @@ pub(crate) struct Stepping<T> {
     /// t^n + c_k Δt of the stage being evaluated (kept up only for a forced model).
     stage_fractions: Vec<T>,
     stage_time: T,
+    /// The real particles whose state a step checks (`None`: all): a part of a cloud run on
+    /// several processes checks the particles it owns, not its halo's rim, whose rates are
+    /// incomplete and overwritten by their owners' values.
+    pub(crate) checked: Option<Vec<bool>>,
 }
 
 impl<T: Real> Stepping<T> {
@@ -212,6 +216,7 @@ impl<T: Real> Stepping<T> {
                 .map(|&(num, den)| T::from_ratio(num, den))
                 .collect(),
             stage_time: T::zero(),
+            checked: None,
         }
     }
 
@@ -320,11 +325,14 @@ impl<T: Real> Stepping<T> {
     /// neighbours are dry, or no water at all. Any Δt then meets the CFL condition, and the
     /// step uses λ = √(g max_i h_i) (landing on `t_end` if every particle is dry). Any other
     /// scheme with no positive wave speed is an error.
+    /// `deepest_of_all` turns this state's max h into the one the step takes (the largest
+    /// over every process of a parted run).
     pub(crate) fn choose_dt(
         &mut self,
         speed: &T,
         cfl_length: &T,
         g: &T,
+        deepest_of_all: impl FnOnce(T) -> T,
     ) -> Result<(), SimulationError> {
         let StepScratch { remaining, dt, .. } = &mut self.step;
         if *speed > self.zero {
@@ -340,7 +348,7 @@ impl<T: Real> Stepping<T> {
             let deepest = self.h[self.real.clone()]
                 .iter()
                 .fold(self.zero.clone(), |m, h| if *h > m { h.clone() } else { m });
-            let gravity_speed = (deepest * g).sqrt();
+            let gravity_speed = (deepest_of_all(deepest) * g).sqrt();
             if gravity_speed > self.zero {
                 dt.clone_from(&self.cfl);
                 *dt *= cfl_length;
@@ -458,6 +466,9 @@ impl<T: Real> Stepping<T> {
         let h = &self.h_next[real.clone()];
         let q: Vec<&[T]> = self.q_next.iter().map(|q| &q[real.clone()]).collect();
         for (i, h) in h.iter().enumerate() {
+            if self.checked.as_ref().is_some_and(|checked| !checked[i]) {
+                continue;
+            }
             // h + z ≤ 0 ⇔ h ≤ −z: a non-zero exact sum never rounds to 0.
             let reason = if !h.is_finite() || q.iter().any(|q| !q[i].is_finite()) {
                 "not finite"

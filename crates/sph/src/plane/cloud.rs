@@ -140,6 +140,25 @@ impl<T: Real> PlanarCloud<T> {
         })
     }
 
+    /// A cloud from its parts as [`part`](Self::part) makes them: already checked.
+    pub(crate) fn from_parts(
+        domain: Rectangle<T>,
+        positions: Vec<Vector2<T>>,
+        volumes: Vec<T>,
+        real: usize,
+        images: Vec<PlanarImage>,
+        lengths: Option<Vec<T>>,
+    ) -> Self {
+        Self {
+            domain,
+            positions,
+            volumes,
+            real,
+            images,
+            lengths,
+        }
+    }
+
     /// ℓ_i at every cloud index of a graded cloud (ghosts have their source's); `None` when
     /// one ℓ serves all.
     pub fn smoothing_lengths(&self) -> Option<&[T]> {

@@ -11,6 +11,7 @@ mod geometry;
 mod grading;
 pub(crate) mod hull;
 mod pairs;
+mod part;
 mod slopes;
 mod space;
 mod voronoi;
@@ -22,6 +23,7 @@ pub use grading::{
     GradedCloud, GradingError, GradingRule, Refinement, RefinementRegion, SpacingField,
 };
 pub use pairs::{build_graded_planar_pairs, build_planar_pairs, planar_row_sums, PlanarPair};
+pub use part::PartIndices;
 pub use space::{PlanarLink, PlanarNodeState, Plane, PlaneAround};
 pub use voronoi::{voronoi_volumes, PlanarVolumes};
 pub use weights::{

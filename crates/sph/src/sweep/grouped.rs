@@ -684,7 +684,9 @@ fn stream_with<T: Real, S: PairScheme<T, Plane>>(
             let (l, r) = (link.left as usize, link.right as usize);
             let terms = &mut ring[next & mask];
             let speed = scheme.pair(constants, link, (&nodes[l], &nodes[r]), scratch, terms);
-            keep_faster(fastest, speed);
+            if (op.counted.as_ref()).is_none_or(|counted| counted[next]) {
+                keep_faster(fastest, speed);
+            }
             next += 1;
         }
         gather_particle(op, i, (nodes, ring, mask), gather, keep);
