@@ -293,6 +293,7 @@ struct ReproduceArgs {
 
 /// `wbsph`'s entry point: parses the arguments, runs the command, reports its error.
 pub fn main() -> ExitCode {
+    let _processes = crate::processes::start();
     // Ctrl-C: the time loop writes a checkpoint and stops cleanly.
     let _ =
         ctrlc::set_handler(|| driver::INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst));
@@ -338,7 +339,7 @@ pub fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            crate::processes::fail(&e.to_string());
             ExitCode::FAILURE
         }
     }
@@ -915,6 +916,10 @@ fn run_command(args: RunArgs) -> Result<(), error::CliError> {
         ))
     });
     options.plan.dir = Some(out.clone());
+    if !crate::processes::writes() {
+        options.plan.dir = None;
+        options.plan.progress = false;
+    }
     finish_run(&options, &out)
 }
 
@@ -936,6 +941,10 @@ fn resume_command(args: ResumeArgs) -> Result<(), error::CliError> {
         ..stored.plan()
     };
     options.resume = Some(state);
+    if !crate::processes::writes() {
+        options.plan.dir = None;
+        options.plan.progress = false;
+    }
     finish_run(&options, &args.dir)
 }
 
@@ -952,7 +961,12 @@ fn finish_run(
     options: &simulate::RunOptions,
     out: &std::path::Path,
 ) -> Result<(), error::CliError> {
-    match simulate::run(options)? {
+    let outcome = simulate::run(options)?;
+    if !crate::processes::writes() {
+        // Process 0 writes the outputs and prints.
+        return Ok(());
+    }
+    match outcome {
         simulate::RunOutcome::Line(mut outcome) => {
             let clock = std::time::Instant::now();
             outcome::write_solution(&outcome.header, &outcome.rows, out)?;

@@ -30,6 +30,8 @@ pub mod outcome;
 pub mod output;
 /// `--precision` and the dispatch onto float types.
 pub mod precision;
+/// The processes a run is shared by (MPI with the feature `mpi`).
+pub mod processes;
 /// `wbsph reproduce`: the paper's table and figures.
 pub mod reproduce;
 /// `--scheme`.

@@ -229,6 +229,9 @@ pub struct PlanarSummary {
     /// Steps, times, threads, max|u|, max|H − H(0)| and mass, as on the line.
     #[serde(flatten)]
     pub figures: Figures,
+    /// The processes the run was shared by (`mpirun -n R`, R > 1), and their halo traffic.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub processes: Option<Processes>,
     /// Σ ω_i q_i at t = 0.
     pub momentum_initial: [f64; 2],
     /// Σ ω_i q_i at t_end.
@@ -264,6 +267,58 @@ pub struct PlanarSummary {
     pub weight_ratio_range: Option<[f64; 2]>,
     /// Mass, momentum and max|u| with every digit.
     pub full_precision: PlanarFullPrecision,
+}
+
+/// A shared run's processes and what their halos cost.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Processes {
+    /// R.
+    pub count: usize,
+    /// Halo particles over all processes (each received every stage).
+    pub halo_particles: usize,
+    /// Bytes all processes' halo exchanges send per stage.
+    pub halo_bytes_per_stage: u64,
+    /// Messages all processes send per stage.
+    pub messages_per_stage: usize,
+    /// Per process: owned and halo particles, bytes sent over the run.
+    pub per_process: Vec<ProcessTraffic>,
+}
+
+/// One process's share of a shared run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProcessTraffic {
+    /// Real particles it owns.
+    pub owned: usize,
+    /// Halo particles it receives every stage.
+    pub halo: usize,
+    /// Bytes its halo exchanges sent over the run.
+    pub bytes_sent: u64,
+    /// Halo exchanges (stages) over the run.
+    pub exchanges: u64,
+}
+
+impl Processes {
+    /// From every process's traffic (`None` alone).
+    pub fn of(all: Option<Vec<wbsph::swe::distributed::HaloTraffic>>) -> Option<Self> {
+        let all = all?;
+        let per_stage = |t: &wbsph::swe::distributed::HaloTraffic| {
+            t.bytes_sent.checked_div(t.exchanges).unwrap_or(0)
+        };
+        Some(Self {
+            count: all.len(),
+            halo_particles: all.iter().map(|t| t.halo).sum(),
+            halo_bytes_per_stage: all.iter().map(per_stage).sum(),
+            messages_per_stage: all.iter().map(|t| t.messages_per_stage).sum(),
+            per_process: (all.iter())
+                .map(|t| ProcessTraffic {
+                    owned: t.owned,
+                    halo: t.halo,
+                    bytes_sent: t.bytes_sent,
+                    exchanges: t.exchanges,
+                })
+                .collect(),
+        })
+    }
 }
 
 /// A finished planar run.
@@ -515,7 +570,9 @@ pub(crate) fn planar_outcome<T: Real>(
         started.elapsed().as_secs_f64(),
         diagnostics.elapsed().as_secs_f64(),
     );
+    let processes = Processes::of(sim.halo_traffic());
     let summary = PlanarSummary {
+        processes,
         case: case.name().to_owned(),
         dimension: 2,
         scheme: options.scheme.name().to_owned(),

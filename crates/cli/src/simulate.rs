@@ -118,12 +118,39 @@ fn read_saved<T: Real>(saved: &crate::driver::SavedState) -> Result<Saved<T>, Cl
 fn start<T: Real, O: SpatialOperator<T> + 'static>(
     options: &RunOptions,
     model: ShallowWater<T, O>,
-    (h, q): (Vec<T>, Vec<Vec<T>>),
+    state: (Vec<T>, Vec<Vec<T>>),
     cfl: T,
 ) -> Result<Box<dyn Stepper<T>>, CliError>
 where
     <<O::Geometry as Geometry>::Cloud<T> as ParticleSet<T>>::Point: AsPoints<T>,
 {
+    Ok(Box::new(simulation(options, model, state, cfl)?))
+}
+
+/// A planar [`start`]: shared by the processes of `mpirun` when there are several.
+fn start_planar<T: Real, S: PairScheme<T, Plane> + 'static>(
+    options: &RunOptions,
+    model: ShallowWater<T, wbsph::sph::PairOperator<T, Plane, S>>,
+    state: (Vec<T>, Vec<Vec<T>>),
+    cfl: T,
+) -> Result<Box<dyn Stepper<T>>, CliError> {
+    let sim = simulation(options, model, state, cfl)?;
+    #[cfg(feature = "mpi")]
+    if let Some(comm) = crate::processes::communicator() {
+        let parted = wbsph::swe::distributed::PartedSimulation::new(sim, comm)
+            .map_err(|e| CliError::Case(e.to_string()))?;
+        return Ok(Box::new(parted));
+    }
+    Ok(Box::new(sim))
+}
+
+/// The simulation of `model` from (h, q), or from the checkpoint `resume`.
+fn simulation<T: Real, O: SpatialOperator<T> + 'static>(
+    options: &RunOptions,
+    model: ShallowWater<T, O>,
+    (h, q): (Vec<T>, Vec<Vec<T>>),
+    cfl: T,
+) -> Result<Simulation<T, O>, CliError> {
     let integrator: Integrator = options.integrator;
     let per_axis = |q: Vec<Vec<T>>| -> VectorOf<T, O, Vec<T>> {
         let mut q = q.into_iter();
@@ -137,7 +164,7 @@ where
             Simulation::resume(model, h, q, initial, time, steps, cfl, integrator)?
         }
     };
-    Ok(Box::new(sim))
+    Ok(sim)
 }
 
 /// Builds a line case's model on the scheme of `options`, with `flux`, and starts it.
@@ -265,7 +292,7 @@ fn build_planar<T: Real, S: PairScheme<T, Plane> + 'static>(
         .map(|r| r.at::<T>())
         .collect::<Result<Vec<_>, _>>()?;
     let taken = model.lay_regions(&regions, &mut h, &mut q)?;
-    let sim = start(options, model.model, (h, q.to_vec()), cfl)?;
+    let sim = start_planar(options, model.model, (h, q.to_vec()), cfl)?;
     Ok((sim, pairs, correction, taken, graded))
 }
 

@@ -72,6 +72,10 @@ pub trait Stepper<T: Real>: Send {
     fn dry_states(&self) -> bool;
     /// Real particles, and ghosts.
     fn counts(&self) -> (usize, usize);
+    /// Every process's halo traffic, if the run is shared (every process calls it at once).
+    fn halo_traffic(&mut self) -> Option<Vec<wbsph::swe::distributed::HaloTraffic>> {
+        None
+    }
 }
 
 /// The positions of a geometry's points as [`Points`].
@@ -149,5 +153,48 @@ where
     fn counts(&self) -> (usize, usize) {
         let n = self.depth().len();
         (n, self.operator().cloud().len() - n)
+    }
+}
+
+impl<T: Real, S, C> Stepper<T> for wbsph::swe::distributed::PartedSimulation<T, S, C>
+where
+    S: wbsph::sph::PairScheme<T, wbsph::sph::plane::Plane> + 'static,
+    C: wbsph::swe::distributed::Communicator,
+{
+    fn advance(&mut self, t_end: &T) -> Result<(), SimulationError> {
+        wbsph::swe::distributed::PartedSimulation::advance(self, t_end)
+    }
+    fn time(&self) -> &T {
+        self.whole().time()
+    }
+    fn steps(&self) -> u64 {
+        self.whole().steps()
+    }
+    fn last_dt(&self) -> &T {
+        self.whole().last_dt()
+    }
+    fn state(&self) -> StateView<'_, T> {
+        Stepper::state(self.whole())
+    }
+    fn velocity(&self) -> Vec<Vec<T>> {
+        Stepper::velocity(self.whole())
+    }
+    fn diagnostics(&self) -> Diagnostics<T> {
+        Stepper::diagnostics(self.whole())
+    }
+    fn residual(&mut self) -> (T, T) {
+        self.whole_residual()
+    }
+    fn scheme(&self) -> &'static str {
+        self.whole().operator().name()
+    }
+    fn dry_states(&self) -> bool {
+        self.whole().operator().dry_states()
+    }
+    fn counts(&self) -> (usize, usize) {
+        Stepper::counts(self.whole())
+    }
+    fn halo_traffic(&mut self) -> Option<Vec<wbsph::swe::distributed::HaloTraffic>> {
+        Some(self.all_traffic())
     }
 }

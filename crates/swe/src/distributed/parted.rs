@@ -225,6 +225,12 @@ impl<T: Real, S: PairScheme<T, Plane>, C: Communicator> PartedSimulation<T, S, C
         &self.whole
     }
 
+    /// max |dh/dt| and max |dq/dt| of the whole state ([`Simulation::residual`]): every
+    /// process evaluates the whole operator.
+    pub fn whole_residual(&mut self) -> (T, T) {
+        self.whole.residual()
+    }
+
     /// This process's part.
     pub fn part(&self) -> &Simulation<T, PlaneOp<T, S>> {
         &self.part
@@ -238,6 +244,30 @@ impl<T: Real, S: PairScheme<T, Plane>, C: Communicator> PartedSimulation<T, S, C
     /// This process's halo traffic.
     pub fn traffic(&self) -> &HaloTraffic {
         &self.link.traffic
+    }
+
+    /// Every process's halo traffic, in rank order (every process calls it at once).
+    pub fn all_traffic(&mut self) -> Vec<HaloTraffic> {
+        let t = &self.link.traffic;
+        let mut mine = Vec::new();
+        for v in [t.owned, t.halo, t.sent_per_stage, t.messages_per_stage] {
+            put_u64(&mut mine, v as u64);
+        }
+        put_u64(&mut mine, t.bytes_sent);
+        put_u64(&mut mine, t.exchanges);
+        (self.link.comm.all_gather(&mine).iter())
+            .map(|bytes| {
+                let mut r = Reader::new(bytes);
+                HaloTraffic {
+                    owned: r.u64() as usize,
+                    halo: r.u64() as usize,
+                    sent_per_stage: r.u64() as usize,
+                    messages_per_stage: r.u64() as usize,
+                    bytes_sent: r.u64(),
+                    exchanges: r.u64(),
+                }
+            })
+            .collect()
     }
 
     /// This process's number and the number of processes.
