@@ -70,7 +70,6 @@ pub fn fail(message: &str) {
 /// The communicator of a shared run (`None` alone).
 #[cfg(feature = "mpi")]
 pub fn communicator() -> Option<wbsph::swe::distributed::MpiComm> {
-    (size() > 1).then(|| {
-        wbsph::swe::distributed::MpiComm::new(mpi::topology::SimpleCommunicator::world())
-    })
+    (size() > 1)
+        .then(|| wbsph::swe::distributed::MpiComm::new(mpi::topology::SimpleCommunicator::world()))
 }

@@ -70,7 +70,11 @@ fn assert_same_outputs(alone: &Path, shared: &Path, label: &str) {
             _ => panic!("{label}: {file} written by one run only"),
         }
     }
-    assert_eq!(summary_numbers(alone), summary_numbers(shared), "{label}: summary");
+    assert_eq!(
+        summary_numbers(alone),
+        summary_numbers(shared),
+        "{label}: summary"
+    );
 }
 
 fn same_bits(name: &str, args: &[&str], sizes: &[usize]) {
@@ -84,7 +88,10 @@ fn same_bits(name: &str, args: &[&str], sizes: &[usize]) {
         let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
         let processes = &summary["processes"];
         assert_eq!(processes["count"], r, "{name}: {processes}");
-        assert!(processes["halo_bytes_per_stage"].as_u64().unwrap() > 0, "{processes}");
+        assert!(
+            processes["halo_bytes_per_stage"].as_u64().unwrap() > 0,
+            "{processes}"
+        );
     }
 }
 
@@ -112,13 +119,23 @@ fn lake_with_islands_jittered_corrected_f64_and_113_bits() {
 
 #[test]
 fn valley_dam_break_sph_hr2_with_maxima_and_gauges() {
-    let case = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/cases/valley-dam-break-2d.toml");
+    let case = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/cases/valley-dam-break-2d.toml"
+    );
     same_bits("valley", &["run", case, "--t-end", "0.5"], &[2, 3]);
 }
 
 #[test]
 fn radial_dam_break_and_threads_inside_processes() {
-    let args = ["run", "radial-dam-break", "--particles", "60", "--threads", "2"];
+    let args = [
+        "run",
+        "radial-dam-break",
+        "--particles",
+        "60",
+        "--threads",
+        "2",
+    ];
     same_bits("radial", &args, &[2, 4]);
 }
 
@@ -144,8 +161,17 @@ fn checkpoint_on_three_processes_resumes_on_two() {
         } else {
             mpirun(processes)
         };
-        let output = command.arg("resume").arg(dir).arg("--quiet").output().unwrap();
-        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        let output = command
+            .arg("resume")
+            .arg(dir)
+            .arg("--quiet")
+            .output()
+            .unwrap();
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
     };
     let alone = out_dir("resume-1");
     // Interrupted: the run stops with its checkpoint, not an error.
@@ -163,7 +189,10 @@ fn checkpoint_on_three_processes_resumes_on_two() {
         .arg(&shared)
         .output()
         .unwrap();
-    assert!(shared.join("checkpoint.json").exists(), "the 3-process run left its checkpoint");
+    assert!(
+        shared.join("checkpoint.json").exists(),
+        "the 3-process run left its checkpoint"
+    );
     resume(2, &shared);
     assert_same_outputs(&alone, &shared, "checkpoint on 3, resumed on 2");
 }
@@ -187,7 +216,15 @@ fn wait_within(mut child: std::process::Child, limit: Duration, label: &str) -> 
 fn too_many_processes_stop_every_process_with_a_named_error() {
     let dir = out_dir("too-many");
     let child = mpirun(3)
-        .args(["run", "lake-at-rest-2d", "--particles", "6x6", "--t-end", "0.1", "--quiet"])
+        .args([
+            "run",
+            "lake-at-rest-2d",
+            "--particles",
+            "6x6",
+            "--t-end",
+            "0.1",
+            "--quiet",
+        ])
         .arg("--out")
         .arg(&dir)
         .stdout(Stdio::piped())
@@ -206,7 +243,15 @@ fn too_many_processes_stop_every_process_with_a_named_error() {
 fn a_killed_process_stops_every_process_within_ten_seconds() {
     let dir = out_dir("killed");
     let child = mpirun(2)
-        .args(["run", "radial-dam-break", "--particles", "200", "--t-end", "1000", "--quiet"])
+        .args([
+            "run",
+            "radial-dam-break",
+            "--particles",
+            "200",
+            "--t-end",
+            "1000",
+            "--quiet",
+        ])
         .arg("--out")
         .arg(&dir)
         .stdout(Stdio::piped())
@@ -215,7 +260,14 @@ fn a_killed_process_stops_every_process_within_ten_seconds() {
         .unwrap();
     // Let both processes reach the time loop, then kill one of them (the newest wbsph).
     std::thread::sleep(Duration::from_secs(4));
-    let pids = Command::new("pgrep").args(["-n", "-f", "wbsph run radial-dam-break --particles 200 --t-end 1000"]).output().unwrap();
+    let pids = Command::new("pgrep")
+        .args([
+            "-n",
+            "-f",
+            "wbsph run radial-dam-break --particles 200 --t-end 1000",
+        ])
+        .output()
+        .unwrap();
     let pid = String::from_utf8_lossy(&pids.stdout).trim().to_owned();
     assert!(!pid.is_empty(), "a wbsph process to kill");
     let killed = Instant::now();
@@ -224,6 +276,9 @@ fn a_killed_process_stops_every_process_within_ten_seconds() {
     assert!(killed.elapsed() < Duration::from_secs(10));
     assert!(!output.status.success(), "mpirun reports the failure");
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(stderr.contains("signal") || stderr.contains("killed") || stderr.contains("exited"), "{stderr}");
+    assert!(
+        stderr.contains("signal") || stderr.contains("killed") || stderr.contains("exited"),
+        "{stderr}"
+    );
     assert!(!dir.join("solution.csv").exists(), "no output");
 }
