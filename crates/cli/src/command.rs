@@ -339,7 +339,11 @@ pub fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            crate::processes::fail(&e.to_string());
+            let agreed = matches!(
+                e,
+                error::CliError::Simulation(_) | error::CliError::Interrupted { .. }
+            );
+            crate::processes::fail(&e.to_string(), agreed);
             ExitCode::FAILURE
         }
     }

@@ -357,6 +357,10 @@ impl Snapshots<'_> {
         sim: &dyn Stepper<T>,
         report: &mut DriveReport,
     ) -> Result<(), CliError> {
+        if !crate::processes::writes() {
+            // Process 0 writes a shared run's outputs.
+            return Ok(());
+        }
         let index = report.snapshots.len() as u64;
         let rows = solution_rows(sim);
         let file = if self.planar {
@@ -395,7 +399,7 @@ impl Snapshots<'_> {
 
     /// The PVD series of the planar snapshots.
     fn finish(&self, report: &DriveReport) -> Result<(), CliError> {
-        if !self.planar || report.snapshots.is_empty() {
+        if !self.planar || report.snapshots.is_empty() || !crate::processes::writes() {
             return Ok(());
         }
         let mut pvd = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n");
@@ -456,6 +460,9 @@ pub fn drive<T: Real>(
         let state = state_of(sim, start, report, watch);
         let document = serde_json::json!({ "version": 1, "run": run, "state": state });
         let path = dir.join("checkpoint.json");
+        if !crate::processes::writes() {
+            return Ok(path);
+        }
         write_atomically(
             &path,
             &serde_json::to_vec_pretty(&document).expect("serializable"),
@@ -476,6 +483,8 @@ pub fn drive<T: Real>(
         let stepped = sim.advance(&target);
         report.step_seconds += step_clock.elapsed().as_secs_f64();
         if let Err(error) = stepped {
+            // Every process met the error (a shared run agrees on it).
+            sim.gather();
             if plan.dir.is_some() {
                 let path = dir.join("last_good_state.csv");
                 let header: &[&str] = if planar {
@@ -490,37 +499,43 @@ pub fn drive<T: Real>(
             }
             return Err(CliError::Simulation(error));
         }
-        if !watch.is_idle() {
-            watch.observe(sim, false);
-        }
-        if let Some(every) = plan.series_every {
-            if sim.steps() % every == 0 {
-                let d = sim.diagnostics();
-                let mut row = vec![sim.time().to_string(), sim.last_dt().to_string()];
-                row.push(d.mass.to_string());
-                row.extend(d.momentum.iter().map(|m| m.to_string()));
-                row.push(d.max_abs_velocity.to_string());
-                row.push(sim.residual().1.to_string());
-                report.series.push(row);
-            }
-        }
-        if next_snapshot.as_ref() == Some(sim.time())
-            || (next_snapshot.is_some() && *sim.time() == *t_end)
-        {
-            snapshots.write(sim, &mut report)?;
-            next_snapshot = next_mark(sim.time(), &snapshot_every);
-        }
-        if next_checkpoint
-            .as_ref()
-            .is_some_and(|mark| *sim.time() >= *mark)
-        {
-            write_checkpoint(sim, &report, &watch)?;
-            next_checkpoint = next_mark(sim.time(), &checkpoint_every);
-        }
+        let series_due = plan
+            .series_every
+            .is_some_and(|every| sim.steps() % every == 0);
+        let snapshot_due = next_snapshot.as_ref() == Some(sim.time())
+            || (next_snapshot.is_some() && *sim.time() == *t_end);
+        let checkpoint_due = (next_checkpoint.as_ref()).is_some_and(|mark| *sim.time() >= *mark);
         let asked = plan
             .interrupt_after_steps
             .is_some_and(|n| sim.steps() - steps_at_start >= n);
-        if INTERRUPTED.load(Ordering::SeqCst) || asked {
+        // One decision for all processes of a shared run (a signal reaches each at its own
+        // step).
+        let stop = sim.any(INTERRUPTED.load(Ordering::SeqCst) || asked);
+        let steady_due = tolerance.is_some() && sim.steps() % 200 == 0;
+        if !watch.is_idle() || series_due || snapshot_due || checkpoint_due || stop || steady_due {
+            sim.gather();
+        }
+        if !watch.is_idle() {
+            watch.observe(sim, false);
+        }
+        if series_due {
+            let d = sim.diagnostics();
+            let mut row = vec![sim.time().to_string(), sim.last_dt().to_string()];
+            row.push(d.mass.to_string());
+            row.extend(d.momentum.iter().map(|m| m.to_string()));
+            row.push(d.max_abs_velocity.to_string());
+            row.push(sim.residual().1.to_string());
+            report.series.push(row);
+        }
+        if snapshot_due {
+            snapshots.write(sim, &mut report)?;
+            next_snapshot = next_mark(sim.time(), &snapshot_every);
+        }
+        if checkpoint_due {
+            write_checkpoint(sim, &report, &watch)?;
+            next_checkpoint = next_mark(sim.time(), &checkpoint_every);
+        }
+        if stop {
             let path = write_checkpoint(sim, &report, &watch)?;
             if let Some(bar) = &bar {
                 bar.abandon();
@@ -531,7 +546,7 @@ pub fn drive<T: Real>(
                 checkpoint: path,
             });
         }
-        if let (Some(tol), true) = (&tolerance, sim.steps() % 200 == 0) {
+        if let (Some(tol), true) = (&tolerance, steady_due) {
             if sim.residual().1 <= *tol {
                 break;
             }
@@ -554,6 +569,7 @@ pub fn drive<T: Real>(
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
+    sim.gather();
     if plan.dir.is_some() && plan.series_every.is_some() {
         let header: &[&str] = if planar {
             &PLANAR_SERIES_HEADER

@@ -47,12 +47,17 @@ pub fn start() -> Processes {
     Processes
 }
 
-/// Ends the processes after `message` on this one: alone, nothing; shared, the error is
-/// printed by the process that met it (named, unless it is process 0) and every process is
-/// stopped (`MPI_Abort`), since the others may wait for this one in a collective.
-pub fn fail(message: &str) {
-    if size() == 1 {
+/// Ends the processes after `message` on this one: alone, nothing; shared, an error every
+/// process met at once (`agreed`: a run's failed step, an interruption) is printed by
+/// process 0 and each process ends by itself; any other is printed by the process that met
+/// it (named, unless it is process 0) and every process is stopped (`MPI_Abort`), since the
+/// others may wait for this one in a collective.
+pub fn fail(message: &str, agreed: bool) {
+    if size() == 1 || (agreed && rank() == 0) {
         eprintln!("error: {message}");
+        return;
+    }
+    if agreed {
         return;
     }
     if rank() == 0 {

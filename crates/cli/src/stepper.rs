@@ -76,6 +76,13 @@ pub trait Stepper<T: Real>: Send {
     fn halo_traffic(&mut self) -> Option<Vec<wbsph::swe::distributed::HaloTraffic>> {
         None
     }
+    /// Brings the whole state up to date before it is read, if the run is shared (every
+    /// process calls it at once).
+    fn gather(&mut self) {}
+    /// Whether any process says `stop` (every process calls it at once).
+    fn any(&mut self, stop: bool) -> bool {
+        stop
+    }
 }
 
 /// The positions of a geometry's points as [`Points`].
@@ -174,6 +181,7 @@ where
         self.whole().last_dt()
     }
     fn state(&self) -> StateView<'_, T> {
+        debug_assert!(!self.is_stale(), "gathered before it is read");
         Stepper::state(self.whole())
     }
     fn velocity(&self) -> Vec<Vec<T>> {
@@ -196,5 +204,11 @@ where
     }
     fn halo_traffic(&mut self) -> Option<Vec<wbsph::swe::distributed::HaloTraffic>> {
         Some(self.all_traffic())
+    }
+    fn gather(&mut self) {
+        wbsph::swe::distributed::PartedSimulation::gather(self)
+    }
+    fn any(&mut self, stop: bool) -> bool {
+        wbsph::swe::distributed::PartedSimulation::any(self, stop)
     }
 }

@@ -634,33 +634,28 @@ fn stream<T: Real, S: PairScheme<T, Plane>>(
     fastest.clone_from(&gather.zero);
     if T::CLONE_IS_CHEAP {
         let (mut scratch, mut fast) = (scratch.clone(), fastest.clone());
-        stream_with(
-            op,
-            nodes,
-            first,
-            outputs,
-            (ring, &mut scratch, gather),
-            &mut fast,
-            keep,
-        );
+        let temporaries = (&mut ring[..], &mut scratch, gather);
+        if op.counted.is_some() {
+            stream_with::<T, S, true>(op, nodes, first, outputs, temporaries, &mut fast, keep);
+        } else {
+            stream_with::<T, S, false>(op, nodes, first, outputs, temporaries, &mut fast, keep);
+        }
         fastest.clone_from(&fast);
     } else {
-        stream_with(
-            op,
-            nodes,
-            first,
-            outputs,
-            (ring, scratch, gather),
-            fastest,
-            keep,
-        );
+        let temporaries = (&mut ring[..], scratch, gather);
+        if op.counted.is_some() {
+            stream_with::<T, S, true>(op, nodes, first, outputs, temporaries, fastest, keep);
+        } else {
+            stream_with::<T, S, false>(op, nodes, first, outputs, temporaries, fastest, keep);
+        }
     }
 }
 
-/// [`stream`]'s loop, with the temporaries where the caller put them.
+/// [`stream`]'s loop, with the temporaries where the caller put them; `COUNTED`: only the
+/// pairs the operator marks count in the max speed (a part of a shared run).
 #[allow(clippy::type_complexity)]
 #[inline(always)]
-fn stream_with<T: Real, S: PairScheme<T, Plane>>(
+fn stream_with<T: Real, S: PairScheme<T, Plane>, const COUNTED: bool>(
     op: &PairOperator<T, Plane, S>,
     nodes: &[S::Node],
     first: usize,
@@ -684,7 +679,7 @@ fn stream_with<T: Real, S: PairScheme<T, Plane>>(
             let (l, r) = (link.left as usize, link.right as usize);
             let terms = &mut ring[next & mask];
             let speed = scheme.pair(constants, link, (&nodes[l], &nodes[r]), scratch, terms);
-            if (op.counted.as_ref()).is_none_or(|counted| counted[next]) {
+            if !COUNTED || op.counted.as_ref().is_some_and(|counted| counted[next]) {
                 keep_faster(fastest, speed);
             }
             next += 1;

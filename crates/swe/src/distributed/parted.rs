@@ -5,9 +5,10 @@
 //! particles that other processes' halos hold and receives its halo's; the step's Δt takes the
 //! largest wave speed over all processes (a maximum is exact in any order); a failed step is
 //! agreed on by all, naming the particle of the least index, as the one-process run does.
-//! After each step every process gathers the whole state in the whole cloud's order, so
-//! that whatever reads the run (diagnostics, gauges, maxima, outputs) reads the one-process
-//! run's values, summed in its order.
+//! When the run is read ([`gather`](PartedSimulation::gather): by a gauge, a snapshot, the
+//! end) every process gathers the whole state in the whole cloud's order, so that whatever
+//! reads the run (diagnostics, gauges, maxima, outputs) reads the one-process run's values,
+//! summed in its order.
 
 use super::comm::Communicator;
 use super::encode::{put, put_text, put_u64, Reader};
@@ -81,6 +82,8 @@ pub struct PartedSimulation<T: Real, S: PairScheme<T, Plane>, C: Communicator> {
     whole: Simulation<T, PlaneOp<T, S>>,
     part: Simulation<T, PlaneOp<T, S>>,
     link: Link<C>,
+    /// A step was taken since the last gather.
+    stale: bool,
 }
 
 impl<T: Real, S: PairScheme<T, Plane>, C: Communicator> core::fmt::Debug
@@ -207,6 +210,7 @@ impl<T: Real, S: PairScheme<T, Plane>, C: Communicator> PartedSimulation<T, S, C
         Ok(Self {
             whole,
             part,
+            stale: false,
             link: Link {
                 comm,
                 sends,
@@ -246,6 +250,12 @@ impl<T: Real, S: PairScheme<T, Plane>, C: Communicator> PartedSimulation<T, S, C
         &self.link.traffic
     }
 
+    /// Whether any process says `stop` (every process calls it at once).
+    pub fn any(&mut self, stop: bool) -> bool {
+        let all = self.link.comm.all_gather(&[u8::from(stop)]);
+        all.iter().any(|b| b.first() == Some(&1))
+    }
+
     /// Every process's halo traffic, in rank order (every process calls it at once).
     pub fn all_traffic(&mut self) -> Vec<HaloTraffic> {
         let t = &self.link.traffic;
@@ -280,15 +290,30 @@ impl<T: Real, S: PairScheme<T, Plane>, C: Communicator> PartedSimulation<T, S, C
         &mut self.link.comm
     }
 
-    /// One step on every process (see [`Simulation::advance`]), then the whole state gathered.
+    /// One step on every process (see [`Simulation::advance`]). The whole simulation's
+    /// time, step count and Δt follow at once; its state at the next [`gather`](Self::gather).
     pub fn advance(&mut self, t_end: &T) -> Result<(), SimulationError> {
-        self.part.advance_with(t_end, &mut self.link)?;
-        self.gather();
-        Ok(())
+        let stepped = self.part.advance_with(t_end, &mut self.link);
+        let (whole, part) = (&mut self.whole.core, &self.part.core);
+        whole.time.clone_from(&part.time);
+        whole.steps = part.steps;
+        whole.last_dt.clone_from(&part.last_dt);
+        self.stale = true;
+        stepped
     }
 
-    /// Every process's own states into the whole simulation's, in the whole cloud's order.
-    fn gather(&mut self) {
+    /// Whether the whole state is behind the parts' (a step since the last gather).
+    pub fn is_stale(&self) -> bool {
+        self.stale
+    }
+
+    /// Every process's own states into the whole simulation's, in the whole cloud's order
+    /// (every process calls it at once; nothing to do if no step was taken since the last).
+    pub fn gather(&mut self) {
+        if !self.stale {
+            return;
+        }
+        self.stale = false;
         let mut mine = Vec::new();
         let (h, q) = (&self.part.core.h, &self.part.core.q);
         for &k in &self.link.own {
@@ -305,9 +330,6 @@ impl<T: Real, S: PairScheme<T, Plane>, C: Communicator> PartedSimulation<T, S, C
             reader.value_into(&mut core.q[0][i]);
             reader.value_into(&mut core.q[1][i]);
         }
-        core.time.clone_from(&self.part.core.time);
-        core.steps = self.part.core.steps;
-        core.last_dt.clone_from(&self.part.core.last_dt);
     }
 }
 
@@ -432,4 +454,77 @@ fn blowup_reason(text: &str) -> &'static str {
     .into_iter()
     .find(|r| *r == text)
     .unwrap_or("failed on another process")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::distributed::ThreadWorld;
+    use crate::simulation::StepHooks;
+
+    fn link(
+        comm: crate::distributed::ThreadComm,
+        whole_index: Vec<usize>,
+    ) -> Link<crate::distributed::ThreadComm> {
+        Link {
+            comm,
+            sends: Vec::new(),
+            receives: Vec::new(),
+            sources: Vec::new(),
+            whole_index,
+            own: Vec::new(),
+            owner: Vec::new(),
+            traffic: HaloTraffic::default(),
+        }
+    }
+
+    fn blowup(index: usize, h: &str) -> SimulationError {
+        SimulationError::Blowup {
+            step: 7,
+            time: "0.5".to_owned(),
+            index,
+            x: format!("(x of {index})"),
+            h: h.to_owned(),
+            q: "(0, 0)".to_owned(),
+            reason: "negative depth",
+        }
+    }
+
+    /// Every process returns the failure of the least whole-cloud index, whoever met it; a
+    /// step that failed nowhere succeeds everywhere.
+    #[test]
+    fn a_failed_step_is_agreed_on_by_least_index() {
+        let outcomes: Vec<Result<(), SimulationError>> =
+            vec![Ok(()), Err(blowup(2, "-1")), Err(blowup(0, "-2"))];
+        let indices = [vec![0, 1, 2], vec![30, 35, 40], vec![17, 18]];
+        let results: Vec<_> = std::thread::scope(|scope| {
+            let handles: Vec<_> = (ThreadWorld::new(3).into_iter())
+                .zip(outcomes.into_iter().zip(indices))
+                .map(|(comm, (outcome, whole))| {
+                    scope.spawn(move || {
+                        let mut link = link(comm, whole);
+                        let failed = StepHooks::<f64>::settle(&mut link, outcome);
+                        let fine = StepHooks::<f64>::settle(&mut link, Ok(()));
+                        (failed, fine)
+                    })
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        // Process 2's failure (its part's particle 0, the whole cloud's 17) under the whole
+        // cloud's index.
+        let expected = SimulationError::Blowup {
+            step: 7,
+            time: "0.5".to_owned(),
+            index: 17,
+            x: "(x of 0)".to_owned(),
+            h: "-2".to_owned(),
+            q: "(0, 0)".to_owned(),
+            reason: "negative depth",
+        };
+        for (failed, fine) in results {
+            assert_eq!(failed, Err(expected.clone()));
+            assert_eq!(fine, Ok(()));
+        }
+    }
 }

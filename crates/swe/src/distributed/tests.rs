@@ -46,6 +46,8 @@ fn same_bits<T: Real, S: PairScheme<T, Plane> + 'static>(
                         for _ in 0..steps {
                             parted.advance(&t_end).unwrap();
                         }
+                        assert!(parted.is_stale(), "the whole state waits for a gather");
+                        parted.gather();
                         (fingerprint(parted.whole()), parted.traffic().clone())
                     })
                 })
