@@ -1,6 +1,6 @@
 //! One planar run on several processes, bit for bit the one-process run: a
 //! [`Communicator`] (MPI with the feature `mpi`, or threads of one program), the split of the
-//! cloud ([`bisect`], [`within_links`]) and the [`PartedSimulation`] each process steps.
+//! cloud ([`bisect`], [`LinkGraph`]) and the [`PartedSimulation`] each process steps.
 //!
 //! Why the bits are the one-process run's: a particle's rates depend on the states of its
 //! neighbours (and, for `sph-hr2`, of theirs) and on its pairs, which a part keeps with their
@@ -22,8 +22,8 @@ mod partition;
 pub use comm::{Communicator, ThreadComm, ThreadWorld};
 #[cfg(feature = "mpi")]
 pub use mpi::MpiComm;
-pub use parted::{HaloTraffic, PartError, PartedSimulation, MIN_PARTICLES_PER_PROCESS};
-pub use partition::{bisect, within_links};
+pub use parted::{halo_depth, HaloTraffic, PartError, PartedSimulation, MIN_PARTICLES_PER_PROCESS};
+pub use partition::{bisect, LinkGraph};
 
 #[cfg(test)]
 mod tests;

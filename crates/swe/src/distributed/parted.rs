@@ -12,7 +12,7 @@
 
 use super::comm::Communicator;
 use super::encode::{put, put_text, put_u64, Reader};
-use super::partition::{bisect, within_links};
+use super::partition::{bisect, LinkGraph};
 use crate::{ModelError, Simulation, SimulationError};
 use wbsph_real::Real;
 use wbsph_sph::plane::Plane;
@@ -98,10 +98,10 @@ impl<T: Real, S: PairScheme<T, Plane>, C: Communicator> core::fmt::Debug
     }
 }
 
-/// Links of the dependency graph a process's halo spans: its particles' pairs (1), their
+/// Links of the [`LinkGraph`] a process's halo spans: its particles' pairs (1), their
 /// ghosts' sources and anchors (2), and as much again for a scheme that reads its
 /// neighbours' neighbours (slopes).
-fn halo_depth(halo: usize) -> usize {
+pub fn halo_depth(halo: usize) -> usize {
     2 * halo + 2
 }
 
@@ -136,13 +136,8 @@ impl<T: Real, S: PairScheme<T, Plane>, C: Communicator> PartedSimulation<T, S, C
         let owned: Vec<bool> = owner.iter().map(|&o| o as usize == rank).collect();
         let own_whole: Vec<usize> = (0..n).filter(|&i| owned[i]).collect();
         let ghosts: Vec<_> = model.ghost_dependencies().collect();
-        let keep = within_links(
-            cloud,
-            operator.pairs(),
-            &ghosts,
-            &own_whole,
-            halo_depth(S::HALO),
-        );
+        let graph = LinkGraph::new(cloud, operator.pairs(), &ghosts);
+        let keep = graph.within(&own_whole, halo_depth(S::HALO));
         let (part_model, indices) = model.part(&keep, &owned)?;
         let local = indices.inverse(cloud.len());
         // The halo, by owner, in the whole cloud's order; each owner is told what to send.

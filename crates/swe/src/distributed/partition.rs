@@ -64,59 +64,77 @@ fn split(
     );
 }
 
-/// The real particles within `depth` links of `own` (sorted, `own` included) in the graph
-/// whose edges are the pairs and, for each ghost, (ghost, source) and (ghost, anchor).
-pub fn within_links<T: Real>(
-    cloud: &PlanarCloud<T>,
-    pairs: &[PlanarPair<T>],
-    ghosts: &[(usize, usize, Option<usize>)],
-    own: &[usize],
-    depth: usize,
-) -> Vec<usize> {
-    let n = cloud.len();
-    let mut degree = vec![0usize; n + 1];
-    let edge = |a: usize, b: usize, list: &mut Vec<(usize, usize)>| {
-        list.push((a, b));
-        list.push((b, a));
-    };
-    let mut edges = Vec::with_capacity(2 * pairs.len() + 4 * ghosts.len());
-    for p in pairs {
-        edge(p.left, p.right, &mut edges);
-    }
-    for &(ghost, source, anchor) in ghosts {
-        edge(ghost, source, &mut edges);
-        if let Some(anchor) = anchor {
-            edge(ghost, anchor, &mut edges);
+/// The graph a halo spans: the pairs and, for each ghost, (ghost, source) and (ghost,
+/// anchor), over the whole cloud's indices (real particles and ghosts), both ways.
+#[derive(Debug, Clone)]
+pub struct LinkGraph {
+    /// Node i's neighbours are `next[start[i]..start[i + 1]]`.
+    start: Vec<usize>,
+    next: Vec<usize>,
+    real: usize,
+}
+
+impl LinkGraph {
+    /// The graph of `cloud`'s `pairs` and `ghosts` ((ghost, source, anchor) each).
+    pub fn new<T: Real>(
+        cloud: &PlanarCloud<T>,
+        pairs: &[PlanarPair<T>],
+        ghosts: &[(usize, usize, Option<usize>)],
+    ) -> Self {
+        let n = cloud.len();
+        let mut edges = Vec::with_capacity(2 * pairs.len() + 4 * ghosts.len());
+        let mut edge = |a: usize, b: usize| {
+            edges.push((a, b));
+            edges.push((b, a));
+        };
+        for p in pairs {
+            edge(p.left, p.right);
         }
-    }
-    for &(a, _) in &edges {
-        degree[a + 1] += 1;
-    }
-    for i in 0..n {
-        degree[i + 1] += degree[i];
-    }
-    let mut fill = degree.clone();
-    let mut next = vec![0usize; edges.len()];
-    for &(a, b) in &edges {
-        next[fill[a]] = b;
-        fill[a] += 1;
-    }
-    let mut reached = vec![false; n];
-    let mut front: Vec<usize> = own.to_vec();
-    for &i in own {
-        reached[i] = true;
-    }
-    for _ in 0..depth {
-        let mut further = Vec::new();
-        for &i in &front {
-            for &j in &next[degree[i]..degree[i + 1]] {
-                if !reached[j] {
-                    reached[j] = true;
-                    further.push(j);
-                }
+        for &(ghost, source, anchor) in ghosts {
+            edge(ghost, source);
+            if let Some(anchor) = anchor {
+                edge(ghost, anchor);
             }
         }
-        front = further;
+        let mut start = vec![0usize; n + 1];
+        for &(a, _) in &edges {
+            start[a + 1] += 1;
+        }
+        for i in 0..n {
+            start[i + 1] += start[i];
+        }
+        let mut fill = start.clone();
+        let mut next = vec![0usize; edges.len()];
+        for &(a, b) in &edges {
+            next[fill[a]] = b;
+            fill[a] += 1;
+        }
+        Self {
+            start,
+            next,
+            real: cloud.real_len(),
+        }
     }
-    (0..cloud.real_len()).filter(|&i| reached[i]).collect()
+
+    /// The real particles within `depth` links of `own` (sorted, `own` included).
+    pub fn within(&self, own: &[usize], depth: usize) -> Vec<usize> {
+        let mut reached = vec![false; self.start.len() - 1];
+        let mut front: Vec<usize> = own.to_vec();
+        for &i in own {
+            reached[i] = true;
+        }
+        for _ in 0..depth {
+            let mut further = Vec::new();
+            for &i in &front {
+                for &j in &self.next[self.start[i]..self.start[i + 1]] {
+                    if !reached[j] {
+                        reached[j] = true;
+                        further.push(j);
+                    }
+                }
+            }
+            front = further;
+        }
+        (0..self.real).filter(|&i| reached[i]).collect()
+    }
 }
