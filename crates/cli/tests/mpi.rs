@@ -282,3 +282,45 @@ fn a_killed_process_stops_every_process_within_ten_seconds() {
     );
     assert!(!dir.join("solution.csv").exists(), "no output");
 }
+
+/// An error one process meets alone (here: its case file is missing, as on a node that
+/// cannot read it; mpirun's `:` gives each process its own arguments) stops every process
+/// within seconds, the error named by its process, and nothing is written.
+#[test]
+fn an_error_on_one_process_stops_every_process() {
+    let dir = out_dir("one-fails");
+    let case = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/cases/valley-dam-break-2d.toml"
+    );
+    let missing = dir.with_extension("missing-case.toml");
+    let bin = env!("CARGO_BIN_EXE_wbsph");
+    let child = Command::new("mpirun")
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .args([
+            "--oversubscribe",
+            "-n",
+            "1",
+            bin,
+            "run",
+            case,
+            "--quiet",
+            "--out",
+        ])
+        .arg(&dir)
+        .args([":", "-n", "1", bin, "run"])
+        .arg(&missing)
+        .args(["--quiet", "--out"])
+        .arg(&dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let output = wait_within(child, Duration::from_secs(30), "one process failing");
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("process 1 of 2"), "{stderr}");
+    assert!(stderr.contains("missing-case.toml"), "{stderr}");
+    assert!(!dir.join("solution.csv").exists(), "no output");
+}
