@@ -97,20 +97,10 @@ fn same_bits(name: &str, args: &[&str], sizes: &[usize]) {
 
 #[test]
 fn lake_with_islands_jittered_corrected_f64_and_113_bits() {
-    let base = [
-        "run",
-        "lake-islands-2d",
-        "--scheme",
-        "sph-hr",
-        "--particles",
-        "24x24",
-        "--jitter",
-        "0.3",
-        "--seed",
-        "7",
-        "--weights",
-        "corrected",
-    ];
+    let base: Vec<&str> = "run lake-islands-2d --scheme sph-hr --particles 24x24 --jitter 0.3 \
+                           --seed 7 --weights corrected"
+        .split_whitespace()
+        .collect();
     let f64_args = [&base[..], &["--t-end", "0.5"]].concat();
     same_bits("islands", &f64_args, &[2, 3, 4]);
     let mp_args = [&base[..], &["--t-end", "0.05", "--precision", "mp113"]].concat();
@@ -197,6 +187,13 @@ fn checkpoint_on_three_processes_resumes_on_two() {
     assert_same_outputs(&alone, &shared, "checkpoint on 3, resumed on 2");
 }
 
+/// `command --quiet --out DIR`, started with its output captured.
+fn spawn(mut command: Command, dir: &Path) -> std::process::Child {
+    command.args(["--quiet", "--out"]).arg(dir);
+    command.stdout(Stdio::piped()).stderr(Stdio::piped());
+    command.spawn().expect("mpirun starts")
+}
+
 /// Waits for `child` at most `limit`; kills it and fails past that.
 fn wait_within(mut child: std::process::Child, limit: Duration, label: &str) -> Output {
     let start = Instant::now();
@@ -215,22 +212,16 @@ fn wait_within(mut child: std::process::Child, limit: Duration, label: &str) -> 
 #[test]
 fn too_many_processes_stop_every_process_with_a_named_error() {
     let dir = out_dir("too-many");
-    let child = mpirun(3)
-        .args([
-            "run",
-            "lake-at-rest-2d",
-            "--particles",
-            "6x6",
-            "--t-end",
-            "0.1",
-            "--quiet",
-        ])
-        .arg("--out")
-        .arg(&dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut command = mpirun(3);
+    command.args([
+        "run",
+        "lake-at-rest-2d",
+        "--particles",
+        "6x6",
+        "--t-end",
+        "0.1",
+    ]);
+    let child = spawn(command, &dir);
     let output = wait_within(child, Duration::from_secs(30), "too many processes");
     assert!(!output.status.success());
     let stderr = String::from_utf8_lossy(&output.stderr);
@@ -242,22 +233,16 @@ fn too_many_processes_stop_every_process_with_a_named_error() {
 #[test]
 fn a_killed_process_stops_every_process_within_ten_seconds() {
     let dir = out_dir("killed");
-    let child = mpirun(2)
-        .args([
-            "run",
-            "radial-dam-break",
-            "--particles",
-            "200",
-            "--t-end",
-            "1000",
-            "--quiet",
-        ])
-        .arg("--out")
-        .arg(&dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut command = mpirun(2);
+    command.args([
+        "run",
+        "radial-dam-break",
+        "--particles",
+        "200",
+        "--t-end",
+        "1000",
+    ]);
+    let child = spawn(command, &dir);
     // Let both processes reach the time loop, then kill one of them (the newest wbsph).
     std::thread::sleep(Duration::from_secs(4));
     let pids = Command::new("pgrep")
@@ -295,28 +280,24 @@ fn an_error_on_one_process_stops_every_process() {
     );
     let missing = dir.with_extension("missing-case.toml");
     let bin = env!("CARGO_BIN_EXE_wbsph");
-    let child = Command::new("mpirun")
-        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
-        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-        .args([
-            "--oversubscribe",
-            "-n",
-            "1",
-            bin,
-            "run",
-            case,
-            "--quiet",
-            "--out",
-        ])
+    let mut command = Command::new("mpirun");
+    command.env("OMPI_ALLOW_RUN_AS_ROOT", "1");
+    command.env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
+    command.args([
+        "--oversubscribe",
+        "-n",
+        "1",
+        bin,
+        "run",
+        case,
+        "--quiet",
+        "--out",
+    ]);
+    command
         .arg(&dir)
         .args([":", "-n", "1", bin, "run"])
-        .arg(&missing)
-        .args(["--quiet", "--out"])
-        .arg(&dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+        .arg(&missing);
+    let child = spawn(command, &dir);
     let output = wait_within(child, Duration::from_secs(30), "one process failing");
     assert!(!output.status.success());
     let stderr = String::from_utf8_lossy(&output.stderr);

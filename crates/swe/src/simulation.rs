@@ -273,9 +273,11 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
             let operator = self.model.operator();
             operator.evaluate(h, q, self.model.cloud_bottom(), &mut self.eval);
             if stage == 0 {
-                let speed = hooks.fastest(self.eval.max_speed());
+                let own = self.eval.max_speed();
+                let all = hooks.fastest(own);
                 let g = self.model.gravity();
-                (self.core).choose_dt(&speed, operator.cfl_length(), g, |deepest| {
+                let speed = all.as_ref().unwrap_or(own);
+                (self.core).choose_dt(speed, operator.cfl_length(), g, |deepest| {
                     hooks.deepest(deepest)
                 })?;
             }
@@ -317,8 +319,9 @@ impl<T: Real, O: SpatialOperator<T>> Simulation<T, O> {
 /// [`Alone`]): the fastest wave and the deepest particle over all of them, the halo's
 /// states after each stage, and one outcome for all.
 pub(crate) trait StepHooks<T: Real> {
-    /// The largest wave speed over every process, from this one's.
-    fn fastest(&mut self, speed: &T) -> T;
+    /// The largest wave speed over every process, from this one's (`None`: this one's; no
+    /// copy, which would allocate for MPFR types).
+    fn fastest(&mut self, speed: &T) -> Option<T>;
     /// The largest depth over every process, from this one's.
     fn deepest(&mut self, deepest: T) -> T;
     /// After a stage's update of the real particles' `h` and `q`.
@@ -332,8 +335,8 @@ pub(crate) struct Alone;
 
 impl<T: Real> StepHooks<T> for Alone {
     #[inline(always)]
-    fn fastest(&mut self, speed: &T) -> T {
-        speed.clone()
+    fn fastest(&mut self, _speed: &T) -> Option<T> {
+        None
     }
     #[inline(always)]
     fn deepest(&mut self, deepest: T) -> T {

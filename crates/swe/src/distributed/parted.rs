@@ -346,8 +346,8 @@ impl<C: Communicator> Link<C> {
 }
 
 impl<T: Real, C: Communicator> crate::simulation::StepHooks<T> for Link<C> {
-    fn fastest(&mut self, speed: &T) -> T {
-        self.largest(speed)
+    fn fastest(&mut self, speed: &T) -> Option<T> {
+        Some(self.largest(speed))
     }
 
     fn deepest(&mut self, deepest: T) -> T {

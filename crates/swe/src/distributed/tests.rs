@@ -80,6 +80,11 @@ fn case_run<T: Real, S: PairScheme<T, Plane>>(
         .unwrap()
 }
 
+/// `case` on `spec` with `sph-hr` and HLL, explicit Euler.
+fn sph_hr<T: Real>(case: PlanarCase, spec: PlanarSpec<T>) -> Run<T, SphHr<HllDavis>> {
+    case_run(case, spec, SphHr::new(HllDavis), Integrator::Euler)
+}
+
 fn lake_islands<T: Real>() -> Run<T, SphHr<HllDavis>> {
     let spec = PlanarSpec::lattice((24, 24), T::from_ratio(3, 2), WeightKind::Kernel);
     case_run(
@@ -105,12 +110,7 @@ fn lake_islands_same_bits_at_113_bits() {
 fn radial_dam_break_same_bits() {
     let make = || {
         let spec = PlanarSpec::lattice((30, 30), 1.5, WeightKind::Kernel);
-        case_run(
-            PlanarCase::RadialDamBreak,
-            spec,
-            SphHr::new(HllDavis),
-            Integrator::Euler,
-        )
+        sph_hr(PlanarCase::RadialDamBreak, spec)
     };
     same_bits(&make, "10", 8, &[2, 4]);
 }
@@ -123,12 +123,7 @@ fn jittered_corrected_weights_same_bits() {
             seed: 7,
             ..PlanarSpec::lattice((26, 22), 1.8, WeightKind::Corrected)
         };
-        case_run(
-            PlanarCase::PerturbedLake,
-            spec,
-            SphHr::new(HllDavis),
-            Integrator::Euler,
-        )
+        sph_hr(PlanarCase::PerturbedLake, spec)
     };
     same_bits(&make, "10", 6, &[2, 3]);
 }
@@ -153,12 +148,7 @@ fn ritter_channel_sph_hr2_ssp_rk2_same_bits() {
 fn conical_island_same_bits() {
     let make = || {
         let spec = PlanarSpec::lattice((52, 55), 1.5, WeightKind::Kernel);
-        case_run(
-            PlanarCase::ConicalIsland,
-            spec,
-            SphHr::new(HllDavis),
-            Integrator::Euler,
-        )
+        sph_hr(PlanarCase::ConicalIsland, spec)
     };
     same_bits(&make, "10", 5, &[2, 3]);
 }
