@@ -5,7 +5,9 @@
 //! discretized by the well-balanced hybrid SPH operator of `wbsph-sph` (Berthon, de Leffe &
 //! Michel-Dansac, FVCA VII 2014): topography, boundary conditions by ghost particles that
 //! fill the kernel support, CFL time steps, explicit Euler (the paper's scheme) or SSP
-//! Runge–Kutta, and a [`Simulation`] driver with diagnostics.
+//! Runge–Kutta, and a [`Simulation`] driver with diagnostics. The plane's model is the
+//! same on [`PlanarSpec`]; [`distributed`] shares a planar run by several processes (threads,
+//! or MPI with the feature `mpi`) with the one-process run's bits.
 //!
 //! ```
 //! use wbsph_kernels::CubicSpline;
