@@ -297,7 +297,19 @@ pub fn main() -> ExitCode {
     // Ctrl-C: the time loop writes a checkpoint and stops cleanly.
     let _ =
         ctrlc::set_handler(|| driver::INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst));
-    let result = match Cli::parse().command {
+    let command = Cli::parse().command;
+    let shared = matches!(command, Command::Run(_) | Command::Resume(_));
+    if crate::processes::size() > 1 && !shared {
+        crate::processes::fail(
+            &format!(
+                "{} processes: only `run` and `resume` are shared by processes; run the others alone",
+                crate::processes::size()
+            ),
+            true,
+        );
+        return ExitCode::FAILURE;
+    }
+    let result = match command {
         Command::Run(args) => run_command(args),
         Command::Exact(args) => {
             let out = args

@@ -1,6 +1,6 @@
 //! How the processes of a parted run talk: a [`Communicator`] moves bytes, point to point
 //! and to all; [`ThreadWorld`] is one inside a process (threads and channels), for tests and
-//! for the library's users without MPI; [`MpiComm`](super::MpiComm) (feature `mpi`) is MPI.
+//! for the library's users without MPI; `MpiComm` (feature `mpi`) is MPI.
 
 use std::sync::mpsc::{channel, Receiver, Sender};
 
