@@ -310,8 +310,8 @@ fn graded_rough_lake_at_rest_sph_hu() {
             sums[p.right] += p.weight;
         }
     }
-    for i in 0..real {
-        let delta = cloud.volumes()[i] / sums[i];
+    for (i, sum) in sums.iter().enumerate().take(real) {
+        let delta = cloud.volumes()[i] / sum;
         let r = eval.dq(0)[i].hypot(eval.dq(1)[i]) * delta / 9.81;
         assert!(r <= 64.0 * f64::EPSILON, "particle {i}: {r}");
     }

@@ -227,9 +227,9 @@ impl CellList {
         for da in -span[0]..=span[0] {
             for db in -span[1]..=span[1] {
                 let mut c = [home[0] + da, home[1] + db];
-                for a in 0..2 {
-                    if let Some(n) = self.cells[a] {
-                        c[a] = c[a].rem_euclid(n);
+                for (c, cells) in c.iter_mut().zip(self.cells) {
+                    if let Some(n) = cells {
+                        *c = c.rem_euclid(n);
                     }
                 }
                 if let Some(list) = self.grid.get(&c) {
