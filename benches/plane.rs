@@ -118,6 +118,7 @@ fn corrected_weights(c: &mut Criterion) {
     }
     let mut group = c.benchmark_group("corrected_weights/24x24 jittered");
     one::<f64>(&mut group, "f64");
+    #[cfg(feature = "mpfr")]
     one::<wbsph::real::Quad>(&mut group, "quad");
     group.finish();
 }
@@ -126,6 +127,7 @@ fn benches(c: &mut Criterion) {
     corrected_weights(c);
     sources(c);
     evaluation::<f64>(c, "f64", 71);
+    #[cfg(feature = "mpfr")]
     evaluation::<wbsph::real::Quad>(c, "quad", 22);
     threads(c);
 }

@@ -93,8 +93,10 @@ fn threads(c: &mut Criterion) {
 
 fn benches(c: &mut Criterion) {
     flux::<f64>(c, "f64");
+    #[cfg(feature = "mpfr")]
     flux::<Quad>(c, "quad");
     evaluation::<f64>(c, "f64", 200);
+    #[cfg(feature = "mpfr")]
     evaluation::<Quad>(c, "quad", 200);
     evaluation::<f64>(c, "f64", 20_000);
 }

@@ -75,6 +75,7 @@ fn whole_runs(c: &mut Criterion) {
     });
     // Figure 1 at 113 bits, 10 of its 600 simulated seconds (354 steps): the full run is
     // 60 × this.
+    #[cfg(feature = "mpfr")]
     group.bench_function("lake_at_rest/quad/N=200/t=10", |b| {
         b.iter(|| {
             let model = ModelSpec::uniform(Quad::zero(), Quad::from_int(25), 200)
@@ -112,12 +113,14 @@ fn pair_build(c: &mut Criterion) {
 
 fn benches(c: &mut Criterion) {
     fluxes::<f64>(c, "f64");
+    #[cfg(feature = "mpfr")]
     fluxes::<Quad>(c, "quad");
     step::<f64>(
         c,
         "f64",
         &[100, 200, 1_000, 10_000, 20_000, 100_000, 1_000_000],
     );
+    #[cfg(feature = "mpfr")]
     step::<Quad>(c, "quad", &[200]);
     whole_runs(c);
     pair_build(c);

@@ -4,6 +4,7 @@
 //! `cargo run --release --example lake_at_rest_generic`
 
 use wbsph::prelude::*;
+#[cfg(feature = "mpfr")]
 use wbsph::real::with_precision;
 
 /// max |u| after `seconds` of simulated time.
@@ -31,7 +32,11 @@ fn main() {
     println!("f32:     max|u| = {:e}", lake_at_rest::<f32>(10));
     println!("f64:     max|u| = {:e}", lake_at_rest::<f64>(10));
     println!("dd:      max|u| = {:e}", lake_at_rest::<Dd>(10).hi());
-    println!("Quad:    max|u| = {}", lake_at_rest::<Quad>(10));
-    let wide = with_precision(200, || lake_at_rest::<MpDyn>(10).to_string()).expect("200 bits");
-    println!("200 bit: max|u| = {wide}");
+    // MPFR's precisions need the feature `mpfr` (the default).
+    #[cfg(feature = "mpfr")]
+    {
+        println!("Quad:    max|u| = {}", lake_at_rest::<Quad>(10));
+        let wide = with_precision(200, || lake_at_rest::<MpDyn>(10).to_string()).expect("200 bits");
+        println!("200 bit: max|u| = {wide}");
+    }
 }

@@ -81,6 +81,7 @@ fn assert_within(o: &Outcome, bound: f64) {
     );
 }
 
+#[cfg(feature = "mpfr")]
 #[test]
 fn lake_at_rest_600_s_at_113_bits() {
     assert_within(&figure1::<Quad>(), 1e-30);

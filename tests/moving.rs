@@ -20,8 +20,12 @@ mod support;
 
 use support::*;
 use wbsph::prelude::*;
-use wbsph::sph::{SpatialOperator, WeightKind};
-use wbsph::swe::{ExactCase, PaperCase};
+#[cfg(feature = "mpfr")]
+use wbsph::sph::SpatialOperator;
+use wbsph::sph::WeightKind;
+#[cfg(feature = "mpfr")]
+use wbsph::swe::ExactCase;
+use wbsph::swe::PaperCase;
 
 fn head<T: Real>(run: &Run<T>, g: &T) -> (T, T) {
     let values: Vec<T> = (0..run.h.len())

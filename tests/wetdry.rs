@@ -190,6 +190,7 @@ fn emerged_lake_at_rest_f64() {
     emerged_lake_body::<f64>(1e-13);
 }
 
+#[cfg(feature = "mpfr")]
 #[test]
 fn emerged_lake_at_rest_quad() {
     emerged_lake_body::<Quad>(1e-30);
@@ -561,6 +562,7 @@ fn one_step_keeps_depths_mass_and_rest_f64() {
     property::<f64>(96);
 }
 
+#[cfg(feature = "mpfr")]
 #[test]
 fn one_step_keeps_depths_mass_and_rest_quad() {
     property::<Quad>(12);
@@ -663,6 +665,7 @@ fn still_puddles_and_dry_domains_run_f64() {
     still_puddles::<f64>();
 }
 
+#[cfg(feature = "mpfr")]
 #[test]
 fn still_puddles_and_dry_domains_run_quad() {
     still_puddles::<Quad>();
@@ -874,6 +877,7 @@ fn graded_emerged_lake_at_rest_f64() {
     graded_emerged_lake::<f64>(1e-13);
 }
 
+#[cfg(feature = "mpfr")]
 #[test]
 fn graded_emerged_lake_at_rest_quad() {
     graded_emerged_lake::<Quad>(1e-30);

@@ -1,6 +1,7 @@
 //! One generic test body per property, run for every implementation of [`Real`].
 
 use crate::Real;
+#[cfg(feature = "mpfr")]
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 

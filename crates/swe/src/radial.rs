@@ -434,6 +434,7 @@ mod tests {
         conserves_and_rests::<f64>();
     }
 
+    #[cfg(feature = "mpfr")]
     #[test]
     fn radial_reference_conserves_mass_and_rest_quad() {
         conserves_and_rests::<wbsph_real::Quad>();

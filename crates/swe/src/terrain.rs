@@ -357,6 +357,7 @@ impl<T: Real> TerrainGrid<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(feature = "mpfr")]
     use wbsph_real::Quad;
 
     const GRID: &str = "ncols 3\nnrows 2\nxllcorner 0\nyllcorner 10\ncellsize 2\nNODATA_value -9999\n1 2 3\n4 5 -9999\n";
@@ -417,11 +418,13 @@ mod tests {
         values_and_errors::<f64>();
     }
 
+    #[cfg(feature = "mpfr")]
     #[test]
     fn values_and_errors_quad() {
         values_and_errors::<Quad>();
     }
 
+    #[cfg(feature = "mpfr")]
     /// Decimals are parsed at the run's precision: 0.1 at 113 bits is not f64's 0.1.
     #[test]
     fn decimals_at_the_run_precision() {

@@ -245,7 +245,8 @@ impl<T: Real> Thacker2d<T> {
     }
 }
 
-#[cfg(test)]
+// Checked at 113 bits: MPFR's precisions need the feature `mpfr`.
+#[cfg(all(test, feature = "mpfr"))]
 mod tests {
     use super::*;
     use wbsph_real::Quad;

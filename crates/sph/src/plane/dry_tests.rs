@@ -7,7 +7,10 @@ use super::*;
 use crate::{Rates, SpatialOperator, SphHr, SphHr2};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
-use wbsph_real::{Quad, Real};
+#[cfg(feature = "mpfr")]
+#[cfg(feature = "mpfr")]
+use wbsph_real::Quad;
+use wbsph_real::Real;
 use wbsph_riemann::FluxKind;
 
 /// h = max(0, level − Z) at every cloud index (ghosts copy their source's Z, so their depth
@@ -70,6 +73,7 @@ fn dry_lake_at_rest_f64() {
     dry_lake_at_rest::<f64, _>(16, SphHr::new);
 }
 
+#[cfg(feature = "mpfr")]
 #[test]
 fn dry_lake_at_rest_quad() {
     dry_lake_at_rest::<Quad, _>(10, SphHr::new);
@@ -82,6 +86,7 @@ fn dry_lake_at_rest_second_order_f64() {
     dry_lake_at_rest::<f64, _>(16, SphHr2::new);
 }
 
+#[cfg(feature = "mpfr")]
 #[test]
 fn dry_lake_at_rest_second_order_quad() {
     dry_lake_at_rest::<Quad, _>(10, SphHr2::new);
@@ -245,6 +250,7 @@ fn dry_steps_conserve_mass_and_stay_nonnegative_f64() {
     dry_steps::<f64, _>(SphHr::new, 48, 12, 0.5).unwrap();
 }
 
+#[cfg(feature = "mpfr")]
 #[test]
 fn dry_steps_conserve_mass_and_stay_nonnegative_quad() {
     dry_steps::<Quad, _>(SphHr::new, 6, 10, Quad::from_ratio(1, 2)).unwrap();
@@ -256,6 +262,7 @@ fn dry_steps_second_order_conserve_mass_and_stay_nonnegative_f64() {
     dry_steps::<f64, _>(SphHr2::new, 48, 12, 0.5).unwrap();
 }
 
+#[cfg(feature = "mpfr")]
 #[test]
 fn dry_steps_second_order_conserve_mass_and_stay_nonnegative_quad() {
     dry_steps::<Quad, _>(SphHr2::new, 6, 10, Quad::from_ratio(1, 2)).unwrap();

@@ -6,7 +6,10 @@ use super::*;
 use crate::{Rates, SpatialOperator, SphHr, SphHr2, SphHu};
 use nalgebra::Vector2;
 use wbsph_kernels::{CubicSpline, PlanarKernel};
-use wbsph_real::{Quad, Real};
+#[cfg(feature = "mpfr")]
+#[cfg(feature = "mpfr")]
+use wbsph_real::Quad;
+use wbsph_real::Real;
 use wbsph_riemann::FluxKind;
 
 fn square<T: Real>(side: i64, boundaries: [AxisBoundary; 2]) -> Rectangle<T> {
@@ -53,6 +56,7 @@ fn equal_lengths_give_the_uniform_pairs_f64() {
     equal_lengths_give_the_uniform_pairs::<f64>();
 }
 
+#[cfg(feature = "mpfr")]
 #[test]
 fn equal_lengths_give_the_uniform_pairs_quad() {
     equal_lengths_give_the_uniform_pairs::<Quad>();
@@ -274,6 +278,7 @@ fn graded_lake_at_rest_f64() {
     }
 }
 
+#[cfg(feature = "mpfr")]
 #[test]
 fn graded_lake_at_rest_quad() {
     graded_lake_at_rest::<Quad, _>(SphHr::new(FluxKind::Hll), false);

@@ -285,6 +285,7 @@ mod tests {
     use crate::plane::AxisBoundary;
     use crate::scheme::{NodeInput, PairScheme};
     use crate::SphHr2;
+    #[cfg(feature = "mpfr")]
     use wbsph_real::Quad;
     use wbsph_riemann::FluxKind;
 
@@ -378,6 +379,7 @@ mod tests {
         linear_fields_keep_their_gradients::<f64>();
     }
 
+    #[cfg(feature = "mpfr")]
     #[test]
     fn linear_fields_keep_their_gradients_quad() {
         linear_fields_keep_their_gradients::<Quad>();

@@ -671,6 +671,7 @@ fn voronoi_volumes_of_a_lattice_and_named_errors() {
         }
     }
     lattice::<f64>();
+    #[cfg(feature = "mpfr")]
     lattice::<wbsph_real::Quad>();
     let domain = unit_square::<f64>([AxisBoundary::Walls; 2]);
     let positions = vec![

@@ -214,6 +214,7 @@ fn raster_is_point(decoder: &mut Decoder<Cursor<&[u8]>>) -> Result<bool, Terrain
 mod tests {
     use super::*;
     use nalgebra::Vector2;
+    #[cfg(feature = "mpfr")]
     use wbsph_real::Quad;
 
     const VALLEY_ASC: &str = include_str!("../../../../data/cases/terrain/valley.asc");
@@ -239,6 +240,7 @@ mod tests {
         assert_eq!(asc, TerrainGrid::from_geotiff(VALLEY_TIF, &s, &o).unwrap());
     }
 
+    #[cfg(feature = "mpfr")]
     /// At 113 bits the .asc's decimals are parsed at 113 bits and the .tif's values are
     /// f64: they agree to f64's rounding, and the placement (dyadic numbers) exactly.
     #[test]
