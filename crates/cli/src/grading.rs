@@ -25,12 +25,9 @@ pub fn parse_grading(text: &str, level: f64) -> Result<GradingRule, CliError> {
     let mut parts = text.split(';').map(str::trim);
     let head = parts.next().unwrap_or("");
     let mut rule = GradingRule::new(f64::NAN, Vec::new());
-    for item in head.split(',').map(str::trim) {
-        let (key, value) = item
-            .split_once('=')
-            .ok_or_else(|| fail(format!("`{item}`: expected KEY=VALUE (coarsest=S first)")))?;
+    for (key, value) in key_values(head, &fail)? {
         let number = || number(value).map_err(|m| fail(format!("{key} = `{value}`: {m}")));
-        match key.trim() {
+        match key {
             "coarsest" => rule.coarsest = number()?,
             "ratio" => rule.ratio = number()?,
             "seed" => {
@@ -72,12 +69,9 @@ pub fn parse_line_grading(text: &str) -> Result<wbsph::sph::LineGrading, CliErro
         regions: Vec::new(),
         ratio: 1.25,
     };
-    for item in head.split(',').map(str::trim) {
-        let (key, value) = item
-            .split_once('=')
-            .ok_or_else(|| fail(format!("`{item}`: expected KEY=VALUE (coarsest=S first)")))?;
+    for (key, value) in key_values(head, &fail)? {
         let value = number(value).map_err(|m| fail(format!("{key} = `{value}`: {m}")))?;
-        match key.trim() {
+        match key {
             "coarsest" => rule.coarsest = value,
             "ratio" => rule.ratio = value,
             other => {
@@ -105,6 +99,21 @@ pub fn parse_line_grading(text: &str) -> Result<wbsph::sph::LineGrading, CliErro
             .push(interval().map_err(|m| fail(format!("`{part}`: {m}")))?);
     }
     Ok(rule)
+}
+
+/// The head's `KEY=VALUE` items, the keys trimmed, in order.
+fn key_values<'a>(
+    head: &'a str,
+    fail: &impl Fn(String) -> CliError,
+) -> Result<Vec<(&'a str, &'a str)>, CliError> {
+    (head.split(',').map(str::trim))
+        .map(|item| {
+            let (key, value) = item
+                .split_once('=')
+                .ok_or_else(|| fail(format!("`{item}`: expected KEY=VALUE (coarsest=S first)")))?;
+            Ok((key.trim(), value))
+        })
+        .collect()
 }
 
 fn number(text: &str) -> Result<f64, String> {

@@ -163,6 +163,19 @@ where
     }
 }
 
+/// The whole simulation of a shared run, whose state is read: gathered since the last step
+/// (the driver calls [`Stepper::gather`] first).
+fn gathered<T: Real, S, C>(
+    parted: &wbsph::swe::distributed::PartedSimulation<T, S, C>,
+) -> &Simulation<T, wbsph::sph::PairOperator<T, wbsph::sph::plane::Plane, S>>
+where
+    S: wbsph::sph::PairScheme<T, wbsph::sph::plane::Plane>,
+    C: wbsph::swe::distributed::Communicator,
+{
+    debug_assert!(!parted.is_stale(), "gathered before it is read");
+    parted.whole()
+}
+
 impl<T: Real, S, C> Stepper<T> for wbsph::swe::distributed::PartedSimulation<T, S, C>
 where
     S: wbsph::sph::PairScheme<T, wbsph::sph::plane::Plane> + 'static,
@@ -181,14 +194,13 @@ where
         self.whole().last_dt()
     }
     fn state(&self) -> StateView<'_, T> {
-        debug_assert!(!self.is_stale(), "gathered before it is read");
-        Stepper::state(self.whole())
+        Stepper::state(gathered(self))
     }
     fn velocity(&self) -> Vec<Vec<T>> {
-        Stepper::velocity(self.whole())
+        Stepper::velocity(gathered(self))
     }
     fn diagnostics(&self) -> Diagnostics<T> {
-        Stepper::diagnostics(self.whole())
+        Stepper::diagnostics(gathered(self))
     }
     fn residual(&mut self) -> (T, T) {
         self.whole_residual()

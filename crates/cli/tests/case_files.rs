@@ -677,25 +677,7 @@ fn planar_islands_at_rest_in_double_word() {
     let (islands, _) = dry_and_wet(&out, 1.0);
     assert!(islands > 40, "{islands} island particles");
     let lattice = scratch("planar-islands-dd-lattice");
-    let (ok, err) = wbsph(&[
-        "run",
-        "lake-islands-2d",
-        "--scheme",
-        "sph-hr",
-        "--precision",
-        "dd",
-        "--t-end",
-        "0.5",
-        "--out",
-        lattice.to_str().unwrap(),
-    ]);
-    assert!(ok, "{err}");
-    let summary: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(lattice.join("summary.json")).unwrap()).unwrap();
-    assert!(summary["max_abs_u"].as_f64().unwrap() <= 1e-29, "{summary}");
-    assert!(dry_and_wet(&lattice, 1.0).0 > 40);
-    // A checkpoint holds every digit of the double-word state: resumed, the same bits.
-    let args = [
+    let islands_dd = [
         "run",
         "lake-islands-2d",
         "--scheme",
@@ -703,7 +685,15 @@ fn planar_islands_at_rest_in_double_word() {
         "--precision",
         "dd",
     ];
-    let args = [&args[..], &["--t-end", "0.3", "--quiet"]].concat();
+    let out = ["--t-end", "0.5", "--out", lattice.to_str().unwrap()];
+    let (ok, err) = wbsph(&[&islands_dd[..], &out[..]].concat());
+    assert!(ok, "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(lattice.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["max_abs_u"].as_f64().unwrap() <= 1e-29, "{summary}");
+    assert!(dry_and_wet(&lattice, 1.0).0 > 40);
+    // A checkpoint holds every digit of the double-word state: resumed, the same bits.
+    let args = [&islands_dd[..], &["--t-end", "0.3", "--quiet"]].concat();
     assert_resumed_run_is_whole(
         &args,
         "0.1",

@@ -15,12 +15,20 @@ fn out_dir(name: &str) -> PathBuf {
     dir
 }
 
-fn mpirun(processes: usize) -> Command {
+/// `mpirun --oversubscribe`, allowed to run as root (CI runs as root; Open MPI refuses it
+/// unless told).
+fn mpirun_command() -> Command {
     let mut command = Command::new("mpirun");
-    command.args(["--oversubscribe", "-n", &processes.to_string()]);
-    // Open MPI refuses root unless told (CI runs as root).
+    command.arg("--oversubscribe");
     command.env("OMPI_ALLOW_RUN_AS_ROOT", "1");
     command.env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
+    command
+}
+
+/// `wbsph` on `processes` processes.
+fn mpirun(processes: usize) -> Command {
+    let mut command = mpirun_command();
+    command.args(["-n", &processes.to_string()]);
     command.arg(env!("CARGO_BIN_EXE_wbsph"));
     command
 }
@@ -209,6 +217,15 @@ fn wait_within(mut child: std::process::Child, limit: Duration, label: &str) -> 
     }
 }
 
+/// Waits for the failing run `child` at most `limit`: it must end in error without writing
+/// `DIR/solution.csv`. Returns what it printed on stderr.
+fn failed_within(child: std::process::Child, dir: &Path, limit: Duration, label: &str) -> String {
+    let output = wait_within(child, limit, label);
+    assert!(!output.status.success(), "{label}: the run must fail");
+    assert!(!dir.join("solution.csv").exists(), "{label}: no output");
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
 #[test]
 fn too_many_processes_stop_every_process_with_a_named_error() {
     let dir = out_dir("too-many");
@@ -222,11 +239,8 @@ fn too_many_processes_stop_every_process_with_a_named_error() {
         "0.1",
     ]);
     let child = spawn(command, &dir);
-    let output = wait_within(child, Duration::from_secs(30), "too many processes");
-    assert!(!output.status.success());
-    let stderr = String::from_utf8_lossy(&output.stderr);
+    let stderr = failed_within(child, &dir, Duration::from_secs(30), "too many processes");
     assert!(stderr.contains("3 processes for 36 particles"), "{stderr}");
-    assert!(!dir.join("solution.csv").exists(), "no output");
 }
 
 /// A process killed mid-run: mpirun stops the others and exits with an error within 10 s.
@@ -257,15 +271,12 @@ fn a_killed_process_stops_every_process_within_ten_seconds() {
     assert!(!pid.is_empty(), "a wbsph process to kill");
     let killed = Instant::now();
     Command::new("kill").args(["-9", &pid]).status().unwrap();
-    let output = wait_within(child, Duration::from_secs(10), "a killed process");
+    let stderr = failed_within(child, &dir, Duration::from_secs(10), "a killed process");
     assert!(killed.elapsed() < Duration::from_secs(10));
-    assert!(!output.status.success(), "mpirun reports the failure");
-    let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(
         stderr.contains("signal") || stderr.contains("killed") || stderr.contains("exited"),
         "{stderr}"
     );
-    assert!(!dir.join("solution.csv").exists(), "no output");
 }
 
 /// An error one process meets alone (here: its case file is missing, as on a node that
@@ -280,28 +291,14 @@ fn an_error_on_one_process_stops_every_process() {
     );
     let missing = dir.with_extension("missing-case.toml");
     let bin = env!("CARGO_BIN_EXE_wbsph");
-    let mut command = Command::new("mpirun");
-    command.env("OMPI_ALLOW_RUN_AS_ROOT", "1");
-    command.env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
-    command.args([
-        "--oversubscribe",
-        "-n",
-        "1",
-        bin,
-        "run",
-        case,
-        "--quiet",
-        "--out",
-    ]);
+    let mut command = mpirun_command();
+    command.args(["-n", "1", bin, "run", case, "--quiet", "--out"]);
     command
         .arg(&dir)
         .args([":", "-n", "1", bin, "run"])
         .arg(&missing);
     let child = spawn(command, &dir);
-    let output = wait_within(child, Duration::from_secs(30), "one process failing");
-    assert!(!output.status.success());
-    let stderr = String::from_utf8_lossy(&output.stderr);
+    let stderr = failed_within(child, &dir, Duration::from_secs(30), "one process failing");
     assert!(stderr.contains("process 1 of 2"), "{stderr}");
     assert!(stderr.contains("missing-case.toml"), "{stderr}");
-    assert!(!dir.join("solution.csv").exists(), "no output");
 }

@@ -665,6 +665,7 @@ fn stream_with<T: Real, S: PairScheme<T, Plane>, const COUNTED: bool>(
     keep: bool,
 ) {
     let (scheme, constants, sweep) = (&op.scheme, &op.constants, &op.sweep);
+    let counted = op.counted.as_deref().unwrap_or(&[]);
     let mask = ring.len() - 1;
     let particles = first..first + dh.len();
     let mut next = (sweep.first_pair[particles.clone()].iter().copied())
@@ -679,7 +680,7 @@ fn stream_with<T: Real, S: PairScheme<T, Plane>, const COUNTED: bool>(
             let (l, r) = (link.left as usize, link.right as usize);
             let terms = &mut ring[next & mask];
             let speed = scheme.pair(constants, link, (&nodes[l], &nodes[r]), scratch, terms);
-            if !COUNTED || op.counted.as_ref().is_some_and(|counted| counted[next]) {
+            if !COUNTED || counted[next] {
                 keep_faster(fastest, speed);
             }
             next += 1;
